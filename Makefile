@@ -1,0 +1,162 @@
+# quatrot: rotate 3D assets from the command line.
+#
+#	make			install missing Debian packages, build ./quatrot
+#	make check		unit and CLI tests: normal, ASan+UBSan, scalar-only
+#	make bench		kernel throughput against memcpy
+#	make demo		run quatrot on the samples in data/
+#	make install		PREFIX (/usr/local) and DESTDIR honoured
+#	make uninstall, make clean
+#
+# CFLAGS, CPPFLAGS and LDFLAGS belong to the user; the project's own flags
+# are kept apart so that overriding CFLAGS keeps the warnings.
+
+CC	?= cc
+CXX	?= c++
+CXXFLAGS ?= -O2 -g
+PREFIX	?= /usr/local
+BINDIR	 = $(PREFIX)/bin
+MANDIR	 = $(PREFIX)/share/man/man1
+CFLAGS	?= -O2 -g
+
+# VARIANT selects the build: release, asan (AddressSanitizer and UBSan)
+# or scalar (no SIMD kernel built).  Each builds into its own folder.
+VARIANT	?= release
+OUT	 = build/$(VARIANT)
+
+WARN	 = -Wall -Wextra -Wpedantic -Wshadow -Wcast-qual -Wstrict-prototypes \
+	   -Wmissing-prototypes -Wundef -Wpointer-arith -Wvla -Wformat=2 \
+	   -Winit-self -Wwrite-strings -Wredundant-decls -Wswitch-enum \
+	   -Wdouble-promotion -Wfloat-conversion
+ifeq ($(CI),true)
+WARN	+= -Werror
+WERROR	 = -Werror
+endif
+
+QR_CPPFLAGS = -Iinclude -Isrc -D_XOPEN_SOURCE=700
+QR_CFLAGS   = -std=c11 $(WARN) -ffp-contract=off -fno-math-errno
+QR_CXXFLAGS = -std=c++17 -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off \
+	      -fno-exceptions -fno-rtti
+QR_LDLIBS   = -lm
+
+ifeq ($(VARIANT),asan)
+SANITIZE    = -O1 -g -fno-omit-frame-pointer \
+	      -fsanitize=address,undefined -fno-sanitize-recover=undefined
+QR_CFLAGS  += $(SANITIZE)
+QR_CXXFLAGS += $(SANITIZE)
+QR_LDFLAGS += -fsanitize=address,undefined
+endif
+
+# The SIMD kernels exist for x86-64; each is compiled with its own ISA
+# flags and chosen at run time, so the rest of the program stays baseline.
+ARCH	:= $(shell $(CC) -dumpmachine 2>/dev/null | cut -d- -f1)
+KERNEL_SRC = src/kernel_scalar.c
+ifeq ($(VARIANT),scalar)
+QR_CPPFLAGS += -DQR_SCALAR_ONLY
+else ifeq ($(ARCH),x86_64)
+KERNEL_SRC += src/kernel_sse2.c src/kernel_avx2.c src/kernel_avx512.c
+endif
+ISA_FLAGS_kernel_sse2	= -msse2
+ISA_FLAGS_kernel_avx2	= -mavx2
+ISA_FLAGS_kernel_avx512	= -mavx512f -mavx512vl -mavx512dq
+
+CORE_SRC = src/status.c src/quat.c src/rotation.c src/kernel.c \
+	   $(KERNEL_SRC) src/parse.c src/rotspec.c src/io.c src/detect.c \
+	   src/format.c src/textrot.c src/obj.c src/ply.c
+CORE_CXX = src/numtext.cpp
+CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o)
+
+UNIT_TESTS = test_quat test_kernel test_parse
+UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
+
+# Debian packages the build and the tests need, and how to find each.
+DEBIAN_PACKAGES = pkg-config libcmocka-dev mandoc
+SUDO	:= $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all deps check test test-unit test-cli lint-man bench demo \
+	install uninstall clean
+
+all: deps quatrot
+
+# Checks each dependency (pkg-config for libraries, the command for tools)
+# and installs, in one apt-get call, whatever is missing.
+deps:
+	@missing=; \
+	command -v pkg-config >/dev/null || missing="$$missing pkg-config"; \
+	pkg-config --exists cmocka 2>/dev/null || missing="$$missing libcmocka-dev"; \
+	command -v mandoc >/dev/null || missing="$$missing mandoc"; \
+	if [ -n "$$missing" ]; then \
+		echo "make: installing Debian packages:$$missing"; \
+		$(SUDO) apt-get update -qq && \
+		DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq \
+		    --no-install-recommends $$missing >/dev/null || exit 1; \
+	fi
+
+quatrot: $(OUT)/quatrot
+	cp $(OUT)/quatrot $@
+
+$(OUT)/quatrot: $(OUT)/main.o $(CORE_OBJ)
+	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $(QR_LDLIBS) $(LDLIBS)
+
+$(OUT)/%.o: src/%.c | $(OUT)
+	$(CC) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CFLAGS) $(ISA_FLAGS_$*) $(CFLAGS) \
+	    -MMD -MP -c -o $@ $<
+
+$(OUT)/%.o: src/%.cpp | $(OUT)
+	$(CXX) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CXXFLAGS) $(WERROR) $(CXXFLAGS) \
+	    -MMD -MP -c -o $@ $<
+
+$(OUT)/tests/%.o: tests/%.c | $(OUT)
+	$(CC) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CFLAGS) $(CFLAGS) \
+	    $$(pkg-config --cflags cmocka) -MMD -MP -c -o $@ $<
+
+$(OUT)/test_%: $(OUT)/tests/test_%.o $(CORE_OBJ)
+	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $$(pkg-config --libs cmocka) \
+	    $(QR_LDLIBS) $(LDLIBS)
+
+$(OUT)/bench_kernel: $(OUT)/tests/bench_kernel.o $(CORE_OBJ)
+	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $(QR_LDLIBS) $(LDLIBS)
+
+$(OUT):
+	mkdir -p $(OUT)/tests
+
+# The full suite: the release build, then the sanitizer build, then the
+# scalar-only build, each running every unit and CLI test.
+check: deps lint-man
+	$(MAKE) --no-print-directory VARIANT=release test
+	$(MAKE) --no-print-directory VARIANT=asan test
+	$(MAKE) --no-print-directory VARIANT=scalar test
+	@echo "make check: all suites passed"
+
+test: test-unit test-cli
+
+test-unit: $(UNIT_BIN)
+	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; $$t; done
+
+test-cli: $(OUT)/quatrot
+	@echo "== CLI tests ($(VARIANT))"
+	@QUATROT=$(OUT)/quatrot sh tests/cli/run.sh
+	@QUATROT=$(OUT)/quatrot sh tests/man_examples.sh man/quatrot.1
+
+lint-man:
+	@echo "== man page lint"
+	@mandoc -Tlint -W warning man/quatrot.1
+	@echo "man/quatrot.1: mandoc -Tlint clean"
+
+bench: deps $(OUT)/bench_kernel
+	$(OUT)/bench_kernel
+
+demo: all
+	sh tests/demo.sh ./quatrot
+
+install: all
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)
+	install -m 755 quatrot $(DESTDIR)$(BINDIR)/quatrot
+	install -m 644 man/quatrot.1 $(DESTDIR)$(MANDIR)/quatrot.1
+
+uninstall:
+	rm -f $(DESTDIR)$(BINDIR)/quatrot $(DESTDIR)$(MANDIR)/quatrot.1
+
+clean:
+	rm -rf build quatrot
+
+-include $(wildcard build/*/*.d build/*/tests/*.d)

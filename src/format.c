@@ -1,0 +1,69 @@
+/* Diagnostics and bounds shared by the format modules; see format.h. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+
+#include "format.h"
+
+static qr_status
+diag_vset(struct qr_diag *d, qr_status status, uint64_t line,
+    uint64_t offset, int has_offset, const char *fmt, va_list ap)
+{
+	vsnprintf(d->msg, sizeof(d->msg), fmt, ap);
+	d->line = line;
+	d->offset = offset;
+	d->has_offset = has_offset;
+	return status;
+}
+
+qr_status
+qr_diag_set(struct qr_diag *d, qr_status status, uint64_t line,
+    const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	status = diag_vset(d, status, line, 0, 0, fmt, ap);
+	va_end(ap);
+	return status;
+}
+
+qr_status
+qr_diag_offset(struct qr_diag *d, qr_status status, uint64_t offset,
+    const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	status = diag_vset(d, status, 0, offset, 1, fmt, ap);
+	va_end(ap);
+	return status;
+}
+
+void
+qr_bounds_init(struct qr_bounds *b)
+{
+	int i;
+
+	for (i = 0; i < 3; i++) {
+		b->min[i] = INFINITY;
+		b->max[i] = -INFINITY;
+		b->sum[i] = 0;
+	}
+	b->count = 0;
+}
+
+void
+qr_bounds_add(struct qr_bounds *b, const double p[3])
+{
+	int i;
+
+	for (i = 0; i < 3; i++) {
+		if (p[i] < b->min[i])
+			b->min[i] = p[i];
+		if (p[i] > b->max[i])
+			b->max[i] = p[i];
+		b->sum[i] += p[i];
+	}
+	b->count++;
+}

@@ -1,0 +1,59 @@
+/*
+ * What the format modules (obj.c, ply.c) share: the job they are given and
+ * the diagnostic they return.
+ *
+ * A format module reads its input from a qr_reader and, in a rotating
+ * pass, writes the rotated asset to a qr_writer; in a collecting pass
+ * (job->rot == NULL) it only gathers the positions' bounds and sum, for a
+ * pivot at the centre or the centroid.  It never prints: what went wrong
+ * and where is left in job->diag for main.c.
+ */
+#ifndef QUATROT_FORMAT_H
+#define QUATROT_FORMAT_H
+
+#include <stdint.h>
+
+#include "io.h"
+#include "quatrot/kernel.h"
+#include "quatrot/status.h"
+
+struct qr_diag {
+	char		msg[256];
+	uint64_t	line;		/* 1-based line of a text input, or 0 */
+	uint64_t	offset;		/* byte offset, if line is 0 */
+	int		has_offset;
+};
+
+struct qr_bounds {
+	double		min[3], max[3];
+	long double	sum[3];
+	uint64_t	count;
+};
+
+struct qr_job {
+	const struct qr_rotation *rot;	/* NULL: collect bounds only */
+	int		 digits;	/* text output digits, 0 = shortest */
+	struct qr_bounds bounds;	/* filled by a collecting pass */
+	uint64_t	 points;	/* positions rotated */
+	uint64_t	 directions;	/* normals rotated */
+	uint64_t	 exact;		/* numbers moved exactly as text */
+	struct qr_diag	 diag;
+};
+
+/* Sets the diagnostic and returns status; fmt is printf-like. */
+qr_status	qr_diag_set(struct qr_diag *d, qr_status status, uint64_t line,
+		    const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+qr_status	qr_diag_offset(struct qr_diag *d, qr_status status,
+		    uint64_t offset, const char *fmt, ...)
+		    __attribute__((format(printf, 4, 5)));
+
+/* Starts empty bounds, and adds one finite position to them. */
+void		qr_bounds_init(struct qr_bounds *b);
+void		qr_bounds_add(struct qr_bounds *b, const double p[3]);
+
+qr_status	qr_obj_process(struct qr_reader *in, struct qr_writer *out,
+		    struct qr_job *job);
+qr_status	qr_ply_process(struct qr_reader *in, struct qr_writer *out,
+		    struct qr_job *job);
+
+#endif /* !QUATROT_FORMAT_H */

@@ -1,0 +1,406 @@
+/* Buffered input and atomic output; see io.h. */
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "io.h"
+
+/* The writer's buffer: large writes amortize the system calls. */
+#define WRITE_BUFFER	(1u << 20)
+
+qr_status
+qr_reader_open(const char *path, size_t cap, struct qr_reader *r, int *err)
+{
+	memset(r, 0, sizeof(*r));
+	if (path == NULL || strcmp(path, "-") == 0) {
+		r->fd = STDIN_FILENO;
+	} else {
+		r->fd = open(path, O_RDONLY | O_CLOEXEC);
+		if (r->fd < 0) {
+			*err = errno;
+			return QR_ERR_IO;
+		}
+		r->owns_fd = 1;
+	}
+	r->buf = malloc(cap);
+	if (r->buf == NULL) {
+		qr_reader_close(r);
+		*err = ENOMEM;
+		return QR_ERR_NOMEM;
+	}
+	r->cap = cap;
+	return QR_OK;
+}
+
+size_t
+qr_reader_fill(struct qr_reader *r, size_t want, qr_status *status)
+{
+	*status = QR_OK;
+	if (r->end - r->start >= want || r->eof)
+		return r->end - r->start;
+	if (r->start > 0) {
+		memmove(r->buf, r->buf + r->start, r->end - r->start);
+		r->offset += r->start;
+		r->end -= r->start;
+		r->start = 0;
+	}
+	if (want > r->cap) {
+		size_t cap = r->cap;
+		char *grown;
+
+		while (cap < want)
+			cap *= 2;
+		grown = realloc(r->buf, cap);
+		if (grown == NULL) {
+			*status = QR_ERR_NOMEM;
+			return r->end - r->start;
+		}
+		r->buf = grown;
+		r->cap = cap;
+	}
+	while (r->end < want && !r->eof) {
+		ssize_t n = read(r->fd, r->buf + r->end, r->cap - r->end);
+
+		if (n < 0) {
+			if (errno == EINTR)
+				continue;
+			r->error = errno;
+			*status = QR_ERR_IO;
+			break;
+		}
+		if (n == 0)
+			r->eof = 1;
+		r->end += (size_t)n;
+	}
+	return r->end - r->start;
+}
+
+/* Copies the rest of a pipe, and what was buffered of it, to a file. */
+static qr_status
+spool(struct qr_reader *r)
+{
+	const char *dir = getenv("TMPDIR");
+	char *path;
+	int fd;
+	qr_status st;
+
+	if (dir == NULL || *dir == '\0')
+		dir = "/tmp";
+	path = malloc(strlen(dir) + sizeof("/quatrot-stdin.XXXXXX"));
+	if (path == NULL)
+		return QR_ERR_NOMEM;
+	strcpy(path, dir);
+	strcat(path, "/quatrot-stdin.XXXXXX");
+	fd = mkstemp(path);
+	if (fd < 0) {
+		r->error = errno;
+		free(path);
+		return QR_ERR_IO;
+	}
+	r->spool = path;
+	for (;;) {
+		size_t have = r->end - r->start;
+		const char *p = r->buf + r->start;
+
+		while (have > 0) {
+			ssize_t n = write(fd, p, have);
+
+			if (n < 0 && errno == EINTR)
+				continue;
+			if (n < 0) {
+				r->error = errno;
+				close(fd);
+				return QR_ERR_IO;
+			}
+			p += n;
+			have -= (size_t)n;
+		}
+		r->start = r->end;
+		if (r->eof)
+			break;
+		qr_reader_fill(r, r->cap, &st);
+		if (st != QR_OK) {
+			close(fd);
+			return st;
+		}
+	}
+	if (r->owns_fd)
+		close(r->fd);
+	r->fd = fd;
+	r->owns_fd = 1;
+	return QR_OK;
+}
+
+qr_status
+qr_reader_rewind(struct qr_reader *r)
+{
+	qr_status st;
+
+	if (lseek(r->fd, 0, SEEK_SET) < 0) {
+		if (errno != ESPIPE) {
+			r->error = errno;
+			return QR_ERR_IO;
+		}
+		/* Only the first bytes are still buffered: keep them all. */
+		if (r->offset != 0) {
+			r->error = ESPIPE;
+			return QR_ERR_IO;
+		}
+		r->start = 0;
+		if ((st = spool(r)) != QR_OK)
+			return st;
+		if (lseek(r->fd, 0, SEEK_SET) < 0) {
+			r->error = errno;
+			return QR_ERR_IO;
+		}
+	}
+	r->start = r->end = 0;
+	r->offset = 0;
+	r->eof = 0;
+	return QR_OK;
+}
+
+void
+qr_reader_close(struct qr_reader *r)
+{
+	if (r->owns_fd && r->fd >= 0)
+		close(r->fd);
+	if (r->spool != NULL) {
+		unlink(r->spool);
+		free(r->spool);
+	}
+	free(r->buf);
+	memset(r, 0, sizeof(*r));
+	r->fd = -1;
+}
+
+/*
+ * Creates the temporary file beside path: ".NAME.quatrot-XXXXXX" in the
+ * same folder, so that rename(2) replaces the target atomically.  It takes
+ * the mode of the file it will replace, else 0666 less the umask.
+ */
+static qr_status
+open_temporary(struct qr_writer *w, const char *path, int *err)
+{
+	const char *slash = strrchr(path, '/');
+	size_t dirlen = slash == NULL ? 0 : (size_t)(slash - path) + 1;
+	struct stat st;
+	mode_t mode, mask;
+	char *real;
+
+	/* Writing through a symbolic link replaces what it points to. */
+	real = realpath(path, NULL);
+	if (real != NULL) {
+		path = real;
+		slash = strrchr(path, '/');
+		dirlen = slash == NULL ? 0 : (size_t)(slash - path) + 1;
+	}
+	w->final_path = strdup(path);
+	w->tmp_path = malloc(strlen(path) + sizeof("/..quatrot-XXXXXX"));
+	if (w->final_path == NULL || w->tmp_path == NULL) {
+		free(real);
+		*err = ENOMEM;
+		return QR_ERR_NOMEM;
+	}
+	memcpy(w->tmp_path, path, dirlen);
+	sprintf(w->tmp_path + dirlen, ".%s.quatrot-XXXXXX", path + dirlen);
+	free(real);
+	if (stat(w->final_path, &st) == 0) {
+		if (S_ISDIR(st.st_mode)) {
+			*err = EISDIR;
+			return QR_ERR_IO;
+		}
+		mode = st.st_mode & 07777;
+	} else {
+		mask = umask(0);
+		umask(mask);
+		mode = 0666 & ~mask;
+	}
+	w->fd = mkstemp(w->tmp_path);
+	if (w->fd < 0) {
+		*err = errno;
+		free(w->tmp_path);
+		w->tmp_path = NULL;
+		return QR_ERR_IO;
+	}
+	if (fchmod(w->fd, mode) != 0) {
+		*err = errno;
+		return QR_ERR_IO;
+	}
+	return QR_OK;
+}
+
+qr_status
+qr_writer_open(const char *path, struct qr_writer *w, int *err)
+{
+	struct stat st;
+	qr_status status;
+
+	memset(w, 0, sizeof(*w));
+	w->fd = -1;
+	w->stdout_start = -1;
+	w->buf = malloc(WRITE_BUFFER);
+	if (w->buf == NULL) {
+		*err = ENOMEM;
+		return QR_ERR_NOMEM;
+	}
+	w->cap = WRITE_BUFFER;
+	if (path == NULL) {
+		w->fd = STDOUT_FILENO;
+		if (fstat(w->fd, &st) == 0 && S_ISREG(st.st_mode))
+			w->stdout_start = lseek(w->fd, 0, SEEK_CUR);
+		return QR_OK;
+	}
+	/*
+	 * A device or a pipe (/dev/null, /dev/stdout) is written as it is:
+	 * renaming a file over it would replace the device.
+	 */
+	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode) &&
+	    !S_ISDIR(st.st_mode)) {
+		w->fd = open(path, O_WRONLY | O_CLOEXEC);
+		if (w->fd < 0) {
+			*err = errno;
+			qr_writer_abort(w);
+			return QR_ERR_IO;
+		}
+		w->owns_fd = 1;
+		return QR_OK;
+	}
+	status = open_temporary(w, path, err);
+	if (status != QR_OK)
+		qr_writer_abort(w);
+	return status;
+}
+
+qr_status
+qr_writer_open_discard(struct qr_writer *w)
+{
+	int err;
+	qr_status st = qr_writer_open(NULL, w, &err);
+
+	w->fd = -1;
+	w->stdout_start = -1;
+	w->discard = 1;
+	return st;
+}
+
+/* Writes all of p[0, len) unless an error is already kept or happens. */
+static void
+write_all(struct qr_writer *w, const char *p, size_t len)
+{
+	if (w->discard)
+		return;
+	while (len > 0 && w->error == 0) {
+		ssize_t n = write(w->fd, p, len);
+
+		if (n < 0) {
+			if (errno != EINTR)
+				w->error = errno;
+			continue;
+		}
+		p += n;
+		len -= (size_t)n;
+	}
+}
+
+static void
+flush(struct qr_writer *w)
+{
+	write_all(w, w->buf, w->len);
+	w->len = 0;
+}
+
+void
+qr_writer_put(struct qr_writer *w, const void *data, size_t len)
+{
+	w->written += len;
+	if (w->len + len > w->cap) {
+		flush(w);
+		/* Large blocks go out directly, without a copy. */
+		if (len >= w->cap) {
+			write_all(w, data, len);
+			return;
+		}
+	}
+	memcpy(w->buf + w->len, data, len);
+	w->len += len;
+}
+
+char *
+qr_writer_reserve(struct qr_writer *w, size_t n)
+{
+	if (w->len + n > w->cap)
+		flush(w);
+	return w->buf + w->len;
+}
+
+void
+qr_writer_advance(struct qr_writer *w, size_t n)
+{
+	w->len += n;
+	w->written += n;
+}
+
+qr_status
+qr_writer_commit(struct qr_writer *w)
+{
+	flush(w);
+	if (w->owns_fd) {
+		if (close(w->fd) != 0 && w->error == 0)
+			w->error = errno;
+		w->fd = -1;
+	}
+	if (w->tmp_path != NULL) {
+		if (w->error == 0 && close(w->fd) != 0)
+			w->error = errno;
+		else if (w->error != 0)
+			close(w->fd);
+		w->fd = -1;
+		if (w->error == 0 && rename(w->tmp_path, w->final_path) != 0)
+			w->error = errno;
+		if (w->error == 0) {
+			free(w->tmp_path);
+			w->tmp_path = NULL;
+		}
+	}
+	if (w->error != 0) {
+		int saved = w->error;
+
+		qr_writer_abort(w);
+		w->error = saved;
+		return QR_ERR_IO;
+	}
+	free(w->buf);
+	free(w->final_path);
+	w->buf = NULL;
+	w->final_path = NULL;
+	return QR_OK;
+}
+
+void
+qr_writer_abort(struct qr_writer *w)
+{
+	if (w->tmp_path != NULL) {
+		if (w->fd >= 0)
+			close(w->fd);
+		unlink(w->tmp_path);
+		free(w->tmp_path);
+		w->tmp_path = NULL;
+	} else if (w->owns_fd && w->fd >= 0) {
+		close(w->fd);
+	} else if (w->fd == STDOUT_FILENO && w->stdout_start >= 0) {
+		/* Leave no partial output in a file the shell opened. */
+		if (ftruncate(w->fd, w->stdout_start) != 0)
+			w->error = w->error != 0 ? w->error : errno;
+	}
+	w->fd = -1;
+	free(w->buf);
+	free(w->final_path);
+	w->buf = NULL;
+	w->final_path = NULL;
+}

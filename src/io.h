@@ -1,0 +1,90 @@
+/*
+ * File input and output for the stream edits: a buffered reader over a
+ * file or standard input, and a buffered writer whose output appears only
+ * when it is committed.
+ *
+ * A writer to a named file writes a temporary file in the same folder and
+ * renames it over the target on commit, so a failure never leaves a
+ * partial or clobbered file, also when the target is the input.  A writer
+ * to standard output cannot be undone; if standard output is a regular
+ * file, abort truncates it back to where quatrot started writing.
+ * Errors are returned as QR_ERR_IO with errno kept in the object.
+ */
+#ifndef QUATROT_IO_H
+#define QUATROT_IO_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <sys/types.h>
+
+#include "quatrot/status.h"
+
+struct qr_reader {
+	int		 fd;
+	int		 owns_fd;
+	char		*buf;
+	size_t		 cap;
+	size_t		 start;		/* first unconsumed byte */
+	size_t		 end;		/* one past the last byte read */
+	uint64_t	 offset;	/* input offset of buf[0] */
+	int		 eof;
+	int		 error;		/* errno of a failed read, or 0 */
+	char		*spool;		/* temporary copy of a pipe, or NULL */
+};
+
+/*
+ * Opens path ("-" or NULL: standard input) for reading with a buffer of
+ * at least cap bytes.  QR_ERR_IO with *err set on failure.
+ */
+qr_status	qr_reader_open(const char *path, size_t cap, struct qr_reader *r,
+		    int *err);
+/*
+ * Makes at least want bytes available from r->start (fewer only at end of
+ * input), moving unconsumed bytes to the front and growing the buffer if
+ * want exceeds it.  Returns the bytes available; QR_ERR_IO in *status on
+ * a read error.
+ */
+size_t		qr_reader_fill(struct qr_reader *r, size_t want,
+		    qr_status *status);
+/*
+ * Starts the input again from its first byte, for a second pass.  A pipe
+ * is first copied to a temporary file (in TMPDIR), read from then on.
+ */
+qr_status	qr_reader_rewind(struct qr_reader *r);
+void		qr_reader_close(struct qr_reader *r);
+
+struct qr_writer {
+	int		 fd;
+	char		*buf;
+	size_t		 cap;
+	size_t		 len;
+	int		 error;		/* errno of the first failure, or 0 */
+	char		*tmp_path;	/* temporary file, NULL for stdout */
+	char		*final_path;	/* renamed to on commit */
+	off_t		 stdout_start;	/* -1 if stdout is not a regular file */
+	uint64_t	 written;	/* bytes accepted so far */
+	int		 discard;	/* a dry run: nothing is written */
+	int		 owns_fd;	/* a device opened by name */
+};
+
+/*
+ * Opens a writer to path, or to standard output when path is NULL.
+ * QR_ERR_IO with *err set if the temporary file cannot be created.
+ */
+qr_status	qr_writer_open(const char *path, struct qr_writer *w, int *err);
+/* Opens a writer that accepts everything and writes nothing. */
+qr_status	qr_writer_open_discard(struct qr_writer *w);
+/* Appends len bytes; failures are kept and reported by commit. */
+void		qr_writer_put(struct qr_writer *w, const void *data, size_t len);
+/* Reserves n bytes of buffer to write into directly; commit with _advance. */
+char		*qr_writer_reserve(struct qr_writer *w, size_t n);
+void		qr_writer_advance(struct qr_writer *w, size_t n);
+/*
+ * Flushes, closes and renames the output into place.  QR_ERR_IO with
+ * w->error set on any failure, in which case the writer is aborted.
+ */
+qr_status	qr_writer_commit(struct qr_writer *w);
+/* Discards the output: removes the temporary file, or truncates stdout. */
+void		qr_writer_abort(struct qr_writer *w);
+
+#endif /* !QUATROT_IO_H */

@@ -1,0 +1,48 @@
+/*
+ * Decimal text to and from float and double, behind a C interface.
+ *
+ * Implemented in numtext.cpp with C++17 std::from_chars and std::to_chars,
+ * which libstdc++ 12 provides at fast_float speed and which write the
+ * shortest decimal that reads back as the same value (printf cannot).
+ */
+#ifndef QUATROT_NUMTEXT_H
+#define QUATROT_NUMTEXT_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Room for any number these functions write, with its terminating NUL. */
+#define QR_NUM_MAX	40
+
+/* What qr_num_scan found at the start of a token. */
+struct qr_num {
+	double	value;		/* nearest double to the decimal */
+	float	value_f32;	/* nearest float, when digits <= 9 */
+	size_t	length;		/* bytes of the number, sign included */
+	int	digits;		/* significant digits written */
+	int	finite;		/* 0 for inf, nan and overflow */
+};
+
+/*
+ * Reads the decimal number that starts at s (an optional '+' or '-',
+ * digits, fraction, exponent; also "inf" and "nan" in any case, reported
+ * as not finite) and stops before end.  Returns 0 if no number starts at
+ * s, else 1 with *out filled.  The caller checks what follows the number.
+ */
+int	qr_num_scan(const char *s, const char *end, struct qr_num *out);
+
+/*
+ * Write v to buf (at least QR_NUM_MAX bytes) and return the length,
+ * without a NUL.  digits 0 means the shortest form that reads back as v;
+ * otherwise that many significant digits (1 to 17).  -0 is written as 0.
+ */
+size_t	qr_num_format_f32(float v, int digits, char *buf);
+size_t	qr_num_format_f64(double v, int digits, char *buf);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* !QUATROT_NUMTEXT_H */

@@ -1,0 +1,1283 @@
+/*
+ * PLY (ascii, binary_little_endian, binary_big_endian) as a stream edit.
+ *
+ * The header is copied byte for byte.  In the "vertex" element, x y z are
+ * rotated as a point and nx ny nz (or normal_x normal_y normal_z) as a
+ * direction; every other element and property is copied exactly.  Float
+ * and double keep their type.  Integer coordinates can only be moved and
+ * negated, so a rotation that is not a signed axis permutation, or a pivot
+ * shift that is not a whole number, is refused (QR_ERR_UNSUPPORTED) before
+ * anything is written.
+ *
+ * Binary vertex records of scalars only have one size; they are rotated in
+ * place, a block at a time, by the strided kernel (byte-swapped for the
+ * other byte order).  Other records are walked one by one.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "format.h"
+#include "numtext.h"
+#include "textrot.h"
+
+#define HEADER_MAX	(1u << 20)
+#define BLOCK		(1u << 20)
+#define NAME_MAX_LEN	64
+#define RECORD_MAX	(16u << 20)	/* longest ascii or list record */
+
+enum ply_format {
+	ASCII,
+	BINARY_LE,
+	BINARY_BE
+};
+
+enum ply_type {
+	T_INT8, T_UINT8, T_INT16, T_UINT16, T_INT32, T_UINT32, T_FLOAT32,
+	T_FLOAT64, T_NONE
+};
+
+static const struct {
+	const char	*name;
+	const char	*alias;
+	size_t		 size;
+} types[] = {
+	{ "char", "int8", 1 }, { "uchar", "uint8", 1 },
+	{ "short", "int16", 2 }, { "ushort", "uint16", 2 },
+	{ "int", "int32", 4 }, { "uint", "uint32", 4 },
+	{ "float", "float32", 4 }, { "double", "float64", 8 }
+};
+
+struct ply_property {
+	char		name[NAME_MAX_LEN];
+	int		is_list;
+	enum ply_type	type;		/* of the value, or of list items */
+	enum ply_type	count_type;	/* of a list's count */
+	size_t		offset;		/* in a fixed-size record */
+};
+
+struct ply_element {
+	char			 name[NAME_MAX_LEN];
+	uint64_t		 count;
+	struct ply_property	*props;
+	size_t			 nprops;
+	int			 fixed;		/* scalars only */
+	size_t			 record_size;	/* if fixed */
+	int			 pos[3];	/* property index of x y z, or -1 */
+	int			 nrm[3];	/* of nx ny nz, or -1 */
+};
+
+struct ply_header {
+	enum ply_format		 format;
+	struct ply_element	*elems;
+	size_t			 nelems;
+	size_t			 length;	/* bytes, end_header line included */
+	uint64_t		 lines;		/* lines in the header */
+};
+
+static int
+is_space(char c)
+{
+	return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' ||
+	    c == '\v';
+}
+
+static int
+is_integer(enum ply_type t)
+{
+	return t != T_FLOAT32 && t != T_FLOAT64;
+}
+
+static enum ply_type
+type_named(const char *s, size_t n)
+{
+	size_t i;
+
+	for (i = 0; i < sizeof(types) / sizeof(types[0]); i++)
+		if ((strlen(types[i].name) == n &&
+		    memcmp(types[i].name, s, n) == 0) ||
+		    (strlen(types[i].alias) == n &&
+		    memcmp(types[i].alias, s, n) == 0))
+			return (enum ply_type)i;
+	return T_NONE;
+}
+
+static void
+header_free(struct ply_header *h)
+{
+	size_t i;
+
+	for (i = 0; i < h->nelems; i++)
+		free(h->elems[i].props);
+	free(h->elems);
+	h->elems = NULL;
+	h->nelems = 0;
+}
+
+/* Splits a header line into at most max words; returns the count. */
+static size_t
+words(const char *line, size_t len, const char *w[], size_t wl[], size_t max)
+{
+	size_t n = 0, i = 0;
+
+	while (i < len) {
+		while (i < len && is_space(line[i]))
+			i++;
+		if (i == len)
+			break;
+		if (n == max)
+			return max + 1;
+		w[n] = line + i;
+		while (i < len && !is_space(line[i]))
+			i++;
+		wl[n] = (size_t)(line + i - w[n]);
+		n++;
+	}
+	return n;
+}
+
+static int
+word_is(const char *w, size_t n, const char *s)
+{
+	return strlen(s) == n && memcmp(w, s, n) == 0;
+}
+
+static qr_status
+add_element(struct ply_header *h, const char *name, size_t n, uint64_t count)
+{
+	struct ply_element *grown, *e;
+
+	grown = realloc(h->elems, (h->nelems + 1) * sizeof(*grown));
+	if (grown == NULL)
+		return QR_ERR_NOMEM;
+	h->elems = grown;
+	e = &h->elems[h->nelems++];
+	memset(e, 0, sizeof(*e));
+	memcpy(e->name, name, n);
+	e->count = count;
+	e->fixed = 1;
+	e->pos[0] = e->pos[1] = e->pos[2] = -1;
+	e->nrm[0] = e->nrm[1] = e->nrm[2] = -1;
+	return QR_OK;
+}
+
+static qr_status
+add_property(struct ply_element *e, const struct ply_property *p)
+{
+	struct ply_property *grown;
+
+	grown = realloc(e->props, (e->nprops + 1) * sizeof(*grown));
+	if (grown == NULL)
+		return QR_ERR_NOMEM;
+	e->props = grown;
+	e->props[e->nprops++] = *p;
+	return QR_OK;
+}
+
+/* Parses an element count: decimal digits only, at most 2^32 - 1. */
+static int
+parse_count(const char *w, size_t n, uint64_t *out)
+{
+	uint64_t v = 0;
+	size_t i;
+
+	if (n == 0 || n > 10)
+		return 0;
+	for (i = 0; i < n; i++) {
+		if (w[i] < '0' || w[i] > '9')
+			return 0;
+		v = v * 10 + (uint64_t)(w[i] - '0');
+	}
+	if (v > UINT32_MAX)
+		return 0;
+	*out = v;
+	return 1;
+}
+
+/* Finds x y z and the normals in the vertex element, and its layout. */
+static qr_status
+layout(struct ply_element *e, struct qr_diag *d, uint64_t line)
+{
+	static const char *const pos[3] = { "x", "y", "z" };
+	static const char *const nrm[3] = { "nx", "ny", "nz" };
+	static const char *const nrm2[3] = { "normal_x", "normal_y",
+	    "normal_z" };
+	size_t i, j;
+
+	e->record_size = 0;
+	for (i = 0; i < e->nprops; i++) {
+		struct ply_property *p = &e->props[i];
+
+		if (p->is_list)
+			e->fixed = 0;
+		p->offset = e->record_size;
+		e->record_size += types[p->type].size;
+		if (strcmp(e->name, "vertex") != 0 || p->is_list)
+			continue;
+		/* Two properties of one name make the record ambiguous. */
+		for (j = 0; j < i; j++)
+			if (strcmp(e->props[j].name, p->name) == 0)
+				return qr_diag_set(d, QR_ERR_PARSE, line,
+				    "element '%s' has two properties named "
+				    "'%s'", e->name, p->name);
+		for (j = 0; j < 3; j++) {
+			int *slot = NULL;
+
+			if (strcmp(p->name, pos[j]) == 0)
+				slot = &e->pos[j];
+			if (strcmp(p->name, nrm[j]) == 0 ||
+			    strcmp(p->name, nrm2[j]) == 0)
+				slot = &e->nrm[j];
+			if (slot != NULL)
+				*slot = (int)i;
+		}
+	}
+	return QR_OK;
+}
+
+/*
+ * Reads and checks the header, which must end with "end_header" within
+ * HEADER_MAX bytes.  Lines end with LF, CR LF or a lone CR.
+ */
+static qr_status
+parse_header(struct qr_reader *in, struct ply_header *h, struct qr_diag *d)
+{
+	const char *buf, *p, *end, *w[8];
+	size_t have, wl[8], n;
+	uint64_t line = 0;
+	int have_format = 0;
+	qr_status st;
+
+	memset(h, 0, sizeof(*h));
+	have = qr_reader_fill(in, HEADER_MAX, &st);
+	if (st != QR_OK)
+		return qr_diag_set(d, st, 0, "read failed");
+	buf = in->buf + in->start;
+	end = buf + have;
+	p = buf;
+	for (;;) {
+		const char *eol = p;
+		size_t len;
+
+		while (eol < end && *eol != '\n' && *eol != '\r')
+			eol++;
+		if (eol == end && (have == HEADER_MAX ? 1 : in->eof) &&
+		    !(eol > p && line > 0 && words(p, (size_t)(eol - p), w, wl,
+		    7) == 1 && word_is(w[0], wl[0], "end_header")))
+			return qr_diag_set(d, QR_ERR_PARSE, line + 1,
+			    have >= HEADER_MAX ? "header longer than %u bytes"
+			    : "header has no end_header line", HEADER_MAX);
+		len = (size_t)(eol - p);
+		line++;
+		n = words(p, len, w, wl, 7);
+		if (line == 1) {
+			if (!(n == 1 && word_is(w[0], wl[0], "ply")) ||
+			    p != buf || len != 3)
+				return qr_diag_set(d, QR_ERR_PARSE, 1,
+				    "not a PLY file (no 'ply' signature)");
+		} else if (n == 0) {
+			/* Blank lines are tolerated, as most readers do. */
+		} else if (word_is(w[0], wl[0], "comment") ||
+		    word_is(w[0], wl[0], "obj_info")) {
+			/* Free text. */
+		} else if (word_is(w[0], wl[0], "format")) {
+			if (have_format || h->nelems > 0)
+				return qr_diag_set(d, QR_ERR_PARSE, line,
+				    "'format' must come once, right after "
+				    "'ply'");
+			if (n != 3 || !word_is(w[2], wl[2], "1.0"))
+				return qr_diag_set(d, QR_ERR_PARSE, line,
+				    "expected 'format TYPE 1.0'");
+			if (word_is(w[1], wl[1], "ascii"))
+				h->format = ASCII;
+			else if (word_is(w[1], wl[1], "binary_little_endian"))
+				h->format = BINARY_LE;
+			else if (word_is(w[1], wl[1], "binary_big_endian"))
+				h->format = BINARY_BE;
+			else
+				return qr_diag_set(d, QR_ERR_PARSE, line,
+				    "unknown format '%.*s'", (int)wl[1], w[1]);
+			have_format = 1;
+		} else if (word_is(w[0], wl[0], "element")) {
+			uint64_t count;
+
+			if (!have_format)
+				return qr_diag_set(d, QR_ERR_PARSE, line,
+				    "'element' before 'format'");
+			if (n != 3)
+				return qr_diag_set(d, QR_ERR_PARSE, line,
+				    "expected 'element NAME COUNT'");
+			if (!parse_count(w[2], wl[2], &count))
+				return qr_diag_set(d, QR_ERR_PARSE, line,
+				    "element count '%.*s' is not a whole "
+				    "number below 2^32", (int)wl[2], w[2]);
+			if (wl[1] >= NAME_MAX_LEN)
+				return qr_diag_set(d, QR_ERR_PARSE, line,
+				    "element name too long");
+			if (add_element(h, w[1], wl[1], count) != QR_OK)
+				return QR_ERR_NOMEM;
+		} else if (word_is(w[0], wl[0], "property")) {
+			struct ply_property prop;
+			size_t name_word;
+
+			memset(&prop, 0, sizeof(prop));
+			if (h->nelems == 0)
+				return qr_diag_set(d, QR_ERR_PARSE, line,
+				    "'property' before any 'element'");
+			if (n >= 2 && word_is(w[1], wl[1], "list")) {
+				if (n != 5)
+					return qr_diag_set(d, QR_ERR_PARSE,
+					    line, "expected 'property list "
+					    "COUNT_TYPE TYPE NAME'");
+				prop.is_list = 1;
+				prop.count_type = type_named(w[2], wl[2]);
+				prop.type = type_named(w[3], wl[3]);
+				if (prop.count_type == T_NONE ||
+				    prop.type == T_NONE ||
+				    !is_integer(prop.count_type))
+					return qr_diag_set(d, QR_ERR_PARSE,
+					    line, "bad list types '%.*s %.*s'",
+					    (int)wl[2], w[2], (int)wl[3],
+					    w[3]);
+				name_word = 4;
+			} else {
+				if (n != 3)
+					return qr_diag_set(d, QR_ERR_PARSE,
+					    line, "expected 'property TYPE "
+					    "NAME'");
+				prop.type = type_named(w[1], wl[1]);
+				if (prop.type == T_NONE)
+					return qr_diag_set(d, QR_ERR_PARSE,
+					    line, "unknown type '%.*s'",
+					    (int)wl[1], w[1]);
+				name_word = 2;
+			}
+			if (wl[name_word] >= NAME_MAX_LEN)
+				return qr_diag_set(d, QR_ERR_PARSE, line,
+				    "property name too long");
+			memcpy(prop.name, w[name_word], wl[name_word]);
+			if (add_property(&h->elems[h->nelems - 1], &prop) !=
+			    QR_OK)
+				return QR_ERR_NOMEM;
+		} else if (n == 1 && word_is(w[0], wl[0], "end_header")) {
+			/* The body starts after this line's end. */
+			if (eol < end && *eol == '\r')
+				eol++;
+			if (eol < end && *eol == '\n' && eol[-1] != '\r')
+				eol++;
+			else if (eol < end && *eol == '\n' && buf[3] == '\r' &&
+			    buf[4] == '\n')
+				eol++;
+			h->length = (size_t)(eol - buf);
+			h->lines = line;
+			break;
+		} else {
+			return qr_diag_set(d, QR_ERR_PARSE, line,
+			    "unknown header line '%.*s'", (int)wl[0], w[0]);
+		}
+		/* The next line starts after LF, CR LF or a lone CR. */
+		if (eol < end && *eol == '\r')
+			eol++;
+		if (eol < end && *eol == '\n')
+			eol++;
+		p = eol;
+	}
+	if (!have_format)
+		return qr_diag_set(d, QR_ERR_PARSE, line, "no 'format' line");
+	for (n = 0; n < h->nelems; n++)
+		if ((st = layout(&h->elems[n], d, h->lines)) != QR_OK)
+			return st;
+	return QR_OK;
+}
+
+/* --- Binary values. --- */
+
+static void
+swap_bytes(unsigned char *p, size_t n)
+{
+	size_t i;
+
+	for (i = 0; i < n / 2; i++) {
+		unsigned char t = p[i];
+
+		p[i] = p[n - 1 - i];
+		p[n - 1 - i] = t;
+	}
+}
+
+static int
+host_is_little(void)
+{
+	const uint16_t one = 1;
+
+	return *(const unsigned char *)&one == 1;
+}
+
+/* Reads one binary value of type t at p as a double. */
+static double
+load(const unsigned char *p, enum ply_type t, int swap)
+{
+	unsigned char b[8];
+	size_t n = types[t].size;
+
+	memcpy(b, p, n);
+	if (swap)
+		swap_bytes(b, n);
+	switch (t) {
+	case T_INT8: { int8_t v; memcpy(&v, b, 1); return v; }
+	case T_UINT8: { uint8_t v; memcpy(&v, b, 1); return v; }
+	case T_INT16: { int16_t v; memcpy(&v, b, 2); return v; }
+	case T_UINT16: { uint16_t v; memcpy(&v, b, 2); return v; }
+	case T_INT32: { int32_t v; memcpy(&v, b, 4); return v; }
+	case T_UINT32: { uint32_t v; memcpy(&v, b, 4); return v; }
+	case T_FLOAT32: { float v; memcpy(&v, b, 4); return v; }
+	case T_FLOAT64: { double v; memcpy(&v, b, 8); return v; }
+	case T_NONE: break;
+	}
+	return 0;
+}
+
+/* The range of an integer type. */
+static void
+int_range(enum ply_type t, double *lo, double *hi)
+{
+	static const double ranges[][2] = {
+		{ -128, 127 }, { 0, 255 }, { -32768, 32767 }, { 0, 65535 },
+		{ -2147483648.0, 2147483647.0 }, { 0, 4294967295.0 }
+	};
+
+	*lo = ranges[t][0];
+	*hi = ranges[t][1];
+}
+
+/* Stores v, known to fit, as type t at p. */
+static void
+store(unsigned char *p, enum ply_type t, double v, int swap)
+{
+	unsigned char b[8];
+	size_t n = types[t].size;
+
+	switch (t) {
+	case T_INT8: { int8_t x = (int8_t)v; memcpy(b, &x, 1); break; }
+	case T_UINT8: { uint8_t x = (uint8_t)v; memcpy(b, &x, 1); break; }
+	case T_INT16: { int16_t x = (int16_t)v; memcpy(b, &x, 2); break; }
+	case T_UINT16: { uint16_t x = (uint16_t)v; memcpy(b, &x, 2); break; }
+	case T_INT32: { int32_t x = (int32_t)v; memcpy(b, &x, 4); break; }
+	case T_UINT32: { uint32_t x = (uint32_t)v; memcpy(b, &x, 4); break; }
+	case T_FLOAT32: { float x = (float)v; memcpy(b, &x, 4); break; }
+	case T_FLOAT64: memcpy(b, &v, 8); break;
+	case T_NONE: return;
+	}
+	if (swap)
+		swap_bytes(b, n);
+	memcpy(p, b, n);
+}
+
+/* --- What to rotate in the vertex element. --- */
+
+struct vertex_plan {
+	const struct ply_element *e;
+	int		 groups;	/* 1 or 2: points, then directions */
+	const int	*idx[2];	/* property indices of each triple */
+	enum qr_vector_kind kind[2];
+	int		 integer[2];	/* a component is integer-typed */
+	enum ply_type	 widest[2];	/* float or double for computing */
+};
+
+/*
+ * Decides what to rotate, and refuses up front what cannot be done
+ * exactly: integer coordinates under a rotation that is not a signed axis
+ * permutation, or shifted by a pivot that is not a whole number.
+ */
+static qr_status
+plan_vertices(const struct ply_header *h, const struct qr_rotation *rot,
+    struct vertex_plan *plan, struct qr_diag *d)
+{
+	size_t i;
+	int g, j;
+
+	memset(plan, 0, sizeof(*plan));
+	for (i = 0; i < h->nelems; i++)
+		if (strcmp(h->elems[i].name, "vertex") == 0)
+			plan->e = &h->elems[i];
+	if (plan->e == NULL || plan->e->count == 0)
+		return QR_OK;
+	for (g = 0; g < 2; g++) {
+		const int *idx = g == 0 ? plan->e->pos : plan->e->nrm;
+		int found = (idx[0] >= 0) + (idx[1] >= 0) + (idx[2] >= 0);
+
+		if (found == 0)
+			continue;
+		if (found != 3)
+			return qr_diag_set(d, QR_ERR_UNSUPPORTED, h->lines,
+			    "the vertex element has only %d of the three %s "
+			    "properties", found, g == 0 ? "position" :
+			    "normal");
+		plan->idx[plan->groups] = idx;
+		plan->kind[plan->groups] = g == 0 ? QR_POINTS : QR_DIRECTIONS;
+		plan->widest[plan->groups] = T_FLOAT32;
+		for (j = 0; j < 3; j++) {
+			enum ply_type t = plan->e->props[idx[j]].type;
+
+			if (is_integer(t))
+				plan->integer[plan->groups] = 1;
+			if (t == T_FLOAT64)
+				plan->widest[plan->groups] = T_FLOAT64;
+		}
+		if (rot != NULL && plan->integer[plan->groups]) {
+			if (!rot->is_permutation)
+				return qr_diag_set(d, QR_ERR_UNSUPPORTED,
+				    h->lines, "integer %s can only be turned "
+				    "by quarter-turns and other axis "
+				    "permutations, not by this rotation",
+				    g == 0 ? "coordinates" : "normals");
+			for (j = 0; j < 3 && g == 0; j++)
+				if (rot->t[j] != nearbyint(rot->t[j]))
+					return qr_diag_set(d,
+					    QR_ERR_UNSUPPORTED, h->lines,
+					    "integer coordinates cannot be "
+					    "moved by the pivot's fractional "
+					    "offset %.17g", rot->t[j]);
+		}
+		plan->groups++;
+	}
+	return QR_OK;
+}
+
+/*
+ * Rotates one record's triple held as doubles in v[3], each component of
+ * type t[j]: through the kernel in float or double, or exactly for
+ * integers.  Returns 0 if an integer result leaves its type's range.
+ */
+static int
+rotate_values(const struct qr_rotation *rot, const struct vertex_plan *plan,
+    int g, double v[3], const enum ply_type t[3])
+{
+	int j;
+
+	if (plan->integer[g]) {
+		double r[3];
+
+		for (j = 0; j < 3; j++) {
+			double lo, hi;
+			enum ply_type to = t[j];
+
+			r[j] = rot->sign[j] * v[rot->perm[j]] +
+			    (plan->kind[g] == QR_POINTS ? rot->t[j] : 0);
+			if (is_integer(to)) {
+				int_range(to, &lo, &hi);
+				if (r[j] < lo || r[j] > hi)
+					return 0;
+			}
+		}
+		memcpy(v, r, sizeof(r));
+	} else if (plan->widest[g] == T_FLOAT64) {
+		qr_rotate(rot, plan->kind[g], QR_F64, v, 1, 3 * sizeof(double));
+	} else {
+		float f[3] = { (float)v[0], (float)v[1], (float)v[2] };
+
+		qr_rotate(rot, plan->kind[g], QR_F32, f, 1, sizeof(f));
+		for (j = 0; j < 3; j++)
+			v[j] = f[j];
+	}
+	return 1;
+}
+
+/* --- Binary bodies. --- */
+
+/* Makes n bytes available or reports the body as truncated. */
+static qr_status
+need(struct qr_reader *in, size_t n, struct qr_job *job, const char *what)
+{
+	qr_status st;
+
+	if (qr_reader_fill(in, n, &st) >= n)
+		return QR_OK;
+	if (st != QR_OK)
+		return qr_diag_set(&job->diag, st, 0, "read failed");
+	return qr_diag_offset(&job->diag, QR_ERR_PARSE,
+	    in->offset + in->end, "file ends inside %s", what);
+}
+
+/* Copies count fixed-size records, or checks they are there. */
+static qr_status
+copy_fixed(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
+    const struct ply_element *e)
+{
+	uint64_t left;
+	qr_status st;
+
+	if (e->record_size != 0 && e->count > UINT64_MAX / e->record_size)
+		return qr_diag_set(&job->diag, QR_ERR_PARSE, 0,
+		    "element '%s' is too large", e->name);
+	left = e->count * e->record_size;
+	while (left > 0) {
+		size_t n = left < BLOCK ? (size_t)left : BLOCK;
+
+		if ((st = need(in, n, job, e->name)) != QR_OK)
+			return st;
+		if (job->rot != NULL)
+			qr_writer_put(out, in->buf + in->start, n);
+		in->start += n;
+		left -= n;
+	}
+	return QR_OK;
+}
+
+/* The size of the record at p, which has lists; 0 if it runs past avail. */
+static size_t
+record_size(const struct ply_element *e, const unsigned char *p,
+    size_t avail, int swap, int *bad_count)
+{
+	size_t at = 0, i;
+
+	*bad_count = 0;
+	for (i = 0; i < e->nprops; i++) {
+		const struct ply_property *q = &e->props[i];
+
+		if (!q->is_list) {
+			at += types[q->type].size;
+			continue;
+		}
+		if (at + types[q->count_type].size > avail)
+			return 0;
+		{
+			double c = load(p + at, q->count_type, swap);
+
+			at += types[q->count_type].size;
+			if (c < 0) {
+				*bad_count = 1;
+				return 0;
+			}
+			at += (size_t)c * types[q->type].size;
+		}
+		if (at > avail)
+			return 0;
+	}
+	return at <= avail ? at : 0;
+}
+
+/* Rotates the triples of one binary record at p (offsets off[g][j]). */
+static int
+rotate_record(const struct qr_rotation *rot, const struct vertex_plan *plan,
+    unsigned char *p, size_t off[2][3], int swap,
+    struct qr_bounds *bounds)
+{
+	int g, j;
+
+	for (g = 0; g < plan->groups; g++) {
+		double v[3];
+		enum ply_type t[3];
+
+		for (j = 0; j < 3; j++) {
+			t[j] = plan->e->props[plan->idx[g][j]].type;
+			v[j] = load(p + off[g][j], t[j], swap);
+		}
+		if (rot == NULL) {
+			if (plan->kind[g] == QR_POINTS)
+				qr_bounds_add(bounds, v);
+			continue;
+		}
+		if (!rotate_values(rot, plan, g, v, t))
+			return 0;
+		for (j = 0; j < 3; j++)
+			store(p + off[g][j], t[j], v[j], swap);
+	}
+	return 1;
+}
+
+/* Checks a block of binary records for non-finite coordinates. */
+static qr_status
+check_finite(const struct vertex_plan *plan, const unsigned char *p,
+    size_t n, size_t size, size_t off[2][3], int swap,
+    uint64_t offset, struct qr_job *job)
+{
+	size_t i;
+	int g, j;
+
+	for (g = 0; g < plan->groups; g++) {
+		if (plan->integer[g])
+			continue;
+		for (i = 0; i < n; i++)
+			for (j = 0; j < 3; j++) {
+				enum ply_type t =
+				    plan->e->props[plan->idx[g][j]].type;
+
+				if (!isfinite(load(p + i * size + off[g][j], t,
+				    swap)))
+					return qr_diag_offset(&job->diag,
+					    QR_ERR_PARSE, offset + i * size +
+					    off[g][j], "vertex %s is not "
+					    "finite", plan->e->props[
+					    plan->idx[g][j]].name);
+			}
+	}
+	return QR_OK;
+}
+
+/*
+ * The binary vertex element.  Fixed-size records go through the kernel a
+ * block at a time when a triple is three consecutive floats or doubles;
+ * other layouts, and records with lists, are rotated one by one.
+ */
+static qr_status
+binary_vertices(struct qr_reader *in, struct qr_writer *out,
+    struct qr_job *job, const struct vertex_plan *plan, int swap)
+{
+	const struct ply_element *e = plan->e;
+	size_t off[2][3];
+	int g, j, packed[2] = { 0, 0 };
+	uint64_t left = e->count;
+	qr_status st;
+
+	for (g = 0; g < plan->groups; g++) {
+		enum ply_type t0 = e->props[plan->idx[g][0]].type;
+
+		for (j = 0; j < 3; j++)
+			off[g][j] = e->props[plan->idx[g][j]].offset;
+		packed[g] = e->fixed && !plan->integer[g] &&
+		    e->props[plan->idx[g][1]].type == t0 &&
+		    e->props[plan->idx[g][2]].type == t0 &&
+		    off[g][1] == off[g][0] + types[t0].size &&
+		    off[g][2] == off[g][1] + types[t0].size;
+	}
+	if (e->fixed) {
+		size_t size = e->record_size, per = BLOCK / size + 1;
+		struct vertex_plan rest = *plan;
+		size_t rest_off[2][3];
+
+		/* The triples the kernel does not take go one by one. */
+		rest.groups = 0;
+		for (g = 0; g < plan->groups; g++) {
+			if (packed[g] && job->rot != NULL)
+				continue;
+			rest.idx[rest.groups] = plan->idx[g];
+			rest.kind[rest.groups] = plan->kind[g];
+			rest.integer[rest.groups] = plan->integer[g];
+			rest.widest[rest.groups] = plan->widest[g];
+			memcpy(rest_off[rest.groups], off[g],
+			    sizeof(rest_off[0]));
+			rest.groups++;
+		}
+
+		while (left > 0) {
+			size_t n = left < per ? (size_t)left : per, i;
+			unsigned char *p;
+
+			if ((st = need(in, n * size, job, "the vertex "
+			    "element")) != QR_OK)
+				return st;
+			p = (unsigned char *)in->buf + in->start;
+			if ((st = check_finite(plan, p, n, size, off, swap,
+			    in->offset + in->start, job)) != QR_OK)
+				return st;
+			for (g = 0; g < plan->groups; g++) {
+				enum ply_type t =
+				    e->props[plan->idx[g][0]].type;
+				enum qr_scalar sc = t == T_FLOAT64 ?
+				    (swap ? QR_F64_SWAPPED : QR_F64) :
+				    (swap ? QR_F32_SWAPPED : QR_F32);
+
+				if (job->rot == NULL || !packed[g])
+					continue;
+				qr_rotate(job->rot, plan->kind[g], sc,
+				    p + off[g][0], n, size);
+			}
+			for (i = 0; i < n && rest.groups > 0; i++)
+				if (!rotate_record(job->rot, &rest,
+				    p + i * size, rest_off, swap,
+				    &job->bounds))
+					return qr_diag_offset(&job->diag,
+					    QR_ERR_UNSUPPORTED, in->offset +
+					    in->start + i * size, "a rotated "
+					    "integer coordinate leaves its "
+					    "type's range");
+			if (job->rot != NULL) {
+				qr_writer_put(out, p, n * size);
+				job->points += plan->kind[0] == QR_POINTS ? n :
+				    0;
+				job->directions += plan->groups == 2 ||
+				    plan->kind[0] == QR_DIRECTIONS ? n : 0;
+			}
+			in->start += n * size;
+			left -= n;
+		}
+		return QR_OK;
+	}
+	/* Records with lists: find each one's size, then its offsets. */
+	while (left > 0) {
+		size_t avail = qr_reader_fill(in, 4096, &st), size, o[2][3];
+		unsigned char *p = (unsigned char *)in->buf + in->start;
+		int bad;
+
+		if (st != QR_OK)
+			return qr_diag_set(&job->diag, st, 0, "read failed");
+		size = record_size(e, p, avail, swap, &bad);
+		if (size == 0 && !bad && !in->eof && avail < RECORD_MAX) {
+			qr_reader_fill(in, avail * 2 + 64, &st);
+			continue;
+		}
+		if (size == 0)
+			return qr_diag_offset(&job->diag, QR_ERR_PARSE,
+			    in->offset + in->start, bad ? "negative list "
+			    "count in the vertex element" :
+			    "file ends inside the vertex element");
+		for (g = 0; g < plan->groups; g++)
+			for (j = 0; j < 3; j++) {
+				size_t at = 0, i;
+
+				for (i = 0; i < (size_t)plan->idx[g][j]; i++) {
+					const struct ply_property *q =
+					    &e->props[i];
+
+					if (q->is_list)
+						at += types[q->count_type].size +
+						    (size_t)load(p + at,
+						    q->count_type, swap) *
+						    types[q->type].size;
+					else
+						at += types[q->type].size;
+				}
+				o[g][j] = at;
+			}
+		if ((st = check_finite(plan, p, 1, size, o, swap, in->offset +
+		    in->start, job)) != QR_OK)
+			return st;
+		if (!rotate_record(job->rot, plan, p, o, swap, &job->bounds))
+			return qr_diag_offset(&job->diag, QR_ERR_UNSUPPORTED,
+			    in->offset + in->start, "a rotated integer "
+			    "coordinate leaves its type's range");
+		if (job->rot != NULL) {
+			qr_writer_put(out, p, size);
+			job->points += plan->kind[0] == QR_POINTS;
+			job->directions += plan->groups == 2 ||
+			    plan->kind[0] == QR_DIRECTIONS;
+		}
+		in->start += size;
+		left--;
+	}
+	return QR_OK;
+}
+
+/* Copies (or checks) an element of records with lists. */
+static qr_status
+copy_lists(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
+    const struct ply_element *e, int swap)
+{
+	uint64_t left = e->count;
+	qr_status st;
+
+	while (left > 0) {
+		size_t avail = qr_reader_fill(in, BLOCK, &st), used = 0;
+		const unsigned char *p = (const unsigned char *)in->buf +
+		    in->start;
+		int bad = 0;
+
+		if (st != QR_OK)
+			return qr_diag_set(&job->diag, st, 0, "read failed");
+		while (left > 0) {
+			size_t size = record_size(e, p + used, avail - used,
+			    swap, &bad);
+
+			if (size == 0)
+				break;
+			used += size;
+			left--;
+		}
+		if (bad)
+			return qr_diag_offset(&job->diag, QR_ERR_PARSE,
+			    in->offset + in->start + used, "negative list "
+			    "count in element '%s'", e->name);
+		if (used == 0 && (in->eof || avail >= RECORD_MAX))
+			return qr_diag_offset(&job->diag, QR_ERR_PARSE,
+			    in->offset + in->start, "file ends inside "
+			    "element '%s'", e->name);
+		if (used == 0) {
+			qr_reader_fill(in, avail * 2 + 64, &st);
+			continue;
+		}
+		if (job->rot != NULL)
+			qr_writer_put(out, p, used);
+		in->start += used;
+	}
+	return QR_OK;
+}
+
+/* --- ASCII bodies. --- */
+
+struct ascii_token {
+	const char	*p;
+	size_t		 len;
+};
+
+/*
+ * Scans the next token from *at in [.., end), counting newlines into
+ * *lines.  Returns 1 with the token in *t, 0 if the buffer ends first
+ * (read more and retry), or -1 if the input ends first.
+ */
+static int
+next_token(const char **at, const char *end, int at_eof,
+    struct ascii_token *t, uint64_t *lines)
+{
+	const char *p = *at;
+
+	while (p < end && is_space(*p)) {
+		if (*p == '\n' || (*p == '\r' && (p + 1 == end || p[1] != '\n')))
+			(*lines)++;
+		p++;
+	}
+	if (p == end)
+		return at_eof ? -1 : 0;
+	t->p = p;
+	while (p < end && !is_space(*p))
+		p++;
+	if (p == end && !at_eof)
+		return 0;
+	t->len = (size_t)(p - t->p);
+	*at = p;
+	return 1;
+}
+
+/* Whether exact rotations of this kind move tokens without computing. */
+static int
+rot_is_textual(const struct qr_rotation *rot, enum qr_vector_kind kind)
+{
+	return rot->is_permutation && (kind == QR_DIRECTIONS ||
+	    (rot->t[0] == 0 && rot->t[1] == 0 && rot->t[2] == 0));
+}
+
+/* Checks that an ascii token is a number fit for type t. */
+static int
+ascii_value(const struct ascii_token *t, enum ply_type type,
+    struct qr_num *num)
+{
+	if (t->len > QR_TOKEN_MAX || !qr_num_scan(t->p, t->p + t->len, num) ||
+	    num->length != t->len)
+		return 0;
+	if (is_integer(type)) {
+		double lo, hi;
+
+		int_range(type, &lo, &hi);
+		if (!num->finite || num->value != nearbyint(num->value) ||
+		    num->value < lo || num->value > hi)
+			return 0;
+	}
+	return 1;
+}
+
+/*
+ * Processes one ascii record at *at.  Returns 1 when done, 0 if the buffer
+ * ended first (the caller reads more and retries), or -1 with job->diag set.
+ */
+static int
+ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
+    const char **at, const char *end, int at_eof, uint64_t *line,
+    struct qr_writer *out, struct qr_job *job, qr_status *status)
+{
+	const char *start = *at, *p = *at;
+	struct ascii_token toks[64];
+	struct qr_num nums[64];
+	size_t i, k, ntok = 0;
+	uint64_t lines = *line;
+	int g, j, got, rotate = plan != NULL && plan->e == e;
+	int prop_tok[64];
+
+	if (rotate && e->nprops > 64) {
+		*status = qr_diag_set(&job->diag, QR_ERR_UNSUPPORTED, *line,
+		    "vertex element with more than 64 properties");
+		return -1;
+	}
+
+	/* Tokens of scalar properties are kept for the vertex element. */
+	for (i = 0; i < e->nprops; i++) {
+		const struct ply_property *q = &e->props[i];
+		struct ascii_token t;
+		struct qr_num num;
+		double count = 1;
+
+		if ((got = next_token(&p, end, at_eof, &t, &lines)) != 1) {
+			if (got == 0)
+				return 0;
+			*status = qr_diag_set(&job->diag, QR_ERR_PARSE, lines,
+			    "file ends inside element '%s'", e->name);
+			return -1;
+		}
+		if (q->is_list) {
+			if (!ascii_value(&t, q->count_type, &num) ||
+			    num.value < 0) {
+				*status = qr_diag_set(&job->diag,
+				    QR_ERR_PARSE, lines, "bad list count "
+				    "'%.*s' in element '%s'", (int)t.len, t.p,
+				    e->name);
+				return -1;
+			}
+			count = num.value;
+			for (k = 0; k < (size_t)count; k++) {
+				if ((got = next_token(&p, end, at_eof, &t,
+				    &lines)) != 1) {
+					if (got == 0)
+						return 0;
+					*status = qr_diag_set(&job->diag,
+					    QR_ERR_PARSE, lines, "file ends "
+					    "inside element '%s'", e->name);
+					return -1;
+				}
+				if (!ascii_value(&t, q->type, &num)) {
+					*status = qr_diag_set(&job->diag,
+					    QR_ERR_PARSE, lines, "'%.*s' is "
+					    "not a %s", (int)t.len, t.p,
+					    types[q->type].name);
+					return -1;
+				}
+			}
+			prop_tok[i < 64 ? i : 63] = -1;
+			continue;
+		}
+		if (!ascii_value(&t, q->type, &num)) {
+			*status = qr_diag_set(&job->diag, QR_ERR_PARSE, lines,
+			    "'%.*s' is not a %s", (int)t.len, t.p,
+			    types[q->type].name);
+			return -1;
+		}
+		if (rotate && i < 64) {
+			toks[ntok] = t;
+			nums[ntok] = num;
+			prop_tok[i] = (int)ntok++;
+		}
+	}
+	if (rotate) {
+		struct qr_text_out rotated[2];
+		struct qr_text_vec vec[2];
+		const char *from = start;
+
+		for (g = 0; g < plan->groups; g++) {
+			for (j = 0; j < 3; j++) {
+				int ti = prop_tok[plan->idx[g][j]];
+
+				vec[g].tok[j] = toks[ti].p;
+				vec[g].len[j] = toks[ti].len;
+				vec[g].num[j] = nums[ti];
+				if (!plan->integer[g] && !nums[ti].finite) {
+					*status = qr_diag_set(&job->diag,
+					    QR_ERR_PARSE, lines, "vertex %s "
+					    "'%.*s' is not finite",
+					    e->props[plan->idx[g][j]].name,
+					    (int)toks[ti].len, toks[ti].p);
+					return -1;
+				}
+			}
+			if (job->rot == NULL) {
+				double v[3] = { vec[g].num[0].value,
+				    vec[g].num[1].value, vec[g].num[2].value };
+
+				if (plan->kind[g] == QR_POINTS)
+					qr_bounds_add(&job->bounds, v);
+				continue;
+			}
+			if (plan->integer[g] &&
+			    !rot_is_textual(job->rot, plan->kind[g])) {
+				/* Shifted integers: computed exactly. */
+				double v[3];
+				enum ply_type t[3];
+
+				for (j = 0; j < 3; j++) {
+					v[j] = vec[g].num[j].value;
+					t[j] = e->props[plan->idx[g][j]].type;
+				}
+				if (!rotate_values(job->rot, plan, g, v, t)) {
+					*status = qr_diag_set(&job->diag,
+					    QR_ERR_UNSUPPORTED, lines,
+					    "a rotated integer coordinate "
+					    "leaves its type's range");
+					return -1;
+				}
+				for (j = 0; j < 3; j++) {
+					rotated[g].len[j] = (size_t)snprintf(
+					    rotated[g].buf[j],
+					    sizeof(rotated[g].buf[j]), "%.0f",
+					    v[j] + 0.0);
+					rotated[g].ptr[j] = rotated[g].buf[j];
+				}
+				continue;
+			}
+			job->exact += (uint64_t)qr_text_rotate(job->rot,
+			    plan->kind[g], plan->widest[g] == T_FLOAT64 ?
+			    QR_TEXT_F64 : QR_TEXT_F32, job->digits, &vec[g],
+			    &rotated[g]);
+			if (plan->integer[g]) {
+				/* A negated unsigned or minimum value. */
+				for (j = 0; j < 3; j++) {
+					struct qr_num check;
+					struct ascii_token r = {
+					    rotated[g].ptr[j],
+					    rotated[g].len[j] };
+					enum ply_type t = e->props[
+					    plan->idx[g][j]].type;
+
+					if (!ascii_value(&r, t, &check)) {
+						*status = qr_diag_set(
+						    &job->diag,
+						    QR_ERR_UNSUPPORTED, lines,
+						    "a rotated integer "
+						    "coordinate leaves its "
+						    "type's range");
+						return -1;
+					}
+				}
+			}
+		}
+		if (job->rot != NULL) {
+			/* Write the record with the tokens replaced in order. */
+			for (i = 0; i < e->nprops; i++) {
+				for (g = 0; g < plan->groups; g++)
+					for (j = 0; j < 3; j++) {
+						int ti;
+
+						if (plan->idx[g][j] != (int)i)
+							continue;
+						ti = prop_tok[i];
+						qr_writer_put(out, from,
+						    (size_t)(toks[ti].p -
+						    from));
+						qr_writer_put(out,
+						    rotated[g].ptr[j],
+						    rotated[g].len[j]);
+						from = toks[ti].p +
+						    toks[ti].len;
+					}
+			}
+			qr_writer_put(out, from, (size_t)(p - from));
+			job->points += plan->kind[0] == QR_POINTS;
+			job->directions += plan->groups == 2 ||
+			    plan->kind[0] == QR_DIRECTIONS;
+		}
+	} else if (job->rot != NULL) {
+		qr_writer_put(out, start, (size_t)(p - start));
+	}
+	*at = p;
+	*line = lines;
+	return 1;
+}
+
+/* The records of one ascii element. */
+static qr_status
+ascii_element(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
+    const struct ply_element *e, const struct vertex_plan *plan,
+    uint64_t *line)
+{
+	uint64_t left = e->count;
+	qr_status st = QR_OK;
+
+	while (left > 0) {
+		size_t have = qr_reader_fill(in, BLOCK, &st);
+		const char *p = in->buf + in->start, *end = p + have;
+		int r = 1;
+
+		if (st != QR_OK)
+			return qr_diag_set(&job->diag, st, 0, "read failed");
+		while (left > 0 && (r = ascii_record(e, plan, &p, end, in->eof,
+		    line, out, job, &st)) == 1)
+			left--;
+		if (r < 0)
+			return st;
+		if (r == 0 && p == in->buf + in->start) {
+			/* One record fills the buffer: read more of it. */
+			if (have >= RECORD_MAX)
+				return qr_diag_set(&job->diag, QR_ERR_PARSE,
+				    *line, "record longer than %u bytes",
+				    RECORD_MAX);
+			qr_reader_fill(in, have * 2, &st);
+			continue;
+		}
+		in->start = (size_t)(p - in->buf);
+	}
+	return QR_OK;
+}
+
+/* Copies whatever follows the last element, as it is. */
+static qr_status
+copy_rest(struct qr_reader *in, struct qr_writer *out, struct qr_job *job)
+{
+	qr_status st;
+
+	for (;;) {
+		size_t have = qr_reader_fill(in, BLOCK, &st);
+
+		if (st != QR_OK)
+			return qr_diag_set(&job->diag, st, 0, "read failed");
+		if (have == 0)
+			return QR_OK;
+		if (job->rot != NULL)
+			qr_writer_put(out, in->buf + in->start, have);
+		in->start += have;
+	}
+}
+
+/* The elements after the header, in order, then whatever follows them. */
+static qr_status
+body(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
+    const struct ply_header *h, const struct vertex_plan *plan)
+{
+	uint64_t line = h->lines + 1;
+	int swap = h->format != ASCII &&
+	    (h->format == BINARY_LE) != host_is_little();
+	size_t i;
+	qr_status st = QR_OK;
+
+	for (i = 0; i < h->nelems && st == QR_OK; i++) {
+		const struct ply_element *e = &h->elems[i];
+		int is_vertex = e == plan->e && plan->groups > 0;
+
+		if (h->format == ASCII)
+			st = ascii_element(in, out, job, e,
+			    is_vertex ? plan : NULL, &line);
+		else if (is_vertex)
+			st = binary_vertices(in, out, job, plan, swap);
+		else if (e->fixed)
+			st = copy_fixed(in, out, job, e);
+		else
+			st = copy_lists(in, out, job, e, swap);
+	}
+	if (st == QR_OK)
+		st = copy_rest(in, out, job);
+	return st;
+}
+
+qr_status
+qr_ply_process(struct qr_reader *in, struct qr_writer *out,
+    struct qr_job *job)
+{
+	struct ply_header h;
+	struct vertex_plan plan;
+	qr_status st;
+
+	if ((st = parse_header(in, &h, &job->diag)) != QR_OK)
+		goto done;
+	if ((st = plan_vertices(&h, job->rot, &plan, &job->diag)) != QR_OK) {
+		/*
+		 * Exit status 3 is for valid input only: check the body in a
+		 * collecting pass first, so a malformed file still gives 1.
+		 */
+		struct qr_job check = *job;
+
+		if (st != QR_ERR_UNSUPPORTED || job->rot == NULL)
+			goto done;
+		check.rot = NULL;
+		plan_vertices(&h, NULL, &plan, &check.diag);
+		in->start += h.length;
+		if ((st = body(in, NULL, &check, &h, &plan)) != QR_OK)
+			job->diag = check.diag;
+		else
+			st = QR_ERR_UNSUPPORTED;
+		goto done;
+	}
+	if (job->rot != NULL)
+		qr_writer_put(out, in->buf + in->start, h.length);
+	in->start += h.length;
+	st = body(in, out, job, &h, &plan);
+done:
+	header_free(&h);
+	return st;
+}

@@ -1,0 +1,275 @@
+/* The rotation options of the command line; see rotspec.h. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "parse.h"
+#include "rotspec.h"
+
+static qr_status
+fail(qr_status status, char *why, size_t whylen, const char *fmt, ...)
+{
+	va_list ap;
+
+	if (whylen > 0) {
+		va_start(ap, fmt);
+		vsnprintf(why, whylen, fmt, ap);
+		va_end(ap);
+	}
+	return status;
+}
+
+/* Copies comma-separated field number index of s into buf, shortened. */
+static const char *
+field(const char *s, size_t index, char *buf, size_t len)
+{
+	size_t n;
+
+	while (index-- > 0 && strchr(s, ',') != NULL)
+		s = strchr(s, ',') + 1;
+	n = strcspn(s, ",");
+	if (n >= len)
+		n = len - 1;
+	memcpy(buf, s, n);
+	buf[n] = '\0';
+	return buf;
+}
+
+/*
+ * Parses n comma-separated numbers, naming what they are (e.g.
+ * "W,X,Y,Z") in the message when they do not parse.
+ */
+static qr_status
+numbers(const char *s, double *out, size_t n, const char *names, char *why,
+    size_t whylen)
+{
+	char text[64];
+	size_t got, bad;
+	qr_status st;
+
+	st = qr_parse_numbers(s, out, n, &got, &bad);
+	if (st == QR_OK)
+		return QR_OK;
+	if (got != n)
+		return fail(QR_ERR_USAGE, why, whylen,
+		    "expected %zu comma-separated numbers %s, got %zu in '%s'",
+		    n, names, got, s);
+	field(s, bad, text, sizeof(text));
+	if (st == QR_ERR_DEGENERATE)
+		return fail(st, why, whylen, "'%s' is out of range", text);
+	return fail(st, why, whylen, "'%s' is not a number", text);
+}
+
+qr_status
+qr_rotspec_vector(const char *arg, struct qr_vec3 *out, char *why,
+    size_t whylen)
+{
+	static const char *const names[] = { "x", "y", "z" };
+	double v[3];
+	int i, negative = arg[0] == '-';
+	qr_status st;
+
+	for (i = 0; i < 3; i++) {
+		if (strcmp(arg + negative, names[i]) == 0) {
+			v[0] = v[1] = v[2] = 0;
+			v[i] = negative ? -1 : 1;
+			out->x = v[0];
+			out->y = v[1];
+			out->z = v[2];
+			return QR_OK;
+		}
+	}
+	if (strchr(arg, ',') == NULL)
+		return fail(QR_ERR_USAGE, why, whylen,
+		    "'%s' is not an axis (x, y, z, -x, -y, -z or X,Y,Z)", arg);
+	st = numbers(arg, v, 3, "X,Y,Z", why, whylen);
+	if (st != QR_OK)
+		return st;
+	out->x = v[0];
+	out->y = v[1];
+	out->z = v[2];
+	return QR_OK;
+}
+
+/* Splits "a:b" at its only colon into two buffers. */
+static qr_status
+split_colon(const char *arg, const char *shape, char *left, char *right,
+    size_t len, char *why, size_t whylen)
+{
+	const char *colon = strchr(arg, ':');
+
+	if (colon == NULL || strchr(colon + 1, ':') != NULL)
+		return fail(QR_ERR_USAGE, why, whylen,
+		    "expected %s with one ':', got '%s'", shape, arg);
+	if ((size_t)(colon - arg) >= len || strlen(colon + 1) >= len)
+		return fail(QR_ERR_USAGE, why, whylen, "'%s' is too long", arg);
+	memcpy(left, arg, (size_t)(colon - arg));
+	left[colon - arg] = '\0';
+	strcpy(right, colon + 1);
+	return QR_OK;
+}
+
+/* Parses an angle with an optional unit: "90", "90deg", "1.5rad", "0.25turn". */
+static qr_status
+angle(const char *s, double *value, enum qr_angle_unit *unit, char *why,
+    size_t whylen)
+{
+	const char *end;
+	qr_status st;
+
+	st = qr_parse_number(s, &end, value);
+	if (st == QR_ERR_DEGENERATE)
+		return fail(st, why, whylen, "angle '%s' is out of range", s);
+	if (st != QR_OK)
+		return fail(st, why, whylen, "'%s' is not an angle", s);
+	if (*end == '\0' || strcmp(end, "deg") == 0)
+		*unit = QR_DEGREES;
+	else if (strcmp(end, "rad") == 0)
+		*unit = QR_RADIANS;
+	else if (strcmp(end, "turn") == 0)
+		*unit = QR_TURNS;
+	else
+		return fail(QR_ERR_USAGE, why, whylen,
+		    "unknown angle unit '%s' in '%s' (use deg, rad or turn)",
+		    end, s);
+	return QR_OK;
+}
+
+static qr_status
+parse_rotate(const char *arg, struct qr_quat *out, char *why, size_t whylen)
+{
+	char axis_text[256], angle_text[256];
+	struct qr_vec3 axis;
+	enum qr_angle_unit unit;
+	double a;
+	qr_status st;
+
+	if ((st = split_colon(arg, "AXIS:ANGLE", axis_text, angle_text,
+	    sizeof(axis_text), why, whylen)) != QR_OK ||
+	    (st = qr_rotspec_vector(axis_text, &axis, why, whylen)) != QR_OK ||
+	    (st = angle(angle_text, &a, &unit, why, whylen)) != QR_OK)
+		return st;
+	if (qr_quat_from_axis_angle_units(axis, a, unit, out) != QR_OK)
+		return fail(QR_ERR_DEGENERATE, why, whylen,
+		    "the axis '%s' is zero", axis_text);
+	return QR_OK;
+}
+
+static qr_status
+parse_quat(const char *arg, int scalar_last, struct qr_quat *out, char *why,
+    size_t whylen)
+{
+	double v[4];
+	qr_status st;
+
+	st = numbers(arg, v, 4, scalar_last ? "X,Y,Z,W" : "W,X,Y,Z", why,
+	    whylen);
+	if (st != QR_OK)
+		return st;
+	*out = scalar_last ? qr_quat_make(v[3], v[0], v[1], v[2]) :
+	    qr_quat_make(v[0], v[1], v[2], v[3]);
+	if (qr_quat_norm(*out) == 0)
+		return fail(QR_ERR_DEGENERATE, why, whylen,
+		    "the quaternion '%s' is zero", arg);
+	return QR_OK;
+}
+
+static qr_status
+parse_euler(const char *arg, struct qr_quat *out, char *why, size_t whylen)
+{
+	char seq[256], list[256], text[256];
+	double a[3];
+	enum qr_angle_unit unit[3];
+	size_t i;
+	qr_status st;
+
+	if ((st = split_colon(arg, "SEQ:A,B,C", seq, list, sizeof(seq), why,
+	    whylen)) != QR_OK)
+		return st;
+	if (qr_quat_from_euler(seq, (double[3]){ 0, 0, 0 }, QR_DEGREES,
+	    out) != QR_OK)
+		return fail(QR_ERR_USAGE, why, whylen,
+		    "'%s' is not an axis sequence (three of x, y, z, all "
+		    "lowercase for extrinsic or all uppercase for intrinsic, "
+		    "no two neighbours equal)", seq);
+	i = 1;
+	for (const char *p = list; *p != '\0'; p++)
+		i += *p == ',';
+	if (i != 3)
+		return fail(QR_ERR_USAGE, why, whylen,
+		    "expected 3 comma-separated angles A,B,C, got %zu in '%s'",
+		    i, list);
+	for (i = 0; i < 3; i++) {
+		if ((st = angle(field(list, i, text, sizeof(text)), &a[i],
+		    &unit[i], why, whylen)) != QR_OK)
+			return st;
+		if (unit[i] != unit[0])
+			return fail(QR_ERR_USAGE, why, whylen,
+			    "the angles in '%s' must share one unit", list);
+	}
+	if (qr_quat_from_euler(seq, a, unit[0], out) != QR_OK)
+		return fail(QR_ERR_DEGENERATE, why, whylen,
+		    "the angles '%s' are not finite", list);
+	return QR_OK;
+}
+
+static qr_status
+parse_align(const char *arg, struct qr_quat *out, char *why, size_t whylen)
+{
+	char from_text[256], to_text[256];
+	struct qr_vec3 from, to;
+	qr_status st;
+
+	if ((st = split_colon(arg, "FROM:TO", from_text, to_text,
+	    sizeof(from_text), why, whylen)) != QR_OK ||
+	    (st = qr_rotspec_vector(from_text, &from, why, whylen)) != QR_OK ||
+	    (st = qr_rotspec_vector(to_text, &to, why, whylen)) != QR_OK)
+		return st;
+	if (qr_vec3_norm(from) == 0)
+		return fail(QR_ERR_DEGENERATE, why, whylen,
+		    "the direction '%s' is zero", from_text);
+	if (qr_vec3_norm(to) == 0)
+		return fail(QR_ERR_DEGENERATE, why, whylen,
+		    "the direction '%s' is zero", to_text);
+	if (qr_quat_from_to(from, to, out) != QR_OK)
+		return fail(QR_ERR_DEGENERATE, why, whylen,
+		    "cannot align '%s' with '%s'", from_text, to_text);
+	return QR_OK;
+}
+
+static qr_status
+parse_matrix(const char *arg, struct qr_quat *out, char *why, size_t whylen)
+{
+	struct qr_mat3 m;
+	qr_status st;
+
+	st = numbers(arg, m.m, 9, "R00,R01,...,R22", why, whylen);
+	if (st != QR_OK)
+		return st;
+	if (qr_mat3_to_quat(&m, QR_MATRIX_TOLERANCE, out) != QR_OK)
+		return fail(QR_ERR_DEGENERATE, why, whylen,
+		    "the matrix is not a rotation (orthonormal with "
+		    "determinant +1 to within %g)", QR_MATRIX_TOLERANCE);
+	return QR_OK;
+}
+
+qr_status
+qr_rotspec_parse(enum qr_rotspec kind, const char *arg, struct qr_quat *out,
+    char *why, size_t whylen)
+{
+	switch (kind) {
+	case QR_SPEC_ROTATE:
+		return parse_rotate(arg, out, why, whylen);
+	case QR_SPEC_QUAT:
+		return parse_quat(arg, 0, out, why, whylen);
+	case QR_SPEC_QUAT_XYZW:
+		return parse_quat(arg, 1, out, why, whylen);
+	case QR_SPEC_EULER:
+		return parse_euler(arg, out, why, whylen);
+	case QR_SPEC_ALIGN:
+		return parse_align(arg, out, why, whylen);
+	case QR_SPEC_MATRIX:
+		return parse_matrix(arg, out, why, whylen);
+	}
+	return fail(QR_ERR_USAGE, why, whylen, "unknown rotation option");
+}

@@ -1,0 +1,41 @@
+/*
+ * The rotation options of the command line, each turned into a quaternion.
+ *
+ * Every parser takes the option's argument as typed and either writes the
+ * rotation through out and returns QR_OK, or returns QR_ERR_USAGE or
+ * QR_ERR_DEGENERATE and writes into why (a buffer of whylen bytes) a
+ * sentence fragment saying what is wrong, fit to follow "option -r: ".
+ * Nothing is printed.
+ */
+#ifndef QUATROT_ROTSPEC_H
+#define QUATROT_ROTSPEC_H
+
+#include <stddef.h>
+
+#include "quatrot/quat.h"
+#include "quatrot/status.h"
+
+enum qr_rotspec {
+	QR_SPEC_ROTATE,		/* -r AXIS:ANGLE */
+	QR_SPEC_QUAT,		/* -q W,X,Y,Z */
+	QR_SPEC_QUAT_XYZW,	/* --quat-xyzw X,Y,Z,W */
+	QR_SPEC_EULER,		/* -e SEQ:A,B,C */
+	QR_SPEC_ALIGN,		/* --align FROM:TO */
+	QR_SPEC_MATRIX		/* --matrix R00,R01,...,R22 */
+};
+
+/* How far from orthonormal with determinant 1 --matrix may be. */
+#define QR_MATRIX_TOLERANCE	1e-6
+
+qr_status	qr_rotspec_parse(enum qr_rotspec kind, const char *arg,
+		    struct qr_quat *out, char *why, size_t whylen);
+
+/*
+ * Parses a direction: "x", "y", "z", "-x", "-y", "-z" or "X,Y,Z".  Its
+ * length is not checked.  QR_ERR_USAGE or QR_ERR_DEGENERATE with why as
+ * above.
+ */
+qr_status	qr_rotspec_vector(const char *arg, struct qr_vec3 *out,
+		    char *why, size_t whylen);
+
+#endif /* !QUATROT_ROTSPEC_H */

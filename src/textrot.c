@@ -1,0 +1,85 @@
+/* Rotating a vector written as three decimal tokens; see textrot.h. */
+#include <string.h>
+
+#include "textrot.h"
+
+/* The token, negated as text: a sign dropped or added, zero unchanged. */
+static void
+negate_token(const char *tok, size_t len, double value, char *buf,
+    const char **ptr, size_t *outlen)
+{
+	if (value == 0) {
+		*ptr = tok;
+		*outlen = len;
+	} else if (tok[0] == '-') {
+		*ptr = tok + 1;
+		*outlen = len - 1;
+	} else {
+		size_t skip = tok[0] == '+';
+
+		buf[0] = '-';
+		memcpy(buf + 1, tok + skip, len - skip);
+		*ptr = buf;
+		*outlen = len - skip + 1;
+	}
+}
+
+int
+qr_text_rotate(const struct qr_rotation *rot, enum qr_vector_kind kind,
+    enum qr_text_precision precision, int digits,
+    const struct qr_text_vec *in, struct qr_text_out *out)
+{
+	int i, exact = 0, computed = 0, wide;
+	float f[3];
+	double d[3];
+
+	for (i = 0; i < 3; i++) {
+		/* The pivot shifts points; directions are never shifted. */
+		int shifted = kind == QR_POINTS && rot->t[i] != 0;
+
+		if (rot->is_permutation && !shifted) {
+			int from = rot->perm[i];
+
+			if (rot->sign[i] > 0) {
+				out->ptr[i] = in->tok[from];
+				out->len[i] = in->len[from];
+			} else {
+				negate_token(in->tok[from], in->len[from],
+				    in->num[from].value, out->buf[i],
+				    &out->ptr[i], &out->len[i]);
+			}
+			exact++;
+		} else {
+			computed = 1;
+		}
+	}
+	if (!computed)
+		return exact;
+
+	wide = precision == QR_TEXT_F64;
+	if (precision == QR_TEXT_BY_DIGITS)
+		for (i = 0; i < 3; i++)
+			wide |= in->num[i].digits > 9;
+	for (i = 0; i < 3 && !wide; i++)
+		f[i] = in->num[i].value_f32;
+	/* A value beyond float's range is kept in double. */
+	for (i = 0; i < 3 && !wide; i++)
+		wide = f[i] - f[i] != 0;
+	if (wide) {
+		for (i = 0; i < 3; i++)
+			d[i] = in->num[i].value;
+		qr_rotate(rot, kind, QR_F64, d, 1, sizeof(d));
+	} else {
+		qr_rotate(rot, kind, QR_F32, f, 1, sizeof(f));
+	}
+	for (i = 0; i < 3; i++) {
+		int shifted = kind == QR_POINTS && rot->t[i] != 0;
+
+		if (rot->is_permutation && !shifted)
+			continue;
+		out->ptr[i] = out->buf[i];
+		out->len[i] = wide ? qr_num_format_f64(d[i], digits,
+		    out->buf[i]) : qr_num_format_f32(f[i], digits, out->buf[i]);
+	}
+	return exact;
+}

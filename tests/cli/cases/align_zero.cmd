@@ -1,0 +1,1 @@
+"$QUATROT" --print --align 0,0,0:y

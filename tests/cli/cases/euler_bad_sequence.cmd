@@ -1,0 +1,1 @@
+"$QUATROT" --print -e xxy:1,2,3

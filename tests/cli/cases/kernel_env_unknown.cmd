@@ -1,0 +1,1 @@
+QUATROT_KERNEL=fast "$QUATROT" --print

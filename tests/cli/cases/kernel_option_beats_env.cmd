@@ -1,0 +1,1 @@
+QUATROT_KERNEL=fast "$QUATROT" --kernel scalar --print -r z:90

@@ -1,0 +1,1 @@
+"$QUATROT" --kernel neon9 --print

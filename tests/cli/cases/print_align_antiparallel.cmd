@@ -1,0 +1,1 @@
+"$QUATROT" --print --align x:-x

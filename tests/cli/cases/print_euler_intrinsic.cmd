@@ -1,0 +1,1 @@
+"$QUATROT" --print -e ZYX:90,0,0

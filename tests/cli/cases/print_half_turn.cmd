@@ -1,0 +1,1 @@
+"$QUATROT" --print -r y:0.5turn

@@ -1,0 +1,1 @@
+"$QUATROT" --print -r x:90 -r z:90

@@ -1,0 +1,1 @@
+"$QUATROT" --print -q 2,0,0,2

@@ -1,0 +1,1 @@
+"$QUATROT" --print -r z:1.5707963267948966rad

@@ -1,0 +1,1 @@
+"$QUATROT" --print -r z:90 > /dev/full

@@ -1,0 +1,1 @@
+"$QUATROT" --print -q nan,0,0,1

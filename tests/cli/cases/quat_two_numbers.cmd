@@ -1,0 +1,1 @@
+"$QUATROT" --print -q 1,2

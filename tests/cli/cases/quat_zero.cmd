@@ -1,0 +1,1 @@
+"$QUATROT" --print -q 0,0,0,0

@@ -1,0 +1,1 @@
+"$QUATROT" --print --rotate x:-1e400

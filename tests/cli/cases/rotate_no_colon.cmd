@@ -1,0 +1,1 @@
+"$QUATROT" --print -r x90

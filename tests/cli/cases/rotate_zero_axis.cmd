@@ -1,0 +1,1 @@
+"$QUATROT" --print -r 0,0,0:90

@@ -1,0 +1,1 @@
+"$QUATROT" --bogus

@@ -1,0 +1,54 @@
+#!/bin/sh
+# Runs every CLI case in tests/cli/cases.  A case NAME is the shell command
+# in NAME.cmd, run with $QUATROT naming the binary and the case folder as
+# the working directory; beside it, NAME.exit holds the expected exit
+# status, and NAME.stdout and NAME.stderr, where present, the exact expected
+# output.  A missing NAME.stderr means stderr must be empty.
+#
+# usage: QUATROT=path/to/quatrot sh tests/cli/run.sh [NAME...]
+
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+cases="$here/cases"
+: "${QUATROT:?set QUATROT to the binary under test}"
+QUATROT=$(cd "$(dirname "$QUATROT")" && pwd)/$(basename "$QUATROT")
+export QUATROT
+scratch=$(mktemp -d "${TMPDIR:-/tmp}/quatrot-cli.XXXXXX")
+trap 'rm -rf "$scratch"' EXIT INT TERM
+
+if [ $# -gt 0 ]; then
+	names=$*
+else
+	names=$(cd "$cases" && ls *.cmd | sed 's/\.cmd$//')
+fi
+
+passed=0
+failed=0
+for name in $names; do
+	out="$scratch/$name.out"
+	err="$scratch/$name.err"
+	(cd "$cases" && SCRATCH="$scratch" sh "./$name.cmd") \
+	    >"$out" 2>"$err" </dev/null
+	status=$?
+	want=$(cat "$cases/$name.exit")
+	problem=
+	if [ "$status" != "$want" ]; then
+		problem="exit status $status, expected $want"
+	elif [ -f "$cases/$name.stdout" ] &&
+	    ! cmp -s "$out" "$cases/$name.stdout"; then
+		problem="stdout differs: $(diff "$cases/$name.stdout" "$out" | head -5)"
+	elif [ -f "$cases/$name.stderr" ] &&
+	    ! cmp -s "$err" "$cases/$name.stderr"; then
+		problem="stderr differs: $(diff "$cases/$name.stderr" "$err" | head -5)"
+	elif [ ! -f "$cases/$name.stderr" ] && [ -s "$err" ]; then
+		problem="unexpected stderr: $(head -3 "$err")"
+	fi
+	if [ -n "$problem" ]; then
+		echo "FAIL $name: $problem"
+		failed=$((failed + 1))
+	else
+		passed=$((passed + 1))
+	fi
+done
+echo "cli: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
