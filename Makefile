@@ -32,11 +32,11 @@ WARN	+= -Werror
 WERROR	 = -Werror
 endif
 
-QR_CPPFLAGS = -Iinclude -Isrc -D_XOPEN_SOURCE=700
+QR_CPPFLAGS = -Iinclude -Isrc -D_GNU_SOURCE
 QR_CFLAGS   = -std=c11 $(WARN) -ffp-contract=off -fno-math-errno
 QR_CXXFLAGS = -std=c++17 -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off \
 	      -fno-exceptions -fno-rtti
-QR_LDLIBS   = -lm
+QR_LDLIBS   = -lm -pthread
 
 ifeq ($(VARIANT),asan)
 SANITIZE    = -O1 -g -fno-omit-frame-pointer \
@@ -65,7 +65,7 @@ CORE_SRC = src/status.c src/quat.c src/rotation.c src/kernel.c \
 CORE_CXX = src/numtext.cpp
 CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o)
 
-UNIT_TESTS = test_quat test_kernel test_parse
+UNIT_TESTS = test_quat test_kernel test_parse test_formats
 UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 
 # Debian packages the build and the tests need, and how to find each.

@@ -67,3 +67,18 @@ qr_bounds_add(struct qr_bounds *b, const double p[3])
 	}
 	b->count++;
 }
+
+void
+qr_bounds_merge(struct qr_bounds *b, const struct qr_bounds *o)
+{
+	int i;
+
+	for (i = 0; i < 3; i++) {
+		if (o->min[i] < b->min[i])
+			b->min[i] = o->min[i];
+		if (o->max[i] > b->max[i])
+			b->max[i] = o->max[i];
+		b->sum[i] += o->sum[i];
+	}
+	b->count += o->count;
+}

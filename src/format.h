@@ -47,9 +47,10 @@ qr_status	qr_diag_offset(struct qr_diag *d, qr_status status,
 		    uint64_t offset, const char *fmt, ...)
 		    __attribute__((format(printf, 4, 5)));
 
-/* Starts empty bounds, and adds one finite position to them. */
+/* Starts empty bounds, adds one finite position, or adds other bounds. */
 void		qr_bounds_init(struct qr_bounds *b);
 void		qr_bounds_add(struct qr_bounds *b, const double p[3]);
+void		qr_bounds_merge(struct qr_bounds *b, const struct qr_bounds *o);
 
 qr_status	qr_obj_process(struct qr_reader *in, struct qr_writer *out,
 		    struct qr_job *job);

@@ -404,3 +404,43 @@ qr_writer_abort(struct qr_writer *w)
 	w->buf = NULL;
 	w->final_path = NULL;
 }
+
+char *
+qr_buf_reserve(struct qr_buf *b, size_t n)
+{
+	if (b->failed)
+		return NULL;
+	if (b->len + n > b->cap) {
+		size_t cap = b->cap < 4096 ? 4096 : b->cap;
+		char *grown;
+
+		while (cap < b->len + n)
+			cap *= 2;
+		grown = realloc(b->data, cap);
+		if (grown == NULL) {
+			b->failed = 1;
+			return NULL;
+		}
+		b->data = grown;
+		b->cap = cap;
+	}
+	return b->data + b->len;
+}
+
+void
+qr_buf_put(struct qr_buf *b, const void *data, size_t len)
+{
+	char *p = qr_buf_reserve(b, len);
+
+	if (p != NULL) {
+		memcpy(p, data, len);
+		b->len += len;
+	}
+}
+
+void
+qr_buf_free(struct qr_buf *b)
+{
+	free(b->data);
+	memset(b, 0, sizeof(*b));
+}

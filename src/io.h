@@ -87,4 +87,24 @@ qr_status	qr_writer_commit(struct qr_writer *w);
 /* Discards the output: removes the temporary file, or truncates stdout. */
 void		qr_writer_abort(struct qr_writer *w);
 
+/*
+ * A growable block of output in memory, for work split across threads
+ * and written in order afterwards.  On allocation failure the buffer
+ * keeps failed set and drops what follows.
+ */
+struct qr_buf {
+	char	*data;
+	size_t	 len;
+	size_t	 cap;
+	int	 failed;
+};
+
+void	qr_buf_put(struct qr_buf *b, const void *data, size_t len);
+/*
+ * Makes room for n more bytes and returns where they go (NULL on failure);
+ * the caller writes at most n and adds what it wrote to b->len.
+ */
+char	*qr_buf_reserve(struct qr_buf *b, size_t n);
+void	qr_buf_free(struct qr_buf *b);
+
 #endif /* !QUATROT_IO_H */

@@ -126,28 +126,29 @@ qr_kernel_active(void)
 }
 
 /*
- * Any layout the packed routines do not take: blocks are converted into
- * aligned double arrays, rotated there by the kernel's SoA routine and
- * converted back, so only the three components of each vector are
- * touched.  The padding is zero so that it cannot raise a slow path.
+ * Any layout the packed routines do not take: blocks are copied into a
+ * packed host-order buffer, rotated there by the packed routine (and the
+ * scalar reference for its tail) and copied back, so only the three
+ * components of each vector are touched.
  */
 static void
 rotate_blocked(const struct qr_kernel_ops *ops, const struct qr_affine *a,
     enum qr_scalar scalar, unsigned char *p, size_t count, size_t stride)
 {
-	_Alignas(QR_SOA_ALIGN) double x[QR_SOA_BLOCK];
-	_Alignas(QR_SOA_ALIGN) double y[QR_SOA_BLOCK];
-	_Alignas(QR_SOA_ALIGN) double z[QR_SOA_BLOCK];
-	size_t i, n, padded;
+	_Alignas(64) unsigned char buf[QR_BLOCK * 3 * sizeof(double)];
+	int f32 = scalar == QR_F32 || scalar == QR_F32_SWAPPED;
+	enum qr_scalar host = f32 ? QR_F32 : QR_F64;
+	size_t n, done, size = f32 ? 3 * sizeof(float) : 3 * sizeof(double);
 
 	for (;;) {
-		n = count < QR_SOA_BLOCK ? count : QR_SOA_BLOCK;
-		padded = (n + QR_SOA_PAD - 1) / QR_SOA_PAD * QR_SOA_PAD;
-		qr_gather(scalar, p, n, stride, x, y, z);
-		for (i = n; i < padded; i++)
-			x[i] = y[i] = z[i] = 0;
-		ops->soa(a, x, y, z, padded);
-		qr_scatter(scalar, p, n, stride, x, y, z);
+		n = count < QR_BLOCK ? count : QR_BLOCK;
+		qr_pack(scalar, p, n, stride, buf);
+		done = f32 ? ops->packed_f32(a, buf, n) :
+		    ops->packed_f64(a, buf, n);
+		if (done < n)
+			qr_affine_scalar(a, host, buf + done * size, n - done,
+			    size);
+		qr_unpack(scalar, p, n, stride, buf);
 		if ((count -= n) == 0)
 			break;
 		p += n * stride;

@@ -30,25 +30,30 @@ coef_init(struct coef *c, const struct qr_affine *a)
 		c->t[i] = _mm256_set1_pd(a->t[i]);
 }
 
-/* ((m[0] x + m[1] y) + m[2] z) + t, in that order. */
+/* ((m[0] x + m[1] y) + m[2] z) + t, in that order; see add_t below. */
 static inline __m256d
-row(const __m256d *m, __m256d t, __m256d x, __m256d y, __m256d z)
+row(const __m256d *m, __m256d t, __m256d x, __m256d y, __m256d z, int add_t)
 {
 	__m256d s;
 
 	s = _mm256_add_pd(_mm256_mul_pd(m[0], x), _mm256_mul_pd(m[1], y));
 	s = _mm256_add_pd(s, _mm256_mul_pd(m[2], z));
-	return _mm256_add_pd(s, t);
+	return add_t ? _mm256_add_pd(s, t) : s;
 }
 
+/*
+ * Applies the map to the vectors held as x, y and z.  add_t zero leaves
+ * out the final + t, which only float results with t = 0 may do: their
+ * + 0.0f after rounding turns -0 into +0 just as + t would have.
+ */
 static inline void
-apply4(const struct coef *c, __m256d *x, __m256d *y, __m256d *z)
+apply4(const struct coef *c, __m256d *x, __m256d *y, __m256d *z, int add_t)
 {
 	__m256d x0 = *x, y0 = *y, z0 = *z;
 
-	*x = row(&c->m[0], c->t[0], x0, y0, z0);
-	*y = row(&c->m[3], c->t[1], x0, y0, z0);
-	*z = row(&c->m[6], c->t[2], x0, y0, z0);
+	*x = row(&c->m[0], c->t[0], x0, y0, z0, add_t);
+	*y = row(&c->m[3], c->t[1], x0, y0, z0, add_t);
+	*z = row(&c->m[6], c->t[2], x0, y0, z0, add_t);
 }
 
 /*
@@ -93,10 +98,11 @@ load4f(const unsigned char *p)
 	return _mm256_cvtps_pd(f);
 }
 
+/* The store rounds to float and adds +0.0f, so that -0 becomes +0. */
 static inline void
 store4f(unsigned char *p, __m256d d)
 {
-	__m128 f = _mm256_cvtpd_ps(d);
+	__m128 f = _mm_add_ps(_mm256_cvtpd_ps(d), _mm_setzero_ps());
 
 	memcpy(p, &f, sizeof(f));
 }
@@ -116,10 +122,10 @@ store4d(unsigned char *p, __m256d d)
 	memcpy(p, &d, sizeof(d));
 }
 
-static size_t
-packed_f32(const struct qr_affine *a, void *data, size_t count)
+static inline size_t
+packed_f32_loop(const struct qr_affine *a, unsigned char *p, size_t count,
+    int add_t)
 {
-	unsigned char *p = data;
 	struct coef c;
 	size_t i, n = count & ~(size_t)7;
 
@@ -127,12 +133,15 @@ packed_f32(const struct qr_affine *a, void *data, size_t count)
 	for (i = 0; i < n; i += 8, p += 96) {
 		__m256d x0, y0, z0, x1, y1, z1, d0, d1, d2;
 
+		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
+		_mm_prefetch((const char *)p + QR_PREFETCH + 64, _MM_HINT_T0);
+
 		split4(load4f(p), load4f(p + 16), load4f(p + 32), &x0, &y0,
 		    &z0);
 		split4(load4f(p + 48), load4f(p + 64), load4f(p + 80), &x1,
 		    &y1, &z1);
-		apply4(&c, &x0, &y0, &z0);
-		apply4(&c, &x1, &y1, &z1);
+		apply4(&c, &x0, &y0, &z0, add_t);
+		apply4(&c, &x1, &y1, &z1, add_t);
 		join4(x0, y0, z0, &d0, &d1, &d2);
 		store4f(p, d0);
 		store4f(p + 16, d1);
@@ -146,6 +155,14 @@ packed_f32(const struct qr_affine *a, void *data, size_t count)
 }
 
 static size_t
+packed_f32(const struct qr_affine *a, void *data, size_t count)
+{
+	if (a->t[0] == 0 && a->t[1] == 0 && a->t[2] == 0)
+		return packed_f32_loop(a, data, count, 0);
+	return packed_f32_loop(a, data, count, 1);
+}
+
+static size_t
 packed_f64(const struct qr_affine *a, void *data, size_t count)
 {
 	unsigned char *p = data;
@@ -156,8 +173,11 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 	for (i = 0; i < n; i += 4, p += 96) {
 		__m256d x, y, z, d0, d1, d2;
 
+		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
+		_mm_prefetch((const char *)p + QR_PREFETCH + 64, _MM_HINT_T0);
+
 		split4(load4d(p), load4d(p + 32), load4d(p + 64), &x, &y, &z);
-		apply4(&c, &x, &y, &z);
+		apply4(&c, &x, &y, &z, 1);
 		join4(x, y, z, &d0, &d1, &d2);
 		store4d(p, d0);
 		store4d(p + 32, d1);
@@ -166,27 +186,7 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 	return n;
 }
 
-static void
-soa(const struct qr_affine *a, double *x, double *y, double *z, size_t n)
-{
-	struct coef c;
-	size_t i;
-
-	coef_init(&c, a);
-	for (i = 0; i < n; i += 4) {
-		__m256d vx = _mm256_load_pd(x + i);
-		__m256d vy = _mm256_load_pd(y + i);
-		__m256d vz = _mm256_load_pd(z + i);
-
-		apply4(&c, &vx, &vy, &vz);
-		_mm256_store_pd(x + i, vx);
-		_mm256_store_pd(y + i, vy);
-		_mm256_store_pd(z + i, vz);
-	}
-}
-
 const struct qr_kernel_ops qr_kernel_avx2 = {
 	packed_f32,
-	packed_f64,
-	soa
+	packed_f64
 };

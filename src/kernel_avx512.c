@@ -46,26 +46,41 @@ coef_init(struct coef *c, const struct qr_affine *a)
 		c->t[i] = _mm512_set1_pd(a->t[i]);
 }
 
-/* ((m[0] x + m[1] y) + m[2] z) + t, in that order. */
+/*
+ * ((m[0] x + m[1] y) + m[2] z) + t, in that order.  With add_t zero (a
+ * constant wherever this is inlined) the last step is left out; callers
+ * do that only for float results, whose +0.0f after rounding does its
+ * one job of turning -0 into +0.
+ */
 static inline __m512d
-row(const __m512d *m, __m512d t, __m512d x, __m512d y, __m512d z)
+row(const __m512d *m, __m512d t, __m512d x, __m512d y, __m512d z, int add_t)
 {
 	__m512d s;
 
 	s = _mm512_add_pd(_mm512_mul_pd(m[0], x), _mm512_mul_pd(m[1], y));
 	s = _mm512_add_pd(s, _mm512_mul_pd(m[2], z));
-	return _mm512_add_pd(s, t);
+	return add_t ? _mm512_add_pd(s, t) : s;
 }
 
 /* Applies the map to eight vectors held as x, y and z. */
 static inline void
-apply8(const struct coef *c, __m512d *x, __m512d *y, __m512d *z)
+apply8(const struct coef *c, __m512d *x, __m512d *y, __m512d *z, int add_t)
 {
 	__m512d x0 = *x, y0 = *y, z0 = *z;
 
-	*x = row(&c->m[0], c->t[0], x0, y0, z0);
-	*y = row(&c->m[3], c->t[1], x0, y0, z0);
-	*z = row(&c->m[6], c->t[2], x0, y0, z0);
+	*x = row(&c->m[0], c->t[0], x0, y0, z0, add_t);
+	*y = row(&c->m[3], c->t[1], x0, y0, z0, add_t);
+	*z = row(&c->m[6], c->t[2], x0, y0, z0, add_t);
+}
+
+/* Two results of eight as sixteen floats, each + 0.0f (-0 becomes +0). */
+static inline __m512
+narrow16(__m512d lo, __m512d hi)
+{
+	__m512 f = _mm512_insertf32x8(_mm512_castps256_ps512(
+	    _mm512_cvtpd_ps(lo)), _mm512_cvtpd_ps(hi), 1);
+
+	return _mm512_add_ps(f, _mm512_setzero_ps());
 }
 
 /*
@@ -96,10 +111,10 @@ apply8(const struct coef *c, __m512d *x, __m512d *y, __m512d *z)
 #define OUT_C	_mm512_setr_epi32(26, 3, 11, 27, 4, 12, 28, 5, 13, 29, 6, \
 		    14, 30, 7, 15, 31)
 
-static size_t
-packed_f32(const struct qr_affine *a, void *data, size_t count)
+static inline size_t
+packed_f32_loop(const struct qr_affine *a, unsigned char *p, size_t count,
+    int add_t)
 {
-	unsigned char *p = data;
 	struct coef c;
 	size_t i, n = count & ~(size_t)15;
 	const __m512i xl = IDX_LO(0), yl = IDX_LO(1), zl = IDX_LO(2);
@@ -108,15 +123,15 @@ packed_f32(const struct qr_affine *a, void *data, size_t count)
 
 	coef_init(&c, a);
 	for (i = 0; i < n; i += 16, p += 192) {
-		_mm_prefetch((const char *)p + 4096, _MM_HINT_T2);
-		_mm_prefetch((const char *)p + 4160, _MM_HINT_T2);
-		_mm_prefetch((const char *)p + 4224, _MM_HINT_T2);
-		__m512 fa = _mm512_loadu_ps(p);
-		__m512 fb = _mm512_loadu_ps(p + 64);
-		__m512 fc = _mm512_loadu_ps(p + 128);
+		__m512 fa, fb, fc, lo, hi, zz, ob;
 		__m512d x0, y0, z0, x1, y1, z1;
-		__m512 lo, hi, zz, ob;
 
+		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
+		_mm_prefetch((const char *)p + QR_PREFETCH + 64, _MM_HINT_T0);
+		_mm_prefetch((const char *)p + QR_PREFETCH + 128, _MM_HINT_T0);
+		fa = _mm512_loadu_ps(p);
+		fb = _mm512_loadu_ps(p + 64);
+		fc = _mm512_loadu_ps(p + 128);
 		x0 = _mm512_cvtps_pd(_mm512_castps512_ps256(
 		    _mm512_permutex2var_ps(fa, xl, fb)));
 		y0 = _mm512_cvtps_pd(_mm512_castps512_ps256(
@@ -130,15 +145,12 @@ packed_f32(const struct qr_affine *a, void *data, size_t count)
 		z1 = _mm512_cvtps_pd(_mm512_castps512_ps256(
 		    _mm512_permutex2var_ps(fb, zh, fc)));
 
-		apply8(&c, &x0, &y0, &z0);
-		apply8(&c, &x1, &y1, &z1);
+		apply8(&c, &x0, &y0, &z0, add_t);
+		apply8(&c, &x1, &y1, &z1, add_t);
 
-		lo = _mm512_insertf32x8(_mm512_castps256_ps512(
-		    _mm512_cvtpd_ps(x0)), _mm512_cvtpd_ps(y0), 1);
-		hi = _mm512_insertf32x8(_mm512_castps256_ps512(
-		    _mm512_cvtpd_ps(x1)), _mm512_cvtpd_ps(y1), 1);
-		zz = _mm512_insertf32x8(_mm512_castps256_ps512(
-		    _mm512_cvtpd_ps(z0)), _mm512_cvtpd_ps(z1), 1);
+		lo = narrow16(x0, y0);
+		hi = narrow16(x1, y1);
+		zz = narrow16(z0, z1);
 		ob = _mm512_permutex2var_ps(lo, obxy, hi);
 		ob = _mm512_mask_permutexvar_ps(ob, OUT_B_ZMASK, obz, zz);
 		_mm512_storeu_ps(p, _mm512_permutex2var_ps(lo, oa, zz));
@@ -146,6 +158,14 @@ packed_f32(const struct qr_affine *a, void *data, size_t count)
 		_mm512_storeu_ps(p + 128, _mm512_permutex2var_ps(hi, oc, zz));
 	}
 	return n;
+}
+
+static size_t
+packed_f32(const struct qr_affine *a, void *data, size_t count)
+{
+	if (a->t[0] == 0 && a->t[1] == 0 && a->t[2] == 0)
+		return packed_f32_loop(a, data, count, 0);
+	return packed_f32_loop(a, data, count, 1);
 }
 
 /*
@@ -182,10 +202,14 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 
 	coef_init(&c, a);
 	for (i = 0; i < n; i += 8, p += 192) {
-		__m512d da = _mm512_loadu_pd(p);
-		__m512d db = _mm512_loadu_pd(p + 64);
-		__m512d dc = _mm512_loadu_pd(p + 128);
-		__m512d x, y, z, oz;
+		__m512d da, db, dc, x, y, z, oz;
+
+		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
+		_mm_prefetch((const char *)p + QR_PREFETCH + 64, _MM_HINT_T0);
+		_mm_prefetch((const char *)p + QR_PREFETCH + 128, _MM_HINT_T0);
+		da = _mm512_loadu_pd(p);
+		db = _mm512_loadu_pd(p + 64);
+		dc = _mm512_loadu_pd(p + 128);
 
 		x = _mm512_permutex2var_pd(da, ix, db);
 		x = _mm512_mask_permutexvar_pd(x, 0xc0, ixc, dc);
@@ -194,7 +218,7 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 		z = _mm512_permutex2var_pd(da, iz, db);
 		z = _mm512_mask_permutexvar_pd(z, 0xe0, izc, dc);
 
-		apply8(&c, &x, &y, &z);
+		apply8(&c, &x, &y, &z, 1);
 
 		oz = _mm512_permutex2var_pd(x, oa, y);
 		_mm512_storeu_pd(p, _mm512_mask_permutexvar_pd(oz, 0x24, oaz,
@@ -209,27 +233,7 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 	return n;
 }
 
-static void
-soa(const struct qr_affine *a, double *x, double *y, double *z, size_t n)
-{
-	struct coef c;
-	size_t i;
-
-	coef_init(&c, a);
-	for (i = 0; i < n; i += 8) {
-		__m512d vx = _mm512_load_pd(x + i);
-		__m512d vy = _mm512_load_pd(y + i);
-		__m512d vz = _mm512_load_pd(z + i);
-
-		apply8(&c, &vx, &vy, &vz);
-		_mm512_store_pd(x + i, vx);
-		_mm512_store_pd(y + i, vy);
-		_mm512_store_pd(z + i, vz);
-	}
-}
-
 const struct qr_kernel_ops qr_kernel_avx512 = {
 	packed_f32,
-	packed_f64,
-	soa
+	packed_f64
 };

@@ -27,30 +27,32 @@ struct qr_affine {
 };
 
 /*
- * The strided path converts up to QR_SOA_BLOCK vectors at a time into
- * three double arrays aligned to QR_SOA_ALIGN bytes, padded with zeros to
- * a multiple of QR_SOA_PAD elements, rotates them there and converts them
- * back.
+ * The strided path copies up to QR_BLOCK vectors at a time into a packed,
+ * host-order scratch buffer, rotates them there with the packed routine
+ * and copies them back.
  */
-#define QR_SOA_BLOCK	256
-#define QR_SOA_ALIGN	64
-#define QR_SOA_PAD	8
+#define QR_BLOCK	256
 
 /*
- * What an instruction-set kernel provides.  The packed routines rotate the
- * first vectors of a run of native-order floats at stride 12 (doubles at
- * stride 24), in whole blocks of their natural width, and return how many
- * they did; the caller finishes the rest with the scalar reference.  data
- * need not be aligned.  soa rotates n vectors held as x[i], y[i], z[i];
- * the arrays are QR_SOA_ALIGN-aligned and n is a multiple of QR_SOA_PAD.
+ * How far ahead of its loads, in bytes, a packed loop prefetches.  In
+ * memory-sized runs the hardware prefetcher alone leaves the loop waiting;
+ * 2 KiB ahead it keeps up with the memory system (measured on the Xeon the
+ * kernels were tuned on).
+ */
+#define QR_PREFETCH	2048
+
+/*
+ * What an instruction-set kernel provides: routines that rotate the first
+ * vectors of a run of host-order floats at stride 12 (doubles at stride
+ * 24), in whole blocks of their natural width, and return how many they
+ * did; the caller finishes the rest with the scalar reference.  data need
+ * not be aligned.
  */
 struct qr_kernel_ops {
 	size_t	(*packed_f32)(const struct qr_affine *a, void *data,
 		    size_t count);
 	size_t	(*packed_f64)(const struct qr_affine *a, void *data,
 		    size_t count);
-	void	(*soa)(const struct qr_affine *a, double *x, double *y,
-		    double *z, size_t n);
 };
 
 #ifndef QR_SCALAR_ONLY
@@ -77,12 +79,13 @@ void	qr_permute_scalar(const struct qr_rotation *rot,
 	    size_t count, size_t stride);
 
 /*
- * Converts n vectors at p (stride bytes apart) to doubles in x, y, z, and
- * back.  qr_scatter rounds to float, as a cast does, for float types.
+ * Copies n vectors of the given type at p, stride bytes apart, into buf,
+ * packed (3 components a vector) and in host byte order; qr_unpack copies
+ * them back.  Only the components are read and written at p.
  */
-void	qr_gather(enum qr_scalar scalar, const unsigned char *p, size_t n,
-	    size_t stride, double *x, double *y, double *z);
-void	qr_scatter(enum qr_scalar scalar, unsigned char *p, size_t n,
-	    size_t stride, const double *x, const double *y, const double *z);
+void	qr_pack(enum qr_scalar scalar, const unsigned char *p, size_t n,
+	    size_t stride, unsigned char *buf);
+void	qr_unpack(enum qr_scalar scalar, unsigned char *p, size_t n,
+	    size_t stride, const unsigned char *buf);
 
 #endif /* !QR_KERNEL_IMPL_H */

@@ -9,14 +9,14 @@
 
 #include "kernel_impl.h"
 
-static uint32_t
+static inline uint32_t
 swap32(uint32_t u)
 {
 	return (u >> 24) | ((u >> 8) & 0xff00) | ((u << 8) & 0xff0000) |
 	    (u << 24);
 }
 
-static uint64_t
+static inline uint64_t
 swap64(uint64_t u)
 {
 	return ((uint64_t)swap32((uint32_t)u) << 32) |
@@ -53,7 +53,11 @@ load(enum qr_scalar scalar, const unsigned char *p)
 	return 0;
 }
 
-/* Writes d as one component of the given type, rounding it for floats. */
+/*
+ * Writes d as one component of the given type.  A float is rounded and
+ * then has +0.0f added: a tiny negative double rounds to -0.0f, and this
+ * turns it into +0 as every other zero result is.
+ */
 static inline void
 store(enum qr_scalar scalar, unsigned char *p, double d)
 {
@@ -63,11 +67,11 @@ store(enum qr_scalar scalar, unsigned char *p, double d)
 
 	switch (scalar) {
 	case QR_F32:
-		f = (float)d;
+		f = (float)d + 0.0f;
 		memcpy(p, &f, sizeof(f));
 		break;
 	case QR_F32_SWAPPED:
-		f = (float)d;
+		f = (float)d + 0.0f;
 		memcpy(&u, &f, sizeof(u));
 		u = swap32(u);
 		memcpy(p, &u, sizeof(u));
@@ -194,72 +198,103 @@ qr_permute_scalar(const struct qr_rotation *rot, enum qr_vector_kind kind,
 	}
 }
 
-static inline void
-gather_loop(enum qr_scalar scalar, const unsigned char *p, size_t n,
-    size_t stride, double *x, double *y, double *z)
+/* One component's bits, byte-swapped if swapped is nonzero. */
+static inline uint32_t
+get32(int swapped, const unsigned char *p)
 {
-	size_t i, w = width(scalar);
+	uint32_t u;
 
-	for (i = 0; i < n; i++) {
-		const unsigned char *v = p + i * stride;
+	memcpy(&u, p, sizeof(u));
+	return swapped ? swap32(u) : u;
+}
 
-		x[i] = load(scalar, v);
-		y[i] = load(scalar, v + w);
-		z[i] = load(scalar, v + 2 * w);
+static inline void
+put32(int swapped, unsigned char *p, uint32_t u)
+{
+	if (swapped)
+		u = swap32(u);
+	memcpy(p, &u, sizeof(u));
+}
+
+static inline uint64_t
+get64(int swapped, const unsigned char *p)
+{
+	uint64_t u;
+
+	memcpy(&u, p, sizeof(u));
+	return swapped ? swap64(u) : u;
+}
+
+static inline void
+put64(int swapped, unsigned char *p, uint64_t u)
+{
+	if (swapped)
+		u = swap64(u);
+	memcpy(p, &u, sizeof(u));
+}
+
+/*
+ * The strided path's copies.  Host-order components move as one block of
+ * bytes; swapped ones one at a time through a byte swap.
+ */
+void
+qr_pack(enum qr_scalar scalar, const unsigned char *p, size_t n,
+    size_t stride, unsigned char *buf)
+{
+	size_t i;
+	int k;
+
+	switch (scalar) {
+	case QR_F32:
+		for (i = 0; i < n; i++)
+			memcpy(buf + 12 * i, p + i * stride, 12);
+		break;
+	case QR_F64:
+		for (i = 0; i < n; i++)
+			memcpy(buf + 24 * i, p + i * stride, 24);
+		break;
+	case QR_F32_SWAPPED:
+		for (i = 0; i < n; i++)
+			for (k = 0; k < 3; k++)
+				put32(0, buf + 12 * i + 4 * k,
+				    get32(1, p + i * stride + 4 * k));
+		break;
+	case QR_F64_SWAPPED:
+		for (i = 0; i < n; i++)
+			for (k = 0; k < 3; k++)
+				put64(0, buf + 24 * i + 8 * k,
+				    get64(1, p + i * stride + 8 * k));
+		break;
 	}
 }
 
 void
-qr_gather(enum qr_scalar scalar, const unsigned char *p, size_t n,
-    size_t stride, double *x, double *y, double *z)
+qr_unpack(enum qr_scalar scalar, unsigned char *p, size_t n, size_t stride,
+    const unsigned char *buf)
 {
+	size_t i;
+	int k;
+
 	switch (scalar) {
 	case QR_F32:
-		gather_loop(QR_F32, p, n, stride, x, y, z);
-		break;
-	case QR_F32_SWAPPED:
-		gather_loop(QR_F32_SWAPPED, p, n, stride, x, y, z);
+		for (i = 0; i < n; i++)
+			memcpy(p + i * stride, buf + 12 * i, 12);
 		break;
 	case QR_F64:
-		gather_loop(QR_F64, p, n, stride, x, y, z);
-		break;
-	case QR_F64_SWAPPED:
-		gather_loop(QR_F64_SWAPPED, p, n, stride, x, y, z);
-		break;
-	}
-}
-
-static inline void
-scatter_loop(enum qr_scalar scalar, unsigned char *p, size_t n,
-    size_t stride, const double *x, const double *y, const double *z)
-{
-	size_t i, w = width(scalar);
-
-	for (i = 0; i < n; i++) {
-		unsigned char *v = p + i * stride;
-
-		store(scalar, v, x[i]);
-		store(scalar, v + w, y[i]);
-		store(scalar, v + 2 * w, z[i]);
-	}
-}
-
-void
-qr_scatter(enum qr_scalar scalar, unsigned char *p, size_t n, size_t stride,
-    const double *x, const double *y, const double *z)
-{
-	switch (scalar) {
-	case QR_F32:
-		scatter_loop(QR_F32, p, n, stride, x, y, z);
+		for (i = 0; i < n; i++)
+			memcpy(p + i * stride, buf + 24 * i, 24);
 		break;
 	case QR_F32_SWAPPED:
-		scatter_loop(QR_F32_SWAPPED, p, n, stride, x, y, z);
-		break;
-	case QR_F64:
-		scatter_loop(QR_F64, p, n, stride, x, y, z);
+		for (i = 0; i < n; i++)
+			for (k = 0; k < 3; k++)
+				put32(1, p + i * stride + 4 * k,
+				    get32(0, buf + 12 * i + 4 * k));
 		break;
 	case QR_F64_SWAPPED:
-		scatter_loop(QR_F64_SWAPPED, p, n, stride, x, y, z);
+		for (i = 0; i < n; i++)
+			for (k = 0; k < 3; k++)
+				put64(1, p + i * stride + 8 * k,
+				    get64(0, buf + 24 * i + 8 * k));
 		break;
 	}
 }

@@ -6,6 +6,7 @@
  * same shuffles.
  */
 #include <emmintrin.h>
+#include <xmmintrin.h>
 #include <string.h>
 
 #include "kernel_impl.h"
@@ -26,25 +27,30 @@ coef_init(struct coef *c, const struct qr_affine *a)
 		c->t[i] = _mm_set1_pd(a->t[i]);
 }
 
-/* ((m[0] x + m[1] y) + m[2] z) + t, in that order. */
+/* ((m[0] x + m[1] y) + m[2] z) + t, in that order; see add_t below. */
 static inline __m128d
-row(const __m128d *m, __m128d t, __m128d x, __m128d y, __m128d z)
+row(const __m128d *m, __m128d t, __m128d x, __m128d y, __m128d z, int add_t)
 {
 	__m128d s;
 
 	s = _mm_add_pd(_mm_mul_pd(m[0], x), _mm_mul_pd(m[1], y));
 	s = _mm_add_pd(s, _mm_mul_pd(m[2], z));
-	return _mm_add_pd(s, t);
+	return add_t ? _mm_add_pd(s, t) : s;
 }
 
+/*
+ * Applies the map to the vectors held as x, y and z.  add_t zero leaves
+ * out the final + t, which only float results with t = 0 may do: their
+ * + 0.0f after rounding turns -0 into +0 just as + t would have.
+ */
 static inline void
-apply2(const struct coef *c, __m128d *x, __m128d *y, __m128d *z)
+apply2(const struct coef *c, __m128d *x, __m128d *y, __m128d *z, int add_t)
 {
 	__m128d x0 = *x, y0 = *y, z0 = *z;
 
-	*x = row(&c->m[0], c->t[0], x0, y0, z0);
-	*y = row(&c->m[3], c->t[1], x0, y0, z0);
-	*z = row(&c->m[6], c->t[2], x0, y0, z0);
+	*x = row(&c->m[0], c->t[0], x0, y0, z0, add_t);
+	*y = row(&c->m[3], c->t[1], x0, y0, z0, add_t);
+	*z = row(&c->m[6], c->t[2], x0, y0, z0, add_t);
 }
 
 /*
@@ -105,16 +111,18 @@ widen(__m128 f, __m128d *lo, __m128d *hi)
 	*hi = _mm_cvtps_pd(_mm_movehl_ps(f, f));
 }
 
+/* Rounding to float adds +0.0f, so that -0 becomes +0. */
 static inline __m128
 narrow(__m128d lo, __m128d hi)
 {
-	return _mm_movelh_ps(_mm_cvtpd_ps(lo), _mm_cvtpd_ps(hi));
+	return _mm_add_ps(_mm_movelh_ps(_mm_cvtpd_ps(lo), _mm_cvtpd_ps(hi)),
+	    _mm_setzero_ps());
 }
 
-static size_t
-packed_f32(const struct qr_affine *a, void *data, size_t count)
+static inline size_t
+packed_f32_loop(const struct qr_affine *a, unsigned char *p, size_t count,
+    int add_t)
 {
-	unsigned char *p = data;
 	struct coef c;
 	size_t i, n = count & ~(size_t)3;
 
@@ -122,13 +130,15 @@ packed_f32(const struct qr_affine *a, void *data, size_t count)
 	for (i = 0; i < n; i += 4, p += 48) {
 		__m128d d[6], x0, y0, z0, x1, y1, z1;
 
+		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
+
 		widen(load4f(p), &d[0], &d[1]);
 		widen(load4f(p + 16), &d[2], &d[3]);
 		widen(load4f(p + 32), &d[4], &d[5]);
 		split2(d[0], d[1], d[2], &x0, &y0, &z0);
 		split2(d[3], d[4], d[5], &x1, &y1, &z1);
-		apply2(&c, &x0, &y0, &z0);
-		apply2(&c, &x1, &y1, &z1);
+		apply2(&c, &x0, &y0, &z0, add_t);
+		apply2(&c, &x1, &y1, &z1, add_t);
 		join2(x0, y0, z0, &d[0], &d[1], &d[2]);
 		join2(x1, y1, z1, &d[3], &d[4], &d[5]);
 		store4f(p, narrow(d[0], d[1]));
@@ -136,6 +146,14 @@ packed_f32(const struct qr_affine *a, void *data, size_t count)
 		store4f(p + 32, narrow(d[4], d[5]));
 	}
 	return n;
+}
+
+static size_t
+packed_f32(const struct qr_affine *a, void *data, size_t count)
+{
+	if (a->t[0] == 0 && a->t[1] == 0 && a->t[2] == 0)
+		return packed_f32_loop(a, data, count, 0);
+	return packed_f32_loop(a, data, count, 1);
 }
 
 static size_t
@@ -149,8 +167,10 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 	for (i = 0; i < n; i += 2, p += 48) {
 		__m128d x, y, z, d0, d1, d2;
 
+		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
+
 		split2(load2d(p), load2d(p + 16), load2d(p + 32), &x, &y, &z);
-		apply2(&c, &x, &y, &z);
+		apply2(&c, &x, &y, &z, 1);
 		join2(x, y, z, &d0, &d1, &d2);
 		store2d(p, d0);
 		store2d(p + 16, d1);
@@ -159,27 +179,7 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 	return n;
 }
 
-static void
-soa(const struct qr_affine *a, double *x, double *y, double *z, size_t n)
-{
-	struct coef c;
-	size_t i;
-
-	coef_init(&c, a);
-	for (i = 0; i < n; i += 2) {
-		__m128d vx = _mm_load_pd(x + i);
-		__m128d vy = _mm_load_pd(y + i);
-		__m128d vz = _mm_load_pd(z + i);
-
-		apply2(&c, &vx, &vy, &vz);
-		_mm_store_pd(x + i, vx);
-		_mm_store_pd(y + i, vy);
-		_mm_store_pd(z + i, vz);
-	}
-}
-
 const struct qr_kernel_ops qr_kernel_sse2 = {
 	packed_f32,
-	packed_f64,
-	soa
+	packed_f64
 };

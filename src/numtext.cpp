@@ -40,23 +40,6 @@ significant_digits(const char *s, size_t len)
 	return digits;
 }
 
-bool
-starts_with_word(const char *s, const char *end, const char *word)
-{
-	size_t n = std::strlen(word);
-
-	if ((size_t)(end - s) < n)
-		return false;
-	for (size_t i = 0; i < n; i++) {
-		char c = s[i];
-		if (c >= 'A' && c <= 'Z')
-			c = (char)(c - 'A' + 'a');
-		if (c != word[i])
-			return false;
-	}
-	return true;
-}
-
 template <typename T>
 size_t
 format(T v, int digits, char *buf)
@@ -76,10 +59,35 @@ format(T v, int digits, char *buf)
 	return (size_t)(r.ptr - buf);
 }
 
+
+// The nearest double to the decimal p[0, n), also for results that
+// from_chars reports out of range (overflow to inf, underflow to a tiny
+// or zero value, which strtod rounds correctly).
+double
+parse_double(const char *p, const char *end)
+{
+	double v = 0;
+	std::from_chars_result r = std::from_chars(p, end, v,
+	    std::chars_format::general);
+
+	if (r.ec == std::errc::result_out_of_range) {
+		char text[512];
+		size_t n = (size_t)(end - p);
+
+		if (n >= sizeof(text))
+			n = sizeof(text) - 1;
+		std::memcpy(text, p, n);
+		text[n] = '\0';
+		v = std::strtod(text, nullptr);
+	}
+	return v;
+}
+
 } // namespace
 
 extern "C" int
-qr_num_scan(const char *s, const char *end, struct qr_num *out)
+qr_num_scan(const char *s, const char *end, int want_double,
+    struct qr_num *out)
 {
 	const char *p = s;
 	bool negative = false;
@@ -88,52 +96,42 @@ qr_num_scan(const char *s, const char *end, struct qr_num *out)
 		negative = *p == '-';
 		p++;
 	}
-	if (starts_with_word(p, end, "inf") || starts_with_word(p, end, "nan")) {
-		size_t n = 3;
-
-		if (starts_with_word(p, end, "infinity"))
-			n = 8;
-		out->value = 0;
-		out->value_f32 = 0;
-		out->length = (size_t)(p - s) + n;
-		out->digits = 0;
-		out->finite = 0;
-		return 1;
-	}
-	// from_chars takes no '+' and no hex here (chars_format::general).
-	double v = 0;
-	std::from_chars_result r = std::from_chars(p, end, v,
+	// The float parse also finds the number's extent; from_chars takes
+	// no '+' and no hex here (chars_format::general).
+	float f = 0;
+	std::from_chars_result r = std::from_chars(p, end, f,
 	    std::chars_format::general);
 	if (r.ptr == p)
 		return 0;
+	if (r.ec == std::errc() && !std::isfinite(f)) {
+		// from_chars reads "inf", "infinity" and "nan" too.
+		out->value = f;
+		out->value_f32 = f;
+		out->length = (size_t)(r.ptr - s);
+		out->digits = 0;
+		out->finite = 0;
+		out->has_double = 1;
+		return 1;
+	}
 	out->length = (size_t)(r.ptr - s);
 	out->digits = significant_digits(p, (size_t)(r.ptr - p));
-	out->finite = r.ec == std::errc() && std::isfinite(v);
-	// Out of range is overflow, or underflow to a tiny or zero value,
-	// which strtod rounds correctly (from_chars leaves v unset).
-	if (r.ec == std::errc::result_out_of_range) {
-		char text[512];
-		size_t n = (size_t)(r.ptr - p);
+	// Read the float directly: float(double(decimal)) can round twice
+	// and miss the nearest float.  The double is read when asked for, for
+	// long tokens, and when the value is beyond float's range.
+	if (want_double || out->digits > 9 || r.ec != std::errc()) {
+		double v = parse_double(p, r.ptr);
 
-		if (n >= sizeof(text))
-			n = sizeof(text) - 1;
-		std::memcpy(text, p, n);
-		text[n] = '\0';
-		v = std::strtod(text, nullptr);
+		out->value = negative ? -v : v;
 		out->finite = std::isfinite(v);
-	}
-	out->value = negative ? -v : v;
-	out->value_f32 = 0;
-	if (out->finite && out->digits <= 9) {
-		// Read the float directly: float(double(decimal)) can round
-		// twice and miss the nearest float.
-		float f = 0;
-		std::from_chars_result rf = std::from_chars(p, r.ptr, f,
-		    std::chars_format::general);
-		if (rf.ec == std::errc::result_out_of_range)
+		out->has_double = 1;
+		if (r.ec != std::errc())
 			f = (float)v;
-		out->value_f32 = negative ? -f : f;
+	} else {
+		out->value = negative ? -(double)f : (double)f;
+		out->finite = 1;
+		out->has_double = 0;
 	}
+	out->value_f32 = negative ? -f : f;
 	return 1;
 }
 

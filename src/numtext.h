@@ -20,10 +20,11 @@ extern "C" {
 /* What qr_num_scan found at the start of a token. */
 struct qr_num {
 	double	value;		/* nearest double to the decimal */
-	float	value_f32;	/* nearest float, when digits <= 9 */
+	float	value_f32;	/* nearest float */
 	size_t	length;		/* bytes of the number, sign included */
 	int	digits;		/* significant digits written */
 	int	finite;		/* 0 for inf, nan and overflow */
+	int	has_double;	/* value is the nearest double, not a float */
 };
 
 /*
@@ -31,8 +32,14 @@ struct qr_num {
  * digits, fraction, exponent; also "inf" and "nan" in any case, reported
  * as not finite) and stops before end.  Returns 0 if no number starts at
  * s, else 1 with *out filled.  The caller checks what follows the number.
+ * The nearest float is always found; the nearest double only when
+ * want_double is set, the token has more than 9 significant digits or the
+ * float is out of range (has_double says which): otherwise value is the
+ * float, widened, which is half the work for the common case.  A zero
+ * token is one with no significant digit.
  */
-int	qr_num_scan(const char *s, const char *end, struct qr_num *out);
+int	qr_num_scan(const char *s, const char *end, int want_double,
+	    struct qr_num *out);
 
 /*
  * Write v to buf (at least QR_NUM_MAX bytes) and return the length,

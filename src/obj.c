@@ -8,6 +8,7 @@
  * The input is read in blocks, so memory stays flat however long the file:
  * only a line that does not fit in a block makes the buffer grow.
  */
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -16,7 +17,7 @@
 #include "numtext.h"
 #include "textrot.h"
 
-#define BLOCK		(1u << 20)
+#define BLOCK		(4u << 20)
 
 /* The longest v or vn statement quatrot holds in memory. */
 #define STATEMENT_MAX	(64u << 20)
@@ -84,22 +85,34 @@ classify(const char *line, const char *end)
 
 /*
  * Finds the end of the statement at p: past its newline, and past the
- * newlines of backslash continuations.  Returns NULL if the buffer ends
- * first (and the input does not).
+ * newlines of backslash continuations, which *lines counts.  Returns NULL
+ * if the buffer ends first (and the input does not).
  */
 static const char *
-statement_end(const char *p, const char *end, int at_eof)
+statement_end_counting(const char *p, const char *end, int at_eof,
+    uint64_t *lines)
 {
+	*lines = 0;
 	for (;;) {
 		const char *nl = memchr(p, '\n', (size_t)(end - p));
 
 		if (nl == NULL)
 			return at_eof ? end : NULL;
+		(*lines)++;
 		if (!((nl > p && nl[-1] == '\\') ||
 		    (nl - 1 > p && nl[-1] == '\r' && nl[-2] == '\\')))
 			return nl + 1;
 		p = nl + 1;
 	}
+}
+
+/* The same, for callers that need no count. */
+static const char *
+statement_end(const char *p, const char *end, int at_eof)
+{
+	uint64_t lines;
+
+	return statement_end_counting(p, end, at_eof, &lines);
 }
 
 /*
@@ -108,7 +121,7 @@ statement_end(const char *p, const char *end, int at_eof)
  */
 static qr_status
 vector_statement(const char *line, const char *end, enum statement kind,
-    uint64_t line_no, struct qr_writer *out, struct qr_job *job)
+    uint64_t line_no, struct qr_buf *out, struct qr_job *job)
 {
 	static const char *const names[] = { "", "v", "vn" };
 	struct qr_text_vec vec;
@@ -131,7 +144,7 @@ vector_statement(const char *line, const char *end, enum statement kind,
 			return qr_diag_set(&job->diag, QR_ERR_PARSE,
 			    line_no + lines, "a coordinate of %zu characters "
 			    "is too long", (size_t)(stop - p));
-		if (!qr_num_scan(p, stop, &vec.num[i]) ||
+		if (!qr_num_scan(p, stop, job->rot == NULL, &vec.num[i]) ||
 		    vec.num[i].length != (size_t)(stop - p))
 			return qr_diag_set(&job->diag, QR_ERR_PARSE,
 			    line_no + lines, "'%.*s' is not a number",
@@ -144,6 +157,13 @@ vector_statement(const char *line, const char *end, enum statement kind,
 		vec.len[i] = (size_t)(stop - p);
 		p = stop;
 	}
+	/* A vertex with a long token is rotated in double: read all three so. */
+	if (vec.num[0].digits > 9 || vec.num[1].digits > 9 ||
+	    vec.num[2].digits > 9)
+		for (i = 0; i < 3; i++)
+			if (!vec.num[i].has_double)
+				qr_num_scan(vec.tok[i], vec.tok[i] + vec.len[i], 1,
+				    &vec.num[i]);
 	if (job->rot == NULL) {
 		if (kind == VERTEX) {
 			double pos[3] = { vec.num[0].value, vec.num[1].value,
@@ -160,13 +180,26 @@ vector_statement(const char *line, const char *end, enum statement kind,
 		job->points++;
 	else
 		job->directions++;
-	p = line;
-	for (i = 0; i < 3; i++) {
-		qr_writer_put(out, p, (size_t)(vec.tok[i] - p));
-		qr_writer_put(out, rotated.ptr[i], rotated.len[i]);
-		p = vec.tok[i] + vec.len[i];
+	/* The statement as written, with the three numbers replaced. */
+	{
+		size_t most = (size_t)(end - line) + 3 * sizeof(rotated.buf[0]);
+		char *w = qr_buf_reserve(out, most), *start = w;
+
+		if (w == NULL)
+			return qr_diag_set(&job->diag, QR_ERR_NOMEM, line_no,
+			    "out of memory");
+		p = line;
+		for (i = 0; i < 3; i++) {
+			memcpy(w, p, (size_t)(vec.tok[i] - p));
+			w += vec.tok[i] - p;
+			memcpy(w, rotated.ptr[i], rotated.len[i]);
+			w += rotated.len[i];
+			p = vec.tok[i] + vec.len[i];
+		}
+		memcpy(w, p, (size_t)(end - p));
+		w += end - p;
+		out->len += (size_t)(w - start);
 	}
-	qr_writer_put(out, p, (size_t)(end - p));
 	return QR_OK;
 }
 
@@ -183,6 +216,145 @@ count_lines(const char *p, const char *end)
 	return n;
 }
 
+/*
+ * A run of whole statements, processed by one thread into its own output
+ * buffer.  Line numbers in its diagnostic count from the run's start.
+ */
+struct run {
+	const char	*p, *end;
+	struct qr_job	 job;		/* a copy: its counters and bounds */
+	struct qr_buf	 out;
+	uint64_t	 lines;		/* newlines in the run */
+	qr_status	 status;
+};
+
+/* Processes the complete statements of r (the last one ends at r->end). */
+static void *
+process_run(void *arg)
+{
+	struct run *r = arg;
+	const char *p = r->p;
+
+	r->status = QR_OK;
+	r->lines = 0;
+	while (p < r->end) {
+		enum statement kind = classify(p, r->end);
+		uint64_t lines;
+		const char *next = statement_end_counting(p, r->end, 1, &lines);
+
+		if (kind == OTHER) {
+			/* Copy runs of other statements in one piece. */
+			const char *q = next;
+
+			r->lines += lines;
+			while (q < r->end && classify(q, r->end) == OTHER) {
+				q = statement_end_counting(q, r->end, 1,
+				    &lines);
+				r->lines += lines;
+			}
+			if (r->job.rot != NULL)
+				qr_buf_put(&r->out, p, (size_t)(q - p));
+			p = q;
+			continue;
+		}
+		r->status = vector_statement(p, next, kind, r->lines + 1,
+		    &r->out, &r->job);
+		if (r->status != QR_OK)
+			return NULL;
+		r->lines += lines;
+		p = next;
+	}
+	if (r->out.failed)
+		r->status = qr_diag_set(&r->job.diag, QR_ERR_NOMEM, 0,
+		    "out of memory");
+	return NULL;
+}
+
+/*
+ * The end of the last complete statement in [p, end), or NULL if none
+ * ends there: a newline not continued by a backslash.
+ */
+static const char *
+last_statement_end(const char *p, const char *end)
+{
+	const char *q = end;
+
+	while (q > p) {
+		const char *nl = memrchr(p, '\n', (size_t)(q - p));
+
+		if (nl == NULL)
+			return NULL;
+		if (!((nl > p && nl[-1] == '\\') ||
+		    (nl - 1 > p && nl[-1] == '\r' && nl[-2] == '\\')))
+			return nl + 1;
+		q = nl;
+	}
+	return NULL;
+}
+
+/* Below this a block is not worth a second thread. */
+#define SPLIT_MIN	(256u << 10)
+
+/*
+ * Processes the whole statements [p, end) starting at line line_no,
+ * split in two halves on two threads when large enough, and writes the
+ * output in order.
+ */
+static qr_status
+process_block(const char *p, const char *end, uint64_t *line_no,
+    struct qr_writer *out, struct qr_job *job)
+{
+	struct run runs[2];
+	pthread_t thread;
+	const char *mid = NULL;
+	int n = 1, i, threaded = 0;
+	qr_status st = QR_OK;
+
+	if ((size_t)(end - p) >= SPLIT_MIN)
+		mid = last_statement_end(p, p + (end - p) / 2);
+	if (mid != NULL && mid > p && mid < end)
+		n = 2;
+	for (i = 0; i < n; i++) {
+		memset(&runs[i], 0, sizeof(runs[i]));
+		runs[i].p = i == 0 ? p : mid;
+		runs[i].end = n == 2 && i == 0 ? mid : end;
+		runs[i].job = *job;
+		runs[i].job.points = runs[i].job.directions = 0;
+		runs[i].job.exact = 0;
+		qr_bounds_init(&runs[i].job.bounds);
+	}
+	if (n == 2)
+		threaded = pthread_create(&thread, NULL, process_run,
+		    &runs[1]) == 0;
+	process_run(&runs[0]);
+	if (n == 2) {
+		if (threaded)
+			pthread_join(thread, NULL);
+		else
+			process_run(&runs[1]);
+	}
+	for (i = 0; i < n; i++) {
+		if (runs[i].status != QR_OK && st == QR_OK) {
+			job->diag = runs[i].job.diag;
+			if (job->diag.line > 0)
+				job->diag.line += *line_no - 1;
+			st = runs[i].status;
+		}
+		if (st == QR_OK) {
+			if (job->rot != NULL)
+				qr_writer_put(out, runs[i].out.data,
+				    runs[i].out.len);
+			job->points += runs[i].job.points;
+			job->directions += runs[i].job.directions;
+			job->exact += runs[i].job.exact;
+			qr_bounds_merge(&job->bounds, &runs[i].job.bounds);
+			*line_no += runs[i].lines;
+		}
+		qr_buf_free(&runs[i].out);
+	}
+	return st;
+}
+
 qr_status
 qr_obj_process(struct qr_reader *in, struct qr_writer *out,
     struct qr_job *job)
@@ -193,74 +365,45 @@ qr_obj_process(struct qr_reader *in, struct qr_writer *out,
 
 	for (;;) {
 		size_t have = qr_reader_fill(in, BLOCK, &st);
-		const char *p = in->buf + in->start, *end = p + have;
+		const char *p = in->buf + in->start, *end = p + have, *stop;
 
 		if (st != QR_OK)
 			return qr_diag_set(&job->diag, st, 0, "read failed");
 		if (have == 0)
 			return QR_OK;
-		while (p < end) {
-			const char *next;
-			enum statement kind;
-
-			if (copying) {
-				/* The rest of a long OTHER statement. */
-				next = statement_end(p, end, in->eof);
-				if (next == NULL)
-					next = end;
-				else
-					copying = 0;
-				if (job->rot != NULL)
-					qr_writer_put(out, p,
-					    (size_t)(next - p));
-				line_no += count_lines(p, next);
-				p = next;
+		if (copying) {
+			/* The rest of a long statement that is not v or vn. */
+			stop = statement_end(p, end, in->eof);
+			if (stop == NULL)
+				stop = end;
+			else
+				copying = 0;
+			if (job->rot != NULL)
+				qr_writer_put(out, p, (size_t)(stop - p));
+			line_no += count_lines(p, stop);
+			in->start += (size_t)(stop - p);
+			continue;
+		}
+		stop = in->eof ? end : last_statement_end(p, end);
+		if (stop == NULL) {
+			/* One statement fills the buffer. */
+			if (classify(p, end) == OTHER && have >= 3) {
+				copying = 1;
 				continue;
 			}
-			/* Make sure the keyword is in view before judging. */
-			if (end - p < 3 && !in->eof)
-				break;
-			kind = classify(p, end);
-			next = statement_end(p, end, in->eof);
-			if (next == NULL) {
-				if (kind == OTHER) {
-					copying = 1;
-					continue;
-				}
-				/* A vector statement longer than the buffer. */
-				if (p == in->buf + in->start &&
-				    have >= STATEMENT_MAX)
-					return qr_diag_set(&job->diag,
-					    QR_ERR_PARSE, line_no, "statement "
-					    "longer than %u bytes",
-					    STATEMENT_MAX);
-				if (p == in->buf + in->start) {
-					in->start = (size_t)(p - in->buf);
-					qr_reader_fill(in, have * 2, &st);
-					if (st != QR_OK)
-						return qr_diag_set(&job->diag,
-						    st, 0, "read failed");
-					p = in->buf + in->start;
-					end = in->buf + in->end;
-					have = (size_t)(end - p);
-					continue;
-				}
-				break;
-			}
-			if (kind == OTHER) {
-				if (job->rot != NULL)
-					qr_writer_put(out, p,
-					    (size_t)(next - p));
-			} else {
-				st = vector_statement(p, next, kind, line_no,
-				    out, job);
-				if (st != QR_OK)
-					return st;
-			}
-			line_no += count_lines(p, next);
-			p = next;
+			if (have >= STATEMENT_MAX)
+				return qr_diag_set(&job->diag, QR_ERR_PARSE,
+				    line_no, "statement longer than %u bytes",
+				    STATEMENT_MAX);
+			qr_reader_fill(in, have * 2, &st);
+			if (st != QR_OK)
+				return qr_diag_set(&job->diag, st, 0,
+				    "read failed");
+			continue;
 		}
-		in->start = (size_t)(p - in->buf);
+		if ((st = process_block(p, stop, &line_no, out, job)) != QR_OK)
+			return st;
+		in->start += (size_t)(stop - p);
 		if (in->eof && in->start == in->end)
 			return QR_OK;
 	}

@@ -688,7 +688,31 @@ rotate_record(const struct qr_rotation *rot, const struct vertex_plan *plan,
 	return 1;
 }
 
-/* Checks a block of binary records for non-finite coordinates. */
+/* Whether the float or double stored at p is NaN or infinite. */
+static int
+stored_non_finite(const unsigned char *p, enum ply_type t, int swap)
+{
+	if (t == T_FLOAT32) {
+		uint32_t u;
+
+		memcpy(&u, p, 4);
+		if (swap)
+			u = __builtin_bswap32(u);
+		return (u & 0x7f800000u) == 0x7f800000u;
+	} else {
+		uint64_t u;
+
+		memcpy(&u, p, 8);
+		if (swap)
+			u = __builtin_bswap64(u);
+		return (u & 0x7ff0000000000000u) == 0x7ff0000000000000u;
+	}
+}
+
+/*
+ * Checks a block of binary records for non-finite coordinates, on the
+ * exponent bits, which is fast enough not to show beside the rotation.
+ */
 static qr_status
 check_finite(const struct vertex_plan *plan, const unsigned char *p,
     size_t n, size_t size, size_t off[2][3], int swap,
@@ -700,19 +724,18 @@ check_finite(const struct vertex_plan *plan, const unsigned char *p,
 	for (g = 0; g < plan->groups; g++) {
 		if (plan->integer[g])
 			continue;
-		for (i = 0; i < n; i++)
-			for (j = 0; j < 3; j++) {
-				enum ply_type t =
-				    plan->e->props[plan->idx[g][j]].type;
+		for (j = 0; j < 3; j++) {
+			enum ply_type t = plan->e->props[plan->idx[g][j]].type;
 
-				if (!isfinite(load(p + i * size + off[g][j], t,
-				    swap)))
+			for (i = 0; i < n; i++)
+				if (stored_non_finite(p + i * size + off[g][j],
+				    t, swap))
 					return qr_diag_offset(&job->diag,
 					    QR_ERR_PARSE, offset + i * size +
 					    off[g][j], "vertex %s is not "
 					    "finite", plan->e->props[
 					    plan->idx[g][j]].name);
-			}
+		}
 	}
 	return QR_OK;
 }
@@ -953,7 +976,8 @@ static int
 ascii_value(const struct ascii_token *t, enum ply_type type,
     struct qr_num *num)
 {
-	if (t->len > QR_TOKEN_MAX || !qr_num_scan(t->p, t->p + t->len, num) ||
+	if (t->len > QR_TOKEN_MAX ||
+	    !qr_num_scan(t->p, t->p + t->len, type != T_FLOAT32, num) ||
 	    num->length != t->len)
 		return 0;
 	if (is_integer(type)) {

@@ -5,10 +5,10 @@
 
 /* The token, negated as text: a sign dropped or added, zero unchanged. */
 static void
-negate_token(const char *tok, size_t len, double value, char *buf,
+negate_token(const char *tok, size_t len, int is_zero, char *buf,
     const char **ptr, size_t *outlen)
 {
-	if (value == 0) {
+	if (is_zero) {
 		*ptr = tok;
 		*outlen = len;
 	} else if (tok[0] == '-') {
@@ -45,7 +45,7 @@ qr_text_rotate(const struct qr_rotation *rot, enum qr_vector_kind kind,
 				out->len[i] = in->len[from];
 			} else {
 				negate_token(in->tok[from], in->len[from],
-				    in->num[from].value, out->buf[i],
+				    in->num[from].digits == 0, out->buf[i],
 				    &out->ptr[i], &out->len[i]);
 			}
 			exact++;

@@ -28,7 +28,9 @@ enum qr_text_precision {
 struct qr_text_vec {
 	const char	*tok[3];	/* the three tokens, as written */
 	size_t		 len[3];	/* each at most QR_TOKEN_MAX */
-	struct qr_num	 num[3];	/* each finite */
+	struct qr_num	 num[3];	/* each finite; has_double set for
+					   QR_TEXT_F64 and for any token of
+					   more than 9 digits */
 };
 
 struct qr_text_out {

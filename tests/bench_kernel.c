@@ -60,12 +60,12 @@ struct bench_case {
 };
 
 static const struct bench_case cases[] = {
-	{ "f32_32k", QR_F32, 12, 32768, 15, 100 },
-	{ "f64_32k", QR_F64, 24, 32768, 15, 50 },
-	{ "s24_32k", QR_F32, 24, 32768, 15, 50 },
-	{ "f32_10m", QR_F32, 12, 10000000, 7, 1 },
-	{ "f64_10m", QR_F64, 24, 10000000, 5, 1 },
-	{ "s24_10m", QR_F32, 24, 10000000, 5, 1 },
+	{ "f32_32k", QR_F32, 12, 32768, 40, 50 },
+	{ "f64_32k", QR_F64, 24, 32768, 40, 25 },
+	{ "s24_32k", QR_F32, 24, 32768, 40, 25 },
+	{ "f32_10m", QR_F32, 12, 10000000, 10, 1 },
+	{ "f64_10m", QR_F64, 24, 10000000, 8, 1 },
+	{ "s24_10m", QR_F32, 24, 10000000, 8, 1 },
 };
 
 static unsigned char *
@@ -102,7 +102,7 @@ memcpy_rate(const struct bench_case *c, size_t bytes)
 {
 	unsigned char *src = alloc_filled(c, bytes);
 	unsigned char *dst = alloc_filled(c, bytes);
-	double best = INFINITY, t;
+	double best = HUGE_VAL, t;
 	int run, rep;
 
 	memcpy(dst, src, bytes);
@@ -122,24 +122,17 @@ memcpy_rate(const struct bench_case *c, size_t bytes)
 	return (double)bytes * c->reps / best;
 }
 
+/* The time of c->reps rotations of the whole buffer. */
 static double
-rotate_rate(const struct bench_case *c, const struct qr_rotation *rot,
+rotate_time(const struct bench_case *c, const struct qr_rotation *rot,
     unsigned char *buf)
 {
-	double best = INFINITY, t;
-	int run, rep;
+	double t = now();
+	int rep;
 
-	qr_rotate(rot, QR_POINTS, c->scalar, buf, c->count, c->stride);
-	for (run = 0; run < c->runs; run++) {
-		t = now();
-		for (rep = 0; rep < c->reps; rep++)
-			qr_rotate(rot, QR_POINTS, c->scalar, buf, c->count,
-			    c->stride);
-		t = now() - t;
-		if (t < best)
-			best = t;
-	}
-	return (double)c->count * c->reps / best;
+	for (rep = 0; rep < c->reps; rep++)
+		qr_rotate(rot, QR_POINTS, c->scalar, buf, c->count, c->stride);
+	return now() - t;
 }
 
 int
@@ -159,18 +152,35 @@ main(void)
 	for (ci = 0; ci < sizeof(cases) / sizeof(cases[0]); ci++) {
 		const struct bench_case *c = &cases[ci];
 		size_t bytes = c->count * c->stride;
-		double copy = memcpy_rate(c, bytes);
+		double copy = memcpy_rate(c, bytes), best[QR_KERNEL_COUNT], t;
 		unsigned char *buf = alloc_filled(c, bytes);
+		int run;
 
 		snprintf(name, sizeof(name), "memcpy_%s", c->name);
 		report(name, copy, "bytes/s");
+		/*
+		 * The kernels take turns, run after run, so that a slow spell
+		 * of the machine does not fall on one of them alone.
+		 */
+		for (k = QR_KERNEL_AUTO; k < QR_KERNEL_COUNT; k++)
+			best[k] = HUGE_VAL;
+		for (run = 0; run < c->runs; run++) {
+			for (k = QR_KERNEL_SCALAR; k < QR_KERNEL_COUNT; k++) {
+				if (!qr_kernel_available(k) ||
+				    qr_kernel_select(k) != QR_OK)
+					continue;
+				if (run == 0)
+					(void)rotate_time(c, &rot, buf);
+				if ((t = rotate_time(c, &rot, buf)) < best[k])
+					best[k] = t;
+			}
+		}
 		for (k = QR_KERNEL_SCALAR; k < QR_KERNEL_COUNT; k++) {
 			double v;
 
-			if (!qr_kernel_available(k) ||
-			    qr_kernel_select(k) != QR_OK)
+			if (best[k] == HUGE_VAL)
 				continue;
-			v = rotate_rate(c, &rot, buf);
+			v = (double)c->count * c->reps / best[k];
 			snprintf(name, sizeof(name), "kernel_%s_%s",
 			    qr_kernel_name(k), c->name);
 			report(name, v, "vertices/s");

@@ -968,7 +968,10 @@ test_identity(void **state)
 	}
 }
 
-/* A general rotation of any signed zero vector gives +0, never -0. */
+/*
+ * A general rotation never gives -0: not from signed zero input, and not
+ * from subnormal input whose rotated components round to zero.
+ */
 static void
 test_negative_zero(void **state)
 {
@@ -1009,6 +1012,27 @@ test_negative_zero(void **state)
 							    "vector %zu is not "
 							    "+0", qr_kernel_name(
 							    k), scalar_name(s),
+							    c[j].name, i);
+				assert_canary(&r, qr_kernel_name(k));
+				/* The smallest subnormals, either sign. */
+				for (i = 0; i < r.count; i++)
+					for (comp = 0; comp < 3; comp++)
+						run_put(&r, i, comp, ldexp(
+						    (i >> comp) & 1 ? -1.0 : 1.0,
+						    (is_f32(s) ? -149 : -1074) +
+						    (int)((i >> 3) % 3)));
+				qr_rotate(&c[j].rot, c[j].kind, s, r.data,
+				    r.count, r.stride);
+				/* +0 with its sign bit set. */
+				zero[is_swapped(s) ? 0 : width(s) - 1] = 0x80;
+				for (i = 0; i < r.count; i++)
+					for (comp = 0; comp < 3; comp++)
+						if (memcmp(comp_at(&r, i, comp),
+						    zero, width(s)) == 0)
+							fail_msg("%s %s %s: "
+							    "vector %zu has -0",
+							    qr_kernel_name(k),
+							    scalar_name(s),
 							    c[j].name, i);
 				assert_canary(&r, qr_kernel_name(k));
 				run_free(&r);

@@ -1,0 +1,1 @@
+"$QUATROT" -f stl -r z:90 ../../../data/cube.obj

@@ -1,0 +1,1 @@
+"$QUATROT" -p middle -r z:90 ../../../data/cube.obj

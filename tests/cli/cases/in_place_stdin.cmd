@@ -1,0 +1,1 @@
+"$QUATROT" -i -r z:90 < ../../../data/cube.obj

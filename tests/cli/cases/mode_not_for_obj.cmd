@@ -1,0 +1,1 @@
+"$QUATROT" -m root -r z:90 ../../../data/cube.obj

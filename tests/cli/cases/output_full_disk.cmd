@@ -1,0 +1,1 @@
+"$QUATROT" -r z:90 -o /dev/full ../../../data/cube.obj

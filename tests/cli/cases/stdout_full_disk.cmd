@@ -1,0 +1,1 @@
+"$QUATROT" -r z:90 ../../../data/cube.obj > /dev/full

@@ -1,0 +1,547 @@
+/*
+ * Unit tests of the OBJ and PLY stream edits (src/obj.c, src/ply.c), the
+ * token rotation they share (src/textrot.c) and number text
+ * (src/numtext.cpp).  Each test feeds a small input through the format
+ * module from a temporary file and compares the bytes that come out with
+ * an expected text written out by hand: for quarter-turns the expected
+ * tokens are the input's, moved and negated; for other rotations the
+ * values are worked out in the comment.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "format.h"
+#include "numtext.h"
+#include "quatrot/kernel.h"
+#include "textrot.h"
+
+enum fmt { OBJ, PLY };
+
+struct result {
+	qr_status	 status;
+	char		*out;		/* malloc'd output, NUL-terminated */
+	size_t		 len;
+	struct qr_job	 job;
+};
+
+static char *
+temp_file(const void *data, size_t len)
+{
+	char *path = strdup("/tmp/quatrot-test.XXXXXX");
+	int fd = mkstemp(path);
+
+	assert_true(fd >= 0);
+	assert_int_equal(write(fd, data, len), (ssize_t)len);
+	close(fd);
+	return path;
+}
+
+static char *
+slurp(const char *path, size_t *len)
+{
+	FILE *f = fopen(path, "rb");
+	char *buf;
+	long n;
+
+	assert_non_null(f);
+	fseek(f, 0, SEEK_END);
+	n = ftell(f);
+	fseek(f, 0, SEEK_SET);
+	buf = malloc((size_t)n + 1);
+	assert_int_equal(fread(buf, 1, (size_t)n, f), (size_t)n);
+	buf[n] = '\0';
+	fclose(f);
+	*len = (size_t)n;
+	return buf;
+}
+
+/*
+ * Runs the format module on input with the rotation q about pivot (NULL:
+ * origin); digits as --digits.  The output is what the writer committed.
+ */
+static struct result
+run(enum fmt f, const void *input, size_t len, struct qr_quat q,
+    const struct qr_vec3 *pivot, int digits)
+{
+	struct qr_rotation rot;
+	struct qr_reader in;
+	struct qr_writer out;
+	struct result r;
+	char *src = temp_file(input, len), *dst = strdup(src);
+	int err;
+
+	dst[strlen(dst) - 1] = 'Z';
+	memset(&r, 0, sizeof(r));
+	assert_int_equal(qr_rotation_init(q, pivot, &rot), QR_OK);
+	assert_int_equal(qr_reader_open(src, 4096, &in, &err), QR_OK);
+	assert_int_equal(qr_writer_open(dst, &out, &err), QR_OK);
+	r.job.rot = &rot;
+	r.job.digits = digits;
+	r.status = f == OBJ ? qr_obj_process(&in, &out, &r.job) :
+	    qr_ply_process(&in, &out, &r.job);
+	r.job.rot = NULL;
+	qr_reader_close(&in);
+	if (r.status == QR_OK) {
+		assert_int_equal(qr_writer_commit(&out), QR_OK);
+		r.out = slurp(dst, &r.len);
+		unlink(dst);
+	} else {
+		qr_writer_abort(&out);
+		/* Nothing is left behind on failure. */
+		assert_int_equal(access(dst, F_OK), -1);
+	}
+	unlink(src);
+	free(src);
+	free(dst);
+	return r;
+}
+
+static struct qr_quat
+deg(double x, double y, double z, double angle)
+{
+	struct qr_vec3 axis = { x, y, z };
+	struct qr_quat q;
+
+	assert_int_equal(qr_quat_from_axis_angle_units(axis, angle,
+	    QR_DEGREES, &q), QR_OK);
+	return q;
+}
+
+static void
+expect_text(enum fmt f, const char *input, struct qr_quat q,
+    const struct qr_vec3 *pivot, int digits, const char *expected)
+{
+	struct result r = run(f, input, strlen(input), q, pivot, digits);
+
+	if (r.status != QR_OK)
+		fail_msg("status %d: line %llu: %s", r.status,
+		    (unsigned long long)r.job.diag.line, r.job.diag.msg);
+	if (strcmp(r.out, expected) != 0)
+		fail_msg("got:\n%s\nexpected:\n%s", r.out, expected);
+	free(r.out);
+}
+
+static void
+expect_error(enum fmt f, const char *input, size_t len, struct qr_quat q,
+    qr_status status, uint64_t line, const char *phrase)
+{
+	struct result r = run(f, input, len, q, NULL, 0);
+
+	if (r.status != status)
+		fail_msg("status %d, expected %d (%s)", r.status, status,
+		    r.job.diag.msg);
+	if (line != 0 && r.job.diag.line != line)
+		fail_msg("line %llu, expected %llu (%s)",
+		    (unsigned long long)r.job.diag.line,
+		    (unsigned long long)line, r.job.diag.msg);
+	if (strstr(r.job.diag.msg, phrase) == NULL)
+		fail_msg("message '%s' lacks '%s'", r.job.diag.msg, phrase);
+}
+
+/* --- OBJ. --- */
+
+/* z:90 takes (x, y, z) to (-y, x, z); every other byte stays. */
+static void
+test_obj_quarter_turn_moves_tokens(void **state)
+{
+	(void)state;
+	expect_text(OBJ,
+	    "# comment v 1 2 3\r\n"
+	    "mtllib a.mtl\r\n"
+	    "v 1.50 -2.0e1 3 1.0 0.5 0.25 0.125\r\n"
+	    "v\t0\t0.000\t-0\r\n"
+	    "vt 0.5 0.5\r\n"
+	    "vn +1 0 0\r\n"
+	    "f 1/1/1 2/1/1 1/1/1\r\n"
+	    "  v 7 8 9",
+	    deg(0, 0, 1, 90), NULL, 0,
+	    "# comment v 1 2 3\r\n"
+	    "mtllib a.mtl\r\n"
+	    "v 2.0e1 1.50 3 1.0 0.5 0.25 0.125\r\n"
+	    "v\t0.000\t0\t-0\r\n"
+	    "vt 0.5 0.5\r\n"
+	    "vn 0 +1 0\r\n"
+	    "f 1/1/1 2/1/1 1/1/1\r\n"
+	    "  v -8 7 9");
+}
+
+/* A statement continued with a backslash is still one vertex. */
+static void
+test_obj_continuation(void **state)
+{
+	(void)state;
+	expect_text(OBJ, "v 1 \\\n 2 3\nf 1 1 1\n", deg(1, 0, 0, 90), NULL,
+	    0, "v 1 \\\n -3 2\nf 1 1 1\n");
+	/* A continued face line that looks like a vertex is not one. */
+	expect_text(OBJ, "f 1 2 \\\nv 3\n", deg(1, 0, 0, 90), NULL, 0,
+	    "f 1 2 \\\nv 3\n");
+}
+
+/*
+ * 30 degrees about z: (1, 0, 0) goes to (cos 30, sin 30, 0) =
+ * (0.8660254, 0.5, 0) in float's shortest form; a vertex with a token of
+ * more than 9 significant digits is done in double.
+ */
+static void
+test_obj_general_rotation(void **state)
+{
+	(void)state;
+	expect_text(OBJ, "v 1 0 0\nvn 0 2 0\n", deg(0, 0, 1, 30), NULL, 0,
+	    "v 0.8660254 0.5 0\nvn -1 1.7320508 0\n");
+	expect_text(OBJ, "v 1 0 0\n", deg(0, 0, 1, 30), NULL, 3,
+	    "v 0.866 0.5 0\n");
+	{
+		struct result r = run(OBJ, "v 1.00000000000 0 0\n", 20,
+		    deg(0, 0, 1, 30), NULL, 0);
+		double x, y;
+
+		assert_int_equal(r.status, QR_OK);
+		assert_int_equal(sscanf(r.out, "v %lf %lf", &x, &y), 2);
+		assert_true(fabs(x - sqrt(3) / 2) <= 2.3e-16);
+		assert_true(fabs(y - 0.5) <= 2.3e-16);
+		assert_true(strlen(r.out) > 25);
+		free(r.out);
+	}
+}
+
+/* The pivot moves points, never normals. */
+static void
+test_obj_pivot(void **state)
+{
+	struct qr_vec3 pivot = { 1, 1, 0 };
+
+	(void)state;
+	/* About (1,1,0), z:90: (2,1,0) - p = (1,0,0) -> (0,1,0) + p. */
+	expect_text(OBJ, "v 2 1 0\nvn 1 0 0\n", deg(0, 0, 1, 90), &pivot, 0,
+	    "v 1 2 0\nvn 0 1 0\n");
+}
+
+/* An identity, and four quarter-turns, give the input back. */
+static void
+test_obj_identity(void **state)
+{
+	static const char in[] = "v 1.0 -0.0 +3e0\nvn -0 0 1\n";
+	struct qr_quat q = qr_quat_mul(deg(1, 0, 0, 90), deg(1, 0, 0, -90));
+
+	(void)state;
+	expect_text(OBJ, in, q, NULL, 0, in);
+	expect_text(OBJ, in, qr_quat_make(0.25, 0, 0, 0), NULL, 0, in);
+}
+
+/* Lines longer than the reader's 4096-byte buffer, on both sides. */
+static void
+test_obj_long_lines(void **state)
+{
+	size_t n = 20000;
+	char *comment = malloc(n + 1), *gap = malloc(n + 1);
+	char *in = malloc(3 * n + 64), *expected = malloc(3 * n + 64);
+
+	(void)state;
+	memset(comment, 'c', n);
+	comment[n] = '\0';
+	memset(gap, ' ', n);
+	gap[n] = '\0';
+	/* x:180 takes (1, 2, 3) to (1, -2, -3). */
+	sprintf(in, "#%s\nv 1 2%s3\nf 1 1 1\n", comment, gap);
+	sprintf(expected, "#%s\nv 1 -2%s-3\nf 1 1 1\n", comment, gap);
+	expect_text(OBJ, in, deg(1, 0, 0, 180), NULL, 0, expected);
+	free(comment);
+	free(gap);
+	free(in);
+	free(expected);
+}
+
+/* Many lines, so that statements straddle buffer refills and threads. */
+static void
+test_obj_many_lines(void **state)
+{
+	size_t n = 100000, i, len = 0, elen = 0;
+	char *in = malloc(n * 32), *expected = malloc(n * 32);
+
+	(void)state;
+	for (i = 0; i < n; i++) {
+		len += (size_t)sprintf(in + len, "v %zu -%zu 0.5\nf 1 2 3\n",
+		    i, i + 1);
+		/* y:90 takes (x, y, z) to (z, y, -x). */
+		elen += (size_t)sprintf(expected + elen,
+		    i == 0 ? "v 0.5 -%zu 0\nf 1 2 3\n" :
+		    "v 0.5 -%zu -%zu\nf 1 2 3\n", i + 1, i);
+	}
+	expect_text(OBJ, in, deg(0, 1, 0, 90), NULL, 0, expected);
+	/* An error far down is reported at its line. */
+	strcpy(in + len, "v 1 2\n");
+	expect_error(OBJ, in, len + 6, deg(0, 1, 0, 90), QR_ERR_PARSE,
+	    2 * n + 1, "needs three coordinates");
+	free(in);
+	free(expected);
+}
+
+static void
+test_obj_errors(void **state)
+{
+	char long_token[400];
+
+	(void)state;
+	memset(long_token, '0', sizeof(long_token));
+	memcpy(long_token, "v 1 2 0.", 8);
+	strcpy(long_token + sizeof(long_token) - 3, "1\n");
+	expect_error(OBJ, "v 1 2 nan\n", 10, deg(0, 0, 1, 90), QR_ERR_PARSE,
+	    1, "not finite");
+	expect_error(OBJ, "\n\nv 1 2 1e999\n", 13, deg(0, 0, 1, 30),
+	    QR_ERR_PARSE, 3, "not finite");
+	expect_error(OBJ, "v 1 2 3x\n", 9, deg(0, 0, 1, 90), QR_ERR_PARSE, 1,
+	    "'3x' is not a number");
+	expect_error(OBJ, "v 1 \\\n2\n", 8, deg(0, 0, 1, 90), QR_ERR_PARSE,
+	    2, "needs three coordinates, found 2");
+	expect_error(OBJ, "vn 0x1 0 0\n", 11, deg(0, 0, 1, 90), QR_ERR_PARSE,
+	    1, "is not a number");
+	expect_error(OBJ, long_token, strlen(long_token), deg(0, 0, 1, 90),
+	    QR_ERR_PARSE, 1, "too long");
+}
+
+/* --- PLY. --- */
+
+static const char ply_ascii_header[] =
+    "ply\n"
+    "format ascii 1.0\n"
+    "element face 1\n"
+    "property list uchar int vertex_indices\n"
+    "element vertex 2\n"
+    "property float x\n"
+    "property uchar q\n"
+    "property float y\n"
+    "property float z\n"
+    "property double nx\n"
+    "property double ny\n"
+    "property double nz\n"
+    "end_header\n";
+
+/* Faces before vertices, properties between the coordinates. */
+static void
+test_ply_ascii_quarter_turn(void **state)
+{
+	char in[1024], expected[1024];
+
+	(void)state;
+	snprintf(in, sizeof(in), "%s3 0 1 1\n1 7 -2 3.5 0 0 1\n"
+	    "-0 8  0 1e3 1 0 0\n", ply_ascii_header);
+	/* x:90 takes (x, y, z) to (x, -z, y). */
+	snprintf(expected, sizeof(expected), "%s3 0 1 1\n1 7 -3.5 -2 0 -1 0\n"
+	    "-0 8  -1e3 0 1 0 0\n", ply_ascii_header);
+	expect_text(PLY, in, deg(1, 0, 0, 90), NULL, 0, expected);
+}
+
+/* Float properties stay float, double ones are written in double. */
+static void
+test_ply_ascii_precision(void **state)
+{
+	char in[1024], expected[1024];
+
+	(void)state;
+	snprintf(in, sizeof(in), "%s3 0 1 1\n1 7 0 0 1 0 0\n2 8 0 0 0 1 0\n",
+	    ply_ascii_header);
+	/*
+	 * z:30: x (1, 0) -> (cos 30, sin 30) = 0.8660254 (float) and
+	 * 0.8660254037844387 (double, rounded from long double matrix
+	 * entries: within 1 ulp of 0.86602540378443864676).
+	 */
+	snprintf(expected, sizeof(expected), "%s3 0 1 1\n"
+	    "0.8660254 7 0.5 0 0.8660254037844387 0.49999999999999994 0\n"
+	    "1.7320508 8 1 0 -0.49999999999999994 0.8660254037844387 0\n",
+	    ply_ascii_header);
+	expect_text(PLY, in, deg(0, 0, 1, 30), NULL, 0, expected);
+}
+
+/* A binary record: x at 0, y at 5 and z at 9 (not packed), then normals. */
+static void
+test_ply_binary_layouts(void **state)
+{
+	static const char header[] =
+	    "ply\nformat binary_big_endian 1.0\nelement vertex 3\n"
+	    "property float x\nproperty uchar gap\nproperty float y\n"
+	    "property float z\nproperty float nx\nproperty float ny\n"
+	    "property float nz\nelement tail 1\nproperty list uchar ushort "
+	    "idx\nend_header\n";
+	unsigned char in[512], want[512];
+	size_t h = strlen(header), rec = 25, i, k;
+	struct result r;
+
+	(void)state;
+	memcpy(in, header, h);
+	for (i = 0; i < 3; i++) {
+		/* (x, y, z) = (i, 2i, -3), normal (0, 1, 0), big-endian. */
+		float v[6] = { (float)i, (float)(2 * i), -3, 0, 1, 0 };
+		size_t at[6] = { 0, 5, 9, 13, 17, 21 };
+
+		in[h + i * rec + 4] = (unsigned char)(0xa0 + i);
+		for (k = 0; k < 6; k++) {
+			uint32_t u;
+
+			memcpy(&u, &v[k], 4);
+			u = __builtin_bswap32(u);
+			memcpy(in + h + i * rec + at[k], &u, 4);
+		}
+	}
+	memcpy(in + h + 3 * rec, "\x02\x00\x01\x00\x02trailing", 13);
+	memcpy(want, in, h + 3 * rec + 13);
+	/* z:90: (x, y, z) -> (-y, x, z); normal (0,1,0) -> (-1, 0, 0). */
+	for (i = 0; i < 3; i++) {
+		float v[6] = { i == 0 ? 0.0f : -(float)(2 * i), (float)i, -3,
+		    -1, 0, 0 };
+		size_t at[6] = { 0, 5, 9, 13, 17, 21 };
+
+		for (k = 0; k < 6; k++) {
+			uint32_t u;
+
+			memcpy(&u, &v[k], 4);
+			u = __builtin_bswap32(u);
+			memcpy(want + h + i * rec + at[k], &u, 4);
+		}
+	}
+	r = run(PLY, in, h + 3 * rec + 13, deg(0, 0, 1, 90), NULL, 0);
+	assert_int_equal(r.status, QR_OK);
+	assert_int_equal(r.len, h + 3 * rec + 13);
+	assert_memory_equal(r.out, want, r.len);
+	assert_int_equal(r.job.points, 3);
+	free(r.out);
+}
+
+/* Integer coordinates: quarter-turns move the tokens exactly. */
+static void
+test_ply_integers(void **state)
+{
+	static const char ascii[] = "ply\nformat ascii 1.0\nelement vertex 2\n"
+	    "property short x\nproperty short y\nproperty short z\n"
+	    "end_header\n1 -2 3\n-5 0 5\n";
+	struct qr_vec3 pivot = { 1, 0, 0 };
+
+	(void)state;
+	/* z:180 takes (x, y, z) to (-x, -y, z). */
+	expect_text(PLY, ascii, deg(0, 0, 1, 180), NULL, 0,
+	    "ply\nformat ascii 1.0\nelement vertex 2\n"
+	    "property short x\nproperty short y\nproperty short z\n"
+	    "end_header\n-1 2 3\n5 0 5\n");
+	/* About (1, 0, 0): x' = 2 - x, a whole-number shift. */
+	expect_text(PLY, ascii, deg(0, 0, 1, 180), &pivot, 0,
+	    "ply\nformat ascii 1.0\nelement vertex 2\n"
+	    "property short x\nproperty short y\nproperty short z\n"
+	    "end_header\n1 2 3\n7 0 5\n");
+}
+
+static void
+test_ply_integer_refusals(void **state)
+{
+	static const char shorts[] = "ply\nformat ascii 1.0\nelement vertex 1\n"
+	    "property short x\nproperty short y\nproperty short z\n"
+	    "end_header\n-32768 0 5\n";
+	static const char uchar[] = "ply\nformat ascii 1.0\nelement vertex 1\n"
+	    "property uchar x\nproperty uchar y\nproperty uchar z\n"
+	    "end_header\n1 2 3\n";
+
+	(void)state;
+	/* -(-32768) does not fit a short. */
+	expect_error(PLY, shorts, strlen(shorts), deg(0, 0, 1, 180),
+	    QR_ERR_UNSUPPORTED, 0, "leaves its type's range");
+	/* -2 does not fit a uchar. */
+	expect_error(PLY, uchar, strlen(uchar), deg(0, 0, 1, 90),
+	    QR_ERR_UNSUPPORTED, 0, "leaves its type's range");
+	expect_error(PLY, uchar, strlen(uchar), deg(0, 0, 1, 45),
+	    QR_ERR_UNSUPPORTED, 0, "quarter-turns");
+}
+
+static void
+test_ply_errors(void **state)
+{
+	static const char truncated[] = "ply\nformat binary_little_endian 1.0\n"
+	    "element vertex 2\nproperty float x\nproperty float y\n"
+	    "property float z\nend_header\n0123456789ab01234";
+	static const char nan_ascii[] = "ply\nformat ascii 1.0\n"
+	    "element vertex 1\nproperty float x\nproperty float y\n"
+	    "property float z\nend_header\n1 nan 2\n";
+	static const char cr_header[] = "ply\rformat ascii 1.0\r"
+	    "element vertex 1\rproperty float x\rproperty float y\r"
+	    "property float z\rend_header\r1 2 3\r";
+
+	(void)state;
+	expect_error(PLY, truncated, strlen(truncated), deg(0, 0, 1, 90),
+	    QR_ERR_PARSE, 0, "file ends inside the vertex element");
+	expect_error(PLY, nan_ascii, strlen(nan_ascii), deg(0, 0, 1, 30),
+	    QR_ERR_PARSE, 8, "not finite");
+	expect_error(PLY, "ply\nformat ascii 2.0\n", 21, deg(0, 0, 1, 90),
+	    QR_ERR_PARSE, 2, "expected 'format TYPE 1.0'");
+	expect_error(PLY, "plyx\n", 5, deg(0, 0, 1, 90), QR_ERR_PARSE, 1,
+	    "signature");
+	expect_text(PLY, cr_header, deg(0, 0, 1, 90), NULL, 0,
+	    "ply\rformat ascii 1.0\r"
+	    "element vertex 1\rproperty float x\rproperty float y\r"
+	    "property float z\rend_header\r-2 1 3\r");
+}
+
+/* --- Shared pieces. --- */
+
+static void
+test_numtext(void **state)
+{
+	struct qr_num n;
+	char buf[QR_NUM_MAX];
+
+	(void)state;
+	assert_int_equal(qr_num_scan("-0.000", "-0.000" + 6, 0, &n), 1);
+	assert_int_equal(n.digits, 0);
+	assert_int_equal(n.length, 6);
+	assert_int_equal(qr_num_scan("+12.50e1x", "+12.50e1x" + 9, 1, &n), 1);
+	assert_int_equal(n.length, 8);
+	assert_int_equal(n.digits, 4);
+	assert_true(n.value == 125 && n.has_double);
+	assert_int_equal(qr_num_scan("1e39", "1e39" + 4, 0, &n), 1);
+	assert_true(n.finite && n.has_double && n.value == 1e39);
+	assert_int_equal(qr_num_scan("1e999", "1e999" + 5, 0, &n), 1);
+	assert_false(n.finite);
+	assert_int_equal(qr_num_scan("-Infinity", "-Infinity" + 9, 0, &n), 1);
+	assert_false(n.finite);
+	assert_int_equal(n.length, 9);
+	assert_int_equal(qr_num_scan("x", "x" + 1, 0, &n), 0);
+	/* 0.1 as a float is 0.100000001490116...; shortest is "0.1". */
+	assert_int_equal(qr_num_format_f32(0.1f, 0, buf), 3);
+	assert_string_equal(buf, "0.1");
+	assert_int_equal(qr_num_format_f64(0.1, 0, buf), 3);
+	assert_int_equal(qr_num_format_f64(-0.0, 0, buf), 1);
+	assert_string_equal(buf, "0");
+	qr_num_format_f64(1.0 / 3, 4, buf);
+	assert_string_equal(buf, "0.3333");
+	qr_num_format_f32(1e-7f, 0, buf);
+	assert_string_equal(buf, "1e-07");
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_obj_quarter_turn_moves_tokens),
+		cmocka_unit_test(test_obj_continuation),
+		cmocka_unit_test(test_obj_general_rotation),
+		cmocka_unit_test(test_obj_pivot),
+		cmocka_unit_test(test_obj_identity),
+		cmocka_unit_test(test_obj_long_lines),
+		cmocka_unit_test(test_obj_many_lines),
+		cmocka_unit_test(test_obj_errors),
+		cmocka_unit_test(test_ply_ascii_quarter_turn),
+		cmocka_unit_test(test_ply_ascii_precision),
+		cmocka_unit_test(test_ply_binary_layouts),
+		cmocka_unit_test(test_ply_integers),
+		cmocka_unit_test(test_ply_integer_refusals),
+		cmocka_unit_test(test_ply_errors),
+		cmocka_unit_test(test_numtext),
+	};
+
+	return cmocka_run_group_tests_name("formats", tests, NULL, NULL);
+}
