@@ -113,6 +113,9 @@ $(OUT)/test_%: $(OUT)/tests/test_%.o $(CORE_OBJ)
 	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $$(pkg-config --libs cmocka) \
 	    $(QR_LDLIBS) $(LDLIBS)
 
+$(OUT)/bench_e2e: $(OUT)/tests/bench_e2e.o
+	$(CC) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
 $(OUT)/bench_kernel: $(OUT)/tests/bench_kernel.o $(CORE_OBJ)
 	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $(QR_LDLIBS) $(LDLIBS)
 
@@ -142,8 +145,13 @@ lint-man:
 	@mandoc -Tlint -W warning man/quatrot.1
 	@echo "man/quatrot.1: mandoc -Tlint clean"
 
-bench: deps $(OUT)/bench_kernel
+# Kernel throughput, then whole files against cp(1).  The meshes are
+# written to BENCH_DIR (default: a fresh folder under /tmp) and removed.
+bench: deps $(OUT)/bench_kernel $(OUT)/bench_e2e $(OUT)/quatrot
 	$(OUT)/bench_kernel
+	@dir=$${BENCH_DIR:-$$(mktemp -d /tmp/quatrot-bench.XXXXXX)}; \
+	$(OUT)/bench_e2e $(OUT)/quatrot "$$dir"; status=$$?; \
+	[ -n "$$BENCH_DIR" ] || rm -rf "$$dir"; exit $$status
 
 demo: all
 	sh tests/demo.sh ./quatrot

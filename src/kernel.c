@@ -1,11 +1,13 @@
 /*
  * Choosing a kernel, and qr_rotate, which sends each run of vectors down
  * the cheapest exact path: nothing for the identity, data movement for a
- * signed permutation, and otherwise the active kernel's packed routine
- * for native floats at stride 12 and doubles at stride 24, or its SoA
- * routine on blocks gathered from any other layout.  The scalar reference
- * finishes what a packed routine leaves and does everything when it is
- * the active kernel.
+ * signed permutation, and otherwise the active kernel.  Its packed
+ * routines take host-order floats at stride 12 and doubles at stride 24,
+ * its strided routine (where it has one) host-order floats at any other
+ * stride, and everything else (byte-swapped data, doubles at other
+ * strides) goes through the packed routine on blocks copied into a
+ * scratch buffer.  The scalar reference finishes the tails the SIMD
+ * routines leave, and does everything when it is the active kernel.
  */
 #include <string.h>
 
@@ -184,6 +186,8 @@ qr_rotate(const struct qr_rotation *rot, enum qr_vector_kind kind,
 	}
 	if (scalar == QR_F32 && stride == 3 * sizeof(float))
 		done = ops->packed_f32(&a, p, count);
+	else if (scalar == QR_F32 && ops->strided_f32 != NULL)
+		done = ops->strided_f32(&a, p, count, stride);
 	else if (scalar == QR_F64 && stride == 3 * sizeof(double))
 		done = ops->packed_f64(&a, p, count);
 	else {

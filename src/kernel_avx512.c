@@ -25,6 +25,7 @@
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
+#include <stdint.h>
 #include <string.h>
 
 #include "kernel_impl.h"
@@ -233,7 +234,112 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 	return n;
 }
 
+/*
+ * Floats at any other stride, sixteen vectors at a time with masked loads
+ * and stores, so that nothing but the twelve bytes of each vector is read
+ * or written.  Each vector is loaded into its own 128-bit lane (x y z 0),
+ * four to a register, and the lanes are sorted like the packed ones: x of
+ * vectors 0-7 is lanes 0, 4, ..., 28 of the first two registers.  On the
+ * way back vector v's lane is stored by a masked 512-bit store aimed
+ * 16 (v mod 4) bytes below it, so that the lane lands on the vector.
+ */
+#define S_IN(k)		_mm512_setr_epi32(k, k + 4, k + 8, k + 12, k + 16, \
+			    k + 20, k + 24, k + 28, 0, 0, 0, 0, 0, 0, 0, 0)
+#define S_OUT(kx, kz)	_mm512_setr_epi32(kx, kx + 8, kz, 0, kx + 1, \
+			    kx + 9, kz + 1, 0, kx + 2, kx + 10, kz + 2, 0, \
+			    kx + 3, kx + 11, kz + 3, 0)
+
+/* Four vectors at q, q + stride, ... as the four lanes of a register. */
+static inline __m512
+load_lanes(const unsigned char *q, size_t stride)
+{
+	__m512 r;
+
+	r = _mm512_castps128_ps512(_mm_maskz_loadu_ps(7, q));
+	r = _mm512_insertf32x4(r, _mm_maskz_loadu_ps(7, q + stride), 1);
+	r = _mm512_insertf32x4(r, _mm_maskz_loadu_ps(7, q + 2 * stride), 2);
+	return _mm512_insertf32x4(r, _mm_maskz_loadu_ps(7, q + 3 * stride),
+	    3);
+}
+
+/*
+ * The inverse: lane j's x y z to q + j * stride.  The store address of
+ * lane j is computed as an integer, since it may lie below the data.
+ */
+static inline void
+store_lanes(unsigned char *q, size_t stride, __m512 r)
+{
+	uintptr_t u = (uintptr_t)q;
+
+	_mm512_mask_storeu_ps((void *)u, 0x7, r);
+	_mm512_mask_storeu_ps((void *)(u + stride - 16), 0x70, r);
+	_mm512_mask_storeu_ps((void *)(u + 2 * stride - 32), 0x700, r);
+	_mm512_mask_storeu_ps((void *)(u + 3 * stride - 48), 0x7000, r);
+}
+
+static inline size_t
+strided_f32_loop(const struct qr_affine *a, unsigned char *p, size_t count,
+    size_t stride, int add_t)
+{
+	struct coef c;
+	size_t i, o, n = count & ~(size_t)15;
+	const __m512i xi = S_IN(0), yi = S_IN(1), zi = S_IN(2);
+	const __m512i o0 = S_OUT(0, 16), o1 = S_OUT(4, 20);
+	const __m512i o2 = S_OUT(0, 24), o3 = S_OUT(4, 28);
+
+	coef_init(&c, a);
+	for (i = 0; i < n; i += 16, p += 16 * stride) {
+		__m512 r0, r1, r2, r3, lo, hi, zz;
+		__m512d x0, y0, z0, x1, y1, z1;
+
+		for (o = 0; o < 16 * stride; o += 64)
+			_mm_prefetch((const char *)p + QR_PREFETCH + o,
+			    _MM_HINT_T0);
+		r0 = load_lanes(p, stride);
+		r1 = load_lanes(p + 4 * stride, stride);
+		r2 = load_lanes(p + 8 * stride, stride);
+		r3 = load_lanes(p + 12 * stride, stride);
+		x0 = _mm512_cvtps_pd(_mm512_castps512_ps256(
+		    _mm512_permutex2var_ps(r0, xi, r1)));
+		y0 = _mm512_cvtps_pd(_mm512_castps512_ps256(
+		    _mm512_permutex2var_ps(r0, yi, r1)));
+		z0 = _mm512_cvtps_pd(_mm512_castps512_ps256(
+		    _mm512_permutex2var_ps(r0, zi, r1)));
+		x1 = _mm512_cvtps_pd(_mm512_castps512_ps256(
+		    _mm512_permutex2var_ps(r2, xi, r3)));
+		y1 = _mm512_cvtps_pd(_mm512_castps512_ps256(
+		    _mm512_permutex2var_ps(r2, yi, r3)));
+		z1 = _mm512_cvtps_pd(_mm512_castps512_ps256(
+		    _mm512_permutex2var_ps(r2, zi, r3)));
+
+		apply8(&c, &x0, &y0, &z0, add_t);
+		apply8(&c, &x1, &y1, &z1, add_t);
+
+		lo = narrow16(x0, y0);
+		hi = narrow16(x1, y1);
+		zz = narrow16(z0, z1);
+		store_lanes(p, stride, _mm512_permutex2var_ps(lo, o0, zz));
+		store_lanes(p + 4 * stride, stride,
+		    _mm512_permutex2var_ps(lo, o1, zz));
+		store_lanes(p + 8 * stride, stride,
+		    _mm512_permutex2var_ps(hi, o2, zz));
+		store_lanes(p + 12 * stride, stride,
+		    _mm512_permutex2var_ps(hi, o3, zz));
+	}
+	return n;
+}
+
+static size_t
+strided_f32(const struct qr_affine *a, void *data, size_t count,
+    size_t stride)
+{
+	if (a->t[0] == 0 && a->t[1] == 0 && a->t[2] == 0)
+		return strided_f32_loop(a, data, count, stride, 0);
+	return strided_f32_loop(a, data, count, stride, 1);
+}
+
 const struct qr_kernel_ops qr_kernel_avx512 = {
 	packed_f32,
-	packed_f64
+	packed_f64,
+	strided_f32
 };

@@ -11,7 +11,10 @@
  *	z' = ((m[6] x + m[7] y) + m[8] z) + t[2]
  *
  * so any two kernels give the same bits for the same input.  Float data is
- * widened to double first and the result rounded back to float once.
+ * widened to double first, the result rounded back to float once, and
+ * + 0.0f added to that: a tiny negative result rounds to -0.0f, and -0 is
+ * never written.  For float data with t = 0 the kernels may leave out the
+ * + t, whose only effect there (-0 to +0) the + 0.0f has as well.
  */
 #ifndef QR_KERNEL_IMPL_H
 #define QR_KERNEL_IMPL_H
@@ -27,9 +30,9 @@ struct qr_affine {
 };
 
 /*
- * The strided path copies up to QR_BLOCK vectors at a time into a packed,
- * host-order scratch buffer, rotates them there with the packed routine
- * and copies them back.
+ * Layouts no routine takes directly are copied, QR_BLOCK vectors at a
+ * time, into a packed host-order scratch buffer, rotated there with the
+ * packed routine and copied back.
  */
 #define QR_BLOCK	256
 
@@ -46,13 +49,17 @@ struct qr_affine {
  * vectors of a run of host-order floats at stride 12 (doubles at stride
  * 24), in whole blocks of their natural width, and return how many they
  * did; the caller finishes the rest with the scalar reference.  data need
- * not be aligned.
+ * not be aligned.  strided_f32, which may be NULL, does the same for
+ * host-order floats at any stride; without it such runs go through the
+ * packed routine by way of a scratch buffer.
  */
 struct qr_kernel_ops {
 	size_t	(*packed_f32)(const struct qr_affine *a, void *data,
 		    size_t count);
 	size_t	(*packed_f64)(const struct qr_affine *a, void *data,
 		    size_t count);
+	size_t	(*strided_f32)(const struct qr_affine *a, void *data,
+		    size_t count, size_t stride);
 };
 
 #ifndef QR_SCALAR_ONLY

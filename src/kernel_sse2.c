@@ -181,5 +181,6 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 
 const struct qr_kernel_ops qr_kernel_sse2 = {
 	packed_f32,
-	packed_f64
+	packed_f64,
+	NULL
 };

@@ -114,7 +114,12 @@ qr_num_scan(const char *s, const char *end, int want_double,
 		return 1;
 	}
 	out->length = (size_t)(r.ptr - s);
-	out->digits = significant_digits(p, (size_t)(r.ptr - p));
+	// Nine characters hold at most nine digits: then only "is it zero"
+	// matters, and the float answers it.
+	if (r.ptr - p <= 9 && r.ec == std::errc())
+		out->digits = f != 0;
+	else
+		out->digits = significant_digits(p, (size_t)(r.ptr - p));
 	// Read the float directly: float(double(decimal)) can round twice
 	// and miss the nearest float.  The double is read when asked for, for
 	// long tokens, and when the value is beyond float's range.

@@ -22,7 +22,9 @@ struct qr_num {
 	double	value;		/* nearest double to the decimal */
 	float	value_f32;	/* nearest float */
 	size_t	length;		/* bytes of the number, sign included */
-	int	digits;		/* significant digits written */
+	int	digits;		/* significant digits written, counted
+				   exactly above 9; 0 if and only if the
+				   token is zero, else at least 1 */
 	int	finite;		/* 0 for inf, nan and overflow */
 	int	has_double;	/* value is the nearest double, not a float */
 };

@@ -302,7 +302,7 @@ last_statement_end(const char *p, const char *end)
  */
 static qr_status
 process_block(const char *p, const char *end, uint64_t *line_no,
-    struct qr_writer *out, struct qr_job *job)
+    struct qr_writer *out, struct qr_job *job, struct qr_buf bufs[2])
 {
 	struct run runs[2];
 	pthread_t thread;
@@ -322,6 +322,9 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 		runs[i].job.points = runs[i].job.directions = 0;
 		runs[i].job.exact = 0;
 		qr_bounds_init(&runs[i].job.bounds);
+		/* The buffers are kept from block to block. */
+		runs[i].out = bufs[i];
+		runs[i].out.len = 0;
 	}
 	if (n == 2)
 		threaded = pthread_create(&thread, NULL, process_run,
@@ -350,14 +353,32 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 			qr_bounds_merge(&job->bounds, &runs[i].job.bounds);
 			*line_no += runs[i].lines;
 		}
-		qr_buf_free(&runs[i].out);
+		bufs[i] = runs[i].out;
 	}
 	return st;
 }
 
+static qr_status obj_stream(struct qr_reader *, struct qr_writer *,
+    struct qr_job *, struct qr_buf[2]);
+
 qr_status
 qr_obj_process(struct qr_reader *in, struct qr_writer *out,
     struct qr_job *job)
+{
+	struct qr_buf bufs[2];
+	qr_status st;
+
+	memset(bufs, 0, sizeof(bufs));
+	st = obj_stream(in, out, job, bufs);
+	qr_buf_free(&bufs[0]);
+	qr_buf_free(&bufs[1]);
+	return st;
+}
+
+/* The body of qr_obj_process, with its buffers made. */
+static qr_status
+obj_stream(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
+    struct qr_buf bufs[2])
 {
 	uint64_t line_no = 1;
 	int copying = 0;	/* inside a long statement being copied */
@@ -401,7 +422,8 @@ qr_obj_process(struct qr_reader *in, struct qr_writer *out,
 				    "read failed");
 			continue;
 		}
-		if ((st = process_block(p, stop, &line_no, out, job)) != QR_OK)
+		if ((st = process_block(p, stop, &line_no, out, job, bufs)) !=
+		    QR_OK)
 			return st;
 		in->start += (size_t)(stop - p);
 		if (in->eof && in->start == in->end)

@@ -740,6 +740,21 @@ check_finite(const struct vertex_plan *plan, const unsigned char *p,
 	return QR_OK;
 }
 
+/* How many components of a record an exact rotation only moves. */
+static uint64_t
+exact_components(const struct qr_rotation *rot, const struct vertex_plan *plan)
+{
+	uint64_t n = 0;
+	int g, j;
+
+	if (!rot->is_permutation)
+		return 0;
+	for (g = 0; g < plan->groups; g++)
+		for (j = 0; j < 3; j++)
+			n += plan->kind[g] == QR_DIRECTIONS || rot->t[j] == 0;
+	return n;
+}
+
 /*
  * The binary vertex element.  Fixed-size records go through the kernel a
  * block at a time when a triple is three consecutive floats or doubles;
@@ -819,6 +834,8 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 					    "type's range");
 			if (job->rot != NULL) {
 				qr_writer_put(out, p, n * size);
+				job->exact += exact_components(job->rot, plan) *
+				    n;
 				job->points += plan->kind[0] == QR_POINTS ? n :
 				    0;
 				job->directions += plan->groups == 2 ||
@@ -874,6 +891,7 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 			    "coordinate leaves its type's range");
 		if (job->rot != NULL) {
 			qr_writer_put(out, p, size);
+			job->exact += exact_components(job->rot, plan);
 			job->points += plan->kind[0] == QR_POINTS;
 			job->directions += plan->groups == 2 ||
 			    plan->kind[0] == QR_DIRECTIONS;

@@ -1,9 +1,9 @@
 #!/bin/sh
 # Runs every example in the EXAMPLES section of man/quatrot.1: each
-# ".Bd -literal" block whose first line is "$ quatrot ..." is run with
-# $QUATROT in place of quatrot, and its standard output must equal the
-# rest of the block.  An example that names files runs in a scratch
-# folder holding copies of data/.
+# ".Bd -literal" block whose first line is a "$ " command naming quatrot
+# is run with $QUATROT in place of quatrot; it must succeed, and its
+# standard output must equal the rest of the block.  Each example runs in
+# a scratch folder holding copies of data/.
 #
 # usage: QUATROT=path/to/quatrot sh tests/man_examples.sh [man/quatrot.1]
 
@@ -22,7 +22,7 @@ awk -v dir="$scratch" '
 	block && /^\.Ed/ { block = 0; next }
 	block && first {
 		first = 0
-		if ($0 !~ /^\$ quatrot/) { block = 0; n--; next }
+		if ($0 !~ /^\$ / || $0 !~ /quatrot/) { block = 0; n--; next }
 		sub(/^\$ /, "")
 		print > (dir "/" n ".cmd")
 		printf "" > (dir "/" n ".want")

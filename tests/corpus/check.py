@@ -129,9 +129,6 @@ QUARTER = Rotation("quarter", ["-r", "x:90"], (1, 0, 0), 90.0)
 # Comparisons.  Each returns a list of problems (empty = correct); the
 # first ones are what a FAIL line reports.
 
-LIMIT = 5   # problems collected per comparison
-
-
 def _snip(data: bytes, at: int) -> str:
     return repr(data[max(0, at - 12):at + 20])
 
@@ -284,8 +281,6 @@ def compare_rotated(a: Mesh, b: Mesh, rot: Rotation) -> list[str]:
                     problems.append(
                         f"{name} = {_describe(fb)}: not the shortest "
                         f"{fa.stype} form ({have} digits, {want} suffice)")
-            if len(problems) >= LIMIT:
-                return problems
     return problems
 
 
@@ -321,25 +316,27 @@ def compare_quarter(a: Mesh, b: Mesh, rot: Rotation) -> list[str]:
         for j, (src, sign) in enumerate(perm):
             fa, fb = va.fields[src], vb.fields[j]
             name = f"{va.where}: {va.kind} {'xyz'[j]}"
-            expect = f"{'-' if sign < 0 else ''}{'xyz'[src]} = {_describe(fa)}"
+            source = f"{'-' if sign < 0 else ''}{'xyz'[src]}"
             if a.text:
                 if sign < 0:
-                    ok = {negate_token(fa.token)}
+                    ok = [negate_token(fa.token)]
                 else:
-                    ok = {fa.token}
-                    if float(fa.token) == 0:       # -0 may lose its sign
-                        ok.add(fa.token.lstrip(b"+-"))
+                    ok = [fa.token]
+                    if float(fa.token) == 0 and fa.token[:1] in b"+-":
+                        ok.append(fa.token.lstrip(b"+-"))  # may lose its sign
                 good = fb.token in ok
+                want = " or ".join(t.decode("latin-1") for t in ok)
             else:
                 good = fb.value == sign * fa.value
                 if good and fb.value == 0 and np.signbit(fb.value) and (
                         sign < 0 or not np.signbit(fa.value)):
                     good = False                   # -0 written
+                want = repr(sign * fa.value + 0.0 if fa.stype.startswith(
+                    "float") else sign * fa.value)
             if not good:
                 problems.append(f"{name} = {_describe(fb)}, expected exactly "
-                                f"{expect}")
-                if len(problems) >= LIMIT:
-                    return problems
+                                f"{want} (= {source}, input {'xyz'[src]} = "
+                                f"{_describe(fa)})")
     return problems
 
 
@@ -445,6 +442,7 @@ def expect_refusal(r: Run, path: str, status: int) -> list[str]:
 class Result:
     status: str     # ok, refused, fail, skip
     line: str
+    details: list[str] = field(default_factory=list)   # shown with -v
 
 
 def _join(failures: list[tuple[str, list[str]]]) -> str:
@@ -453,6 +451,15 @@ def _join(failures: list[tuple[str, list[str]]]) -> str:
         more = f" [+{len(problems) - 1} more]" if len(problems) > 1 else ""
         parts.append(f"{name}: {problems[0]}{more}")
     return "; ".join(parts)
+
+
+def _details(failures: list[tuple[str, list[str]]], most: int = 20) -> list[str]:
+    out = []
+    for name, problems in failures:
+        out += [f"{name}: {p}" for p in problems[:most]]
+        if len(problems) > most:
+            out.append(f"{name}: ... {len(problems) - most} more")
+    return out
 
 
 def check_valid(runner: Runner, corpus: str, rel: str,
@@ -478,7 +485,7 @@ def check_valid(runner: Runner, corpus: str, rel: str,
                 failures.append((rot.name, problems))
         if failures:
             return Result("fail", f"FAIL {rel}: expected refusal ({reason}), "
-                          f"but {_join(failures)}")
+                          f"but {_join(failures)}", _details(failures))
         note = "" if read_error else " [note: the checker's reader accepts it]"
         return Result("refused", f"refused as expected: {rel} ({reason}){note}")
 
@@ -489,6 +496,7 @@ def check_valid(runner: Runner, corpus: str, rel: str,
                       f"quatrot -r 1,2,3:37 exits {r.rc}")
 
     failures: list[tuple[str, list[str]]] = []
+    accepted: list[str] = []        # which of two acceptable outcomes it was
 
     def note(name, problems):
         if problems:
@@ -508,6 +516,7 @@ def check_valid(runner: Runner, corpus: str, rel: str,
     if mesh.partial:
         for rot in (GENERAL, QUARTER):
             r = runner.run(rot, path, ext)
+            accepted.append(f"{rot.name} exit {r.rc}")
             if mesh.vertex_count == 0 and r.rc == 0:
                 problems = expect_success(r) or compare_identical(
                     data, r.output)
@@ -518,11 +527,19 @@ def check_valid(runner: Runner, corpus: str, rel: str,
                                           else 3)
             note(rot.name + " (partial " + "; ".join(mesh.partial) + ")",
                  problems)
-        return _result(rel, failures, mesh)
+        return _result(rel, failures, mesh, accepted)
 
-    # (c) general rotation, without and with a pivot.
+    # (c) general rotation, without and with a pivot.  Integer-typed
+    # coordinates cannot take it: exit 3.  With no vertices nothing would be
+    # rounded, so leaving the file as it is (exit 0) is accepted too.
     for rot in (GENERAL, PIVOT):
         r = runner.run(rot, path, ext)
+        if mesh.is_integer_typed() and mesh.vertex_count == 0:
+            accepted.append(f"{rot.name} exit {r.rc}")
+        if mesh.is_integer_typed() and mesh.vertex_count == 0 and r.rc == 0:
+            note(rot.name + " (integer-typed, no vertices)",
+                 expect_success(r) or compare_identical(data, r.output))
+            continue
         if mesh.is_integer_typed():
             note(rot.name + " (integer-typed)", expect_refusal(r, path, 3))
             continue
@@ -544,26 +561,50 @@ def check_valid(runner: Runner, corpus: str, rel: str,
                                        lambda a, b: compare_quarter(a, b,
                                                                     QUARTER))
         note(QUARTER.name, problems)
-    return _result(rel, failures, mesh)
+    return _result(rel, failures, mesh, accepted)
 
 
 def _compare_output(data, mesh, output, ext, values) -> list[str]:
-    try:
-        out_mesh = objply.read("out" + ext, output)
-    except ReadError as e:
-        return [f"output unreadable: {e}"]
-    return compare_layout(data, mesh, output, out_mesh) or values(mesh,
-                                                                  out_mesh)
+    """Layout first (the most telling problem), then the rotated values."""
+    if mesh.text:
+        try:
+            out_mesh = objply.read("out" + ext, output)
+        except ReadError as e:
+            return [f"output unreadable: {e}"]
+        return compare_layout(data, mesh, output, out_mesh) or values(
+            mesh, out_mesh)
+    # Binary: the fields must be where the input has them; compare with the
+    # input's layout, so a damaged output header is reported as such.
+    if len(output) != len(data):
+        return compare_identical(data, output)
+    out_mesh = objply.reread_binary(mesh, output)
+    problems = compare_layout(data, mesh, output, out_mesh) or values(
+        mesh, out_mesh)
+    if not problems:
+        try:
+            objply.read("out" + ext, output)
+        except ReadError as e:
+            problems.append(f"output unreadable: {e}")
+    return problems
 
 
-def _result(rel, failures, mesh) -> Result:
+def _result(rel, failures, mesh, accepted) -> Result:
     if failures:
-        return Result("fail", f"FAIL {rel}: {_join(failures)}")
+        return Result("fail", f"FAIL {rel}: {_join(failures)}",
+                      _details(failures))
     kinds = {}
     for v in mesh.vecs:
         key = f"{v.kind}s {v.fields[0].stype}"
         kinds[key] = kinds.get(key, 0) + 1
-    what = ", ".join(f"{n} {k}" for k, n in kinds.items()) or "no vertices"
+    what = ", ".join(f"{n} {k}" for k, n in kinds.items())
+    if not what:
+        types = sorted({t for _, ts in mesh.group_types for t in ts})
+        what = "no vertices" + (f"; {'/'.join(types)} coordinates"
+                                if types else "")
+    if mesh.partial:
+        what += "; partial " + "; ".join(mesh.partial)
+    if accepted:
+        what += "; " + ", ".join(accepted)
     return Result("ok", f"ok   {rel} ({mesh.fmt}: {what})")
 
 
@@ -580,7 +621,7 @@ def check_bad(runner: Runner, corpus: str, rel: str) -> Result:
             failures.append((rot.name, problems))
     if failures:
         return Result("fail", f"FAIL {rel}: must be refused, but "
-                      f"{_join(failures)}")
+                      f"{_join(failures)}", _details(failures))
     return Result("ok", f"ok   {rel} (refused)")
 
 
@@ -632,6 +673,8 @@ def main(argv=None) -> int:
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--timeout", type=float, default=60.0,
                     help="seconds per quatrot run (default 60)")
+    ap.add_argument("-v", "--verbose", action="store_true",
+                    help="list every problem found under each FAIL line")
     ap.add_argument("--self-test", action="store_true",
                     help="run the checker's own tests and exit")
     args = ap.parse_args(argv)
@@ -670,6 +713,9 @@ def main(argv=None) -> int:
             for res in pool.map(one, corpus_files(corpus)):
                 counts[res.status] += 1
                 print(res.line, flush=True)
+                if args.verbose:
+                    for detail in res.details:
+                        print("    " + detail)
 
     summary = (f"corpus: {counts['ok'] + counts['refused']} passed, "
                f"{counts['fail']} failed")

@@ -96,7 +96,8 @@ def parse_float32(token: bytes) -> float:
     between two float32 values; that case is settled exactly with Fraction.
     """
     x = parse_float64(token)
-    f = np.float32(x)
+    with np.errstate(over="ignore"):
+        f = np.float32(x)
     if not np.isfinite(f):
         raise ValueError(f"{token.decode('latin-1')!r} is out of float range")
     if float(f) != x:
@@ -148,6 +149,9 @@ class Mesh:
     # "normal (ny, nz; no nx)"; such a group cannot be rotated.
     partial: list[str] = field(default_factory=list)
     vertex_count: int = 0   # PLY: records of element "vertex"; OBJ: `v` lines
+    # PLY: storage types of each complete vertex group, from the header (so
+    # they are known even when there are no vertices).
+    group_types: list[tuple[str, list[str]]] = field(default_factory=list)
 
     def spans(self) -> list[tuple[int, int]]:
         out = [(f.start, f.end) for v in self.vecs for f in v.fields]
@@ -164,7 +168,11 @@ class Mesh:
         return pieces
 
     def is_integer_typed(self) -> bool:
-        return any(f.stype in INT_RANGE for v in self.vecs for f in v.fields)
+        """Whether any rotated coordinate is stored as an integer."""
+        return (any(t in INT_RANGE for _, types in self.group_types
+                    for t in types)
+                or any(f.stype in INT_RANGE for v in self.vecs
+                       for f in v.fields))
 
 
 class LineIndex:
@@ -412,6 +420,8 @@ def _vertex_groups(el: Element, mesh: Mesh):
             continue
         scalars = [n for n in present if el.props[index[n]].count_type is None]
         if len(scalars) == 3:
+            mesh.group_types.append(
+                (kind, [el.props[index[n]].stype for n in names]))
             yield kind, [index[n] for n in names]
         else:
             missing = [n for n in names if n not in scalars]
@@ -448,7 +458,7 @@ def _read_ply_binary(data: bytes, head: PlyHeader, mesh: Mesh) -> None:
         groups = list(_vertex_groups(el, mesh)) if el.name == "vertex" else []
         if el.name == "vertex":
             mesh.vertex_count += el.count
-        for rec in range(el.count):
+        for rec in range(el.count if el.props else 0):
             what = f"{el.name} {rec}"
             found = {}
             for pi, prop in enumerate(el.props):
@@ -518,7 +528,7 @@ def _read_ply_ascii(data: bytes, head: PlyHeader, mesh: Mesh) -> None:
         groups = list(_vertex_groups(el, mesh)) if el.name == "vertex" else []
         if el.name == "vertex":
             mesh.vertex_count += el.count
-        for rec in range(el.count):
+        for rec in range(el.count if el.props else 0):
             what = f"{el.name} {rec}"
             found = {}
             for pi, prop in enumerate(el.props):
@@ -540,6 +550,24 @@ def _read_ply_ascii(data: bytes, head: PlyHeader, mesh: Mesh) -> None:
         s = base + tokens[k][0]
         raise ReadError(f"line {line_at(s)}: {len(tokens) - k} tokens "
                         f"after the last element")
+
+
+def reread_binary(mesh: Mesh, data: bytes) -> Mesh:
+    """The same binary PLY layout with the values stored in another file.
+
+    For comparing an output with its input field by field even when the
+    output's header or body is damaged.  data must be as long as the input.
+    """
+    assert not mesh.text
+    order = "<" if mesh.fmt == "binary_little_endian" else ">"
+    out = Mesh(mesh.fmt, mesh.text, [], list(mesh.partial), mesh.vertex_count,
+               list(mesh.group_types))
+    for v in mesh.vecs:
+        fields = tuple(Field(f.start, f.end, struct.unpack_from(
+            order + _STRUCT[f.stype], data, f.start)[0], f.stype, None)
+            for f in v.fields)
+        out.vecs.append(Vec(v.kind, fields, v.where))
+    return out
 
 
 # --------------------------------------------------------------------------

@@ -1,0 +1,225 @@
+/*
+ * make bench, end to end: generates meshes of 1M and 5M vertices with
+ * normals (and half as many triangles) as binary PLY and as OBJ, then
+ * times quatrot rotating each file against cp(1) copying it, and reports
+ * wall time, throughput and peak memory as "BENCH name value unit" lines.
+ *
+ * usage: bench_e2e QUATROT_BINARY SCRATCH_FOLDER
+ *
+ * Each command is run three times and the fastest run is reported; peak
+ * memory is the child's maximum resident set size from wait4(2).
+ */
+#include <errno.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#define RUNS	3
+
+static uint64_t rng = 0x2545f4914f6cdd1du;
+
+/* xorshift64*, uniform in [lo, hi). */
+static double
+uniform(double lo, double hi)
+{
+	rng ^= rng >> 12;
+	rng ^= rng << 25;
+	rng ^= rng >> 27;
+	return lo + (hi - lo) * (double)((rng * 2685821657736338717u) >> 11) /
+	    9007199254740992.0;
+}
+
+static void
+random_vertex(float v[6])
+{
+	double n[3], len = 0;
+	int i;
+
+	for (i = 0; i < 3; i++) {
+		v[i] = (float)uniform(-100, 100);
+		n[i] = uniform(-1, 1);
+		len += n[i] * n[i];
+	}
+	len = len > 0 ? 1 / __builtin_sqrt(len) : 1;
+	for (i = 0; i < 3; i++)
+		v[3 + i] = (float)(n[i] * len);
+}
+
+static FILE *
+create(const char *path)
+{
+	FILE *f = fopen(path, "wb");
+
+	if (f == NULL) {
+		fprintf(stderr, "bench_e2e: %s: %s\n", path, strerror(errno));
+		exit(1);
+	}
+	return f;
+}
+
+static void
+finish(FILE *f, const char *path)
+{
+	if (ferror(f) || fclose(f) != 0) {
+		fprintf(stderr, "bench_e2e: %s: write failed\n", path);
+		exit(1);
+	}
+}
+
+static void
+write_ply(const char *path, size_t n)
+{
+	FILE *f = create(path);
+	size_t i;
+
+	fprintf(f, "ply\nformat binary_little_endian 1.0\n"
+	    "comment quatrot benchmark mesh\nelement vertex %zu\n"
+	    "property float x\nproperty float y\nproperty float z\n"
+	    "property float nx\nproperty float ny\nproperty float nz\n"
+	    "element face %zu\nproperty list uchar int vertex_indices\n"
+	    "end_header\n", n, n / 2);
+	for (i = 0; i < n; i++) {
+		float v[6];
+
+		random_vertex(v);
+		fwrite(v, sizeof(v), 1, f);
+	}
+	for (i = 0; i < n / 2; i++) {
+		unsigned char c = 3;
+		int32_t idx[3] = { (int32_t)(i % n), (int32_t)((i + 1) % n),
+		    (int32_t)((i + 2) % n) };
+
+		fwrite(&c, 1, 1, f);
+		fwrite(idx, sizeof(idx), 1, f);
+	}
+	finish(f, path);
+}
+
+static void
+write_obj(const char *path, size_t n)
+{
+	FILE *f = create(path);
+	float (*v)[6] = malloc(n * sizeof(*v));
+	size_t i;
+
+	if (v == NULL)
+		exit(1);
+	for (i = 0; i < n; i++)
+		random_vertex(v[i]);
+	fprintf(f, "# quatrot benchmark mesh\no mesh\n");
+	for (i = 0; i < n; i++)
+		fprintf(f, "v %.7g %.7g %.7g\n", (double)v[i][0],
+		    (double)v[i][1], (double)v[i][2]);
+	for (i = 0; i < n; i++)
+		fprintf(f, "vn %.7g %.7g %.7g\n", (double)v[i][3],
+		    (double)v[i][4], (double)v[i][5]);
+	for (i = 0; i < n / 2; i++) {
+		size_t a = i % n + 1, b = (i + 1) % n + 1, c = (i + 2) % n + 1;
+
+		fprintf(f, "f %zu//%zu %zu//%zu %zu//%zu\n", a, a, b, b, c, c);
+	}
+	free(v);
+	finish(f, path);
+}
+
+static double
+now(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* Runs argv; returns the wall time in seconds and the peak RSS in KiB. */
+static double
+run(char *const argv[], long *peak_kib)
+{
+	double best = 1e30;
+	int r;
+
+	*peak_kib = 0;
+	for (r = 0; r < RUNS; r++) {
+		struct rusage ru;
+		double t0 = now(), t;
+		int status;
+		pid_t pid = fork();
+
+		if (pid == 0) {
+			execvp(argv[0], argv);
+			_exit(127);
+		}
+		if (pid < 0 || wait4(pid, &status, 0, &ru) < 0 ||
+		    !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+			fprintf(stderr, "bench_e2e: %s failed\n", argv[0]);
+			exit(1);
+		}
+		t = now() - t0;
+		if (t < best)
+			best = t;
+		if (ru.ru_maxrss > *peak_kib)
+			*peak_kib = ru.ru_maxrss;
+	}
+	return best;
+}
+
+static void
+bench(char *quatrot, char *in, char *out, const char *name)
+{
+	char opt_r[] = "-r", angle[] = "1,2,3:37", opt_o[] = "-o", cp[] = "cp";
+	char *rotate[] = { quatrot, opt_r, angle, opt_o, out, in, NULL };
+	char *copy[] = { cp, in, out, NULL };
+	struct stat st;
+	double tq, tc, mb;
+	long kq, kc;
+
+	if (stat(in, &st) != 0)
+		exit(1);
+	mb = (double)st.st_size / 1e6;
+	tq = run(rotate, &kq);
+	tc = run(copy, &kc);
+	printf("BENCH %s_size %.1f MB\n", name, mb);
+	printf("BENCH %s_quatrot_time %.3f s\n", name, tq);
+	printf("BENCH %s_quatrot_throughput %.0f MB/s\n", name, mb / tq);
+	printf("BENCH %s_quatrot_peak_rss %.1f MB\n", name, (double)kq / 1024);
+	printf("BENCH %s_cp_time %.3f s\n", name, tc);
+	printf("BENCH %s_vs_cp %.2f ratio\n", name, tq / tc);
+	fflush(stdout);
+}
+
+int
+main(int argc, char *argv[])
+{
+	static const size_t sizes[] = { 1000000, 5000000 };
+	char in[4096], out[4096], name[64];
+	size_t i;
+
+	if (argc != 3) {
+		fprintf(stderr, "usage: bench_e2e QUATROT_BINARY SCRATCH\n");
+		return 2;
+	}
+	for (i = 0; i < sizeof(sizes) / sizeof(sizes[0]); i++) {
+		size_t n = sizes[i];
+
+		snprintf(in, sizeof(in), "%s/mesh%zum.ply", argv[2], n / 1000000);
+		snprintf(out, sizeof(out), "%s/out.ply", argv[2]);
+		snprintf(name, sizeof(name), "e2e_ply_%zum", n / 1000000);
+		write_ply(in, n);
+		bench(argv[1], in, out, name);
+		unlink(in);
+		snprintf(in, sizeof(in), "%s/mesh%zum.obj", argv[2], n / 1000000);
+		snprintf(out, sizeof(out), "%s/out.obj", argv[2]);
+		snprintf(name, sizeof(name), "e2e_obj_%zum", n / 1000000);
+		write_obj(in, n);
+		bench(argv[1], in, out, name);
+		unlink(in);
+		unlink(out);
+	}
+	return 0;
+}
