@@ -72,8 +72,8 @@ UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 DEBIAN_PACKAGES = pkg-config libcmocka-dev mandoc
 SUDO	:= $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps check test test-unit test-cli lint-man bench demo \
-	install uninstall clean
+.PHONY: all deps deps-python check test test-unit test-cli test-corpus \
+	lint-man bench demo install uninstall clean
 
 all: deps quatrot
 
@@ -84,12 +84,19 @@ deps:
 	command -v pkg-config >/dev/null || missing="$$missing pkg-config"; \
 	pkg-config --exists cmocka 2>/dev/null || missing="$$missing libcmocka-dev"; \
 	command -v mandoc >/dev/null || missing="$$missing mandoc"; \
+	command -v python3 >/dev/null || missing="$$missing python3 python3-pip"; \
 	if [ -n "$$missing" ]; then \
 		echo "make: installing Debian packages:$$missing"; \
 		$(SUDO) apt-get update -qq && \
 		DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq \
 		    --no-install-recommends $$missing >/dev/null || exit 1; \
 	fi
+
+# The corpus checker's one dependency, numpy, from PyPI when missing.
+deps-python: deps
+	@python3 -c 'import numpy' 2>/dev/null || { \
+		echo "make: installing numpy with pip"; \
+		python3 -m pip install -q numpy || exit 1; }
 
 quatrot: $(OUT)/quatrot
 	cp $(OUT)/quatrot $@
@@ -124,13 +131,15 @@ $(OUT):
 
 # The full suite: the release build, then the sanitizer build, then the
 # scalar-only build, each running every unit and CLI test.
-check: deps lint-man
+check: deps deps-python lint-man
+	@echo "== corpus checker self-test"
+	@python3 tests/corpus/check.py --self-test
 	$(MAKE) --no-print-directory VARIANT=release test
 	$(MAKE) --no-print-directory VARIANT=asan test
 	$(MAKE) --no-print-directory VARIANT=scalar test
 	@echo "make check: all suites passed"
 
-test: test-unit test-cli
+test: test-unit test-cli test-corpus
 
 test-unit: $(UNIT_BIN)
 	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; $$t; done
@@ -139,6 +148,14 @@ test-cli: $(OUT)/quatrot
 	@echo "== CLI tests ($(VARIANT))"
 	@QUATROT=$(OUT)/quatrot sh tests/cli/run.sh
 	@QUATROT=$(OUT)/quatrot sh tests/man_examples.sh man/quatrot.1
+
+# Every file of ../shared/corpus/obj and ply rotated and checked by an
+# independent reader, and every file of bad/ refused; skipped, with a
+# message, where the corpus is absent.
+CORPUS	?= ../shared/corpus
+test-corpus: $(OUT)/quatrot
+	@echo "== corpus check ($(VARIANT))"
+	@python3 tests/corpus/check.py $(OUT)/quatrot --corpus $(CORPUS)
 
 lint-man:
 	@echo "== man page lint"

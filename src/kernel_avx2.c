@@ -7,7 +7,9 @@
  * of doubles hold the vectors in their stored order, and two groups of
  * four vectors are sorted into x, y and z with one lane swap, two blends
  * and three in-lane shuffles each.  On the way out the same steps run
- * backwards and each vcvtpd2ps result is one 16-byte store.
+ * backwards and each vcvtpd2ps result, plus 0.0f, is one 16-byte store.
+ * Other layouts reach the packed routines through kernel.c's scratch
+ * buffer.
  */
 #include <immintrin.h>
 #include <string.h>
@@ -133,8 +135,8 @@ packed_f32_loop(const struct qr_affine *a, unsigned char *p, size_t count,
 	for (i = 0; i < n; i += 8, p += 96) {
 		__m256d x0, y0, z0, x1, y1, z1, d0, d1, d2;
 
-		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
-		_mm_prefetch((const char *)p + QR_PREFETCH + 64, _MM_HINT_T0);
+		qr_prefetch_ahead(p);
+		qr_prefetch_ahead(p + 64);
 
 		split4(load4f(p), load4f(p + 16), load4f(p + 32), &x0, &y0,
 		    &z0);
@@ -173,8 +175,8 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 	for (i = 0; i < n; i += 4, p += 96) {
 		__m256d x, y, z, d0, d1, d2;
 
-		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
-		_mm_prefetch((const char *)p + QR_PREFETCH + 64, _MM_HINT_T0);
+		qr_prefetch_ahead(p);
+		qr_prefetch_ahead(p + 64);
 
 		split4(load4d(p), load4d(p + 32), load4d(p + 64), &x, &y, &z);
 		apply4(&c, &x, &y, &z, 1);

@@ -4,13 +4,19 @@
  * doubles, so every step of the map is one instruction per component.
  *
  * Packed floats go sixteen vectors at a time: three loads hold 48 floats,
- * six two-source permutes (vpermt2ps) pull out x, y and z for vectors
- * 0-7 and 8-15, each into the low half of a register that one vcvtps2pd
- * widens, and the way back is vcvtpd2ps, one insert per pair of halves
- * and four permutes that put the components back in their places.  The
- * shuffles and conversions run on port 5 of the cores this was written
- * on, next to half of the double-precision arithmetic, which is what
- * bounds the loop when the data is in cache.
+ * six two-source permutes (vpermt2ps) pull out x, y and z of vectors 0-7
+ * and 8-15, each into the low half of a register that one vcvtps2pd
+ * widens; the way back is vcvtpd2ps, one insert per pair of halves, the
+ * + 0.0f, and four permutes that put the components in their places.
+ * That is 13 shuffles, 12 conversions of two micro-ops each and 30 (36
+ * with a translation) multiplies and adds per sixteen vectors, all on the
+ * two 512-bit ports.  On the Xeon this was tuned on it runs at about 2.4
+ * cycles a vector in cache, some 15% slower than the same conversions
+ * and arithmetic on data that needs no shuffle at all; the arithmetic
+ * alone already takes more than 1.7 cycles a vector.
+ *
+ * Floats at other strides are loaded and stored one vector at a time
+ * with masked moves and otherwise treated like packed ones.
  */
 /*
  * GCC 12's AVX-512 intrinsics pass a deliberately uninitialized "don't
@@ -26,7 +32,6 @@
 #pragma GCC diagnostic pop
 #endif
 #include <stdint.h>
-#include <string.h>
 
 #include "kernel_impl.h"
 
@@ -127,9 +132,9 @@ packed_f32_loop(const struct qr_affine *a, unsigned char *p, size_t count,
 		__m512 fa, fb, fc, lo, hi, zz, ob;
 		__m512d x0, y0, z0, x1, y1, z1;
 
-		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
-		_mm_prefetch((const char *)p + QR_PREFETCH + 64, _MM_HINT_T0);
-		_mm_prefetch((const char *)p + QR_PREFETCH + 128, _MM_HINT_T0);
+		qr_prefetch_ahead(p);
+		qr_prefetch_ahead(p + 64);
+		qr_prefetch_ahead(p + 128);
 		fa = _mm512_loadu_ps(p);
 		fb = _mm512_loadu_ps(p + 64);
 		fc = _mm512_loadu_ps(p + 128);
@@ -205,9 +210,9 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 	for (i = 0; i < n; i += 8, p += 192) {
 		__m512d da, db, dc, x, y, z, oz;
 
-		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
-		_mm_prefetch((const char *)p + QR_PREFETCH + 64, _MM_HINT_T0);
-		_mm_prefetch((const char *)p + QR_PREFETCH + 128, _MM_HINT_T0);
+		qr_prefetch_ahead(p);
+		qr_prefetch_ahead(p + 64);
+		qr_prefetch_ahead(p + 128);
 		da = _mm512_loadu_pd(p);
 		db = _mm512_loadu_pd(p + 64);
 		dc = _mm512_loadu_pd(p + 128);
@@ -288,17 +293,17 @@ strided_f32_loop(const struct qr_affine *a, unsigned char *p, size_t count,
 	const __m512i o2 = S_OUT(0, 24), o3 = S_OUT(4, 28);
 
 	coef_init(&c, a);
-	for (i = 0; i < n; i += 16, p += 16 * stride) {
+	for (i = 0; i < n; i += 16) {
+		unsigned char *q = p + i * stride;
 		__m512 r0, r1, r2, r3, lo, hi, zz;
 		__m512d x0, y0, z0, x1, y1, z1;
 
 		for (o = 0; o < 16 * stride; o += 64)
-			_mm_prefetch((const char *)p + QR_PREFETCH + o,
-			    _MM_HINT_T0);
-		r0 = load_lanes(p, stride);
-		r1 = load_lanes(p + 4 * stride, stride);
-		r2 = load_lanes(p + 8 * stride, stride);
-		r3 = load_lanes(p + 12 * stride, stride);
+			qr_prefetch_ahead((const void *)((uintptr_t)q + o));
+		r0 = load_lanes(q, stride);
+		r1 = load_lanes(q + 4 * stride, stride);
+		r2 = load_lanes(q + 8 * stride, stride);
+		r3 = load_lanes(q + 12 * stride, stride);
 		x0 = _mm512_cvtps_pd(_mm512_castps512_ps256(
 		    _mm512_permutex2var_ps(r0, xi, r1)));
 		y0 = _mm512_cvtps_pd(_mm512_castps512_ps256(
@@ -318,12 +323,12 @@ strided_f32_loop(const struct qr_affine *a, unsigned char *p, size_t count,
 		lo = narrow16(x0, y0);
 		hi = narrow16(x1, y1);
 		zz = narrow16(z0, z1);
-		store_lanes(p, stride, _mm512_permutex2var_ps(lo, o0, zz));
-		store_lanes(p + 4 * stride, stride,
+		store_lanes(q, stride, _mm512_permutex2var_ps(lo, o0, zz));
+		store_lanes(q + 4 * stride, stride,
 		    _mm512_permutex2var_ps(lo, o1, zz));
-		store_lanes(p + 8 * stride, stride,
+		store_lanes(q + 8 * stride, stride,
 		    _mm512_permutex2var_ps(hi, o2, zz));
-		store_lanes(p + 12 * stride, stride,
+		store_lanes(q + 12 * stride, stride,
 		    _mm512_permutex2var_ps(hi, o3, zz));
 	}
 	return n;

@@ -20,6 +20,7 @@
 #define QR_KERNEL_IMPL_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "quatrot/kernel.h"
 
@@ -37,12 +38,27 @@ struct qr_affine {
 #define QR_BLOCK	256
 
 /*
- * How far ahead of its loads, in bytes, a packed loop prefetches.  In
+ * How far ahead of its loads, in bytes, a loop over a run prefetches.  In
  * memory-sized runs the hardware prefetcher alone leaves the loop waiting;
  * 2 KiB ahead it keeps up with the memory system (measured on the Xeon the
  * kernels were tuned on).
  */
 #define QR_PREFETCH	2048
+
+/*
+ * Hints that the cache line QR_PREFETCH bytes past p will be read soon.
+ * The line may lie past the data, as a prefetch never faults; its address
+ * is formed as an integer so that no pointer leaves the data.
+ */
+static inline void
+qr_prefetch_ahead(const void *p)
+{
+#if defined(__GNUC__)
+	__builtin_prefetch((const void *)((uintptr_t)p + QR_PREFETCH));
+#else
+	(void)p;
+#endif
+}
 
 /*
  * What an instruction-set kernel provides: routines that rotate the first

@@ -1,8 +1,8 @@
 /*
- * The portable reference kernel, and the conversions the other kernels
- * share.  Every component is loaded and stored with memcpy, so data may
- * sit at any address and any stride; nothing outside the three components
- * of a vector is read or written.
+ * The portable reference kernel, the exact path for signed permutations,
+ * and the copies the strided path makes.  Every component is loaded and
+ * stored with memcpy, so data may sit at any address and any stride, and
+ * nothing outside the three components of a vector is read or written.
  */
 #include <stdint.h>
 #include <string.h>
@@ -143,61 +143,6 @@ qr_affine_scalar(const struct qr_affine *a, enum qr_scalar scalar,
 	}
 }
 
-static inline void
-permute_loop(const int perm[3], const double sign[3], const double t[3],
-    enum qr_scalar scalar, unsigned char *p, size_t count, size_t stride)
-{
-	size_t i, w = width(scalar);
-	int k;
-
-	for (i = 0; i < count; i++) {
-		unsigned char *v = p + i * stride;
-		double in[3];
-
-		in[0] = load(scalar, v);
-		in[1] = load(scalar, v + w);
-		in[2] = load(scalar, v + 2 * w);
-		for (k = 0; k < 3; k++) {
-			double c = in[perm[k]];
-
-			/*
-			 * Negation is exact, and so is adding t = 0, which
-			 * only turns -0 into +0.  For floats the double sum
-			 * is then rounded once, which for t = 0 gives back
-			 * the float unchanged.
-			 */
-			store(scalar, v + k * w, (sign[k] < 0 ? -c : c) + t[k]);
-		}
-	}
-}
-
-void
-qr_permute_scalar(const struct qr_rotation *rot, enum qr_vector_kind kind,
-    enum qr_scalar scalar, void *data, size_t count, size_t stride)
-{
-	static const double zero[3] = { 0, 0, 0 };
-	const double *t = kind == QR_POINTS ? rot->t : zero;
-
-	switch (scalar) {
-	case QR_F32:
-		permute_loop(rot->perm, rot->sign, t, QR_F32, data, count,
-		    stride);
-		break;
-	case QR_F32_SWAPPED:
-		permute_loop(rot->perm, rot->sign, t, QR_F32_SWAPPED, data,
-		    count, stride);
-		break;
-	case QR_F64:
-		permute_loop(rot->perm, rot->sign, t, QR_F64, data, count,
-		    stride);
-		break;
-	case QR_F64_SWAPPED:
-		permute_loop(rot->perm, rot->sign, t, QR_F64_SWAPPED, data,
-		    count, stride);
-		break;
-	}
-}
-
 /* One component's bits, byte-swapped if swapped is nonzero. */
 static inline uint32_t
 get32(int swapped, const unsigned char *p)
@@ -231,6 +176,174 @@ put64(int swapped, unsigned char *p, uint64_t u)
 	if (swapped)
 		u = swap64(u);
 	memcpy(p, &u, sizeof(u));
+}
+
+/* A float or double with the given bits, and the bits of one. */
+static inline float
+bits32(uint32_t u)
+{
+	float f;
+
+	memcpy(&f, &u, sizeof(f));
+	return f;
+}
+
+static inline uint32_t
+float32(float f)
+{
+	uint32_t u;
+
+	memcpy(&u, &f, sizeof(u));
+	return u;
+}
+
+static inline double
+bits64(uint64_t u)
+{
+	double d;
+
+	memcpy(&d, &u, sizeof(d));
+	return d;
+}
+
+static inline uint64_t
+float64(double d)
+{
+	uint64_t u;
+
+	memcpy(&u, &d, sizeof(u));
+	return u;
+}
+
+/*
+ * A signed permutation with t = 0, as bits: the sign is flipped with an
+ * exclusive or, and the + 0 that turns -0 into +0 is the only arithmetic,
+ * so infinities stay infinite and quiet NaNs keep their payloads.  (The
+ * same values through permute_loop below, by way of double, would give
+ * the same bits; this is just several times faster.)  Every kernel uses
+ * this one routine.
+ */
+static inline void
+permute32(const int perm[3], const uint32_t flip[3], int swapped,
+    unsigned char *p, size_t count, size_t stride)
+{
+	/* Copies, which the stores below cannot alias. */
+	const size_t o0 = 4 * (size_t)perm[0], o1 = 4 * (size_t)perm[1];
+	const size_t o2 = 4 * (size_t)perm[2];
+	const uint32_t f0 = flip[0], f1 = flip[1], f2 = flip[2];
+	size_t i;
+
+	for (i = 0; i < count; i++) {
+		unsigned char *v = p + i * stride;
+		float x, y, z;
+
+		qr_prefetch_ahead(v);
+		x = bits32(get32(swapped, v + o0) ^ f0) + 0.0f;
+		y = bits32(get32(swapped, v + o1) ^ f1) + 0.0f;
+		z = bits32(get32(swapped, v + o2) ^ f2) + 0.0f;
+
+		put32(swapped, v, float32(x));
+		put32(swapped, v + 4, float32(y));
+		put32(swapped, v + 8, float32(z));
+	}
+}
+
+static inline void
+permute64(const int perm[3], const uint64_t flip[3], int swapped,
+    unsigned char *p, size_t count, size_t stride)
+{
+	const size_t o0 = 8 * (size_t)perm[0], o1 = 8 * (size_t)perm[1];
+	const size_t o2 = 8 * (size_t)perm[2];
+	const uint64_t f0 = flip[0], f1 = flip[1], f2 = flip[2];
+	size_t i;
+
+	for (i = 0; i < count; i++) {
+		unsigned char *v = p + i * stride;
+		double x, y, z;
+
+		qr_prefetch_ahead(v);
+		x = bits64(get64(swapped, v + o0) ^ f0) + 0.0;
+		y = bits64(get64(swapped, v + o1) ^ f1) + 0.0;
+		z = bits64(get64(swapped, v + o2) ^ f2) + 0.0;
+
+		put64(swapped, v, float64(x));
+		put64(swapped, v + 8, float64(y));
+		put64(swapped, v + 16, float64(z));
+	}
+}
+
+/* With a translation: the negated value plus t, in double, rounded once. */
+static inline void
+permute_loop(const int perm[3], const double sign[3], const double t[3],
+    enum qr_scalar scalar, unsigned char *p, size_t count, size_t stride)
+{
+	size_t i, w = width(scalar);
+	int k;
+
+	for (i = 0; i < count; i++) {
+		unsigned char *v = p + i * stride;
+		double in[3];
+
+		in[0] = load(scalar, v);
+		in[1] = load(scalar, v + w);
+		in[2] = load(scalar, v + 2 * w);
+		for (k = 0; k < 3; k++) {
+			double c = in[perm[k]];
+
+			store(scalar, v + k * w, (sign[k] < 0 ? -c : c) + t[k]);
+		}
+	}
+}
+
+void
+qr_permute_scalar(const struct qr_rotation *rot, enum qr_vector_kind kind,
+    enum qr_scalar scalar, void *data, size_t count, size_t stride)
+{
+	const int *perm = rot->perm;
+	uint32_t flip32[3];
+	uint64_t flip64[3];
+	int k;
+
+	for (k = 0; k < 3; k++) {
+		flip32[k] = rot->sign[k] < 0 ? UINT32_C(0x80000000) : 0;
+		flip64[k] = (uint64_t)flip32[k] << 32;
+	}
+	if (kind == QR_POINTS &&
+	    (rot->t[0] != 0 || rot->t[1] != 0 || rot->t[2] != 0)) {
+		switch (scalar) {
+		case QR_F32:
+			permute_loop(perm, rot->sign, rot->t, QR_F32, data,
+			    count, stride);
+			break;
+		case QR_F32_SWAPPED:
+			permute_loop(perm, rot->sign, rot->t, QR_F32_SWAPPED,
+			    data, count, stride);
+			break;
+		case QR_F64:
+			permute_loop(perm, rot->sign, rot->t, QR_F64, data,
+			    count, stride);
+			break;
+		case QR_F64_SWAPPED:
+			permute_loop(perm, rot->sign, rot->t, QR_F64_SWAPPED,
+			    data, count, stride);
+			break;
+		}
+		return;
+	}
+	switch (scalar) {
+	case QR_F32:
+		permute32(perm, flip32, 0, data, count, stride);
+		break;
+	case QR_F32_SWAPPED:
+		permute32(perm, flip32, 1, data, count, stride);
+		break;
+	case QR_F64:
+		permute64(perm, flip64, 0, data, count, stride);
+		break;
+	case QR_F64_SWAPPED:
+		permute64(perm, flip64, 1, data, count, stride);
+		break;
+	}
 }
 
 /*

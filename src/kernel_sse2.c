@@ -6,7 +6,6 @@
  * same shuffles.
  */
 #include <emmintrin.h>
-#include <xmmintrin.h>
 #include <string.h>
 
 #include "kernel_impl.h"
@@ -130,7 +129,7 @@ packed_f32_loop(const struct qr_affine *a, unsigned char *p, size_t count,
 	for (i = 0; i < n; i += 4, p += 48) {
 		__m128d d[6], x0, y0, z0, x1, y1, z1;
 
-		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
+		qr_prefetch_ahead(p);
 
 		widen(load4f(p), &d[0], &d[1]);
 		widen(load4f(p + 16), &d[2], &d[3]);
@@ -167,7 +166,7 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 	for (i = 0; i < n; i += 2, p += 48) {
 		__m128d x, y, z, d0, d1, d2;
 
-		_mm_prefetch((const char *)p + QR_PREFETCH, _MM_HINT_T0);
+		qr_prefetch_ahead(p);
 
 		split2(load2d(p), load2d(p + 16), load2d(p + 32), &x, &y, &z);
 		apply2(&c, &x, &y, &z, 1);

@@ -383,8 +383,8 @@ rotate_asset(struct request *req, struct qr_quat total)
 	st = req->dry_run ? qr_writer_open_discard(&out) :
 	    qr_writer_open(target, &out, &err);
 	if (st != QR_OK) {
-		fprintf(stderr, "%s: %s: cannot create a temporary file beside "
-		    "it: %s\n", progname, target, strerror(err));
+		fprintf(stderr, "%s: %s: cannot write: %s\n", progname, target,
+		    strerror(err));
 		qr_reader_close(&in);
 		return EXIT_INPUT;
 	}

@@ -362,14 +362,20 @@ parse_header(struct qr_reader *in, struct ply_header *h, struct qr_diag *d)
 			    QR_OK)
 				return QR_ERR_NOMEM;
 		} else if (n == 1 && word_is(w[0], wl[0], "end_header")) {
-			/* The body starts after this line's end. */
-			if (eol < end && *eol == '\r')
+			/*
+			 * The body starts after this line's end: LF, CR LF or
+			 * a lone CR.  Only a header whose lines all end in a
+			 * lone CR (as its first line shows) keeps a binary
+			 * body's first byte when that byte is an LF.
+			 */
+			if (eol < end && *eol == '\r') {
 				eol++;
-			if (eol < end && *eol == '\n' && eol[-1] != '\r')
+				if (eol < end && *eol == '\n' &&
+				    !(buf[3] == '\r' && buf[4] != '\n'))
+					eol++;
+			} else if (eol < end && *eol == '\n') {
 				eol++;
-			else if (eol < end && *eol == '\n' && buf[3] == '\r' &&
-			    buf[4] == '\n')
-				eol++;
+			}
 			h->length = (size_t)(eol - buf);
 			h->lines = line;
 			break;

@@ -8,9 +8,15 @@
  * memcpy into a second, prefaulted buffer.  An in-place rotation reads and
  * writes every byte once, as memcpy does between two buffers, so the
  * ratio of the two rates says how close a kernel comes to the memory
- * system.  Each figure is the best of several timed runs, printed as
+ * system.  A quarter turn about x, which is exact data movement shared by
+ * all kernels, is timed on the packed float runs.  Each figure is the
+ * best of several timed runs, the kernels taking turns, printed as
  *
  *	BENCH <name> <value> <unit>
+ *
+ * glibc's memcpy switches to non-temporal stores only above a size set
+ * from the cache sizes; on the machine this was written on the 120 MB
+ * copy stays below it and runs at about half the rate of the 240 MB ones.
  */
 #include <math.h>
 #include <stdio.h>
@@ -140,12 +146,14 @@ main(void)
 {
 	double h = 37 * PI / 360, s = sin(h) / sqrt(14.0);
 	struct qr_quat q = { cos(h), 1 * s, 2 * s, 3 * s };
-	struct qr_rotation rot;
+	struct qr_quat qx = { sqrt(0.5), sqrt(0.5), 0, 0 };
+	struct qr_rotation rot, quarter;
 	enum qr_kernel k;
 	char name[96];
 	size_t ci;
 
-	if (qr_rotation_init(q, NULL, &rot) != QR_OK) {
+	if (qr_rotation_init(q, NULL, &rot) != QR_OK ||
+	    qr_rotation_init(qx, NULL, &quarter) != QR_OK) {
 		fprintf(stderr, "bench_kernel: cannot prepare the rotation\n");
 		return 1;
 	}
@@ -186,6 +194,24 @@ main(void)
 			report(name, v, "vertices/s");
 			snprintf(name, sizeof(name), "kernel_%s_%s_vs_memcpy",
 			    qr_kernel_name(k), c->name);
+			report(name, v * (double)c->stride / copy, "ratio");
+		}
+		/*
+		 * A quarter turn about x, which every kernel applies with
+		 * the same exact data movement, on the packed float runs.
+		 */
+		if (c->scalar == QR_F32 && c->stride == 12) {
+			double tp = HUGE_VAL, v;
+
+			for (run = 0; run < c->runs; run++)
+				if ((t = rotate_time(c, &quarter, buf)) < tp)
+					tp = t;
+			v = (double)c->count * c->reps / tp;
+			snprintf(name, sizeof(name), "quarter_turn_%s",
+			    c->name);
+			report(name, v, "vertices/s");
+			snprintf(name, sizeof(name),
+			    "quarter_turn_%s_vs_memcpy", c->name);
 			report(name, v * (double)c->stride / copy, "ratio");
 		}
 		free(buf);

@@ -487,6 +487,30 @@ test_ply_errors(void **state)
 	    "property float z\rend_header\r-2 1 3\r");
 }
 
+/* A header of LF lines may still end its last line with CR LF. */
+static void
+test_ply_crlf_end_header(void **state)
+{
+	static const char header[] = "ply\nformat binary_little_endian 1.0\n"
+	    "element vertex 1\nproperty float x\nproperty float y\n"
+	    "property float z\nend_header\r\n";
+	float in_xyz[3] = { 1, 2, 3 }, want_xyz[3] = { -2, 1, 3 };
+	unsigned char in[256], want[256];
+	size_t h = strlen(header);
+	struct result r;
+
+	(void)state;
+	memcpy(in, header, h);
+	memcpy(in + h, in_xyz, 12);
+	memcpy(want, header, h);
+	memcpy(want + h, want_xyz, 12);
+	r = run(PLY, in, h + 12, deg(0, 0, 1, 90), NULL, 0);
+	assert_int_equal(r.status, QR_OK);
+	assert_int_equal(r.len, h + 12);
+	assert_memory_equal(r.out, want, h + 12);
+	free(r.out);
+}
+
 /* --- Shared pieces. --- */
 
 static void
@@ -548,6 +572,7 @@ main(void)
 		cmocka_unit_test(test_ply_integers),
 		cmocka_unit_test(test_ply_integer_refusals),
 		cmocka_unit_test(test_ply_errors),
+		cmocka_unit_test(test_ply_crlf_end_header),
 		cmocka_unit_test(test_numtext),
 	};
 

@@ -6,14 +6,10 @@
  * exactly its output, for every layout, and leave every byte around the
  * vectors as it was.  All kernels, the scalar one included, are then held
  * to the literal sandwich q [0, p] q^-1 computed here in long double with
- * a Hamilton product written for this file alone:
- *
- *	float data	each component within 1 ulp (float) of |p|
- *	double data	each component within 2 ulp (double) of |p|
- *
- * With a pivot c the reference is c + q [0, p - c] q^-1 and the bound is
- * taken of |p| + |c| instead of |p|.  Inputs are pseudo-random with fixed
- * seeds (xorshift64*), with zeros, -0, tiny and huge magnitudes mixed in.
+ * a Hamilton product written for this file alone (see test_accuracy for
+ * the bounds), and exact rotations and the identity to exact results.
+ * Inputs are pseudo-random with fixed seeds (xorshift64*), with zeros,
+ * -0, tiny (subnormal) and huge magnitudes mixed in.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -878,6 +874,65 @@ check_exact(const struct exact_case *e, const struct qr_rotation *rot,
 	run_free(&out);
 }
 
+/*
+ * Non-finite values and -0 go through an exact rotation as moved bits:
+ * infinities stay infinite (no 0 * inf = NaN leaks into the other
+ * components), quiet NaNs keep their payloads, and only the sign bit
+ * changes, except that -0 becomes +0.
+ */
+static void
+check_exact_special(const struct exact_case *e, const struct qr_rotation *rot,
+    enum qr_scalar s)
+{
+	static const uint32_t f32_in[] = {
+		0x7f800000, 0xff800000, 0x7fc12345, 0xffc00001, 0x80000000,
+		0x00000000, 0x00000001, 0x807fffff, 0x3f800000
+	};
+	static const uint64_t f64_in[] = {
+		UINT64_C(0x7ff0000000000000), UINT64_C(0xfff0000000000000),
+		UINT64_C(0x7ff8000000012345), UINT64_C(0xfff8000000000001),
+		UINT64_C(0x8000000000000000), UINT64_C(0x0000000000000000),
+		UINT64_C(0x0000000000000001), UINT64_C(0x3ff0000000000000),
+		UINT64_C(0x800fffffffffffff)
+	};
+	size_t i, n = 0, w = width(s);
+	unsigned char want[8];
+	struct run in, out;
+	int k;
+
+	run_make(&in, s, 27, 3 * w + 4, 1);
+	for (i = 0; i < in.count; i++) {
+		for (k = 0; k < 3; k++, n++) {
+			if (is_f32(s))
+				memcpy(comp_at(&in, i, k), &f32_in[n % 9], 4);
+			else
+				memcpy(comp_at(&in, i, k), &f64_in[(n * 5) % 9],
+				    8);
+			if (is_swapped(s))
+				swap_bytes(comp_at(&in, i, k), w);
+		}
+	}
+	run_clone(&out, &in);
+	qr_rotate(rot, QR_DIRECTIONS, s, out.data, out.count, out.stride);
+	for (i = 0; i < in.count; i++) {
+		for (k = 0; k < 3; k++) {
+			memcpy(want, comp_at(&in, i, e->perm[k]), w);
+			if (e->sign[k] < 0)
+				want[is_swapped(s) ? 0 : w - 1] ^= 0x80;
+			if (run_get(&in, i, e->perm[k]) == 0)
+				expect_bits(s, 0, want);
+			if (memcmp(comp_at(&out, i, k), want, w) != 0)
+				fail_msg("%s, %s %s: vector %zu component %d "
+				    "is not the moved bits", e->name,
+				    qr_kernel_name(qr_kernel_active()),
+				    scalar_name(s), i, k);
+		}
+	}
+	assert_canary(&out, "exact special");
+	run_free(&in);
+	run_free(&out);
+}
+
 static void
 test_exact_permutations(void **state)
 {
@@ -903,6 +958,7 @@ test_exact_permutations(void **state)
 			for (si = 0; si < NELEM(all_scalars); si++) {
 				enum qr_scalar s = all_scalars[si];
 
+				check_exact_special(e, &plain, s);
 				strides = strides_of(s, &nstrides);
 				for (ni = 0; ni < nstrides; ni += 2)
 				for (oi = 0; oi < NELEM(offsets); oi++)

@@ -19,8 +19,15 @@ For each valid file:
   quarter    -r x:90                exact: components moved and negated (text:
                                     the tokens themselves); exit 3 where a
                                     negated integer leaves its type's range
-Files listed in expected_refusals.txt must be refused (exit 1) by all runs.
-For each bad file: exit 1, stderr "quatrot: " naming the file, no output.
+Every run: no signal, no sanitizer report, nothing on stdout, and no file
+left in the output folder but the output itself (none at all on failure).
+A file with no vertices whose coordinates are integer-typed, or whose vertex
+element has only some of x/y/z or nx/ny/nz, may either be left as it is
+(exit 0) or be refused on its header (exit 3); the ok line says which.
+Files listed in expected_refusals.txt must be refused (exit 1) by the
+identity, general and quarter runs.
+For each bad file (identity, general and quarter runs): exit 1, stderr
+starting "quatrot: " and naming the file, no output file.
 
 One line per file, then "corpus: N passed, M failed[, K skipped]".  Exit
 status 1 if anything failed, 0 otherwise (also when DIR does not exist).
@@ -41,6 +48,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+sys.dont_write_bytecode = True      # keep the source folder clean
 
 import objply  # noqa: E402  (after the path set-up)
 from objply import INT_RANGE, Mesh, ReadError, line_of  # noqa: E402
@@ -285,9 +293,11 @@ def compare_rotated(a: Mesh, b: Mesh, rot: Rotation) -> list[str]:
 
 
 def negate_token(token: bytes) -> bytes:
-    """A number token negated textually; a zero token becomes unsigned."""
+    """A number token negated textually.  A zero token keeps its text: it is
+    never given a sign, and a "-0" that the input wrote stays as written, so
+    that four quarter-turns give the input back byte for byte."""
     if float(token) == 0:
-        return token.lstrip(b"+-")
+        return token
     if token.startswith(b"-"):
         return token[1:]
     if token.startswith(b"+"):
@@ -331,8 +341,10 @@ def compare_quarter(a: Mesh, b: Mesh, rot: Rotation) -> list[str]:
                 if good and fb.value == 0 and np.signbit(fb.value) and (
                         sign < 0 or not np.signbit(fa.value)):
                     good = False                   # -0 written
-                want = repr(sign * fa.value + 0.0 if fa.stype.startswith(
-                    "float") else sign * fa.value)
+                expected = sign * fa.value
+                if fa.stype.startswith("float"):
+                    expected += 0.0                # show -0 as 0
+                want = repr(expected)
             if not good:
                 problems.append(f"{name} = {_describe(fb)}, expected exactly "
                                 f"{want} (= {source}, input {'xyz'[src]} = "
@@ -407,8 +419,8 @@ def _process_problems(r: Run) -> list[str]:
 
 def expect_success(r: Run) -> list[str]:
     problems = _process_problems(r)
-    if r.rc not in (0, None) and not problems:
-        problems.append(f"exit {r.rc}: {r.first_stderr_line()}")
+    if r.rc not in (0, None):
+        problems.insert(0, f"exit {r.rc}: {r.first_stderr_line()}")
     elif r.rc == 0 and r.output is None:
         problems.append("exit 0 but no output file")
     if r.leftovers:

@@ -23,6 +23,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+sys.dont_write_bytecode = True
 
 import check  # noqa: E402
 import objply  # noqa: E402
@@ -264,18 +265,22 @@ class TestPlyReader(unittest.TestCase):
                     self.check_sample(make_ply(fmt, eol), fmt)
 
     def test_body_starting_with_newline_byte(self):
-        # A lone-CR header followed by a body whose first byte is 0x0A: the
-        # byte belongs to the body.  An LF header + "end_header\r\n": the CR
-        # LF pair ends the header.
+        # A lone-CR header whose binary body starts with 0x0A: that byte is
+        # the first byte of x, not the LF of a CRLF.  An LF header ending in
+        # "end_header\r\n": the CR LF pair ends the header.
+        x_bytes = b"\x0a\x00\xc0\x3f"                # a float near 1.5
+        x = struct.unpack("<f", x_bytes)[0]
         data = make_ply("binary_little_endian", b"\r", nxyz="float")
-        head = data.index(b"end_header\r") + len(b"end_header\r")
-        data = data[:head] + make_ply("binary_little_endian", b"\r",
-                                      nxyz="float", body_first=b"\n")[head:]
-        with self.assertRaises(ReadError):             # one byte too many
-            objply.read_ply(data)
+        body = data.index(b"end_header\r") + len(b"end_header\r")
+        data = data[:body] + x_bytes + data[body + 4:]
+        mesh = objply.read_ply(data)
+        self.assertEqual(mesh.vecs[0].fields[0].start, body)
+        self.assertEqual(mesh.vecs[0].fields[0].value, x)
         crlf_end = make_ply("binary_little_endian").replace(
             b"end_header\n", b"end_header\r\n")
-        self.check_sample(crlf_end, "binary_little_endian")
+        mesh = self.check_sample(crlf_end, "binary_little_endian")
+        self.assertEqual(mesh.vecs[0].fields[0].start,
+                         crlf_end.index(b"end_header\r\n") + 12)
 
     def test_integer_coordinates(self):
         mesh = objply.read_ply(make_ply("binary_big_endian", xyz="short"))
@@ -333,7 +338,8 @@ class TestReference(unittest.TestCase):
         self.assertEqual(check.negate_token(b"1.5"), b"-1.5")
         self.assertEqual(check.negate_token(b"-1.5"), b"1.5")
         self.assertEqual(check.negate_token(b"+1.5"), b"-1.5")
-        self.assertEqual(check.negate_token(b"-0.000"), b"0.000")
+        # A zero keeps its text, so four quarter-turns restore it.
+        self.assertEqual(check.negate_token(b"-0.000"), b"-0.000")
         self.assertEqual(check.negate_token(b"0"), b"0")
 
 
@@ -406,14 +412,14 @@ class TestComparisons(unittest.TestCase):
         longer = good.replace(tok, tok + b"0001", 1)
         self.assertRegex(" ".join(compare_all(data, check.GENERAL, longer)),
                          "shortest|off by")
-        # A negated zero token must come out unsigned; a kept one may not
-        # gain a sign.
+        # A zero token keeps its text, negated or not: the input's "-0"
+        # stays, and an unsigned zero never gains a sign.
         quarter = write_reference(data, mesh, check.QUARTER)
-        self.assertIn(b"vn 1 0 0\n", quarter)
+        self.assertIn(b"vn 1 -0 0\n", quarter)
         self.assertEqual(compare_all(data, check.QUARTER, quarter), [])
-        minus = quarter.replace(b"vn 1 0 0", b"vn 1 -0 0")
+        minus = quarter.replace(b"vn 1 -0 0", b"vn 1 -0 -0")
         self.assertRegex(compare_all(data, check.QUARTER, minus)[0],
-                         r"normal y = -0, expected exactly 0")
+                         r"normal z = -0, expected exactly 0")
         # A sign error in a quarter turn.
         flipped = quarter.replace(b"v 0.5 2 1", b"v 0.5 -2 1")
         self.assertTrue(compare_all(data, check.QUARTER, flipped))

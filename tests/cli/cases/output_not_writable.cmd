@@ -1,0 +1,1 @@
+"$QUATROT" -r z:90 -o /proc/version ../../../data/cube.obj
