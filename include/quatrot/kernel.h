@@ -10,7 +10,12 @@
  *	x' = ((m00 x + m01 y) + m02 z) + t0	(and likewise for y', z')
  *
  * where t = pivot - M pivot for points and t = 0 for directions.  Adding
- * t also turns every -0 into +0.  A rotation whose matrix is a signed axis
+ * t turns every -0 into +0, and float results get + 0.0f after rounding,
+ * so -0 is never written.  For finite input every kernel gives the same
+ * bits.  Float results are within 1 ulp of |p| of the exact rotation;
+ * double results within 3 ulp (plain double arithmetic on a rounded matrix
+ * loses up to about 1 ulp each to the matrix, the products and the sums;
+ * the tests see at most 2.2).  A rotation whose matrix is a signed axis
  * permutation (quarter-turns, 120 degrees about (1, 1, 1), ...) moves and
  * negates components instead of multiplying them, and the identity leaves
  * the data untouched, bit for bit.
