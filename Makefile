@@ -72,7 +72,7 @@ UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 DEBIAN_PACKAGES = pkg-config libcmocka-dev mandoc
 SUDO	:= $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps deps-python check test test-unit test-cli test-corpus \
+.PHONY: all deps deps-python check test test-unit test-cli test-corpus test-install \
 	lint-man bench demo install uninstall clean
 
 all: deps quatrot
@@ -137,7 +137,23 @@ check: deps deps-python lint-man
 	$(MAKE) --no-print-directory VARIANT=release test
 	$(MAKE) --no-print-directory VARIANT=asan test
 	$(MAKE) --no-print-directory VARIANT=scalar test
+	@$(MAKE) --no-print-directory test-install
 	@echo "make check: all suites passed"
+
+# install and uninstall into a scratch DESTDIR, checking what lands where.
+test-install: all
+	@echo "== install and uninstall (DESTDIR, PREFIX)"
+	@d=$$(mktemp -d /tmp/quatrot-install.XXXXXX); \
+	$(MAKE) --no-print-directory -s install DESTDIR=$$d PREFIX=/opt/qr && \
+	test -x $$d/opt/qr/bin/quatrot && \
+	test -f $$d/opt/qr/share/man/man1/quatrot.1 && \
+	$$d/opt/qr/bin/quatrot -V >/dev/null && \
+	$(MAKE) --no-print-directory -s uninstall DESTDIR=$$d PREFIX=/opt/qr && \
+	test ! -e $$d/opt/qr/bin/quatrot && \
+	test ! -e $$d/opt/qr/share/man/man1/quatrot.1; \
+	status=$$?; rm -rf $$d; \
+	if [ $$status = 0 ]; then echo "install: 1 passed, 0 failed"; \
+	else echo "install: 0 passed, 1 failed"; fi; exit $$status
 
 test: test-unit test-cli test-corpus
 

@@ -157,6 +157,9 @@ rotate_blocked(const struct qr_kernel_ops *ops, const struct qr_affine *a,
 	}
 }
 
+/* Below this many vectors the scalar loop beats any SIMD set-up. */
+#define QR_SHORT_RUN	16
+
 void
 qr_rotate(const struct qr_rotation *rot, enum qr_vector_kind kind,
     enum qr_scalar scalar, void *data, size_t count, size_t stride)
@@ -180,7 +183,8 @@ qr_rotate(const struct qr_rotation *rot, enum qr_vector_kind kind,
 	else
 		a.t[0] = a.t[1] = a.t[2] = 0;
 
-	if ((ops = active_ops) == NULL) {
+	/* Fewer vectors than any SIMD block (text formats rotate one). */
+	if ((ops = active_ops) == NULL || count < QR_SHORT_RUN) {
 		qr_affine_scalar(&a, scalar, p, count, stride);
 		return;
 	}

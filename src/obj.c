@@ -28,10 +28,37 @@ enum statement {
 	NORMAL		/* vn */
 };
 
+/* What each byte is to the tokenizer. */
+enum byte_class {
+	TOKEN,		/* part of a number or a word */
+	BLANK,		/* space, tab, CR, form feed, vertical tab */
+	NEWLINE,
+	BACKSLASH	/* a continuation if a line end follows */
+};
+
+static const unsigned char byte_class[256] = {
+	['\t'] = BLANK, ['\v'] = BLANK, ['\f'] = BLANK, ['\r'] = BLANK,
+	[' '] = BLANK, ['\n'] = NEWLINE, ['\\'] = BACKSLASH
+};
+
+static enum byte_class
+class_of(char c)
+{
+	return (enum byte_class)byte_class[(unsigned char)c];
+}
+
 static int
 is_blank(char c)
 {
-	return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+	return class_of(c) == BLANK;
+}
+
+/* Whether p (a backslash) starts a continuation: "\\\n" or "\\\r\n". */
+static int
+is_continuation(const char *p, const char *end)
+{
+	return p + 1 < end && (p[1] == '\n' || (p[1] == '\r' && p + 2 < end &&
+	    p[2] == '\n'));
 }
 
 /*
@@ -42,11 +69,9 @@ static const char *
 skip_space(const char *p, const char *end, uint64_t *lines)
 {
 	for (;;) {
-		while (p < end && is_blank(*p))
+		while (p < end && class_of(*p) == BLANK)
 			p++;
-		if (p + 1 < end && p[0] == '\\' &&
-		    (p[1] == '\n' || (p[1] == '\r' && p + 2 < end &&
-		    p[2] == '\n'))) {
+		if (p < end && *p == '\\' && is_continuation(p, end)) {
 			p += p[1] == '\n' ? 2 : 3;
 			(*lines)++;
 			continue;
@@ -55,13 +80,19 @@ skip_space(const char *p, const char *end, uint64_t *lines)
 	}
 }
 
+/* The end of the token at p: a blank, a line end or a continuation. */
 static const char *
 token_end(const char *p, const char *end)
 {
-	while (p < end && !is_blank(*p) && *p != '\n' &&
-	    !(*p == '\\' && p + 1 < end && (p[1] == '\n' || p[1] == '\r')))
-		p++;
-	return p;
+	for (;;) {
+		while (p < end && class_of(*p) == TOKEN)
+			p++;
+		if (p < end && *p == '\\' && !is_continuation(p, end)) {
+			p++;
+			continue;
+		}
+		return p;
+	}
 }
 
 /* The kind of statement that starts at line, which holds at least 3 bytes or ends. */
