@@ -829,6 +829,15 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 				qr_rotate(job->rot, plan->kind[g], sc,
 				    p + off[g][0], n, size);
 			}
+			/* Near a type's limit a rotated value can overflow. */
+			if (job->rot != NULL && (st = check_finite(plan, p, n,
+			    size, off, swap, in->offset + in->start,
+			    job)) != QR_OK) {
+				snprintf(job->diag.msg, sizeof(job->diag.msg),
+				    "a rotated coordinate does not fit its "
+				    "type");
+				return QR_ERR_UNSUPPORTED;
+			}
 			for (i = 0; i < n && rest.groups > 0; i++)
 				if (!rotate_record(job->rot, &rest,
 				    p + i * size, rest_off, swap,

@@ -65,12 +65,23 @@ qr_text_rotate(const struct qr_rotation *rot, enum qr_vector_kind kind,
 	/* A value beyond float's range is kept in double. */
 	for (i = 0; i < 3 && !wide; i++)
 		wide = f[i] - f[i] != 0;
-	if (wide) {
-		for (i = 0; i < 3; i++)
-			d[i] = in->num[i].value;
-		qr_rotate(rot, kind, QR_F64, d, 1, sizeof(d));
-	} else {
+	if (!wide) {
 		qr_rotate(rot, kind, QR_F32, f, 1, sizeof(f));
+		/* Near float's limit a rotated value can overflow: widen. */
+		for (i = 0; i < 3; i++)
+			wide |= f[i] - f[i] != 0;
+	}
+	if (wide) {
+		for (i = 0; i < 3; i++) {
+			struct qr_num n = in->num[i];
+
+			/* Widened: read the token again, as a double. */
+			if (!n.has_double)
+				qr_num_scan(in->tok[i], in->tok[i] + in->len[i],
+				    1, &n);
+			d[i] = n.value;
+		}
+		qr_rotate(rot, kind, QR_F64, d, 1, sizeof(d));
 	}
 	for (i = 0; i < 3; i++) {
 		int shifted = kind == QR_POINTS && rot->t[i] != 0;

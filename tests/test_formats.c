@@ -214,6 +214,25 @@ test_obj_general_rotation(void **state)
 	}
 }
 
+/*
+ * Near float's limit a rotated value would overflow to infinity: it is
+ * computed and written in double instead (3e38 sqrt2 = 4.2426e38).
+ */
+static void
+test_obj_float_overflow_widens(void **state)
+{
+	struct result r;
+	double x, y, z;
+
+	(void)state;
+	r = run(OBJ, "v 3e38 3e38 0\n", 14, deg(0, 0, 1, 45), NULL, 0);
+	assert_int_equal(r.status, QR_OK);
+	assert_int_equal(sscanf(r.out, "v %lf %lf %lf", &x, &y, &z), 3);
+	assert_true(isfinite(y) && fabs(y - 3e38 * sqrt(2)) < 1e24);
+	assert_true(fabs(x) < 1e24 && z == 0);
+	free(r.out);
+}
+
 /* The pivot moves points, never normals. */
 static void
 test_obj_pivot(void **state)
@@ -487,6 +506,24 @@ test_ply_errors(void **state)
 	    "property float z\rend_header\r-2 1 3\r");
 }
 
+/* A binary float that would overflow is refused, not written as inf. */
+static void
+test_ply_float_overflow_refused(void **state)
+{
+	static const char header[] = "ply\nformat binary_little_endian 1.0\n"
+	    "element vertex 1\nproperty float x\nproperty float y\n"
+	    "property float z\nend_header\n";
+	float xyz[3] = { 3e38f, 3e38f, 0 };
+	unsigned char in[256];
+	size_t h = strlen(header);
+
+	(void)state;
+	memcpy(in, header, h);
+	memcpy(in + h, xyz, 12);
+	expect_error(PLY, (const char *)in, h + 12, deg(0, 0, 1, 45),
+	    QR_ERR_UNSUPPORTED, 0, "does not fit its type");
+}
+
 /* A header of LF lines may still end its last line with CR LF. */
 static void
 test_ply_crlf_end_header(void **state)
@@ -562,6 +599,7 @@ main(void)
 		cmocka_unit_test(test_obj_continuation),
 		cmocka_unit_test(test_obj_general_rotation),
 		cmocka_unit_test(test_obj_pivot),
+		cmocka_unit_test(test_obj_float_overflow_widens),
 		cmocka_unit_test(test_obj_identity),
 		cmocka_unit_test(test_obj_long_lines),
 		cmocka_unit_test(test_obj_many_lines),
@@ -573,6 +611,7 @@ main(void)
 		cmocka_unit_test(test_ply_integer_refusals),
 		cmocka_unit_test(test_ply_errors),
 		cmocka_unit_test(test_ply_crlf_end_header),
+		cmocka_unit_test(test_ply_float_overflow_refused),
 		cmocka_unit_test(test_numtext),
 	};
 
