@@ -65,7 +65,7 @@ CORE_SRC = src/status.c src/quat.c src/rotation.c src/kernel.c \
 CORE_CXX = src/numtext.cpp
 CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o)
 
-UNIT_TESTS = test_quat test_kernel test_parse test_formats
+UNIT_TESTS = test_quat test_kernel test_parse test_formats test_json_splice
 UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 
 # Debian packages the build and the tests need, and how to find each.
@@ -111,6 +111,21 @@ $(OUT)/%.o: src/%.c | $(OUT)
 $(OUT)/%.o: src/%.cpp | $(OUT)
 	$(CXX) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CXXFLAGS) $(WERROR) $(CXXFLAGS) \
 	    -MMD -MP -c -o $@ $<
+
+$(OUT)/adapters/%.o: src/adapters/%.cpp | $(OUT)
+	@mkdir -p $(OUT)/adapters
+	$(CXX) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CXXFLAGS) $(WERROR) $(CXXFLAGS) \
+	    -MMD -MP -c -o $@ $<
+
+$(OUT)/tests/%.o: tests/%.cpp | $(OUT)
+	$(CXX) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CXXFLAGS) $(WERROR) $(CXXFLAGS) \
+	    $$(pkg-config --cflags cmocka) -MMD -MP -c -o $@ $<
+
+# The in-place JSON editor the glTF writer will use, tested on its own.
+$(OUT)/test_json_splice: $(OUT)/tests/test_json_splice.o \
+    $(OUT)/adapters/json_splice.o
+	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $$(pkg-config --libs cmocka) \
+	    $(LDLIBS)
 
 $(OUT)/tests/%.o: tests/%.c | $(OUT)
 	$(CC) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CFLAGS) $(CFLAGS) \
@@ -200,4 +215,4 @@ uninstall:
 clean:
 	rm -rf build quatrot
 
--include $(wildcard build/*/*.d build/*/tests/*.d)
+-include $(wildcard build/*/*.d build/*/tests/*.d build/*/adapters/*.d)

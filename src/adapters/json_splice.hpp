@@ -1,0 +1,95 @@
+// Editing a JSON text in place: the text is indexed by the byte span of
+// every value, and edits (a value replaced, an array element or object
+// member added) are spliced into the original bytes, so that everything
+// not edited survives byte for byte -- number spellings such as 1.0 or
+// 1e-7, \u escapes, key order, whitespace.  nlohmann::ordered_json keeps
+// key order but re-spells numbers and escapes when it dumps (deps.md), so
+// the glTF writer edits through this instead, and uses nlohmann only to
+// read.
+#ifndef QUATROT_JSON_SPLICE_HPP
+#define QUATROT_JSON_SPLICE_HPP
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace qrj {
+
+enum class Kind { Object, Array, String, Number, Literal };
+
+struct Value {
+	Kind		kind;
+	size_t		begin;		// first byte of the value's text
+	size_t		end;		// one past its last byte
+	// Objects: members in text order (key as decoded, child index).
+	std::vector<std::pair<std::string, size_t>> members;
+	// Arrays: child indices in order.
+	std::vector<size_t> elements;
+};
+
+class Document {
+public:
+	// Indexes text, which must outlive the Document: one JSON value with
+	// optional surrounding whitespace (RFC 8259), nested at most
+	// max_depth arrays and objects deep.  On failure returns false with
+	// *error saying what is wrong and *offset where.
+	bool	scan(std::string_view text, size_t max_depth, std::string *error,
+		    size_t *offset);
+
+	const Value	&root() const { return values_[0]; }
+	const Value	&value(size_t i) const { return values_[i]; }
+	std::string_view text(const Value &v) const
+	{
+		return text_.substr(v.begin, v.end - v.begin);
+	}
+	// The value at an RFC 6901 pointer ("" is the root), or nullptr.
+	const Value	*at(std::string_view pointer) const;
+	// The member key of an object, or nullptr.
+	const Value	*member(const Value &object, std::string_view key) const;
+
+	// Edits, applied together by apply().  Each value may be replaced
+	// once, and nothing inside a replaced value may be edited.
+	void	replace(const Value &v, std::string text);
+	// Adds text as the last element of an array.
+	void	append(const Value &array, std::string text);
+	// Adds "key": text as the last member of an object.
+	void	add_member(const Value &object, std::string_view key,
+		    std::string text);
+	// The original text with every edit spliced in.
+	std::string	apply() const;
+
+private:
+	struct Edit {
+		size_t		at;		// where the replaced bytes start
+		size_t		length;		// how many are replaced (0: insert)
+		std::string	text;
+		size_t		order;		// insertions at one place keep order
+	};
+
+	bool	scan_value(size_t depth);
+	bool	scan_string(std::string *decoded);
+	bool	scan_number();
+	bool	refuse(const char *what);
+	void	skip_space();
+	size_t	closing(const Value &v) const { return v.end - 1; }
+
+	std::string_view	 text_;
+	size_t			 pos_ = 0;
+	size_t			 max_depth_ = 0;
+	std::string		*error_ = nullptr;
+	std::vector<Value>	 values_;
+	std::vector<Edit>	 edits_;
+	// Elements and members added so far to each array or object, so
+	// that a second addition is preceded by a comma too.
+	std::vector<std::pair<size_t, size_t>> added_;
+};
+
+// A JSON string literal for s: quotes, and escapes for '"', '\\' and
+// control characters.  s must be UTF-8.
+std::string	quote(std::string_view s);
+
+} // namespace qrj
+
+#endif // !QUATROT_JSON_SPLICE_HPP
