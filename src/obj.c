@@ -159,7 +159,7 @@ vector_statement(const char *line, const char *end, enum statement kind,
 	struct qr_text_out rotated;
 	const char *p = line, *stop;
 	uint64_t lines = 0;
-	int i;
+	int i, exact;
 
 	while (*p == ' ' || *p == '\t')
 		p++;
@@ -204,9 +204,12 @@ vector_statement(const char *line, const char *end, enum statement kind,
 		}
 		return QR_OK;
 	}
-	job->exact += (uint64_t)qr_text_rotate(job->rot,
-	    kind == VERTEX ? QR_POINTS : QR_DIRECTIONS, QR_TEXT_BY_DIGITS,
-	    job->digits, &vec, &rotated);
+	exact = qr_text_rotate(job->rot, kind == VERTEX ? QR_POINTS :
+	    QR_DIRECTIONS, QR_TEXT_BY_DIGITS, job->digits, &vec, &rotated);
+	if (exact < 0)
+		return qr_diag_set(&job->diag, QR_ERR_UNSUPPORTED, line_no,
+		    "a rotated coordinate overflows a double");
+	job->exact += (uint64_t)exact;
 	if (kind == VERTEX)
 		job->points++;
 	else

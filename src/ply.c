@@ -458,6 +458,37 @@ int_range(enum ply_type t, double *lo, double *hi)
 	*hi = ranges[t][1];
 }
 
+/*
+ * Whether v can be stored as type t without loss beyond float's own
+ * rounding: integers exactly, floats and doubles without overflowing.
+ */
+static int
+fits(double v, enum ply_type t)
+{
+	double lo, hi;
+
+	if (!isfinite(v))
+		return 0;
+	if (t == T_FLOAT64)
+		return 1;
+	/* Below FLT_MAX and half its ulp, v rounds to a finite float. */
+	if (t == T_FLOAT32)
+		return fabs(v) < 0x1.ffffffp127;
+	int_range(t, &lo, &hi);
+	return v == nearbyint(v) && v >= lo && v <= hi;
+}
+
+/* Writes v, known to fit, as a decimal of type t; returns its length. */
+static size_t
+format_as(double v, enum ply_type t, int digits, char *buf)
+{
+	if (t == T_FLOAT64)
+		return qr_num_format_f64(v, digits, buf);
+	if (t == T_FLOAT32)
+		return qr_num_format_f32((float)v, digits, buf);
+	return (size_t)snprintf(buf, QR_NUM_MAX, "%.0f", v + 0.0);
+}
+
 /* Stores v, known to fit, as type t at p. */
 static void
 store(unsigned char *p, enum ply_type t, double v, int swap)
@@ -555,7 +586,7 @@ plan_vertices(const struct ply_header *h, const struct qr_rotation *rot,
 /*
  * Rotates one record's triple held as doubles in v[3], each component of
  * type t[j]: through the kernel in float or double, or exactly for
- * integers.  Returns 0 if an integer result leaves its type's range.
+ * integers.  Returns 0 if a result does not fit its property's type.
  */
 static int
 rotate_values(const struct qr_rotation *rot, const struct vertex_plan *plan,
@@ -566,18 +597,9 @@ rotate_values(const struct qr_rotation *rot, const struct vertex_plan *plan,
 	if (plan->integer[g]) {
 		double r[3];
 
-		for (j = 0; j < 3; j++) {
-			double lo, hi;
-			enum ply_type to = t[j];
-
+		for (j = 0; j < 3; j++)
 			r[j] = rot->sign[j] * v[rot->perm[j]] +
 			    (plan->kind[g] == QR_POINTS ? rot->t[j] : 0);
-			if (is_integer(to)) {
-				int_range(to, &lo, &hi);
-				if (r[j] < lo || r[j] > hi)
-					return 0;
-			}
-		}
 		memcpy(v, r, sizeof(r));
 	} else if (plan->widest[g] == T_FLOAT64) {
 		qr_rotate(rot, plan->kind[g], QR_F64, v, 1, 3 * sizeof(double));
@@ -588,6 +610,14 @@ rotate_values(const struct qr_rotation *rot, const struct vertex_plan *plan,
 		for (j = 0; j < 3; j++)
 			v[j] = f[j];
 	}
+	/*
+	 * Each result must fit the property it goes to: a whole number in
+	 * range for integers (a float moved into an int property may not
+	 * be), a value that stays finite for floats and doubles.
+	 */
+	for (j = 0; j < 3; j++)
+		if (!fits(v[j], t[j]))
+			return 0;
 	return 1;
 }
 
@@ -845,8 +875,8 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 					return qr_diag_offset(&job->diag,
 					    QR_ERR_UNSUPPORTED, in->offset +
 					    in->start + i * size, "a rotated "
-					    "integer coordinate leaves its "
-					    "type's range");
+					    "coordinate does not fit its "
+					    "type");
 			if (job->rot != NULL) {
 				qr_writer_put(out, p, n * size);
 				job->exact += exact_components(job->rot, plan) *
@@ -902,8 +932,8 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 			return st;
 		if (!rotate_record(job->rot, plan, p, o, swap, &job->bounds))
 			return qr_diag_offset(&job->diag, QR_ERR_UNSUPPORTED,
-			    in->offset + in->start, "a rotated integer "
-			    "coordinate leaves its type's range");
+			    in->offset + in->start, "a rotated coordinate "
+			    "does not fit its type");
 		if (job->rot != NULL) {
 			qr_writer_put(out, p, size);
 			job->exact += exact_components(job->rot, plan);
@@ -1038,7 +1068,7 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 	struct qr_num nums[64];
 	size_t i, k, ntok = 0;
 	uint64_t lines = *line;
-	int g, j, got, rotate = plan != NULL && plan->e == e;
+	int g, j, got, exact, rotate = plan != NULL && plan->e == e;
 	int prop_tok[64];
 
 	if (rotate && e->nprops > 64) {
@@ -1145,24 +1175,46 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 				}
 				if (!rotate_values(job->rot, plan, g, v, t)) {
 					*status = qr_diag_set(&job->diag,
-					    QR_ERR_UNSUPPORTED, lines,
-					    "a rotated integer coordinate "
-					    "leaves its type's range");
+					    QR_ERR_UNSUPPORTED, lines, "a "
+					    "rotated coordinate does not fit "
+					    "its type");
 					return -1;
 				}
 				for (j = 0; j < 3; j++) {
-					rotated[g].len[j] = (size_t)snprintf(
-					    rotated[g].buf[j],
-					    sizeof(rotated[g].buf[j]), "%.0f",
-					    v[j] + 0.0);
-					rotated[g].ptr[j] = rotated[g].buf[j];
+					char *b = rotated[g].buf[j];
+
+					rotated[g].len[j] = format_as(v[j], t[j],
+					    job->digits, b);
+					rotated[g].ptr[j] = b;
 				}
 				continue;
 			}
-			job->exact += (uint64_t)qr_text_rotate(job->rot,
-			    plan->kind[g], plan->widest[g] == T_FLOAT64 ?
-			    QR_TEXT_F64 : QR_TEXT_F32, job->digits, &vec[g],
-			    &rotated[g]);
+			exact = qr_text_rotate(job->rot, plan->kind[g],
+			    plan->widest[g] == T_FLOAT64 ? QR_TEXT_F64 :
+			    QR_TEXT_F32, job->digits, &vec[g], &rotated[g]);
+			/*
+			 * Computed in the widest type of the three; each is
+			 * written in its own property's type, and must fit.
+			 */
+			for (j = 0; j < 3 && exact >= 0; j++) {
+				enum ply_type t = e->props[plan->idx[g][j]].type;
+
+				if (!rotated[g].computed[j])
+					continue;
+				if (!fits(rotated[g].value[j], t))
+					exact = -1;
+				else if (t != plan->widest[g])
+					rotated[g].len[j] = format_as(
+					    rotated[g].value[j], t,
+					    job->digits, rotated[g].buf[j]);
+			}
+			if (exact < 0) {
+				*status = qr_diag_set(&job->diag,
+				    QR_ERR_UNSUPPORTED, lines, "a rotated "
+				    "coordinate does not fit its type");
+				return -1;
+			}
+			job->exact += (uint64_t)exact;
 			if (plan->integer[g]) {
 				/* A negated unsigned or minimum value. */
 				for (j = 0; j < 3; j++) {
@@ -1177,9 +1229,8 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 						*status = qr_diag_set(
 						    &job->diag,
 						    QR_ERR_UNSUPPORTED, lines,
-						    "a rotated integer "
-						    "coordinate leaves its "
-						    "type's range");
+						    "a rotated coordinate does "
+						    "not fit its type");
 						return -1;
 					}
 				}
@@ -1224,9 +1275,10 @@ ascii_element(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
     const struct ply_element *e, const struct vertex_plan *plan,
     uint64_t *line)
 {
-	uint64_t left = e->count;
+	uint64_t left = e->nprops == 0 ? 0 : e->count;
 	qr_status st = QR_OK;
 
+	/* An element without properties has empty records: nothing to read. */
 	while (left > 0) {
 		size_t have = qr_reader_fill(in, BLOCK, &st);
 		const char *p = in->buf + in->start, *end = p + have;
@@ -1319,10 +1371,11 @@ qr_ply_process(struct qr_reader *in, struct qr_writer *out,
 		 */
 		struct qr_job check = *job;
 
-		if (st != QR_ERR_UNSUPPORTED || job->rot == NULL)
+		if (st != QR_ERR_UNSUPPORTED)
 			goto done;
+		/* The vertex element is then checked as a plain element. */
 		check.rot = NULL;
-		plan_vertices(&h, NULL, &plan, &check.diag);
+		memset(&plan, 0, sizeof(plan));
 		in->start += h.length;
 		if ((st = body(in, NULL, &check, &h, &plan)) != QR_OK)
 			job->diag = check.diag;

@@ -1,4 +1,5 @@
 /* Rotating a vector written as three decimal tokens; see textrot.h. */
+#include <math.h>
 #include <string.h>
 
 #include "textrot.h"
@@ -32,6 +33,8 @@ qr_text_rotate(const struct qr_rotation *rot, enum qr_vector_kind kind,
 	int i, exact = 0, computed = 0, wide;
 	float f[3];
 	double d[3];
+
+	out->computed[0] = out->computed[1] = out->computed[2] = 0;
 
 	for (i = 0; i < 3; i++) {
 		/* The pivot shifts points; directions are never shifted. */
@@ -67,9 +70,15 @@ qr_text_rotate(const struct qr_rotation *rot, enum qr_vector_kind kind,
 		wide = f[i] - f[i] != 0;
 	if (!wide) {
 		qr_rotate(rot, kind, QR_F32, f, 1, sizeof(f));
-		/* Near float's limit a rotated value can overflow: widen. */
+		/*
+		 * Near float's limit a rotated value can overflow: where the
+		 * precision follows the tokens, widen; where it is a float
+		 * property's, there is nothing to write.
+		 */
 		for (i = 0; i < 3; i++)
 			wide |= f[i] - f[i] != 0;
+		if (wide && precision == QR_TEXT_F32)
+			return -1;
 	}
 	if (wide) {
 		for (i = 0; i < 3; i++) {
@@ -88,6 +97,11 @@ qr_text_rotate(const struct qr_rotation *rot, enum qr_vector_kind kind,
 
 		if (rot->is_permutation && !shifted)
 			continue;
+		out->computed[i] = 1;
+		out->value[i] = wide ? d[i] : (double)f[i];
+		/* Even double can overflow: nothing finite to write. */
+		if (!isfinite(out->value[i]))
+			return -1;
 		out->ptr[i] = out->buf[i];
 		out->len[i] = wide ? qr_num_format_f64(d[i], digits,
 		    out->buf[i]) : qr_num_format_f32(f[i], digits, out->buf[i]);

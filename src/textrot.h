@@ -36,12 +36,15 @@ struct qr_text_vec {
 struct qr_text_out {
 	const char	*ptr[3];	/* into the input tokens or buf */
 	size_t		 len[3];
+	int		 computed[3];	/* 0: a token moved as text */
+	double		 value[3];	/* the result, where computed */
 	char		 buf[3][QR_TOKEN_MAX + QR_NUM_MAX];
 };
 
 /*
  * Writes the rotation of in to out and returns how many components were
- * moved exactly as text.
+ * moved exactly as text, or -1 if a result overflows: past double, or
+ * past float with QR_TEXT_F32 (QR_TEXT_BY_DIGITS widens to double).
  */
 int	qr_text_rotate(const struct qr_rotation *rot, enum qr_vector_kind kind,
 	    enum qr_text_precision precision, int digits,

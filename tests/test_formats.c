@@ -470,10 +470,10 @@ test_ply_integer_refusals(void **state)
 	(void)state;
 	/* -(-32768) does not fit a short. */
 	expect_error(PLY, shorts, strlen(shorts), deg(0, 0, 1, 180),
-	    QR_ERR_UNSUPPORTED, 0, "leaves its type's range");
+	    QR_ERR_UNSUPPORTED, 0, "does not fit its type");
 	/* -2 does not fit a uchar. */
 	expect_error(PLY, uchar, strlen(uchar), deg(0, 0, 1, 90),
-	    QR_ERR_UNSUPPORTED, 0, "leaves its type's range");
+	    QR_ERR_UNSUPPORTED, 0, "does not fit its type");
 	expect_error(PLY, uchar, strlen(uchar), deg(0, 0, 1, 45),
 	    QR_ERR_UNSUPPORTED, 0, "quarter-turns");
 }
