@@ -95,6 +95,9 @@ qr_num_scan(const char *s, const char *end, int want_double,
 	if (p < end && (*p == '+' || *p == '-')) {
 		negative = *p == '-';
 		p++;
+		// One sign only: from_chars would take a second '-'.
+		if (p < end && (*p == '+' || *p == '-'))
+			return 0;
 	}
 	// The float parse also finds the number's extent; from_chars takes
 	// no '+' and no hex here (chars_format::general).

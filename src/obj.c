@@ -99,10 +99,10 @@ token_end(const char *p, const char *end)
 static enum statement
 classify(const char *line, const char *end)
 {
-	const char *p = line;
+	uint64_t lines;
+	/* A statement may start after blanks and continuations. */
+	const char *p = skip_space(line, end, &lines);
 
-	while (p < end && (*p == ' ' || *p == '\t'))
-		p++;
 	if (p < end && *p == 'v') {
 		p++;
 		if (p < end && *p == 'n')
@@ -161,8 +161,7 @@ vector_statement(const char *line, const char *end, enum statement kind,
 	uint64_t lines = 0;
 	int i, exact;
 
-	while (*p == ' ' || *p == '\t')
-		p++;
+	p = skip_space(p, end, &lines);
 	p += kind == VERTEX ? 1 : 2;
 	for (i = 0; i < 3; i++) {
 		p = skip_space(p, end, &lines);

@@ -758,11 +758,12 @@ check_finite(const struct vertex_plan *plan, const unsigned char *p,
 	int g, j;
 
 	for (g = 0; g < plan->groups; g++) {
-		if (plan->integer[g])
-			continue;
 		for (j = 0; j < 3; j++) {
 			enum ply_type t = plan->e->props[plan->idx[g][j]].type;
 
+			/* Integers are always finite. */
+			if (is_integer(t))
+				continue;
 			for (i = 0; i < n; i++)
 				if (stored_non_finite(p + i * size + off[g][j],
 				    t, swap))
@@ -1146,7 +1147,7 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 				vec[g].tok[j] = toks[ti].p;
 				vec[g].len[j] = toks[ti].len;
 				vec[g].num[j] = nums[ti];
-				if (!plan->integer[g] && !nums[ti].finite) {
+				if (!nums[ti].finite) {
 					*status = qr_diag_set(&job->diag,
 					    QR_ERR_PARSE, lines, "vertex %s "
 					    "'%.*s' is not finite",

@@ -182,6 +182,9 @@ test_obj_continuation(void **state)
 	(void)state;
 	expect_text(OBJ, "v 1 \\\n 2 3\nf 1 1 1\n", deg(1, 0, 0, 90), NULL,
 	    0, "v 1 \\\n -3 2\nf 1 1 1\n");
+	/* A statement that starts after a continuation is still a vertex. */
+	expect_text(OBJ, " \\\n v 1 2 3\n", deg(0, 0, 1, 90), NULL, 0,
+	    " \\\n v -2 1 3\n");
 	/* A continued face line that looks like a vertex is not one. */
 	expect_text(OBJ, "f 1 2 \\\nv 3\n", deg(1, 0, 0, 90), NULL, 0,
 	    "f 1 2 \\\nv 3\n");
@@ -324,6 +327,13 @@ test_obj_errors(void **state)
 	    2, "needs three coordinates, found 2");
 	expect_error(OBJ, "vn 0x1 0 0\n", 11, deg(0, 0, 1, 90), QR_ERR_PARSE,
 	    1, "is not a number");
+	/* One sign only: from_chars alone would read "--1" as 1. */
+	expect_error(OBJ, "v --1 0 0\n", 10, deg(0, 0, 1, 90), QR_ERR_PARSE,
+	    1, "'--1' is not a number");
+	expect_error(OBJ, "\\\nv 1 2 x\n", 10, deg(0, 0, 1, 90),
+	    QR_ERR_PARSE, 2, "'x' is not a number");
+	expect_error(OBJ, "v 1.7e308 1.7e308 0\n", 20, deg(0, 0, 1, 45),
+	    QR_ERR_UNSUPPORTED, 1, "overflows a double");
 	expect_error(OBJ, long_token, strlen(long_token), deg(0, 0, 1, 90),
 	    QR_ERR_PARSE, 1, "too long");
 }
