@@ -72,7 +72,8 @@ UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 DEBIAN_PACKAGES = pkg-config libcmocka-dev mandoc
 SUDO	:= $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps deps-python check test test-unit test-cli test-corpus test-install \
+.PHONY: all deps deps-python deps-node check test test-unit test-cli \
+	test-corpus test-gltf test-install \
 	lint-man bench demo install uninstall clean
 
 all: deps quatrot
@@ -91,6 +92,17 @@ deps:
 		DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq \
 		    --no-install-recommends $$missing >/dev/null || exit 1; \
 	fi
+
+# The glTF harness runs the Khronos glTF-Validator, pinned in
+# tests/gltf/package-lock.json, under Node.
+deps-node: deps
+	@command -v node >/dev/null && command -v npm >/dev/null || { \
+		echo "make: installing Debian packages: nodejs npm"; \
+		$(SUDO) apt-get update -qq && \
+		DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq \
+		    --no-install-recommends nodejs npm >/dev/null || exit 1; }
+	@[ -d tests/gltf/node_modules/gltf-validator ] || \
+		(cd tests/gltf && npm ci --no-audit --no-fund --loglevel=error)
 
 # The corpus checker's one dependency, numpy, from PyPI when missing.
 deps-python: deps
@@ -146,9 +158,11 @@ $(OUT):
 
 # The full suite: the release build, then the sanitizer build, then the
 # scalar-only build, each running every unit and CLI test.
-check: deps deps-python lint-man
+check: deps deps-python deps-node lint-man
 	@echo "== corpus checker self-test"
 	@python3 tests/corpus/check.py --self-test
+	@echo "== glTF harness self-test"
+	@cd tests/gltf && python3 -B -m unittest -q test_harness
 	$(MAKE) --no-print-directory VARIANT=release test
 	$(MAKE) --no-print-directory VARIANT=asan test
 	$(MAKE) --no-print-directory VARIANT=scalar test
@@ -187,6 +201,15 @@ CORPUS	?= ../shared/corpus
 test-corpus: $(OUT)/quatrot
 	@echo "== corpus check ($(VARIANT))"
 	@python3 tests/corpus/check.py $(OUT)/quatrot --corpus $(CORPUS)
+
+# The glTF harness over ../shared/corpus/gltf: validator, world-space and
+# JSON-diff checks of every mode.  Not yet part of test: quatrot reads no
+# glTF yet, which GLTF_CHECK_FLAGS lets through.
+GLTF_CHECK_FLAGS ?= --allow-unsupported
+test-gltf: $(OUT)/quatrot deps-node deps-python
+	@echo "== glTF check ($(VARIANT))"
+	@python3 tests/gltf/check.py $(OUT)/quatrot --corpus $(CORPUS) \
+	    $(GLTF_CHECK_FLAGS)
 
 lint-man:
 	@echo "== man page lint"

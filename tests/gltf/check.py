@@ -1,0 +1,678 @@
+#!/usr/bin/env python3
+"""Independent corpus check of quatrot's glTF / GLB rotation.
+
+usage: check.py QUATROT_BINARY [--corpus DIR] [--allow-unsupported]
+                [-j N] [--timeout S] [--only REGEX] [--modes bake,root,local]
+                [--no-bad] [--no-validator] [--no-validate-inputs] [--keep DIR] [-v]
+
+DIR defaults to ../shared/corpus next to the repository.  Every valid asset
+under DIR/gltf (.gltf and .glb, gltf/quirks included) is rotated by
+QUATROT_BINARY in each mode (bake, root, local) with each rotation
+
+    z:90       -r z:90
+    general    -r 1,2,3:37 -p 0.5,-1,2
+    align      --align z:y
+
+into a fresh folder (.gltf -> .gltf, .glb -> .glb, and two .gltf -> .glb
+runs with -t glb); quatrot must write the buffers and images a .gltf output
+refers to next to it itself.  Each output is then judged by tools that share
+nothing with quatrot:
+
+  run        exit 0, nothing on stdout, stderr lines start with "quatrot: ",
+             the output folder holds the output and the files it refers to
+             and nothing else, the input and its folder are unchanged
+  validator  Khronos glTF-Validator (validate.js): every error or warning
+             (code, JSON pointer) on the output was already on the input
+  world      worldspace.py: bake and root modes, world-space positions,
+             normals, tangents, cameras and lights of every scene at the
+             static pose and at sampled animation times = R (x - p) + p;
+             meshes no scene uses: rotated in bake mode, unchanged in root
+             mode; local mode: each mesh's data = R (v - p) + p, directions R n;
+             Draco primitives without fallback data: POSITION bounds only
+  json       jsondiff.py: only the members the mode may change changed (key
+             order included), per the allow-lists below; root mode adds
+             exactly one root node per scene, parent of the old roots
+  bytes      images byte-identical; accessors a mode must not touch
+             (root: all; bake: all but geometry, skins and node animation
+             outputs; local: all but mesh geometry) have identical values
+
+Exit 3 from quatrot on a valid asset is accepted (counted as skipped) only
+for EXT_meshopt_compression data; an asset with extensionsRequired is rerun
+with --allow-unknown once if quatrot refuses it with exit 3.
+
+Every file under DIR/bad/gltf (.gltf / .glb) must be refused (in bake mode
+with -r z:90 and in root mode with -r 1,2,3:37): exit 1 or 3, a message
+starting with "quatrot: " that names a JSON pointer or a byte offset, nothing
+on stdout and no output file.
+
+While quatrot answers "glTF and GLB are not supported by this version"
+(exit 3) the check reports "not supported yet" and counts every case as
+skipped: exit 1, unless --allow-unsupported is given (exit 0).  The inputs
+are still validated and read, to show the harness itself works.
+
+One line per case, then "gltf: N passed, M failed[, K skipped]".  Exit status
+1 if anything failed, 0 otherwise (also when DIR does not exist).
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import hashlib
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass, field
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.dont_write_bytecode = True
+
+import jsondiff  # noqa: E402
+import worldspace as ws  # noqa: E402
+
+REPO = os.path.dirname(os.path.dirname(HERE))
+DEFAULT_CORPUS = os.path.join(REPO, "..", "shared", "corpus")
+UNSUPPORTED = "not supported by this version"
+
+# --------------------------------------------------------------------------
+# Rotations, computed here from the option text (quatrot's own --print is
+# not used as a reference)
+
+AXES = {"x": (1, 0, 0), "y": (0, 1, 0), "z": (0, 0, 1),
+        "-x": (-1, 0, 0), "-y": (0, -1, 0), "-z": (0, 0, -1)}
+
+
+def _axis(text):
+    if text in AXES:
+        return np.array(AXES[text], dtype=float)
+    v = np.array([float(x) for x in text.split(",")], dtype=float)
+    if v.shape != (3,) or not np.any(v):
+        raise ValueError(f"bad axis {text!r}")
+    return v
+
+
+def quat_axis_angle(axis, degrees):
+    u = np.asarray(axis, dtype=float)
+    u = u / np.linalg.norm(u)
+    h = math.radians(degrees) / 2
+    return np.concatenate([[math.cos(h)], math.sin(h) * u])
+
+
+def qmul(a, b):
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return np.array([aw * bw - ax * bx - ay * by - az * bz,
+                     aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw])
+
+
+def quat_align(frm, to):
+    a = _axis(frm)
+    b = _axis(to)
+    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
+    c = np.cross(a, b)
+    d = float(np.dot(a, b))
+    if np.linalg.norm(c) < 1e-12:
+        if d > 0:
+            return np.array([1.0, 0, 0, 0])
+        e = np.eye(3)[int(np.argmin(np.abs(a)))]
+        ax = np.cross(a, e)
+        return quat_axis_angle(ax, 180)
+    return quat_axis_angle(c, math.degrees(math.atan2(np.linalg.norm(c), d)))
+
+
+def rotation_of(args: list[str]):
+    """(q (w, x, y, z), pivot) of quatrot rotation options (the subset used)."""
+    q = np.array([1.0, 0, 0, 0])
+    pivot = np.zeros(3)
+    i = 0
+    while i < len(args):
+        a = args[i]
+        if a in ("-r", "--rotate"):
+            axis, _, ang = args[i + 1].rpartition(":")
+            m = re.fullmatch(r"([-+0-9.eE]+)\s*(deg|rad|turn)?", ang)
+            deg = float(m.group(1)) * {"deg": 1, None: 1, "rad": 180 / math.pi,
+                                         "turn": 360}[m.group(2)]
+            q = qmul(quat_axis_angle(_axis(axis), deg), q)
+            i += 2
+        elif a == "--align":
+            frm, _, to = args[i + 1].partition(":")
+            q = qmul(quat_align(frm, to), q)
+            i += 2
+        elif a in ("-q", "--quat"):
+            w = np.array([float(x) for x in args[i + 1].split(",")])
+            q = qmul(w / np.linalg.norm(w), q)
+            i += 2
+        elif a in ("-p", "--pivot"):
+            pivot = np.array([float(x) for x in args[i + 1].split(",")])
+            i += 2
+        else:
+            i += 1
+    return q, pivot
+
+
+ROTATIONS = [
+    ("z:90", ["-r", "z:90"]),
+    ("1,2,3:37@0.5,-1,2", ["-r", "1,2,3:37", "-p", "0.5,-1,2"]),
+    ("align-z:y", ["--align", "z:y"]),
+]
+MODES = ("bake", "root", "local")
+# (asset path under DIR/gltf, mode, rotation index): .gltf -> .glb with -t glb
+CONVERSIONS = [("box-textured-specgloss/BoxTextured.gltf", "bake", 0),
+               ("box/glTF/Box.gltf", "root", 1)]
+
+# --------------------------------------------------------------------------
+# What each mode may change in the JSON (jsondiff patterns)
+
+STORAGE = [
+    "/accessors/*/min", "/accessors/*/min/**", "/accessors/*/max", "/accessors/*/max/**",
+    "added:/accessors/*", "added:/bufferViews/*", "added:/buffers/*",
+    "/accessors/*/bufferView", "/accessors/*/byteOffset",
+    "/accessors/*/componentType", "/accessors/*/normalized",
+    "/accessors/*/sparse/*/bufferView", "/accessors/*/sparse/*/byteOffset",
+    "/bufferViews/*/byteLength", "/bufferViews/*/byteOffset", "/bufferViews/*/byteStride",
+    "/bufferViews/*/buffer",
+    "/bufferViews/*/extensions/EXT_meshopt_compression/byteLength",
+    "/bufferViews/*/extensions/EXT_meshopt_compression/byteOffset",
+    "/bufferViews/*/extensions/EXT_meshopt_compression/buffer",
+    "/buffers/*/byteLength",
+    "/extensionsUsed", "/extensionsUsed/**", "/extensionsRequired", "/extensionsRequired/**",
+    "changed:/meshes/*/primitives/*/attributes/*",
+    "changed:/meshes/*/primitives/*/targets/*/*",
+    "changed:/meshes/*/primitives/*/extensions/KHR_draco_mesh_compression/bufferView",
+]
+BAKE = STORAGE + [
+    "/nodes/*/translation", "/nodes/*/translation/**", "/nodes/*/rotation", "/nodes/*/rotation/**",
+    "/nodes/*/scale", "/nodes/*/scale/**", "/nodes/*/matrix", "/nodes/*/matrix/**",
+    "added:/nodes/*", "/nodes/*/children", "/nodes/*/children/**",
+    "removed:/nodes/*/mesh", "removed:/nodes/*/weights", "removed:/nodes/*/skin",
+    "removed:/nodes/*/camera", "removed:/nodes/*/extensions",
+    "removed:/nodes/*/extensions/KHR_lights_punctual",
+    "changed:/nodes/*/extensions/EXT_mesh_gpu_instancing/attributes/*",
+    "/skins/*/inverseBindMatrices",
+    "changed:/animations/*/samplers/*/output", "added:/animations/*/samplers/*",
+    "changed:/animations/*/channels/*/sampler", "changed:/animations/*/channels/*/target/node",
+]
+ROOT = ["added:/nodes", "added:/nodes/*", "/scenes/*/nodes", "/scenes/*/nodes/**"]
+LOCAL = STORAGE
+CONVERT = ["/buffers/**", "removed:/buffers/*", "/bufferViews/*/buffer", "/bufferViews/*/byteOffset",
+           "added:/bufferViews/*", "added:/bufferViews",
+           "removed:/images/*/uri", "added:/images/*/bufferView", "added:/images/*/mimeType"]
+ALLOW = {"bake": BAKE, "root": ROOT, "local": LOCAL}
+
+POINTER_RE = re.compile(
+    r"(?:^|[^\w/.])/(?:accessors|animations|asset|buffers|bufferViews|cameras|images|materials|"
+    r"meshes|nodes|samplers|scenes?|skins|textures|extensions(?:Used|Required)?|extras)\b"
+    r"|JSON pointer|pointer \"\"|\(root\)")
+OFFSET_RE = re.compile(r"\b(?:byte|bytes|offset)\s+\d+|\boffset\s*[=:]?\s*\d+|\bat byte\b", re.I)
+
+
+# --------------------------------------------------------------------------
+# Cases
+
+@dataclass
+class Case:
+    asset: str          # path relative to the corpus folder
+    mode: str
+    rot: int            # index into ROTATIONS
+    to_glb: bool = False
+    bad: bool = False
+
+    @property
+    def name(self):
+        r = ROTATIONS[self.rot][0]
+        extra = " -t glb" if self.to_glb else ""
+        return f"{self.asset} {self.mode} {r}{extra}"
+
+
+@dataclass
+class Outcome:
+    case: Case
+    status: str = "ok"          # ok | fail | skip | unsupported
+    problems: list = field(default_factory=list)
+    notes: list = field(default_factory=list)
+    output: str | None = None   # kept for the validator
+    message: str = ""
+
+
+def sha(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        h.update(f.read())
+    return h.hexdigest()
+
+
+def folder_state(d):
+    out = {}
+    for root, _, files in os.walk(d):
+        for f in files:
+            p = os.path.join(root, f)
+            out[os.path.relpath(p, d)] = sha(p)
+    return out
+
+
+def referenced_files(doc) -> set[str]:
+    import urllib.parse
+    refs = set()
+    for kind in ("buffers", "images"):
+        for b in doc.get(kind, []):
+            uri = b.get("uri")
+            if isinstance(uri, str) and not uri.startswith("data:"):
+                refs.add(os.path.normpath(urllib.parse.unquote(uri)))
+    return refs
+
+
+def run_quatrot(binary, args, timeout):
+    try:
+        p = subprocess.run([binary, *args], capture_output=True, timeout=timeout,
+                           stdin=subprocess.DEVNULL)
+    except subprocess.TimeoutExpired:
+        return None, b"", b"timeout"
+    return p.returncode, p.stdout, p.stderr
+
+
+def uses_meshopt(doc):
+    return "EXT_meshopt_compression" in doc.get("extensionsUsed", [])
+
+
+def run_case(binary, corpus, case: Case, work: str, timeout: float) -> Outcome:
+    oc = Outcome(case)
+    src = os.path.join(corpus, case.asset)
+    ext = ".glb" if case.to_glb or src.endswith(".glb") else ".gltf"
+    outdir = tempfile.mkdtemp(prefix="case-", dir=work)
+    out = os.path.join(outdir, os.path.splitext(os.path.basename(src))[0] + ext)
+    rot_args = ROTATIONS[case.rot][1]
+    args = [src, *rot_args, "-m", case.mode, "-o", out] + (["-t", "glb"] if case.to_glb else [])
+    before = folder_state(os.path.dirname(src))
+    rc, so, se = run_quatrot(binary, args, timeout)
+    err = se.decode("utf-8", "replace")
+    in_doc = ws.read_json_file(src) if not case.bad else None
+    if rc == 3 and UNSUPPORTED in err:
+        oc.status, oc.message = "unsupported", err.strip().splitlines()[0] if err.strip() else ""
+        return oc
+    if rc == 3 and not case.bad and in_doc.get("extensionsRequired"):
+        oc.notes.append("refused with exit 3; rerun with --allow-unknown")
+        rc, so, se = run_quatrot(binary, args + ["--allow-unknown"], timeout)
+        err = se.decode("utf-8", "replace")
+    after = folder_state(os.path.dirname(src))
+    if before != after:
+        oc.problems.append("the input's folder changed")
+    if rc is None:
+        oc.problems.append(f"timeout after {timeout} s")
+    elif rc < 0:
+        oc.problems.append(f"killed by signal {-rc}")
+    left = sorted(os.listdir(outdir))
+    if so:
+        oc.problems.append(f"{len(so)} bytes on stdout")
+    bad_lines = [ln for ln in err.splitlines() if ln and not ln.startswith("quatrot: ")]
+    if bad_lines:
+        oc.problems.append(f"stderr line not starting with 'quatrot: ': {bad_lines[0]!r}")
+    if "runtime error:" in err or "AddressSanitizer" in err or "LeakSanitizer" in err:
+        oc.problems.append("sanitizer report: " + err.strip().splitlines()[0])
+
+    if case.bad:
+        if rc not in (1, 3):
+            oc.problems.append(f"exit {rc}, expected 1 or 3 (must be refused)")
+        first = err.strip().splitlines()[0] if err.strip() else ""
+        if not first.startswith("quatrot: "):
+            oc.problems.append("no message starting with 'quatrot: '")
+        else:
+            msg = first[len("quatrot: "):]
+            if msg.startswith(src + ":"):
+                msg = msg[len(src) + 1:]
+            if not (POINTER_RE.search(msg) or OFFSET_RE.search(msg)):
+                oc.problems.append(f"message names no JSON pointer or byte offset: {first!r}")
+        if left:
+            oc.problems.append(f"output folder not empty: {left}")
+        oc.message = err.strip().splitlines()[0] if err.strip() else ""
+        oc.status = "fail" if oc.problems else "ok"
+        shutil.rmtree(outdir, ignore_errors=True)
+        return oc
+
+    if rc == 3 and uses_meshopt(in_doc):
+        if left:
+            oc.problems.append(f"exit 3 but files were written: {left}")
+        oc.status = "fail" if oc.problems else "skip"
+        oc.message = "refused (exit 3): " + (err.strip().splitlines()[0] if err.strip() else "")
+        shutil.rmtree(outdir, ignore_errors=True)
+        return oc
+    if rc != 0:
+        oc.problems.append(f"exit {rc}: " + (err.strip().splitlines()[0] if err.strip() else "(no message)"))
+        oc.status = "fail"
+        shutil.rmtree(outdir, ignore_errors=True)
+        return oc
+    if err.strip():
+        oc.notes.append("stderr: " + err.strip().splitlines()[0])
+    if not os.path.exists(out):
+        oc.problems.append("exit 0 but no output file")
+        oc.status = "fail"
+        return oc
+    try:
+        ia = ws.Asset(src)
+        oa = ws.Asset(out)
+    except (ws.ReadError, OSError) as e:
+        oc.problems.append(f"output cannot be read: {e}")
+        oc.status = "fail"
+        return oc
+    if (oa.kind == "glb") != (ext == ".glb"):
+        oc.problems.append(f"output is {oa.kind}, expected {ext[1:]}")
+    # the output folder: the output and what it refers to, nothing else
+    refs = referenced_files(oa.json)
+    present = {os.path.normpath(p) for p in folder_state(outdir)}
+    extra = present - refs - {os.path.basename(out)}
+    if extra:
+        oc.problems.append(f"stray files next to the output: {sorted(extra)}")
+    missing = {r for r in refs if not os.path.exists(os.path.join(outdir, r))}
+    in_missing = {r for r in referenced_files(ia.json)
+                  if not os.path.exists(os.path.join(os.path.dirname(src), r))}
+    if missing - in_missing:
+        oc.problems.append(f"referenced files missing next to the output: {sorted(missing - in_missing)}")
+    check_json(oc, src, out, ia, oa, case)
+    check_bytes(oc, ia, oa, case)
+    check_world(oc, ia, oa, case)
+    oc.output = out
+    oc.status = "fail" if oc.problems else "ok"
+    return oc
+
+
+def check_json(oc, src, out, ia, oa, case):
+    try:
+        a, b = jsondiff.load(src), jsondiff.load(out)
+    except (ValueError, ws.ReadError) as e:
+        oc.problems.append(f"json: cannot load: {e}")
+        return
+    changes = jsondiff.diff(a, b)
+    pats = list(ALLOW[case.mode]) + (CONVERT if case.to_glb else [])
+    for c in jsondiff.disallowed(changes, pats)[:8]:
+        oc.problems.append(f"json: not allowed in {case.mode} mode: {c}")
+    if case.mode == "root":
+        n_in = len(a.get("nodes", []))
+        sa, sb = a.get("scenes", []), b.get("scenes", [])
+        added = len(b.get("nodes", [])) - n_in
+        want = sum(1 for x in sa if x.get("nodes"))
+        if added != want:
+            oc.problems.append(f"root: {added} nodes added for {want} scenes with nodes")
+        for si, (x, y) in enumerate(zip(sa, sb)):
+            yn = y.get("nodes", [])
+            if not x.get("nodes"):
+                if yn != x.get("nodes", yn):
+                    oc.problems.append(f"root: /scenes/{si}/nodes changed in a scene without nodes")
+                continue
+            if len(yn) != 1 or not isinstance(yn[0], int) or yn[0] < n_in:
+                oc.problems.append(f"root: /scenes/{si}/nodes is {yn}, not one new root")
+                continue
+            kids = b["nodes"][yn[0]].get("children", [])
+            if kids != x.get("nodes", []):
+                oc.problems.append(f"root: the new root of scene {si} has children {kids}, "
+                                   f"not the old roots {x.get('nodes', [])}")
+
+
+def check_bytes(oc, ia, oa, case):
+    try:
+        for p in jsondiff.compare_images(ia, oa):
+            oc.problems.append("bytes: " + p)
+        n = len(ia.arr("accessors"))
+        if case.mode == "root":
+            keep = range(n)
+        else:
+            geo = jsondiff.geometry_accessors(ia, case.mode)
+            keep = [i for i in range(n) if i not in geo]
+        for p in jsondiff.compare_accessors(ia, oa, keep)[:5]:
+            oc.problems.append("bytes: untouched accessor changed: " + p)
+    except (ws.ReadError, ws.Skip) as e:
+        oc.problems.append(f"bytes: {e}")
+
+
+def check_world(oc, ia, oa, case):
+    q, p = rotation_of(ROTATIONS[case.rot][1])
+    if case.mode == "local":
+        res = ws.compare_local(ia, oa, q, p, name=case.name)
+    else:
+        res = ws.compare_world(ia, oa, q, p, anim=True,
+                               unused="rotated" if case.mode == "bake" else "same",
+                               name=case.name, draco_bounds=case.mode == "bake")
+    if res.error:
+        oc.problems.append(f"world: {res.error}")
+    shown = [f for f in res.failures if f is not None]
+    for f in shown[:4]:
+        oc.problems.append("world: " + f)
+    if len(res.failures) > 4:
+        oc.problems.append(f"world: ... {len(res.failures) - 4} more mismatches")
+    in_notes = {n[len("input: "):] for n in res.notes if n.startswith("input: ")}
+    for n in res.notes:
+        if n.startswith("output: ") and n[len("output: "):] not in in_notes \
+                and "differs from the uncompressed fallback" in n:
+            oc.problems.append("world: " + n)
+        else:
+            oc.notes.append("world: " + n)
+    oc.notes.append(f"world: {res.compared} comparisons over {res.poses} poses, "
+                    f"worst {res.max_err:.3g} of tolerance")
+
+
+# --------------------------------------------------------------------------
+# Validator
+
+def validator_ok():
+    return shutil.which("node") and os.path.isdir(os.path.join(HERE, "node_modules", "gltf-validator"))
+
+
+def validate(paths: list[str], timeout=600) -> dict[str, dict]:
+    if not paths:
+        return {}
+    p = subprocess.run(["node", os.path.join(HERE, "validate.js"), *paths],
+                       capture_output=True, text=True, timeout=timeout)
+    out = {}
+    lines = [ln for ln in p.stdout.splitlines() if ln.strip()]
+    if len(paths) == 1:
+        r = json.loads(p.stdout)
+        out[r["file"]] = r
+    else:
+        for ln in lines:
+            r = json.loads(ln)
+            out[r["file"]] = r
+    return out
+
+
+def issue_set(rep, severities=(0, 1)):
+    return {(i["code"], i.get("pointer", i.get("offset"))) for i in rep.get("issues", [])
+            if i["severity"] in severities}
+
+
+# --------------------------------------------------------------------------
+# Driver
+
+def list_assets(corpus, sub, only):
+    root = os.path.join(corpus, sub)
+    found = []
+    for d, _, files in os.walk(root):
+        for f in files:
+            if f.endswith((".gltf", ".glb")):
+                rel = os.path.relpath(os.path.join(d, f), corpus)
+                if only is None or re.search(only, rel):
+                    found.append(rel)
+    return sorted(found)
+
+
+def asset_job(binary, corpus, asset, cases, timeout, use_validator, keep):
+    """All cases of one asset, then one validator run over input + outputs."""
+    work = tempfile.mkdtemp(prefix="quatrot-gltf-")
+    outs = [run_case(binary, corpus, c, work, timeout) for c in cases]
+    try:
+        if use_validator and any(o.output for o in outs) and not any(o.status == "unsupported" for o in outs):
+            src = os.path.join(corpus, asset)
+            reps = validate([src] + [o.output for o in outs if o.output])
+            base = issue_set(reps.get(src, {}))
+            if "exception" in reps.get(src, {}):
+                base = None
+            for o in outs:
+                if not o.output:
+                    continue
+                r = reps.get(o.output)
+                if r is None or "exception" in r:
+                    o.problems.append(f"validator: {r.get('exception') if r else 'no report'}")
+                elif base is not None:
+                    new = sorted(issue_set(r) - base, key=str)
+                    for code, ptr in new[:5]:
+                        o.problems.append(f"validator: new issue {code} at {ptr}")
+                    if len(new) > 5:
+                        o.problems.append(f"validator: ... {len(new) - 5} more new issues")
+                    o.notes.append(f"validator: {r['numErrors']} errors, {r['numWarnings']} warnings")
+                if o.problems:
+                    o.status = "fail"
+    finally:
+        if keep:
+            dest = os.path.join(keep, asset.replace(os.sep, "__"))
+            shutil.rmtree(dest, ignore_errors=True)
+            shutil.copytree(work, dest)
+        shutil.rmtree(work, ignore_errors=True)
+    for o in outs:
+        o.output = None
+    return outs
+
+
+def self_check_inputs(corpus, assets, use_validator):
+    """Validate and read every input (also when quatrot cannot run them)."""
+    lines, bad = [], 0
+    reps = validate([os.path.join(corpus, a) for a in assets]) if use_validator else {}
+    for a in assets:
+        path = os.path.join(corpus, a)
+        r = reps.get(path)
+        if use_validator and (r is None or "exception" in r):
+            lines.append(f"input {a}: validator failed: {r.get('exception') if r else 'no report'}")
+            bad += 1
+        try:
+            res = ws.read_all(ws.Asset(path), a)
+            if not res.ok:
+                lines.append(f"input {a}: reader: {res.error or res.failures[:1]}")
+                bad += 1
+        except (ws.ReadError, OSError) as e:
+            lines.append(f"input {a}: reader: {e}")
+            bad += 1
+    return lines, bad
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("binary")
+    ap.add_argument("--corpus", default=DEFAULT_CORPUS)
+    ap.add_argument("--allow-unsupported", action="store_true")
+    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--timeout", type=float, default=120)
+    ap.add_argument("--only", help="regex on the asset path (relative to the corpus)")
+    ap.add_argument("--modes", default=",".join(MODES))
+    ap.add_argument("--no-bad", action="store_true", help="skip the bad/gltf refusals")
+    ap.add_argument("--no-validator", action="store_true")
+    ap.add_argument("--no-validate-inputs", action="store_true",
+                    help="when quatrot cannot run glTF, do not validate and read the inputs")
+    ap.add_argument("--keep", help="copy every output folder under this folder")
+    ap.add_argument("-v", "--verbose", action="store_true")
+    args = ap.parse_args(argv)
+
+    corpus = os.path.abspath(args.corpus)
+    if not os.path.isdir(os.path.join(corpus, "gltf")):
+        print(f"gltf: corpus not found at {corpus}/gltf: nothing to check")
+        print("gltf: 0 passed, 0 failed, 1 skipped")
+        return 0
+    if not (os.path.isfile(args.binary) and os.access(args.binary, os.X_OK)):
+        print(f"gltf: {args.binary}: not an executable")
+        print("gltf: 0 passed, 1 failed")
+        return 1
+    binary = os.path.abspath(args.binary)
+    use_validator = not args.no_validator
+    if use_validator and not validator_ok():
+        print("gltf: the Khronos validator is not installed: run `npm ci` in tests/gltf "
+              "(node and npm needed), or pass --no-validator")
+        print("gltf: 0 passed, 1 failed")
+        return 1
+    modes = [m for m in args.modes.split(",") if m]
+    if any(m not in MODES for m in modes):
+        print(f"check.py: --modes takes a comma-separated subset of {','.join(MODES)}", file=sys.stderr)
+        return 2
+    valid = list_assets(corpus, "gltf", args.only)
+    bad = [] if args.no_bad else list_assets(corpus, os.path.join("bad", "gltf"), args.only)
+
+    jobs: dict[str, list[Case]] = {}
+    for a in valid:
+        for m in modes:
+            for r in range(len(ROTATIONS)):
+                jobs.setdefault(a, []).append(Case(a, m, r))
+    for a, m, r in CONVERSIONS:
+        rel = os.path.join("gltf", a)
+        if rel in jobs and m in modes:
+            jobs[rel].append(Case(rel, m, r, to_glb=True))
+    for a in bad:
+        jobs.setdefault(a, []).extend([Case(a, "bake", 0, bad=True), Case(a, "root", 1, bad=True)])
+    total = sum(len(v) for v in jobs.values())
+
+    # probe: does this quatrot handle glTF at all?
+    probe_asset = next((a for a in valid if a.endswith("box/glTF/Box.gltf")), valid[0] if valid else None)
+    if probe_asset:
+        w = tempfile.mkdtemp(prefix="quatrot-gltf-probe-")
+        try:
+            o = run_case(binary, corpus, Case(probe_asset, modes[0] if modes else "bake", 0), w, args.timeout)
+        finally:
+            shutil.rmtree(w, ignore_errors=True)
+        if o.status == "unsupported":
+            print(f"gltf: not supported yet: {binary} answers: {o.message}")
+            if not args.no_validate_inputs:
+                lines, nbad = self_check_inputs(corpus, valid, use_validator)
+                for ln in lines:
+                    print(ln)
+                print(f"gltf: harness self-check: {len(valid)} inputs "
+                      f"{'validated and ' if use_validator else ''}read, {nbad} problems")
+            if args.allow_unsupported:
+                print(f"gltf: 0 passed, 0 failed, {total} skipped")
+                return 0
+            print("gltf: FAIL quatrot does not support glTF yet (pass --allow-unsupported to accept)")
+            print(f"gltf: 0 passed, 1 failed, {total} skipped")
+            return 1
+
+    passed = failed = skipped = 0
+    unsupported_seen = None
+    with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, args.jobs)) as ex:
+        futs = {ex.submit(asset_job, binary, corpus, a, cs, args.timeout, use_validator, args.keep): a
+                for a, cs in jobs.items()}
+        results = {}
+        for f in concurrent.futures.as_completed(futs):
+            results[futs[f]] = f.result()
+    for a in sorted(results):
+        for o in results[a]:
+            c = o.case
+            tag = ("refuse " if c.bad else "") + c.name
+            if o.status == "unsupported":
+                unsupported_seen = o.message
+                skipped += 1
+                print(f"skip {tag}: not supported yet ({o.message})")
+            elif o.status == "skip":
+                skipped += 1
+                print(f"skip {tag}: {o.message}")
+            elif o.status == "ok":
+                passed += 1
+                print(f"ok   {tag}" + (f": {o.message}" if args.verbose and o.message else ""))
+            else:
+                failed += 1
+                print(f"FAIL {tag}")
+                for pr in o.problems[:10]:
+                    print("  " + pr)
+            if args.verbose or o.status == "fail":
+                for n in o.notes:
+                    print("  note: " + n)
+    if unsupported_seen and not args.allow_unsupported:
+        print(f"gltf: some cases answered 'not supported' ({unsupported_seen})")
+        failed += 1
+    tail = f", {skipped} skipped" if skipped else ""
+    print(f"gltf: {passed} passed, {failed} failed{tail}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
