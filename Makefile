@@ -34,8 +34,7 @@ endif
 
 QR_CPPFLAGS = -Iinclude -Isrc -D_GNU_SOURCE
 QR_CFLAGS   = -std=c11 $(WARN) -ffp-contract=off -fno-math-errno
-QR_CXXFLAGS = -std=c++17 -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off \
-	      -fno-exceptions -fno-rtti
+QR_CXXFLAGS = -std=c++17 -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
 QR_LDLIBS   = -lm -pthread
 
 ifeq ($(VARIANT),asan)
@@ -63,13 +62,23 @@ CORE_SRC = src/status.c src/quat.c src/rotation.c src/kernel.c \
 	   $(KERNEL_SRC) src/parse.c src/rotspec.c src/io.c src/detect.c \
 	   src/format.c src/textrot.c src/obj.c src/ply.c
 CORE_CXX = src/numtext.cpp
-CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o)
+# The glTF adapter, C++ behind extern "C" (include/quatrot/gltf*.h).
+GLTF_SRC = src/adapters/gltf_container.cpp src/adapters/gltf_json.cpp \
+	   src/adapters/gltf_uri.cpp src/adapters/gltf_validate.cpp \
+	   src/adapters/gltf_tinygltf.cpp src/adapters/gltf_load.cpp \
+	   src/adapters/gltf_root.cpp src/adapters/json_splice.cpp
+CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o) \
+	   $(GLTF_SRC:src/%.cpp=$(OUT)/%.o)
+# tinygltf's implementation is compiled from Debian's header into our own
+# translation unit (gltf_tinygltf.cpp), its namespace renamed: libdraco
+# exports a clashing copy of the plain tinygltf symbols.
 
-UNIT_TESTS = test_quat test_kernel test_parse test_formats test_json_splice
+UNIT_TESTS = test_quat test_kernel test_parse test_formats test_json_splice \
+	     test_gltf_load
 UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 
-# Debian packages the build and the tests need, and how to find each.
-DEBIAN_PACKAGES = pkg-config libcmocka-dev mandoc
+# Debian packages the build and the tests need, each found by pkg-config
+# (libraries) or by its command (tools); see the deps target.
 SUDO	:= $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps deps-python deps-node check test test-unit test-cli \
@@ -84,6 +93,10 @@ deps:
 	@missing=; \
 	command -v pkg-config >/dev/null || missing="$$missing pkg-config"; \
 	pkg-config --exists cmocka 2>/dev/null || missing="$$missing libcmocka-dev"; \
+	pkg-config --exists tinygltf 2>/dev/null || missing="$$missing libtinygltf-dev"; \
+	pkg-config --exists nlohmann_json 2>/dev/null || missing="$$missing nlohmann-json3-dev"; \
+	pkg-config --exists draco 2>/dev/null || missing="$$missing libdraco-dev"; \
+	pkg-config --exists stb 2>/dev/null || missing="$$missing libstb-dev"; \
 	command -v mandoc >/dev/null || missing="$$missing mandoc"; \
 	command -v python3 >/dev/null || missing="$$missing python3 python3-pip"; \
 	if [ -n "$$missing" ]; then \
@@ -126,14 +139,23 @@ $(OUT)/%.o: src/%.cpp | $(OUT)
 
 $(OUT)/adapters/%.o: src/adapters/%.cpp | $(OUT)
 	@mkdir -p $(OUT)/adapters
-	$(CXX) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CXXFLAGS) $(WERROR) $(CXXFLAGS) \
-	    -MMD -MP -c -o $@ $<
+	$(CXX) $(QR_CPPFLAGS) -Isrc/adapters $(CPPFLAGS) $(QR_CXXFLAGS) \
+	    $(WERROR) $(ADAPTER_FLAGS_$*) $(CXXFLAGS) -MMD -MP -c -o $@ $<
 
 $(OUT)/tests/%.o: tests/%.cpp | $(OUT)
 	$(CXX) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CXXFLAGS) $(WERROR) $(CXXFLAGS) \
 	    $$(pkg-config --cflags cmocka) -MMD -MP -c -o $@ $<
 
-# The in-place JSON editor the glTF writer will use, tested on its own.
+# The glTF loader, with libdraco linked beside it: a Draco GLB and a plain
+# GLB load in one process, and no plain tinygltf symbol may be linked in.
+$(OUT)/test_gltf_load: $(OUT)/tests/test_gltf_load.o $(CORE_OBJ)
+	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ \
+	    $$(pkg-config --libs cmocka draco) $(QR_LDLIBS) $(LDLIBS)
+	@if nm -C $@ | grep -q ' [TWVtwv] tinygltf::' || \
+	    ldd $@ | grep -q libtinygltf; then \
+		echo "$@: plain tinygltf linked in"; rm -f $@; exit 1; fi
+
+# The in-place JSON editor the glTF writer uses, tested on its own.
 $(OUT)/test_json_splice: $(OUT)/tests/test_json_splice.o \
     $(OUT)/adapters/json_splice.o
 	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $$(pkg-config --libs cmocka) \

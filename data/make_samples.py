@@ -83,3 +83,37 @@ write_ply_binary("cube_le.ply", "binary_little_endian", "<")
 write_ply_binary("cube_be.ply", "binary_big_endian", ">")
 write_ply_binary("cube_f64.ply", "binary_little_endian", "<", "double", "d")
 write_ply_int()
+
+
+def write_gltf():
+    # One triangle in a data: URI buffer, one node that moves it, one
+    # scene; and the same as GLB with the buffer in the BIN chunk.
+    import base64
+    import json
+    positions = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
+    doc = {
+        "asset": {"version": "2.0", "generator": "quatrot make_samples.py"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0, "translation": [1, 0, 0]}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3,
+                       "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
+        "bufferViews": [{"buffer": 0, "byteLength": 36, "target": 34962}],
+        "buffers": [{"byteLength": 36}],
+    }
+    embedded = json.loads(json.dumps(doc))
+    embedded["buffers"][0]["uri"] = (
+        "data:application/octet-stream;base64," +
+        base64.b64encode(positions).decode())
+    with open("triangle.gltf", "w", newline="\n") as f:
+        f.write(json.dumps(embedded, indent=2) + "\n")
+    text = json.dumps(doc, separators=(",", ":")).encode()
+    text += b" " * (-len(text) % 4)
+    body = struct.pack("<II", len(text), 0x4E4F534A) + text
+    body += struct.pack("<II", len(positions), 0x004E4942) + positions
+    with open("triangle.glb", "wb") as f:
+        f.write(struct.pack("<III", 0x46546C67, 2, 12 + len(body)) + body)
+
+
+write_gltf()

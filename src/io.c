@@ -444,3 +444,57 @@ qr_buf_free(struct qr_buf *b)
 	free(b->data);
 	memset(b, 0, sizeof(*b));
 }
+
+/* Makes the folders above path that do not exist yet. */
+static int
+make_parents(const char *path)
+{
+	char *copy = strdup(path), *p;
+
+	if (copy == NULL)
+		return ENOMEM;
+	for (p = copy + 1; (p = strchr(p, '/')) != NULL; p++) {
+		*p = '\0';
+		if (mkdir(copy, 0777) != 0 && errno != EEXIST) {
+			int e = errno;
+
+			free(copy);
+			return e;
+		}
+		*p = '/';
+	}
+	free(copy);
+	return 0;
+}
+
+qr_status
+qr_copy_file(const char *src, const char *dst, int *err)
+{
+	struct qr_reader in;
+	struct qr_writer out;
+	qr_status st;
+	size_t have;
+
+	if ((*err = make_parents(dst)) != 0)
+		return QR_ERR_IO;
+	if ((st = qr_reader_open(src, 1u << 20, &in, err)) != QR_OK)
+		return st;
+	if ((st = qr_writer_open(dst, &out, err)) != QR_OK) {
+		qr_reader_close(&in);
+		return st;
+	}
+	while ((have = qr_reader_fill(&in, 1u << 20, &st)) > 0 && st == QR_OK) {
+		qr_writer_put(&out, in.buf + in.start, have);
+		in.start += have;
+	}
+	if (st != QR_OK) {
+		*err = in.error;
+		qr_writer_abort(&out);
+		qr_reader_close(&in);
+		return QR_ERR_IO;
+	}
+	qr_reader_close(&in);
+	if ((st = qr_writer_commit(&out)) != QR_OK)
+		*err = out.error;
+	return st;
+}

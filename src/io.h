@@ -88,6 +88,13 @@ qr_status	qr_writer_commit(struct qr_writer *w);
 void		qr_writer_abort(struct qr_writer *w);
 
 /*
+ * Copies the file src to dst atomically (a temporary file beside dst,
+ * renamed), making dst's missing parent folders.  QR_ERR_IO with *err set
+ * on failure, in which case dst is untouched.
+ */
+qr_status	qr_copy_file(const char *src, const char *dst, int *err);
+
+/*
  * A growable block of output in memory, for work split across threads
  * and written in order afterwards.  On allocation failure the buffer
  * keeps failed set and drops what follows.

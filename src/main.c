@@ -21,6 +21,8 @@
 #include <unistd.h>
 
 #include "detect.h"
+#include "quatrot/gltf.h"
+#include "quatrot/gltf_rotate.h"
 #include "format.h"
 #include "io.h"
 #include "parse.h"
@@ -224,6 +226,7 @@ struct request {
 	const char	*output;	/* path, or NULL for stdout */
 	enum qr_format	 from, to;
 	int		 in_place, dry_run, verbose, quiet, digits;
+	int		 allow_unknown;
 	enum { PIVOT_ORIGIN, PIVOT_POINT, PIVOT_CENTER, PIVOT_CENTROID } pivot;
 	struct qr_vec3	 pivot_point;
 	const char	*mode;
@@ -313,6 +316,219 @@ seconds_now(void)
 	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+/* Maps a glTF status to an exit status, after printing its diagnostic. */
+static int
+report_gltf(const struct request *req, qr_status st,
+    const struct qr_gltf_diag *diag)
+{
+	fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
+	    diag->msg[0] != '\0' ? diag->msg : qr_strerror(st));
+	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
+}
+
+/* The folder of path (which must exist), resolved, or NULL. */
+static char *
+folder_of(const char *path)
+{
+	char *real = realpath(path, NULL), *slash;
+
+	if (real == NULL)
+		return NULL;
+	slash = strrchr(real, '/');
+	if (slash != NULL && slash != real)
+		*slash = '\0';
+	else if (slash != NULL)
+		slash[1] = '\0';
+	return real;
+}
+
+/*
+ * Copies the external files of a .gltf (buffers and images) next to its
+ * output under the same relative paths, when the output goes to another
+ * folder; nothing in them changes in root mode.
+ */
+static int
+copy_resources(const struct request *req, const struct qr_gltf *g,
+    const char *in_dir, const char *target)
+{
+	char *out_dir;
+	size_t i, n, k;
+	int status = 0;
+
+	if (target == NULL || in_dir == NULL)
+		return 0;
+	/* The output does not exist yet: its folder does. */
+	{
+		char *copy = strdup(target), *slash = strrchr(copy, '/');
+
+		if (slash != NULL)
+			*slash = '\0';
+		out_dir = realpath(slash != NULL ? (*copy ? copy : "/") : ".",
+		    NULL);
+		free(copy);
+	}
+	if (out_dir == NULL || strcmp(out_dir, in_dir) == 0) {
+		free(out_dir);
+		return 0;
+	}
+	for (k = 0; k < 2 && status == 0; k++) {
+		n = qr_gltf_count(g, k == 0 ? QR_GLTF_BUFFERS : QR_GLTF_IMAGES);
+		for (i = 0; i < n && status == 0; i++) {
+			const char *path = NULL;
+			char *dst;
+			size_t base = strlen(in_dir);
+			int err = 0;
+
+			if (k == 0) {
+				struct qr_gltf_buffer_info b;
+
+				if (qr_gltf_buffer(g, i, &b) == QR_OK &&
+				    b.source == QR_GLTF_SOURCE_FILE)
+					path = b.path;
+			} else {
+				struct qr_gltf_image_info im;
+
+				if (qr_gltf_image(g, i, &im) == QR_OK &&
+				    im.source == QR_GLTF_IMAGE_FILE)
+					path = im.path;
+			}
+			if (path == NULL || strncmp(path, in_dir, base) != 0 ||
+			    path[base] != '/')
+				continue;
+			dst = malloc(strlen(out_dir) + strlen(path + base) + 1);
+			if (dst == NULL)
+				return EXIT_INPUT;
+			strcpy(dst, out_dir);
+			strcat(dst, path + base);
+			if (qr_copy_file(path, dst, &err) != QR_OK) {
+				fprintf(stderr, "%s: %s: cannot copy to %s: %s\n",
+				    progname, input_name(req), dst,
+				    strerror(err));
+				status = EXIT_INPUT;
+			}
+			free(dst);
+		}
+	}
+	free(out_dir);
+	return status;
+}
+
+/*
+ * Rotates a glTF or GLB asset: the whole file is read into memory,
+ * loaded and checked, then edited.  This version does --mode root.
+ */
+static int
+rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
+    struct qr_reader *in)
+{
+	struct qr_gltf_diag diag;
+	struct qr_gltf *g = NULL;
+	struct qr_gltf_output result = { NULL, 0 };
+	struct qr_rotation rot;
+	struct qr_writer out;
+	const char *target = req->in_place ? req->input : req->output;
+	const char *mode = req->mode != NULL ? req->mode : "bake";
+	char *in_dir = NULL;
+	size_t have, index;
+	int err = 0, status = 0;
+	qr_status st;
+
+	memset(&diag, 0, sizeof(diag));
+	if (strcmp(mode, "root") != 0) {
+		fprintf(stderr, "%s: %s: --mode %s is not supported by this "
+		    "version for glTF; --mode root is; nothing was written\n",
+		    progname, input_name(req), mode);
+		qr_reader_close(in);
+		return EXIT_LOSSY;
+	}
+	if (req->to != QR_FORMAT_UNKNOWN && req->to != from) {
+		fprintf(stderr, "%s: %s: converting %s to %s is not supported "
+		    "by this version; nothing was written\n", progname,
+		    input_name(req), qr_format_name(from),
+		    qr_format_name(req->to));
+		qr_reader_close(in);
+		return EXIT_LOSSY;
+	}
+	/* The whole asset, for the loader. */
+	do {
+		have = qr_reader_fill(in, (in->end - in->start) * 2 + 65536,
+		    &st);
+	} while (st == QR_OK && !in->eof);
+	if (st != QR_OK) {
+		fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
+		    strerror(in->error != 0 ? in->error : ENOMEM));
+		qr_reader_close(in);
+		return EXIT_INPUT;
+	}
+	if (req->input != NULL)
+		in_dir = folder_of(req->input);
+	st = qr_gltf_load(in->buf + in->start, have, in_dir, NULL, &g, &diag);
+	if (st != QR_OK) {
+		status = report_gltf(req, st, &diag);
+		goto done;
+	}
+	if (qr_gltf_unknown_required(g, &index) != NULL && !req->allow_unknown) {
+		fprintf(stderr, "%s: %s: /extensionsRequired/%zu: requires the "
+		    "unknown extension %s (--allow-unknown rotates anyway); "
+		    "nothing was written\n", progname, input_name(req), index,
+		    qr_gltf_unknown_required(g, &index));
+		status = EXIT_LOSSY;
+		goto done;
+	}
+	if (req->pivot == PIVOT_CENTER || req->pivot == PIVOT_CENTROID) {
+		struct qr_vec3 center, centroid;
+
+		if ((st = qr_gltf_scene_pivots(g, &center, &centroid,
+		    &diag)) != QR_OK) {
+			status = report_gltf(req, st, &diag);
+			goto done;
+		}
+		req->pivot_point = req->pivot == PIVOT_CENTER ? center :
+		    centroid;
+	}
+	if (qr_rotation_init(total, req->pivot == PIVOT_ORIGIN ? NULL :
+	    &req->pivot_point, &rot) != QR_OK)
+		usage_error("the composed rotation is degenerate");
+	if ((st = qr_gltf_rotate_root(g, in->buf + in->start, have, &rot,
+	    &result, &diag)) != QR_OK) {
+		status = report_gltf(req, st, &diag);
+		goto done;
+	}
+	if (req->dry_run)
+		goto done;
+	if (target == NULL && from == QR_FORMAT_GLB && isatty(STDOUT_FILENO))
+		usage_error("refusing to write GLB to a terminal; redirect it "
+		    "or use -o");
+	if (qr_writer_open(target, &out, &err) != QR_OK) {
+		fprintf(stderr, "%s: %s: cannot write: %s\n", progname,
+		    target != NULL ? target : "stdout", strerror(err));
+		status = EXIT_INPUT;
+		goto done;
+	}
+	qr_writer_put(&out, result.data, result.len);
+	if (from == QR_FORMAT_GLTF &&
+	    (status = copy_resources(req, g, in_dir, target)) != 0) {
+		qr_writer_abort(&out);
+		goto done;
+	}
+	if (qr_writer_commit(&out) != QR_OK) {
+		fprintf(stderr, "%s: %s: %s\n", progname,
+		    target != NULL ? target : "stdout", strerror(out.error));
+		status = EXIT_INPUT;
+		goto done;
+	}
+	if (req->verbose)
+		fprintf(stderr, "%s: %s: %s, mode root, %zu scenes\n",
+		    progname, input_name(req), qr_format_name(from),
+		    qr_gltf_count(g, QR_GLTF_SCENES));
+done:
+	qr_gltf_output_free(&result);
+	qr_gltf_free(g);
+	free(in_dir);
+	qr_reader_close(in);
+	return status;
+}
+
 /* Rotates one asset file as the request says; returns the exit status. */
 static int
 rotate_asset(struct request *req, struct qr_quat total)
@@ -345,13 +561,8 @@ rotate_asset(struct request *req, struct qr_quat total)
 		from = qr_format_of_path(req->input);
 	if (from == QR_FORMAT_UNKNOWN)
 		from = qr_format_of_content(in.buf + in.start, have);
-	if (from == QR_FORMAT_GLTF || from == QR_FORMAT_GLB) {
-		fprintf(stderr, "%s: %s: glTF and GLB are not supported by "
-		    "this version; nothing was written\n", progname,
-		    input_name(req));
-		qr_reader_close(&in);
-		return EXIT_LOSSY;
-	}
+	if (from == QR_FORMAT_GLTF || from == QR_FORMAT_GLB)
+		return rotate_gltf(req, total, from, &in);
 	if (req->to != QR_FORMAT_UNKNOWN && req->to != from) {
 		fprintf(stderr, "%s: %s: converting %s to %s is not supported "
 		    "by this version; nothing was written\n", progname,
@@ -550,6 +761,7 @@ main(int argc, char *argv[])
 			req.mode = optarg;
 			continue;
 		case OPT_ALLOW_UNKNOWN:
+			req.allow_unknown = 1;
 			continue;
 		case 'f':
 			req.from = parse_format(optarg, "-f");

@@ -1,0 +1,1 @@
+"$QUATROT" -m root -r x:0 ../../../data/triangle.gltf | cmp - ../../../data/triangle.gltf && "$QUATROT" -m root -q 2,0,0,0 -o "$SCRATCH/i.glb" ../../../data/triangle.glb && cmp "$SCRATCH/i.glb" ../../../data/triangle.glb && echo identical
