@@ -188,6 +188,8 @@ check: deps deps-python deps-node lint-man
 	$(MAKE) --no-print-directory VARIANT=release test
 	$(MAKE) --no-print-directory VARIANT=asan test
 	$(MAKE) --no-print-directory VARIANT=scalar test
+	@echo "== fuzz corpus replay (gcc, ASan+UBSan)"
+	@$(MAKE) --no-print-directory -s -f tests/fuzz/Makefile.fuzz replay-gcc
 	@$(MAKE) --no-print-directory test-install
 	@echo "make check: all suites passed"
 

@@ -426,10 +426,15 @@ obj_stream(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 		if (have == 0)
 			return QR_OK;
 		if (copying) {
-			/* The rest of a long statement that is not v or vn. */
+			/*
+			 * The rest of a long statement that is not v or vn.
+			 * Its last two bytes stay in the buffer, so that a
+			 * newline at the start of the next read still sees
+			 * whether a backslash (and CR) continued it.
+			 */
 			stop = statement_end(p, end, in->eof);
 			if (stop == NULL)
-				stop = end;
+				stop = have > 2 ? end - 2 : p;
 			else
 				copying = 0;
 			if (job->rot != NULL)

@@ -594,6 +594,9 @@ rotate_values(const struct qr_rotation *rot, const struct vertex_plan *plan,
 {
 	int j;
 
+	/* The identity leaves every value, -0 and NaN payloads included. */
+	if (rot->is_identity)
+		return 1;
 	if (plan->integer[g]) {
 		double r[3];
 
@@ -615,9 +618,17 @@ rotate_values(const struct qr_rotation *rot, const struct vertex_plan *plan,
 	 * range for integers (a float moved into an int property may not
 	 * be), a value that stays finite for floats and doubles.
 	 */
-	for (j = 0; j < 3; j++)
+	for (j = 0; j < 3; j++) {
 		if (!fits(v[j], t[j]))
 			return 0;
+		/*
+		 * An exact rotation stays exact: a double moved into a float
+		 * property must be a float already.
+		 */
+		if (rot->is_permutation && t[j] == T_FLOAT32 &&
+		    (double)(float)v[j] != v[j])
+			return 0;
+	}
 	return 1;
 }
 
