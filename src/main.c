@@ -696,7 +696,7 @@ parse_digits(const char *arg)
 	double v;
 
 	if (qr_parse_number(arg, &end, &v) != QR_OK || *end != '\0' ||
-	    v != (int)v || v < 1 || v > 17)
+	    v < 1 || v > 17 || v != (int)v)
 		usage_error("option --digits: '%s' is not a whole number from "
 		    "1 to 17", arg);
 	return (int)v;

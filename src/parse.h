@@ -4,7 +4,8 @@
  * A number is plain decimal: an optional sign, digits with an optional
  * fraction (at least one digit in all), and an optional exponent.  Hex
  * floats, "inf", "nan", spaces and anything else are refused, as is a
- * value whose magnitude overflows a double.
+ * value whose magnitude overflows a double, and a number written with 512
+ * characters or more.
  */
 #ifndef QUATROT_PARSE_H
 #define QUATROT_PARSE_H

@@ -263,7 +263,7 @@ parse_header(struct qr_reader *in, struct ply_header *h, struct qr_diag *d)
 
 		while (eol < end && *eol != '\n' && *eol != '\r')
 			eol++;
-		if (eol == end && (have == HEADER_MAX ? 1 : in->eof) &&
+		if (eol == end && (have >= HEADER_MAX || in->eof || p == end) &&
 		    !(eol > p && line > 0 && words(p, (size_t)(eol - p), w, wl,
 		    7) == 1 && word_is(w[0], wl[0], "end_header")))
 			return qr_diag_set(d, QR_ERR_PARSE, line + 1,

@@ -26,6 +26,9 @@
 
 enum fmt { OBJ, PLY };
 
+/* The reader's first buffer size; buffers grow by doubling from it. */
+static size_t reader_cap = 4096;
+
 struct result {
 	qr_status	 status;
 	char		*out;		/* malloc'd output, NUL-terminated */
@@ -83,7 +86,7 @@ run(enum fmt f, const void *input, size_t len, struct qr_quat q,
 	strcat(dst, ".out");
 	memset(&r, 0, sizeof(r));
 	assert_int_equal(qr_rotation_init(q, pivot, &rot), QR_OK);
-	assert_int_equal(qr_reader_open(src, 4096, &in, &err), QR_OK);
+	assert_int_equal(qr_reader_open(src, reader_cap, &in, &err), QR_OK);
 	assert_int_equal(qr_writer_open(dst, &out, &err), QR_OK);
 	r.job.rot = &rot;
 	r.job.digits = digits;
@@ -534,6 +537,24 @@ test_ply_float_overflow_refused(void **state)
 	    QR_ERR_UNSUPPORTED, 0, "does not fit its type");
 }
 
+/* A header without end_header is refused, however the reader buffers. */
+static void
+test_ply_header_too_long(void **state)
+{
+	size_t n = 2u << 20;
+	char *in = malloc(n);
+
+	(void)state;
+	memset(in, 'x', n);
+	memcpy(in, "ply\nformat ascii 1.0\ncomment ", 30);
+	/* 3000 doubles past the 1 MiB header limit, not onto it. */
+	reader_cap = 3000;
+	expect_error(PLY, in, n, deg(0, 0, 1, 90), QR_ERR_PARSE, 0,
+	    "header longer than");
+	reader_cap = 4096;
+	free(in);
+}
+
 /* A header of LF lines may still end its last line with CR LF. */
 static void
 test_ply_crlf_end_header(void **state)
@@ -621,6 +642,7 @@ main(void)
 		cmocka_unit_test(test_ply_integer_refusals),
 		cmocka_unit_test(test_ply_errors),
 		cmocka_unit_test(test_ply_crlf_end_header),
+		cmocka_unit_test(test_ply_header_too_long),
 		cmocka_unit_test(test_ply_float_overflow_refused),
 		cmocka_unit_test(test_numtext),
 	};
