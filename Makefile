@@ -82,7 +82,7 @@ UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 SUDO	:= $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps deps-python deps-node check test test-unit test-cli \
-	test-corpus test-gltf test-install \
+	test-corpus test-gltf test-gltf-root test-install \
 	lint-man bench demo install uninstall clean
 
 all: deps quatrot
@@ -186,6 +186,7 @@ check: deps deps-python deps-node lint-man
 	@echo "== glTF harness self-test"
 	@cd tests/gltf && python3 -B -m unittest -q test_harness
 	$(MAKE) --no-print-directory VARIANT=release test
+	@$(MAKE) --no-print-directory test-gltf-root
 	$(MAKE) --no-print-directory VARIANT=asan test
 	$(MAKE) --no-print-directory VARIANT=scalar test
 	@echo "== fuzz corpus replay (gcc, ASan+UBSan)"
@@ -234,6 +235,17 @@ test-gltf: $(OUT)/quatrot deps-node deps-python
 	@echo "== glTF check ($(VARIANT))"
 	@python3 tests/gltf/check.py $(OUT)/quatrot --corpus $(CORPUS) \
 	    $(GLTF_CHECK_FLAGS)
+
+# What glTF support exists, --mode root, judged by the same harness on
+# every corpus asset, once, on the release build.  simple_skin is left out
+# while root mode leaves its skinned node below the new root, which the
+# validator warns about (NODE_SKINNED_MESH_NON_ROOT); see issue 4.
+test-gltf-root: deps-node deps-python
+	@$(MAKE) --no-print-directory VARIANT=release build/release/quatrot
+	@echo "== glTF check, --mode root (release)"
+	@python3 tests/gltf/check.py build/release/quatrot --corpus $(CORPUS) \
+	    --modes root --allow-unsupported -j 2 \
+	    --only '^(?!.*simple-skin-embedded/)'
 
 lint-man:
 	@echo "== man page lint"
