@@ -252,8 +252,10 @@ qr_writer_open(const char *path, struct qr_writer *w, int *err)
 	w->cap = WRITE_BUFFER;
 	if (path == NULL) {
 		w->fd = STDOUT_FILENO;
+		/* Appending (>>) writes at the end, whatever the offset. */
 		if (fstat(w->fd, &st) == 0 && S_ISREG(st.st_mode))
-			w->stdout_start = lseek(w->fd, 0, SEEK_CUR);
+			w->stdout_start = fcntl(w->fd, F_GETFL) & O_APPEND ?
+			    st.st_size : lseek(w->fd, 0, SEEK_CUR);
 		return QR_OK;
 	}
 	/*
@@ -329,21 +331,6 @@ qr_writer_put(struct qr_writer *w, const void *data, size_t len)
 	}
 	memcpy(w->buf + w->len, data, len);
 	w->len += len;
-}
-
-char *
-qr_writer_reserve(struct qr_writer *w, size_t n)
-{
-	if (w->len + n > w->cap)
-		flush(w);
-	return w->buf + w->len;
-}
-
-void
-qr_writer_advance(struct qr_writer *w, size_t n)
-{
-	w->len += n;
-	w->written += n;
 }
 
 qr_status

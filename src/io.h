@@ -76,9 +76,6 @@ qr_status	qr_writer_open(const char *path, struct qr_writer *w, int *err);
 qr_status	qr_writer_open_discard(struct qr_writer *w);
 /* Appends len bytes; failures are kept and reported by commit. */
 void		qr_writer_put(struct qr_writer *w, const void *data, size_t len);
-/* Reserves n bytes of buffer to write into directly; commit with _advance. */
-char		*qr_writer_reserve(struct qr_writer *w, size_t n);
-void		qr_writer_advance(struct qr_writer *w, size_t n);
 /*
  * Flushes, closes and renames the output into place.  QR_ERR_IO with
  * w->error set on any failure, in which case the writer is aborted.

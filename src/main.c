@@ -225,7 +225,7 @@ struct request {
 	const char	*input;		/* path, or NULL for stdin */
 	const char	*output;	/* path, or NULL for stdout */
 	enum qr_format	 from, to;
-	int		 in_place, dry_run, verbose, quiet, digits;
+	int		 in_place, dry_run, verbose, digits;
 	int		 allow_unknown;
 	enum { PIVOT_ORIGIN, PIVOT_POINT, PIVOT_CENTER, PIVOT_CENTROID } pivot;
 	struct qr_vec3	 pivot_point;
@@ -785,7 +785,7 @@ main(int argc, char *argv[])
 			req.verbose = 1;
 			continue;
 		case OPT_QUIET:
-			req.quiet = 1;
+			/* Only errors are reported unless -v: nothing to mute. */
 			continue;
 		case 'h':
 			usage(stdout);

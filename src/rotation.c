@@ -59,17 +59,16 @@ snap_permutation(long double m[9], int perm[3], double sign[3])
 	return 1;
 }
 
-/* q / |q| with w >= 0, normalized in long double. */
+/* q / |q| with w >= 0 (normalized in long double by qr_quat_normalize). */
 static struct qr_quat
 unit_positive(struct qr_quat q)
 {
-	long double w = q.w, x = q.x, y = q.y, z = q.z;
-	long double n = sqrtl(w * w + x * x + y * y + z * z);
+	struct qr_quat u;
 
-	if (w < 0)
-		n = -n;
-	return qr_quat_make((double)(w / n + 0.0L), (double)(x / n + 0.0L),
-	    (double)(y / n + 0.0L), (double)(z / n + 0.0L));
+	(void)qr_quat_normalize(q, &u);		/* q was checked above */
+	if (u.w < 0)
+		u = qr_quat_scale(u, -1);
+	return qr_quat_make(u.w + 0.0, u.x + 0.0, u.y + 0.0, u.z + 0.0);
 }
 
 qr_status

@@ -1,0 +1,1 @@
+cd "$SCRATCH" && awk 'BEGIN { for (i = 0; i < 200000; i++) print "v", i, 1, 2; print "v 1 2 x" }' > late.obj && printf "kept\n" > out.obj && "$QUATROT" -r 1,2,3:37 late.obj >> out.obj; s=$?; cat out.obj; exit $s
