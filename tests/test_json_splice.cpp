@@ -95,6 +95,73 @@ test_empty_containers(void **)
 	    "{\"a\":[ 1,2],\"b\":{\"k\\\"\":null},\"c\":[]}");
 }
 
+// Every combination of removed members of a four-member object, checked
+// against the text built by hand from the kept ones; then removal next to
+// additions and to edits inside the removed values.
+void
+test_removals(void **)
+{
+	static const char *const keys[] = { "a", "b", "c", "d" };
+	static const char *const values[] = { "1", "[2, {\"x\":0}]", "\"c\"",
+	    "{}" };
+
+	for (unsigned mask = 0; mask < 16; mask++) {
+		std::string text = "{ ", kept = "{ ";
+		bool first = true;
+
+		for (int k = 0; k < 4; k++) {
+			std::string m = std::string("\"") + keys[k] + "\" : " +
+			    values[k];
+
+			text += (k > 0 ? " , " : "") + m;
+			if (mask & 1u << k)
+				continue;
+			kept += (first ? "" : " , ") + m;
+			first = false;
+		}
+		text += " }";
+		kept += " }";
+		qrj::Document d = scanned(text);
+
+		for (int k = 0; k < 4; k++)
+			if (mask & 1u << k)
+				d.remove_member(d.root(), keys[k]);
+		d.remove_member(d.root(), "absent");
+		std::string got = d.apply();
+
+		// Whitespace around a removed member may differ; compare the
+		// text without spaces and check it still scans.
+		std::string a, b;
+
+		for (char c : got)
+			if (c != ' ')
+				a += c;
+		for (char c : kept)
+			if (c != ' ')
+				b += c;
+		if (a != b)
+			fail_msg("mask %u: got '%s', want '%s'", mask,
+			    got.c_str(), kept.c_str());
+		scanned(got);
+	}
+	static const std::string node = "{\"camera\":0,\"mesh\":[1]}";
+	static const std::string pair = "{\"a\":1,\"b\":2}";
+	qrj::Document d = scanned(node);
+
+	d.replace(*d.at("/mesh/0"), "7");
+	d.remove_member(d.root(), "camera");
+	d.remove_member(d.root(), "mesh");
+	d.add_member(d.root(), "children", "[3]");
+	d.add_member(d.root(), "name", "\"n\"");
+	assert_string_equal(d.apply().c_str(),
+	    "{\"children\":[3],\"name\":\"n\"}");
+	qrj::Document e = scanned(pair);
+
+	e.remove_member(e.root(), "b");
+	e.add_member(e.root(), "c", "3");
+	assert_string_equal(e.apply().c_str(), "{\"a\":1,\"c\":3}");
+}
+
 void
 test_refusals(void **)
 {
@@ -127,6 +194,7 @@ main()
 		cmocka_unit_test(test_pointers),
 		cmocka_unit_test(test_edits_keep_other_bytes),
 		cmocka_unit_test(test_empty_containers),
+		cmocka_unit_test(test_removals),
 		cmocka_unit_test(test_refusals),
 		cmocka_unit_test(test_quote),
 	};

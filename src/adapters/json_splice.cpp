@@ -194,7 +194,7 @@ Document::scan_value(size_t depth)
 	skip_space();
 	if (pos_ >= text_.size())
 		return refuse("unexpected end of JSON");
-	values_.push_back(Value{Kind::Literal, pos_, pos_, {}, {}});
+	values_.push_back(Value{Kind::Literal, pos_, pos_, {}, {}, {}});
 	char c = text_[pos_];
 
 	if (c == '{' || c == '[') {
@@ -215,6 +215,8 @@ Document::scan_value(size_t depth)
 			std::string key;
 
 			skip_space();
+			size_t key_at = pos_;
+
 			if (object) {
 				if (pos_ >= text_.size() || text_[pos_] != '"')
 					return refuse("expected a member name");
@@ -229,9 +231,11 @@ Document::scan_value(size_t depth)
 
 			if (!scan_value(depth + 1))
 				return false;
-			if (object)
+			if (object) {
 				values_[index].members.emplace_back(
 				    std::move(key), child);
+				values_[index].key_begin.push_back(key_at);
+			}
 			else
 				values_[index].elements.push_back(child);
 			skip_space();
@@ -285,6 +289,7 @@ Document::scan(std::string_view text, size_t max_depth, std::string *error,
 	values_.clear();
 	edits_.clear();
 	added_.clear();
+	removed_.clear();
 	if (!scan_value(0)) {
 		*offset = pos_;
 		values_.clear();
@@ -399,7 +404,27 @@ Document::add_member(const Value &object, std::string_view key,
 	if (!object.members.empty() || *count > 0)
 		member.insert(0, ",");
 	(*count)++;
-	edits_.push_back(Edit{at, 0, std::move(member), edits_.size()});
+	edits_.push_back(Edit{at, 0, std::move(member), edits_.size(),
+	    (size_t)(&object - values_.data())});
+}
+
+void
+Document::remove_member(const Value &object, std::string_view key)
+{
+	size_t index = (size_t)(&object - values_.data());
+
+	for (size_t m = 0; m < object.members.size(); m++)
+		if (object.members[m].first == key)
+			removed_.emplace_back(index, m);
+}
+
+bool
+Document::removed(size_t object, size_t member) const
+{
+	for (const auto &r : removed_)
+		if (r.first == object && r.second == member)
+			return true;
+	return false;
 }
 
 std::string
@@ -409,7 +434,48 @@ Document::apply() const
 	std::string out;
 	size_t from = 0;
 
-	for (const Edit &e : edits_)
+	std::vector<Edit> removals;
+
+	// A removed member takes the comma before it when a kept member
+	// precedes it; otherwise (all before it removed too) the text up to
+	// the next member's key.  The ranges never overlap.
+	for (const auto &r : removed_) {
+		const Value &obj = values_[r.first];
+		size_t m = r.second, n = obj.members.size();
+		bool kept_before = false;
+
+		for (size_t k = 0; k < m; k++)
+			kept_before |= !removed(r.first, k);
+		size_t start = kept_before ?
+		    values_[obj.members[m - 1].second].end : obj.key_begin[m];
+		size_t to = kept_before || m + 1 == n ?
+		    values_[obj.members[m].second].end : obj.key_begin[m + 1];
+
+		removals.push_back(Edit{start, to - start, "", 0});
+	}
+	for (const Edit &e : removals)
+		order.push_back(&e);
+	std::vector<Edit> first_added;
+
+	// An object that lost every member takes its first addition without
+	// the comma.
+	for (const Edit &e : edits_) {
+		bool emptied = e.object != SIZE_MAX &&
+		    !values_[e.object].members.empty();
+
+		for (size_t k = 0; emptied && k < values_[e.object].members.size();
+		    k++)
+			emptied = removed(e.object, k);
+		for (const Edit &f : edits_)
+			if (emptied && f.object == e.object && f.order < e.order)
+				emptied = false;
+		if (emptied)
+			first_added.push_back(Edit{e.at, e.length,
+			    e.text.substr(1), e.order, e.object});
+		else
+			order.push_back(&e);
+	}
+	for (const Edit &e : first_added)
 		order.push_back(&e);
 	std::sort(order.begin(), order.end(), [](const Edit *a, const Edit *b) {
 		return a->at != b->at ? a->at < b->at : a->order < b->order;

@@ -10,6 +10,7 @@
 #define QUATROT_JSON_SPLICE_HPP
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -23,8 +24,10 @@ struct Value {
 	Kind		kind;
 	size_t		begin;		// first byte of the value's text
 	size_t		end;		// one past its last byte
-	// Objects: members in text order (key as decoded, child index).
+	// Objects: members in text order (key as decoded, child index), and
+	// where each member's key starts.
 	std::vector<std::pair<std::string, size_t>> members;
+	std::vector<size_t> key_begin;
 	// Arrays: child indices in order.
 	std::vector<size_t> elements;
 };
@@ -57,6 +60,10 @@ public:
 	// Adds "key": text as the last member of an object.
 	void	add_member(const Value &object, std::string_view key,
 		    std::string text);
+	// Removes the member key of object (nothing if it has none), with its
+	// comma; several members of one object may go, and members may be
+	// added to an object that lost all of its own.
+	void	remove_member(const Value &object, std::string_view key);
 	// The original text with every edit spliced in.
 	std::string	apply() const;
 
@@ -66,9 +73,11 @@ private:
 		size_t		length;		// how many are replaced (0: insert)
 		std::string	text;
 		size_t		order;		// insertions at one place keep order
+		size_t		object = SIZE_MAX; // an addition: its object
 	};
 
 	bool	scan_value(size_t depth);
+	bool	removed(size_t object, size_t member) const;
 	bool	scan_string(std::string *decoded);
 	bool	scan_number();
 	bool	refuse(const char *what);
@@ -84,6 +93,8 @@ private:
 	// Elements and members added so far to each array or object, so
 	// that a second addition is preceded by a comma too.
 	std::vector<std::pair<size_t, size_t>> added_;
+	// Removed members: (object's value index, member position).
+	std::vector<std::pair<size_t, size_t>> removed_;
 };
 
 // A JSON string literal for s: quotes, and escapes for '"', '\\' and
