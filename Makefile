@@ -66,7 +66,10 @@ CORE_CXX = src/numtext.cpp
 GLTF_SRC = src/adapters/gltf_container.cpp src/adapters/gltf_json.cpp \
 	   src/adapters/gltf_uri.cpp src/adapters/gltf_validate.cpp \
 	   src/adapters/gltf_tinygltf.cpp src/adapters/gltf_load.cpp \
-	   src/adapters/gltf_root.cpp src/adapters/json_splice.cpp
+	   src/adapters/gltf_root.cpp src/adapters/json_splice.cpp \
+	   src/adapters/gltf_edit.cpp src/adapters/gltf_output.cpp \
+	   src/adapters/gltf_bake.cpp src/adapters/gltf_local.cpp \
+	   src/adapters/gltf_rotate.cpp
 CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o) \
 	   $(GLTF_SRC:src/%.cpp=$(OUT)/%.o)
 # tinygltf's implementation is compiled from Debian's header into our own

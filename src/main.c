@@ -8,6 +8,7 @@
  *	3 valid input that cannot be handled without losing data.
  */
 #include <errno.h>
+#include <inttypes.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdarg.h>
@@ -230,6 +231,7 @@ struct request {
 	enum { PIVOT_ORIGIN, PIVOT_POINT, PIVOT_CENTER, PIVOT_CENTROID } pivot;
 	struct qr_vec3	 pivot_point;
 	const char	*mode;
+	int		 quiet;
 };
 
 /* The name of the input in messages. */
@@ -342,35 +344,61 @@ folder_of(const char *path)
 	return real;
 }
 
+/* The folder the output goes to (which must exist), resolved, or NULL. */
+static char *
+output_folder(const char *target)
+{
+	char *copy = strdup(target), *slash, *dir;
+
+	if (copy == NULL)
+		return NULL;
+	slash = strrchr(copy, '/');
+	if (slash != NULL)
+		*slash = '\0';
+	dir = realpath(slash != NULL ? (*copy ? copy : "/") : ".", NULL);
+	free(copy);
+	return dir;
+}
+
+/* out_dir + "/" + rel, malloc'd, or NULL. */
+static char *
+path_in(const char *out_dir, const char *rel)
+{
+	char *p = malloc(strlen(out_dir) + strlen(rel) + 2);
+
+	if (p != NULL)
+		sprintf(p, "%s/%s", out_dir, rel);
+	return p;
+}
+
+/* Nonzero if buffer i is one of the files the rotation writes itself. */
+static int
+written_by_rotation(const struct qr_gltf_output *result, size_t i)
+{
+	size_t f;
+
+	for (f = 1; f < result->file_count; f++)
+		if (result->files[f].buffer == (int64_t)i)
+			return 1;
+	return 0;
+}
+
 /*
- * Copies the external files of a .gltf (buffers and images) next to its
- * output under the same relative paths, when the output goes to another
- * folder; nothing in them changes in root mode.
+ * Copies the external files of a .gltf (buffers and images) that the
+ * rotation did not change next to its output under the same relative
+ * paths, when the output goes to another folder.  Nothing is copied for
+ * a GLB output: -t glb embedded them.
  */
 static int
 copy_resources(const struct request *req, const struct qr_gltf *g,
-    const char *in_dir, const char *target)
+    const struct qr_gltf_output *result, const char *in_dir,
+    const char *out_dir)
 {
-	char *out_dir;
 	size_t i, n, k;
 	int status = 0;
 
-	if (target == NULL || in_dir == NULL)
+	if (out_dir == NULL || in_dir == NULL || strcmp(out_dir, in_dir) == 0)
 		return 0;
-	/* The output does not exist yet: its folder does. */
-	{
-		char *copy = strdup(target), *slash = strrchr(copy, '/');
-
-		if (slash != NULL)
-			*slash = '\0';
-		out_dir = realpath(slash != NULL ? (*copy ? copy : "/") : ".",
-		    NULL);
-		free(copy);
-	}
-	if (out_dir == NULL || strcmp(out_dir, in_dir) == 0) {
-		free(out_dir);
-		return 0;
-	}
 	for (k = 0; k < 2 && status == 0; k++) {
 		n = qr_gltf_count(g, k == 0 ? QR_GLTF_BUFFERS : QR_GLTF_IMAGES);
 		for (i = 0; i < n && status == 0; i++) {
@@ -383,7 +411,8 @@ copy_resources(const struct request *req, const struct qr_gltf *g,
 				struct qr_gltf_buffer_info b;
 
 				if (qr_gltf_buffer(g, i, &b) == QR_OK &&
-				    b.source == QR_GLTF_SOURCE_FILE)
+				    b.source == QR_GLTF_SOURCE_FILE &&
+				    !written_by_rotation(result, i))
 					path = b.path;
 			} else {
 				struct qr_gltf_image_info im;
@@ -395,11 +424,8 @@ copy_resources(const struct request *req, const struct qr_gltf *g,
 			if (path == NULL || strncmp(path, in_dir, base) != 0 ||
 			    path[base] != '/')
 				continue;
-			dst = malloc(strlen(out_dir) + strlen(path + base) + 1);
-			if (dst == NULL)
+			if ((dst = path_in(out_dir, path + base + 1)) == NULL)
 				return EXIT_INPUT;
-			strcpy(dst, out_dir);
-			strcat(dst, path + base);
 			if (qr_copy_file(path, dst, &err) != QR_OK) {
 				fprintf(stderr, "%s: %s: cannot copy to %s: %s\n",
 				    progname, input_name(req), dst,
@@ -409,13 +435,76 @@ copy_resources(const struct request *req, const struct qr_gltf *g,
 			free(dst);
 		}
 	}
-	free(out_dir);
 	return status;
 }
 
 /*
+ * Writes the files of a rotated glTF: the changed buffers first, each
+ * atomically, then the asset itself (to target, NULL for stdout).
+ */
+static int
+write_gltf(const struct request *req, const struct qr_gltf_output *result,
+    const char *target, const char *out_dir)
+{
+	size_t f, k;
+	int err = 0;
+
+	for (f = 0; f < result->file_count; f++) {
+		const struct qr_gltf_file *file =
+		    &result->files[f == result->file_count - 1 ? 0 : f + 1];
+		struct qr_writer out;
+		char *path = NULL;
+		const char *name = target;
+
+		if (file != &result->files[0]) {
+			if (out_dir == NULL) {
+				fprintf(stderr, "%s: %s: buffer %" PRId64
+				    " changes and has nowhere to go next to "
+				    "stdout (use -o, or -t glb); nothing was "
+				    "written\n", progname, input_name(req),
+				    file->buffer);
+				return EXIT_LOSSY;
+			}
+			if ((path = path_in(out_dir, file->path)) == NULL)
+				return EXIT_INPUT;
+			name = path;
+		}
+		if (qr_writer_open(name, &out, &err) != QR_OK) {
+			fprintf(stderr, "%s: %s: cannot write: %s\n", progname,
+			    name != NULL ? name : "stdout", strerror(err));
+			free(path);
+			return EXIT_INPUT;
+		}
+		for (k = 0; k < file->piece_count; k++)
+			qr_writer_put(&out, file->pieces[k].data,
+			    file->pieces[k].len);
+		if (qr_writer_commit(&out) != QR_OK) {
+			fprintf(stderr, "%s: %s: %s\n", progname,
+			    name != NULL ? name : "stdout", strerror(out.error));
+			free(path);
+			return EXIT_INPUT;
+		}
+		free(path);
+	}
+	return 0;
+}
+
+/* The output's file name without folder and extension, malloc'd. */
+static char *
+output_stem(const char *target)
+{
+	const char *base = strrchr(target, '/');
+	char *stem, *dot;
+
+	stem = strdup(base != NULL ? base + 1 : target);
+	if (stem != NULL && (dot = strrchr(stem, '.')) != NULL && dot != stem)
+		*dot = '\0';
+	return stem;
+}
+
+/*
  * Rotates a glTF or GLB asset: the whole file is read into memory,
- * loaded and checked, then edited.  This version does --mode root.
+ * loaded and checked, then edited in the mode asked for.
  */
 static int
 rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
@@ -423,25 +512,27 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 {
 	struct qr_gltf_diag diag;
 	struct qr_gltf *g = NULL;
-	struct qr_gltf_output result = { NULL, 0 };
+	struct qr_gltf_output result;
+	struct qr_gltf_request how;
 	struct qr_rotation rot;
-	struct qr_writer out;
 	const char *target = req->in_place ? req->input : req->output;
 	const char *mode = req->mode != NULL ? req->mode : "bake";
-	char *in_dir = NULL;
+	char *in_dir = NULL, *out_dir = NULL, *stem = NULL;
+	const char *w;
 	size_t have, index;
-	int err = 0, status = 0;
+	int status = 0, local = strcmp(mode, "local") == 0;
 	qr_status st;
 
 	memset(&diag, 0, sizeof(diag));
-	if (strcmp(mode, "root") != 0) {
-		fprintf(stderr, "%s: %s: --mode %s is not supported by this "
-		    "version for glTF; --mode root is; nothing was written\n",
-		    progname, input_name(req), mode);
-		qr_reader_close(in);
-		return EXIT_LOSSY;
-	}
-	if (req->to != QR_FORMAT_UNKNOWN && req->to != from) {
+	memset(&result, 0, sizeof(result));
+	memset(&how, 0, sizeof(how));
+	how.mode = strcmp(mode, "root") == 0 ? QR_GLTF_ROOT :
+	    local ? QR_GLTF_LOCAL : QR_GLTF_BAKE;
+	how.container = req->to == QR_FORMAT_GLB && from == QR_FORMAT_GLTF ?
+	    QR_GLTF_TO_GLB : req->to == QR_FORMAT_GLTF &&
+	    from == QR_FORMAT_GLB ? QR_GLTF_TO_GLTF : QR_GLTF_KEEP;
+	if (req->to != QR_FORMAT_UNKNOWN && req->to != from &&
+	    how.container == QR_GLTF_KEEP) {
 		fprintf(stderr, "%s: %s: converting %s to %s is not supported "
 		    "by this version; nothing was written\n", progname,
 		    input_name(req), qr_format_name(from),
@@ -462,6 +553,14 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	}
 	if (req->input != NULL)
 		in_dir = folder_of(req->input);
+	if (target != NULL) {
+		out_dir = output_folder(target);
+		stem = output_stem(target);
+		how.bin_stem = stem;
+		/* Changed buffers must not overwrite the input's. */
+		how.rename_buffers = !req->in_place && out_dir != NULL &&
+		    in_dir != NULL && strcmp(out_dir, in_dir) == 0;
+	}
 	st = qr_gltf_load(in->buf + in->start, have, in_dir, NULL, &g, &diag);
 	if (st != QR_OK) {
 		status = report_gltf(req, st, &diag);
@@ -475,7 +574,12 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		status = EXIT_LOSSY;
 		goto done;
 	}
-	if (req->pivot == PIVOT_CENTER || req->pivot == PIVOT_CENTROID) {
+	if (local && (req->pivot == PIVOT_CENTER ||
+	    req->pivot == PIVOT_CENTROID)) {
+		/* Each mesh's own centre or centroid. */
+		how.local_pivot = req->pivot == PIVOT_CENTER ? 1 : 2;
+		req->pivot = PIVOT_ORIGIN;
+	} else if (req->pivot == PIVOT_CENTER || req->pivot == PIVOT_CENTROID) {
 		struct qr_vec3 center, centroid;
 
 		if ((st = qr_gltf_scene_pivots(g, &center, &centroid,
@@ -489,42 +593,41 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	if (qr_rotation_init(total, req->pivot == PIVOT_ORIGIN ? NULL :
 	    &req->pivot_point, &rot) != QR_OK)
 		usage_error("the composed rotation is degenerate");
-	if ((st = qr_gltf_rotate_root(g, in->buf + in->start, have, &rot,
+	if ((st = qr_gltf_rotate(g, in->buf + in->start, have, &rot, &how,
 	    &result, &diag)) != QR_OK) {
 		status = report_gltf(req, st, &diag);
 		goto done;
 	}
+	for (w = result.warnings; w != NULL && *w != '\0' && !req->quiet;) {
+		const char *end = strchr(w, '\n');
+		int n = end != NULL ? (int)(end - w) : (int)strlen(w);
+
+		fprintf(stderr, "%s: %s: warning: %.*s\n", progname,
+		    input_name(req), n, w);
+		w += n + (end != NULL);
+	}
 	if (req->dry_run)
 		goto done;
-	if (target == NULL && from == QR_FORMAT_GLB && isatty(STDOUT_FILENO))
+	if (target == NULL && isatty(STDOUT_FILENO) &&
+	    (from == QR_FORMAT_GLB ? how.container != QR_GLTF_TO_GLTF :
+	    how.container == QR_GLTF_TO_GLB))
 		usage_error("refusing to write GLB to a terminal; redirect it "
 		    "or use -o");
-	if (qr_writer_open(target, &out, &err) != QR_OK) {
-		fprintf(stderr, "%s: %s: cannot write: %s\n", progname,
-		    target != NULL ? target : "stdout", strerror(err));
-		status = EXIT_INPUT;
+	if (how.container != QR_GLTF_TO_GLB && from == QR_FORMAT_GLTF &&
+	    (status = copy_resources(req, g, &result, in_dir, out_dir)) != 0)
 		goto done;
-	}
-	qr_writer_put(&out, result.data, result.len);
-	if (from == QR_FORMAT_GLTF &&
-	    (status = copy_resources(req, g, in_dir, target)) != 0) {
-		qr_writer_abort(&out);
+	if ((status = write_gltf(req, &result, target, out_dir)) != 0)
 		goto done;
-	}
-	if (qr_writer_commit(&out) != QR_OK) {
-		fprintf(stderr, "%s: %s: %s\n", progname,
-		    target != NULL ? target : "stdout", strerror(out.error));
-		status = EXIT_INPUT;
-		goto done;
-	}
 	if (req->verbose)
-		fprintf(stderr, "%s: %s: %s, mode root, %zu scenes\n",
-		    progname, input_name(req), qr_format_name(from),
+		fprintf(stderr, "%s: %s: %s, mode %s, %zu scenes\n",
+		    progname, input_name(req), qr_format_name(from), mode,
 		    qr_gltf_count(g, QR_GLTF_SCENES));
 done:
 	qr_gltf_output_free(&result);
 	qr_gltf_free(g);
 	free(in_dir);
+	free(out_dir);
+	free(stem);
 	qr_reader_close(in);
 	return status;
 }
@@ -785,7 +888,7 @@ main(int argc, char *argv[])
 			req.verbose = 1;
 			continue;
 		case OPT_QUIET:
-			/* Only errors are reported unless -v: nothing to mute. */
+			req.quiet = 1;
 			continue;
 		case 'h':
 			usage(stdout);

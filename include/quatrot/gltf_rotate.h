@@ -5,7 +5,7 @@
  * the JSON (json_splice.hpp): every byte the rotation does not change --
  * numbers as written, key order, unknown extensions, extras, images,
  * buffers -- survives.  A GLB stays a GLB with its other chunks copied as
- * they are; a .gltf stays JSON, its external files untouched.
+ * they are; a .gltf stays JSON, its unchanged external files untouched.
  *
  * Functions return a qr_status, write results through their last
  * parameter and fill diag on failure; they never print.
@@ -23,21 +23,83 @@
 extern "C" {
 #endif
 
-/* A malloc'd output file image; free with qr_gltf_output_free(). */
-struct qr_gltf_output {
-	unsigned char	*data;
-	size_t		 len;
+enum qr_gltf_mode {
+	QR_GLTF_BAKE,		/* vertex data rotated, nodes conjugated */
+	QR_GLTF_ROOT,		/* one new root node per scene */
+	QR_GLTF_LOCAL		/* each mesh's data rotated in its own frame */
+};
+
+enum qr_gltf_container {
+	QR_GLTF_KEEP,		/* GLB in, GLB out; .gltf in, .gltf out */
+	QR_GLTF_TO_GLB,		/* external buffers and images embedded in
+				   the BIN chunk; data: URIs stay */
+	QR_GLTF_TO_GLTF		/* the BIN chunk becomes bin_stem.bin, or a
+				   data: URI when bin_stem is NULL */
+};
+
+struct qr_gltf_request {
+	enum qr_gltf_mode	 mode;
+	enum qr_gltf_container	 container;
+	/*
+	 * The output's file name without its extension (no folder), or
+	 * NULL when the output has no name (stdout).  Used for the .bin
+	 * of -t gltf, and, when rename_buffers is set, for every external
+	 * buffer that changes: it is written as bin_stem.bin (bin_stem-N.bin
+	 * for buffer N when several change) instead of over its old name.
+	 */
+	const char		*bin_stem;
+	int			 rename_buffers;
+	/* local mode: pivots "center" and "centroid" are per mesh. */
+	int			 local_pivot;	/* 0 given point, 1 center,
+						   2 centroid */
+};
+
+/* A run of output bytes. */
+struct qr_gltf_piece {
+	const unsigned char	*data;
+	size_t			 len;
+};
+
+/* One output file: its bytes are the pieces, in order. */
+struct qr_gltf_file {
+	const char		*path;		/* relative to the output's
+						   folder ("" for the output
+						   itself) */
+	int64_t			 buffer;	/* the buffer it holds, or -1 */
+	const struct qr_gltf_piece *pieces;
+	size_t			 piece_count;
 };
 
 /*
+ * The result of a rotation: files[0] is the .gltf or .glb itself, the
+ * others are the buffers of a .gltf that changed (to be written next to
+ * it; unchanged buffers and images are not listed).  warnings holds
+ * lines ("PLACE: what", each ending in a newline) or is empty.  Pieces
+ * may point into the caller's bytes.  Free with qr_gltf_output_free().
+ */
+struct qr_gltf_output {
+	const struct qr_gltf_file *files;
+	size_t			 file_count;
+	const char		*warnings;
+	void			*owner;		/* what the pieces point into */
+};
+
+/*
+ * Rotates the asset g, loaded from bytes[0, len), by rot as req says.
+ * bytes and the buffers g loaded are rotated in place: after the call
+ * they hold the output's data (and are no longer the input's).  An
+ * identity rotation changes nothing (a container conversion still
+ * happens).  Errors: QR_ERR_UNSUPPORTED for what this version cannot do
+ * losslessly (nothing is then written), QR_ERR_NOMEM, QR_ERR_INTERNAL.
+ *
  * --mode root: each scene gets one new root node, appended to "nodes",
  * carrying the rotation (and, for a pivot, the translation pivot - R
  * pivot), whose children are the scene's old roots.  No vertex byte
- * changes.  bytes[0, len) is what g was loaded from.  An identity
- * rotation gives the input back unchanged.
+ * changes.  --mode bake and local: DESIGN.md section 3.
  */
-qr_status	qr_gltf_rotate_root(const struct qr_gltf *g, const void *bytes,
-		    size_t len, const struct qr_rotation *rot,
+qr_status	qr_gltf_rotate(const struct qr_gltf *g, void *bytes, size_t len,
+		    const struct qr_rotation *rot,
+		    const struct qr_gltf_request *req,
 		    struct qr_gltf_output *out, struct qr_gltf_diag *diag);
 
 /*

@@ -1,0 +1,768 @@
+// --mode bake (DESIGN.md section 3, rules 1-9): vertex data rotated, node
+// transforms conjugated so that the scene turns as a whole.
+//
+// Notation: R the rotation (quaternion q), P = pivot - R pivot, M a
+// node's local matrix, W its world matrix.  Every node ends in one of two
+// frames: conjugated, W' = T(P) R W R^-1, where data must be rotated
+// (v' = R v) to land where R W v + P does; or plain, W' = T(P) R W, where
+// data stays as it is.  A node is
+//   CONJ  M' = R M R^-1 (roots also get P): its frame is conjugated;
+//   LEFT  M' = R M (roots also get P): a fallback root, whose subtree and
+//         data stay unrotated, or a leaf whose attachments (camera, an
+//         unrotated mesh) must not be conjugated;
+//   KEEP  inside a fallback subtree: unchanged.
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "gltf_edit.hpp"
+#include "gltf_internal.hpp"
+
+namespace qrg {
+
+namespace {
+
+enum class Kind : uint8_t { Conj, Left, Keep };
+
+// Uniform: equal magnitudes and one sign, to a relative 1e-6.
+bool
+uniform(const double *s)
+{
+	double m = std::fmax(std::fabs(s[0]), std::fmax(std::fabs(s[1]),
+	    std::fabs(s[2])));
+	double tol = 1e-6 * m;
+
+	return std::fabs(s[0] - s[1]) <= tol && std::fabs(s[0] - s[2]) <= tol;
+}
+
+// A matrix whose upper 3x3 L has L^T L a multiple of I.
+bool
+conformal(const double *m)
+{
+	double g[3][3], big = 0;
+
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++) {
+			g[i][j] = 0;
+			for (int k = 0; k < 3; k++)
+				g[i][j] += m[i * 4 + k] * m[j * 4 + k];
+			big = std::fmax(big, std::fabs(g[i][j]));
+		}
+	double tol = 1e-6 * big;
+
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			if (std::fabs(g[i][j] - (i == j ? g[0][0] : 0)) > tol)
+				return false;
+	return true;
+}
+
+struct Channel {
+	size_t		 anim, index;
+	uint32_t	 sampler, output;
+	std::string	 path;		// translation, rotation, scale, weights
+	bool		 cubic;
+	size_t		 node;		// the node it drives
+	bool		 pointer;	// through KHR_animation_pointer
+};
+
+class Bake {
+public:
+	explicit Bake(Context *c) : c_(c), edits_(c) {}
+	qr_status	run();
+
+private:
+	qr_status	read();
+	qr_status	scale_is_uniform(uint32_t accessor, bool *out);
+	int64_t		json_int(const std::string &pointer) const;
+	qr_status	classify();
+	void		settle_meshes();
+	qr_status	carriers();
+	qr_status	want_skins();
+	qr_status	want_animations();
+	qr_status	want_instancing();
+	qr_status	edit_nodes();
+	void		to_left(size_t n);
+	bool		gets_pivot(size_t n) const;
+	void		place_pivot(size_t n, size_t depth);
+	std::string	q_text() const;
+
+	Context			*c_;
+	AccessorEdits		 edits_;
+	size_t			 nnodes_ = 0, nmeshes_ = 0;
+	std::vector<qr_gltf_node_info> info_;
+	std::vector<Kind>	 kind_;
+	std::vector<bool>	 fallback_, animated_;
+	std::vector<Channel>	 channels_;
+	std::vector<bool>	 rotate_mesh_;
+	std::vector<int64_t>	 carrier_;	// by node, or -1
+	std::vector<bool>	 mesh_moved_;	// by node: its mesh to the carrier
+	std::vector<std::array<int64_t, 3>> instancing_;	// T, R, S
+	std::vector<bool>	 oriented_light_;
+	std::vector<bool>	 pivot_;	// carries P
+};
+
+int64_t
+Bake::json_int(const std::string &pointer) const
+{
+	const qrj::Value *v = c_->doc.at(pointer);
+
+	if (v == nullptr || v->kind != qrj::Kind::Number)
+		return -1;
+	return std::stoll(std::string(c_->doc.text(*v)));
+}
+
+qr_status
+Bake::scale_is_uniform(uint32_t accessor, bool *out)
+{
+	qr_gltf_accessor_info a;
+
+	*out = true;
+	if (qr_gltf_accessor(c_->g, accessor, &a) != QR_OK)
+		return QR_ERR_INTERNAL;
+	if (a.components != 3)
+		return QR_OK;
+	for (uint64_t i = 0; i < a.count && *out; i++) {
+		double s[3];
+
+		for (int k = 0; k < 3; k++)
+			s[k] = a.data != nullptr ? component(a.data + i * a.stride +
+			    k * a.component_size, a.component_type,
+			    a.normalized) : 0;
+		*out = uniform(s);
+	}
+	for (uint64_t i = 0; i < a.sparse_count && *out; i++) {
+		double s[3];
+
+		for (int k = 0; k < 3; k++)
+			s[k] = component(a.sparse_values + i * a.element_size +
+			    k * a.component_size, a.component_type,
+			    a.normalized);
+		*out = uniform(s);
+	}
+	return QR_OK;
+}
+
+qr_status
+Bake::read()
+{
+	const qr_gltf *g = c_->g;
+
+	nnodes_ = qr_gltf_count(g, QR_GLTF_NODES);
+	nmeshes_ = qr_gltf_count(g, QR_GLTF_MESHES);
+	info_.resize(nnodes_);
+	kind_.assign(nnodes_, Kind::Keep);
+	fallback_.assign(nnodes_, false);
+	animated_.assign(nnodes_, false);
+	carrier_.assign(nnodes_, -1);
+	mesh_moved_.assign(nnodes_, false);
+	instancing_.assign(nnodes_, { -1, -1, -1 });
+	oriented_light_.assign(nnodes_, false);
+	for (size_t n = 0; n < nnodes_; n++) {
+		if (qr_gltf_node(g, n, &info_[n]) != QR_OK)
+			return QR_ERR_INTERNAL;
+		std::string p = "/nodes/" + std::to_string(n) + "/extensions/";
+		static const char *const names[] = { "TRANSLATION",
+		    "ROTATION", "SCALE" };
+
+		for (int k = 0; k < 3; k++)
+			instancing_[n][k] = json_int(p +
+			    "EXT_mesh_gpu_instancing/attributes/" + names[k]);
+		int64_t light = json_int(p + "KHR_lights_punctual/light");
+
+		// Point lights too: their frame is part of the scene.
+		oriented_light_[n] = light >= 0;
+	}
+	size_t nanim = qr_gltf_count(g, QR_GLTF_ANIMATIONS);
+
+	for (size_t a = 0; a < nanim; a++) {
+		size_t nch = qr_gltf_channel_count(g, a);
+
+		for (size_t k = 0; k < nch; k++) {
+			qr_gltf_channel_info ch;
+			std::string cp = "/animations/" + std::to_string(a) +
+			    "/channels/" + std::to_string(k);
+
+			if (qr_gltf_channel(g, a, k, &ch) != QR_OK)
+				return QR_ERR_INTERNAL;
+			std::string path = ch.path;
+			int64_t node = ch.node;
+
+			if (path == "pointer") {
+				const qrj::Value *pv = c_->doc.at(cp +
+				    "/target/extensions/KHR_animation_pointer/"
+				    "pointer");
+				std::string ptr = pv != nullptr ?
+				    std::string(c_->doc.text(*pv)) : "";
+				unsigned long n = 0;
+				char what[16] = "";
+
+				// "/nodes/N/translation" and the like.
+				if (std::sscanf(ptr.c_str(), "\"/nodes/%lu/%15[a-z]\"",
+				    &n, what) != 2 || n >= nnodes_)
+					continue;
+				path = what;
+				node = (int64_t)n;
+				if (path == "matrix")
+					return fail_at(c_->diag,
+					    QR_ERR_UNSUPPORTED, cp, "an animated "
+					    "node matrix cannot be baked; "
+					    "nothing was written");
+			}
+			if (node < 0)
+				continue;
+			int64_t sampler = json_int(cp + "/sampler");
+
+			if (sampler < 0)
+				return QR_ERR_INTERNAL;
+			channels_.push_back(Channel{a, k, (uint32_t)sampler,
+			    ch.output, path,
+			    std::strcmp(ch.interpolation, "CUBICSPLINE") == 0,
+			    (size_t)node, ch.node < 0});
+			if (path != "weights")
+				animated_[(size_t)node] = true;
+			if (path == "scale" && !c_->rot->is_permutation) {
+				bool u;
+				qr_status st = scale_is_uniform(ch.output, &u);
+
+				if (st != QR_OK)
+					return st;
+				if (!u)
+					fallback_[(size_t)node] = true;
+			}
+		}
+	}
+	if (c_->rot->is_permutation)
+		return QR_OK;
+	for (size_t n = 0; n < nnodes_; n++) {
+		const qr_gltf_node_info &i = info_[n];
+		bool u = true;
+
+		if (i.has_matrix && !conformal(i.matrix))
+			fallback_[n] = true;
+		if (!i.has_matrix && !uniform(i.scale))
+			fallback_[n] = true;
+		if (instancing_[n][2] >= 0) {
+			qr_status st = scale_is_uniform(
+			    (uint32_t)instancing_[n][2], &u);
+
+			if (st != QR_OK)
+				return st;
+			if (!u)
+				fallback_[n] = true;
+		}
+	}
+	return QR_OK;
+}
+
+// Node kinds, from the roots down.
+qr_status
+Bake::classify()
+{
+	std::vector<size_t> stack;
+
+	for (size_t n = 0; n < nnodes_; n++)
+		if (info_[n].parent < 0)
+			stack.push_back(n);
+	while (!stack.empty()) {
+		size_t n = stack.back();
+		int64_t p = info_[n].parent;
+
+		stack.pop_back();
+		if (p >= 0 && kind_[(size_t)p] != Kind::Conj)
+			kind_[n] = Kind::Keep;
+		else if (fallback_[n])
+			kind_[n] = Kind::Left;
+		else
+			kind_[n] = Kind::Conj;
+		if (kind_[n] == Kind::Left) {
+			std::string name = "/nodes/" + std::to_string(n);
+
+			c_->warn(name + ": non-uniform scale under a rotation "
+			    "that is not a quarter turn: this subtree is "
+			    "rotated at this node, its data left as it is");
+		}
+		for (size_t k = 0; k < info_[n].child_count; k++)
+			stack.push_back(info_[n].children[k]);
+	}
+	return QR_OK;
+}
+
+// A mesh's data is rotated unless a node in a plain frame shows it
+// unskinned (rule 7); meshes no node uses are rotated (rule 1).
+void
+Bake::settle_meshes()
+{
+	rotate_mesh_.assign(nmeshes_, true);
+	for (size_t n = 0; n < nnodes_; n++)
+		if (info_[n].mesh >= 0 && info_[n].skin < 0 &&
+		    kind_[n] != Kind::Conj)
+			rotate_mesh_[(size_t)info_[n].mesh] = false;
+}
+
+std::string
+Bake::q_text() const
+{
+	double q[4] = { c_->rot->q.x, c_->rot->q.y, c_->rot->q.z,
+	    c_->rot->q.w };
+
+	return number_list(q, 4);
+}
+
+// Roots carry the pivot's translation P, except a skinned-mesh node with
+// the identity transform and no animation: skinned vertices ignore their
+// node's transform (the joints place them), and the validator warns when
+// it stops being the identity; its children carry P instead.
+void
+Bake::place_pivot(size_t n, size_t depth)
+{
+	const qr_gltf_node_info &i = info_[n];
+	static const double id[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0,
+	    0, 0, 1 };
+	double m[16];
+
+	local_matrix(i, m);
+	bool identity = std::memcmp(m, id, sizeof(m)) == 0;
+
+	if (i.skin >= 0 && i.mesh >= 0 && identity && !animated_[n] &&
+	    i.camera < 0 && !oriented_light_[n] && instancing_[n][0] < 0 &&
+	    instancing_[n][1] < 0 && instancing_[n][2] < 0 &&
+	    depth < QR_GLTF_DEFAULT_MAX_NODE_DEPTH) {
+		for (size_t k = 0; k < i.child_count; k++)
+			place_pivot(i.children[k], depth + 1);
+		return;
+	}
+	pivot_[n] = true;
+}
+
+bool
+Bake::gets_pivot(size_t n) const
+{
+	return pivot_[n];
+}
+
+void
+Bake::to_left(size_t n)
+{
+	kind_[n] = Kind::Left;
+}
+
+// Conjugated nodes whose attachments must not be conjugated: an
+// unrotated mesh (rule 7), a camera or an oriented light (rule 6).  A
+// leaf without animation turns LEFT; otherwise the attachments move to a
+// new first child carrying q.
+qr_status
+Bake::carriers()
+{
+	for (size_t n = 0; n < nnodes_; n++) {
+		const qr_gltf_node_info &i = info_[n];
+
+		if (kind_[n] != Kind::Conj)
+			continue;
+		bool plain_mesh = i.mesh >= 0 && i.skin < 0 &&
+		    !rotate_mesh_[(size_t)i.mesh];
+		bool attached = i.camera >= 0 || oriented_light_[n];
+
+		if (!plain_mesh && !attached)
+			continue;
+		bool leaf = i.child_count == 0;
+		bool rotated_mesh = i.mesh >= 0 && !plain_mesh;
+
+		if (leaf && !animated_[n] && !rotated_mesh &&
+		    instancing_[n][0] < 0 && instancing_[n][1] < 0 &&
+		    instancing_[n][2] < 0) {
+			to_left(n);
+			continue;
+		}
+		std::string np = "/nodes/" + std::to_string(n);
+		const qrj::Value *node = c_->doc.at(np);
+		std::string carrier = "{\"name\":\"quatrot carrier\","
+		    "\"rotation\":" + q_text();
+
+		if (node == nullptr)
+			return QR_ERR_INTERNAL;
+		if (i.camera >= 0) {
+			carrier += ",\"camera\":" + std::to_string(i.camera);
+			c_->doc.remove_member(*node, "camera");
+		}
+		if (plain_mesh) {
+			const qrj::Value *w = c_->doc.member(*node, "weights");
+
+			carrier += ",\"mesh\":" + std::to_string(i.mesh);
+			if (w != nullptr)
+				carrier += ",\"weights\":" +
+				    std::string(c_->doc.text(*w));
+			c_->doc.remove_member(*node, "mesh");
+			c_->doc.remove_member(*node, "weights");
+			mesh_moved_[n] = true;
+		}
+		if (oriented_light_[n]) {
+			const qrj::Value *ext = c_->doc.member(*node, "extensions");
+			const qrj::Value *l = c_->doc.member(*ext,
+			    "KHR_lights_punctual");
+
+			carrier += ",\"extensions\":{\"KHR_lights_punctual\":" +
+			    std::string(c_->doc.text(*l)) + "}";
+			if (ext->members.size() == 1)
+				c_->doc.remove_member(*node, "extensions");
+			else
+				c_->doc.remove_member(*ext,
+				    "KHR_lights_punctual");
+		}
+		size_t index = c_->nodes.add(carrier + "}");
+		std::string list = "[" + std::to_string(index);
+		const qrj::Value *children = c_->doc.member(*node, "children");
+
+		carrier_[n] = (int64_t)index;
+		for (size_t k = 0; k < i.child_count; k++)
+			list += "," + std::to_string(i.children[k]);
+		if (children != nullptr)
+			c_->doc.replace(*children, list + "]");
+		else
+			c_->doc.add_member(*node, "children", list + "]");
+	}
+	return QR_OK;
+}
+
+// Rule 4: IBM'_k = C_k IBM_k D^-1.
+qr_status
+Bake::want_skins()
+{
+	size_t nskins = qr_gltf_count(c_->g, QR_GLTF_SKINS);
+
+	for (size_t s = 0; s < nskins; s++) {
+		qr_gltf_skin_info sk;
+		int d = -1;	// 1: skinned data rotated, 0: not, -1: unused
+		std::string sp = "/skins/" + std::to_string(s);
+
+		if (qr_gltf_skin(c_->g, s, &sk) != QR_OK)
+			return QR_ERR_INTERNAL;
+		for (size_t n = 0; n < nnodes_; n++) {
+			if (info_[n].skin != (int64_t)s || info_[n].mesh < 0)
+				continue;
+			int r = rotate_mesh_[(size_t)info_[n].mesh] ? 1 : 0;
+
+			if (d >= 0 && d != r)
+				return fail_at(c_->diag, QR_ERR_UNSUPPORTED, sp,
+				    "the skin binds meshes of which some stay "
+				    "unrotated (non-uniform scale elsewhere); "
+				    "use --mode root; nothing was written");
+			d = r;
+		}
+		if (d < 0)
+			d = 1;
+		Xform x;
+		bool needed = false;
+
+		x.op = Op::Matrix;
+		for (size_t k = 0; k < sk.joint_count; k++) {
+			uint8_t f = (kind_[sk.joints[k]] == Kind::Conj ? 1 : 0) |
+			    (d ? 2 : 0);
+
+			x.flags.push_back(f);
+			needed |= f == 1 || f == 2;
+		}
+		if (sk.inverse_bind_matrices >= 0) {
+			qr_status st = edits_.want(
+			    (uint32_t)sk.inverse_bind_matrices, x,
+			    sp + "/inverseBindMatrices");
+
+			if (st != QR_OK)
+				return st;
+			continue;
+		}
+		if (!needed)
+			continue;
+		if (c_->buffers.empty())
+			return fail_at(c_->diag, QR_ERR_UNSUPPORTED, sp,
+			    "inverse bind matrices would be needed, and the "
+			    "asset has no buffer to hold them; nothing was "
+			    "written");
+		// No IBMs (identity): C_k D^-1 itself.
+		std::vector<float> m;
+
+		for (size_t k = 0; k < sk.joint_count; k++) {
+			double id[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0,
+			    0, 0, 0, 1 };
+			double r[16] = { 0 }, rt[16] = { 0 }, out[16];
+
+			for (int i = 0; i < 3; i++)
+				for (int j = 0; j < 3; j++) {
+					r[j * 4 + i] = c_->rot->r.m[i * 3 + j];
+					rt[j * 4 + i] = c_->rot->r.m[j * 3 + i];
+				}
+			r[15] = rt[15] = 1;
+			mat4_mul(x.flags[k] & 1 ? r : id, x.flags[k] & 2 ? rt :
+			    id, out);
+			for (double v : out)
+				m.push_back((float)v);
+		}
+		size_t acc = edits_.add_matrices(m, 0);
+		const qrj::Value *skin = c_->doc.at(sp);
+
+		c_->doc.add_member(*skin, "inverseBindMatrices",
+		    std::to_string(acc));
+	}
+	return QR_OK;
+}
+
+// Rule 2 for animation outputs; weight channels follow a moved mesh.
+qr_status
+Bake::want_animations()
+{
+	// The transform each sampler got, to copy a sampler whose channels
+	// need different ones.
+	std::vector<std::vector<std::pair<uint32_t, Xform>>> given(
+	    qr_gltf_count(c_->g, QR_GLTF_ANIMATIONS));
+	std::vector<std::vector<std::string>> added(given.size());
+
+	for (size_t i = 0; i < channels_.size(); i++) {
+		const Channel &ch = channels_[i];
+		size_t n = ch.node;
+		std::string cp = "/animations/" + std::to_string(ch.anim) +
+		    "/channels/" + std::to_string(ch.index);
+		Xform x;
+
+		if (ch.path == "weights") {
+			if (mesh_moved_[n] && !ch.pointer)
+				c_->doc.replace(*c_->doc.at(cp + "/target/node"),
+				    std::to_string(carrier_[n]));
+			continue;
+		}
+		Kind k = kind_[n];
+		bool root = gets_pivot(n);
+
+		if (k == Kind::Keep)
+			continue;
+		if (ch.path == "translation") {
+			x.op = !root ? Op::Linear : ch.cubic ? Op::AffineCubic :
+			    Op::Affine;
+			if (root)
+				std::memcpy(x.t, c_->rot->t, sizeof(x.t));
+			if (root && c_->rot->t[0] == 0 && c_->rot->t[1] == 0 &&
+			    c_->rot->t[2] == 0)
+				x.op = Op::Linear;
+		} else if (ch.path == "rotation") {
+			x.op = k == Kind::Conj ? Op::Linear : Op::QuatLeft;
+		} else if (ch.path == "scale") {
+			if (k != Kind::Conj || !c_->rot->is_permutation ||
+			    (c_->rot->perm[0] == 0 && c_->rot->perm[1] == 1))
+				continue;
+			x.op = Op::ScalePerm;
+		} else {
+			continue;
+		}
+		// One sampler, one transform: a second channel on the same
+		// sampler wanting another gets its own copy of the sampler.
+		auto &list = given[ch.anim];
+		std::string sp = "/animations/" + std::to_string(ch.anim) +
+		    "/samplers/" + std::to_string(ch.sampler);
+		bool clash = false;
+
+		for (auto &e : list)
+			if (e.first == ch.sampler && !(e.second == x))
+				clash = true;
+		if (!clash) {
+			bool seen = false;
+
+			for (auto &e : list)
+				seen |= e.first == ch.sampler;
+			if (seen)
+				continue;
+			list.emplace_back(ch.sampler, x);
+			qr_status st = edits_.want(ch.output, x, sp + "/output");
+
+			if (st != QR_OK)
+				return st;
+			continue;
+		}
+		const qrj::Value *samplers = c_->doc.at("/animations/" +
+		    std::to_string(ch.anim) + "/samplers");
+		size_t index = samplers->elements.size() +
+		    added[ch.anim].size(), use;
+		std::string text(c_->doc.text(*c_->doc.at(sp))), error;
+		qrj::Document copy;
+		size_t offset;
+		qr_status st = edits_.want_index(ch.output, x, &use);
+
+		if (st != QR_OK)
+			return st;
+		if (!copy.scan(text, 64, &error, &offset) ||
+		    copy.member(copy.root(), "output") == nullptr)
+			return QR_ERR_INTERNAL;
+		copy.replace(*copy.member(copy.root(), "output"),
+		    std::to_string(use));
+		added[ch.anim].push_back(copy.apply());
+		c_->doc.append(*samplers, added[ch.anim].back());
+		c_->doc.replace(*c_->doc.at(cp + "/sampler"),
+		    std::to_string(index));
+	}
+	return QR_OK;
+}
+
+// Rule 5: instance transforms of conjugated nodes, I' = R I R^-1.
+qr_status
+Bake::want_instancing()
+{
+	static const char *const names[] = { "TRANSLATION", "ROTATION",
+	    "SCALE" };
+
+	for (size_t n = 0; n < nnodes_; n++) {
+		if (kind_[n] != Kind::Conj)
+			continue;
+		for (int k = 0; k < 3; k++) {
+			Xform x;
+
+			if (instancing_[n][k] < 0)
+				continue;
+			x.op = k < 2 ? Op::Linear : Op::ScalePerm;
+			if (k == 2 && (!c_->rot->is_permutation ||
+			    (c_->rot->perm[0] == 0 && c_->rot->perm[1] == 1)))
+				continue;
+			qr_status st = edits_.want((uint32_t)instancing_[n][k],
+			    x, "/nodes/" + std::to_string(n) + "/extensions/"
+			    "EXT_mesh_gpu_instancing/attributes/" + names[k]);
+
+			if (st != QR_OK)
+				return st;
+		}
+	}
+	return QR_OK;
+}
+
+// Rules 2 and 3 for the nodes' own transforms.
+qr_status
+Bake::edit_nodes()
+{
+	const qr_rotation *rot = c_->rot;
+
+	for (size_t n = 0; n < nnodes_; n++) {
+		const qr_gltf_node_info &i = info_[n];
+		std::string np = "/nodes/" + std::to_string(n);
+		const qrj::Value *node = c_->doc.at(np);
+		bool root = gets_pivot(n);
+		Kind k = kind_[n];
+
+		if (k == Kind::Keep)
+			continue;
+		if (node == nullptr)
+			return QR_ERR_INTERNAL;
+		auto put = [&](const char *key, const double *v,
+		    const double *old, size_t len, bool present) {
+			bool same = true;
+
+			for (size_t e = 0; e < len; e++)
+				same = same && v[e] == old[e];
+			if (same)
+				return;
+			const qrj::Value *m = c_->doc.member(*node, key);
+
+			if (present && m != nullptr)
+				c_->doc.replace(*m, number_list(v, len));
+			else
+				c_->doc.add_member(*node, key,
+				    number_list(v, len));
+		};
+		if (i.has_matrix) {
+			double r4[16] = { 0 }, rt4[16] = { 0 }, m[16];
+
+			for (int a = 0; a < 3; a++)
+				for (int b = 0; b < 3; b++) {
+					r4[b * 4 + a] = rot->r.m[a * 3 + b];
+					rt4[b * 4 + a] = rot->r.m[b * 3 + a];
+				}
+			r4[15] = rt4[15] = 1;
+			mat4_mul(r4, i.matrix, m);
+			if (k == Kind::Conj)
+				mat4_mul(m, rt4, m);
+			for (int a = 0; root && a < 3; a++)
+				m[12 + a] += rot->t[a];
+			put("matrix", m, i.matrix, 16, true);
+			continue;
+		}
+		double t[3], r[4], s[3], v[4];
+		double norm = std::sqrt(i.rotation[0] * i.rotation[0] +
+		    i.rotation[1] * i.rotation[1] + i.rotation[2] * i.rotation[2] +
+		    i.rotation[3] * i.rotation[3]);
+
+		// A rotation that is not unit (a validator error already) is
+		// normalized, as viewers do, so that no rotated component
+		// leaves [-1, 1].
+		for (int a = 0; a < 4; a++)
+			v[a] = std::fabs(norm - 1) > 1e-6 && norm > 0 ?
+			    i.rotation[a] / norm : i.rotation[a];
+
+		for (int a = 0; a < 3; a++) {
+			t[a] = rot->r.m[a * 3 + 0] * i.translation[0] +
+			    rot->r.m[a * 3 + 1] * i.translation[1] +
+			    rot->r.m[a * 3 + 2] * i.translation[2];
+			if (root)
+				t[a] += rot->t[a];
+		}
+		if (k == Kind::Conj) {
+			for (int a = 0; a < 3; a++)
+				r[a] = rot->r.m[a * 3 + 0] * v[0] +
+				    rot->r.m[a * 3 + 1] * v[1] +
+				    rot->r.m[a * 3 + 2] * v[2];
+			r[3] = v[3];
+			for (int a = 0; a < 3; a++)
+				s[a] = rot->is_permutation ?
+				    i.scale[rot->perm[a]] : i.scale[a];
+		} else {
+			double qx = rot->q.x, qy = rot->q.y, qz = rot->q.z;
+			double qw = rot->q.w;
+
+			r[0] = qw * v[0] + v[3] * qx + (qy * v[2] - qz * v[1]);
+			r[1] = qw * v[1] + v[3] * qy + (qz * v[0] - qx * v[2]);
+			r[2] = qw * v[2] + v[3] * qz + (qx * v[1] - qy * v[0]);
+			r[3] = qw * v[3] - (qx * v[0] + qy * v[1] + qz * v[2]);
+			std::memcpy(s, i.scale, sizeof(s));
+		}
+		put("translation", t, i.translation, 3, i.has_translation);
+		put("rotation", r, i.rotation, 4, i.has_rotation);
+		put("scale", s, i.scale, 3, i.has_scale);
+	}
+	return QR_OK;
+}
+
+qr_status
+Bake::run()
+{
+	qr_status st;
+
+	if ((st = read()) != QR_OK || (st = classify()) != QR_OK)
+		return st;
+	settle_meshes();
+	pivot_.assign(nnodes_, false);
+	for (size_t n = 0; n < nnodes_; n++)
+		if (info_[n].parent < 0)
+			place_pivot(n, 0);
+	if ((st = carriers()) != QR_OK)
+		return st;
+	for (size_t m = 0; m < nmeshes_; m++)
+		if (rotate_mesh_[m] &&
+		    (st = want_mesh(c_, &edits_, m, nullptr)) != QR_OK)
+			return st;
+	if ((st = want_skins()) != QR_OK || (st = want_animations()) != QR_OK ||
+	    (st = want_instancing()) != QR_OK || (st = edit_nodes()) != QR_OK)
+		return st;
+	return edits_.apply();
+}
+
+} // namespace
+
+qr_status
+edit_bake(Context *c)
+{
+	if (qr_gltf_uses_extension(c->g, "EXT_meshopt_compression"))
+		return fail_at(c->diag, QR_ERR_UNSUPPORTED, "/extensionsUsed",
+		    "EXT_meshopt_compression data cannot be re-encoded by "
+		    "this build; --mode root leaves it as it is; nothing was "
+		    "written");
+	Bake b(c);
+
+	return b.run();
+}
+
+} // namespace qrg

@@ -1,0 +1,1062 @@
+// Accessor data edits and the helpers every mode shares; see
+// gltf_edit.hpp.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "gltf_edit.hpp"
+#include "gltf_internal.hpp"
+
+namespace qrg {
+
+bool
+Xform::operator==(const Xform &o) const
+{
+	bool affine = op == Op::Affine || op == Op::AffineCubic;
+
+	return op == o.op && unit == o.unit && flags == o.flags &&
+	    (!affine || (t[0] == o.t[0] && t[1] == o.t[1] && t[2] == o.t[2]));
+}
+
+void
+NewItems::flush(qrj::Document *doc) const
+{
+	if (items_.empty())
+		return;
+	const qrj::Value *a = doc->member(doc->root(), array_);
+
+	if (a != nullptr && a->kind == qrj::Kind::Array) {
+		for (const std::string &t : items_)
+			doc->append(*a, t);
+		return;
+	}
+	std::string list = "[";
+
+	for (size_t i = 0; i < items_.size(); i++)
+		list += (i > 0 ? "," : "") + items_[i];
+	doc->add_member(doc->root(), array_, list + "]");
+}
+
+size_t
+Context::add_buffer()
+{
+	buffers.emplace_back();
+	buffers.back().changed = true;
+	return buffers.size() - 1;
+}
+
+size_t
+Buffer::append(const void *bytes, size_t n)
+{
+	while (tail.size() % 4 != 0)
+		tail.push_back('\0');
+	size_t at = tail_at() + tail.size();
+
+	tail.append((const char *)bytes, n);
+	changed = true;
+	return at;
+}
+
+qr_status
+Context::open(const qr_gltf *asset, unsigned char *bytes, size_t len,
+    const qr_rotation *rotation, qr_gltf_diag *d)
+{
+	std::string error;
+	size_t offset = 0;
+
+	g = asset;
+	rot = rotation;
+	diag = d;
+	if (!doc.scan(std::string_view((const char *)bytes, len), 64, &error,
+	    &offset))
+		return fail_off(d, QR_ERR_PARSE, offset, "%s", error.c_str());
+	nodes = NewItems("nodes", qr_gltf_count(g, QR_GLTF_NODES));
+	views = NewItems("bufferViews", qr_gltf_count(g, QR_GLTF_BUFFER_VIEWS));
+	accessors = NewItems("accessors", qr_gltf_count(g, QR_GLTF_ACCESSORS));
+	new_buffers = NewItems("buffers", qr_gltf_count(g, QR_GLTF_BUFFERS));
+	buffers.resize(qr_gltf_count(g, QR_GLTF_BUFFERS));
+	for (size_t b = 0; b < buffers.size(); b++) {
+		qr_gltf_buffer_info info;
+
+		if (qr_gltf_buffer(g, b, &info) != QR_OK)
+			return QR_ERR_INTERNAL;
+		// The loader's buffers are its own heap memory or the
+		// caller's (writable) bytes; they are rotated where they are.
+		buffers[b].data = const_cast<unsigned char *>(info.data);
+		buffers[b].size = info.data != nullptr ?
+		    (size_t)info.data_size : 0;
+	}
+	return QR_OK;
+}
+
+std::string
+number(double v)
+{
+	char buf[64];
+
+	if (v == 0)
+		v = 0;
+	std::to_chars_result r = std::to_chars(buf, buf + sizeof(buf), v);
+	return std::string(buf, r.ptr);
+}
+
+std::string
+number_list(const double *v, size_t n)
+{
+	std::string s = "[";
+
+	for (size_t i = 0; i < n; i++)
+		s += (i > 0 ? "," : "") + number(v[i]);
+	return s + "]";
+}
+
+void
+mat4_mul(const double a[16], const double b[16], double out[16])
+{
+	double r[16];
+
+	for (int c = 0; c < 4; c++)
+		for (int row = 0; row < 4; row++) {
+			double s = 0;
+
+			for (int k = 0; k < 4; k++)
+				s += a[k * 4 + row] * b[c * 4 + k];
+			r[c * 4 + row] = s;
+		}
+	std::memcpy(out, r, sizeof(r));
+}
+
+void
+local_matrix(const qr_gltf_node_info &n, double m[16])
+{
+	if (n.has_matrix) {
+		std::memcpy(m, n.matrix, sizeof(n.matrix));
+		return;
+	}
+	double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2];
+	double w = n.rotation[3];
+	double r[9] = {
+		1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y),
+		2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x),
+		2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)
+	};
+
+	for (int c = 0; c < 3; c++) {
+		for (int row = 0; row < 3; row++)
+			m[c * 4 + row] = r[c * 3 + row] * n.scale[c];
+		m[c * 4 + 3] = 0;
+	}
+	m[12] = n.translation[0];
+	m[13] = n.translation[1];
+	m[14] = n.translation[2];
+	m[15] = 1;
+}
+
+namespace {
+
+// The largest code of a normalized integer type (5120 ... 5123).
+double
+norm_scale(uint32_t type)
+{
+	static const double scale[] = { 127, 255, 32767, 65535 };
+
+	return scale[type - GL_BYTE];
+}
+
+double
+type_min(uint32_t type)
+{
+	switch (type) {
+	case GL_BYTE: return -128;
+	case GL_SHORT: return -32768;
+	default: return 0;
+	}
+}
+
+double
+type_max(uint32_t type)
+{
+	switch (type) {
+	case GL_BYTE: return 127;
+	case GL_UNSIGNED_BYTE: return 255;
+	case GL_SHORT: return 32767;
+	case GL_UNSIGNED_SHORT: return 65535;
+	default: return 4294967295.0;
+	}
+}
+
+void
+store_value(uint32_t type, double v, unsigned char *p)
+{
+	switch (type) {
+	case GL_BYTE: { int8_t x = (int8_t)v; std::memcpy(p, &x, 1); break; }
+	case GL_UNSIGNED_BYTE: { uint8_t x = (uint8_t)v; *p = x; break; }
+	case GL_SHORT: { int16_t x = (int16_t)v; std::memcpy(p, &x, 2); break; }
+	case GL_UNSIGNED_SHORT: { uint16_t x = (uint16_t)v; std::memcpy(p, &x, 2);
+		break; }
+	case GL_UNSIGNED_INT: { uint32_t x = (uint32_t)v; std::memcpy(p, &x, 4);
+		break; }
+	default: { float x = (float)v; std::memcpy(p, &x, 4); break; }
+	}
+}
+
+// The rotation matrix applied to xyz of v.
+void
+rotate3(const qr_rotation *rot, const double *in, double *out)
+{
+	const double *m = &rot->r.m[0 * 3 + 0];
+	double x = in[0], y = in[1], z = in[2];
+
+	for (int r = 0; r < 3; r++)
+		out[r] = m[r * 3] * x + m[r * 3 + 1] * y + m[r * 3 + 2] * z;
+}
+
+// The operation of x on one element (n components, index k) in double.
+void
+apply_op(const qr_rotation *rot, const Xform &x, size_t k, const double *in,
+    double *out, uint32_t n)
+{
+	std::memcpy(out, in, n * sizeof(double));
+	switch (x.op) {
+	case Op::None:
+		break;
+	case Op::Linear:
+		rotate3(rot, in, out);
+		break;
+	case Op::Affine:
+	case Op::AffineCubic:
+		rotate3(rot, in, out);
+		if (x.op == Op::Affine || k % 3 == 1)
+			for (int i = 0; i < 3; i++)
+				out[i] += x.t[i];
+		break;
+	case Op::QuatLeft: {
+		// (q.w, q.v) (r.w, r.v) = (q.w r.w - q.v . r.v,
+		//     q.w r.v + r.w q.v + q.v x r.v)
+		double qx = rot->q.x, qy = rot->q.y, qz = rot->q.z;
+		double qw = rot->q.w;
+
+		out[0] = qw * in[0] + in[3] * qx + (qy * in[2] - qz * in[1]);
+		out[1] = qw * in[1] + in[3] * qy + (qz * in[0] - qx * in[2]);
+		out[2] = qw * in[2] + in[3] * qz + (qx * in[1] - qy * in[0]);
+		out[3] = qw * in[3] - (qx * in[0] + qy * in[1] + qz * in[2]);
+		break;
+	}
+	case Op::ScalePerm:
+		for (int i = 0; i < 3; i++)
+			out[i] = in[rot->perm[i]];
+		break;
+	case Op::Matrix: {
+		uint8_t f = k < x.flags.size() ? x.flags[k] : 0;
+		double r4[16] = { 0 }, rt4[16] = { 0 }, m[16];
+
+		for (int i = 0; i < 3; i++)
+			for (int j = 0; j < 3; j++) {
+				r4[j * 4 + i] = rot->r.m[i * 3 + j];
+				rt4[j * 4 + i] = rot->r.m[j * 3 + i];
+			}
+		r4[15] = rt4[15] = 1;
+		std::memcpy(m, in, sizeof(m));
+		if (f & 2)
+			mat4_mul(m, rt4, m);
+		if (f & 1)
+			mat4_mul(r4, m, m);
+		std::memcpy(out, m, sizeof(m));
+		break;
+	}
+	}
+}
+
+struct Footprint {
+	size_t		 job;
+	uint32_t	 buffer;
+	uint64_t	 start, end, stride, elem;
+	uint32_t	 ctype, comps;
+	uint64_t	 count;
+};
+
+// Matrix components with column padding: offsets of the n logical
+// components of an element.
+void
+component_offsets(const qr_gltf_accessor_info &a, uint32_t *off)
+{
+	uint32_t cs = a.component_size;
+
+	if (a.components == 4 && std::strcmp(a.type, "MAT2") == 0 && cs == 1) {
+		static const uint32_t m2[] = { 0, 1, 4, 5 };
+		std::memcpy(off, m2, sizeof(m2));
+		return;
+	}
+	if (a.components == 9 && cs < 4) {
+		// MAT3 columns start on 4-byte boundaries.
+		uint32_t col = cs == 1 ? 4 : 8;
+
+		for (uint32_t i = 0; i < 9; i++)
+			off[i] = (i / 3) * col + (i % 3) * cs;
+		return;
+	}
+	for (uint32_t i = 0; i < a.components; i++)
+		off[i] = i * cs;
+}
+
+} // namespace
+
+double
+component(const unsigned char *p, uint32_t type, int normalized)
+{
+	double v = load_value(type, p);
+
+	if (!normalized || type < GL_BYTE || type > GL_UNSIGNED_SHORT)
+		return v;
+	return std::fmax(v / norm_scale(type), -1.0);
+}
+
+std::string
+base64(const unsigned char *p, size_t n)
+{
+	static const char digits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+	    "abcdefghijklmnopqrstuvwxyz0123456789+/";
+	std::string s;
+
+	s.reserve((n + 2) / 3 * 4);
+	for (size_t i = 0; i < n; i += 3) {
+		uint32_t v = (uint32_t)p[i] << 16;
+
+		if (i + 1 < n)
+			v |= (uint32_t)p[i + 1] << 8;
+		if (i + 2 < n)
+			v |= p[i + 2];
+		s.push_back(digits[v >> 18 & 63]);
+		s.push_back(digits[v >> 12 & 63]);
+		s.push_back(i + 1 < n ? digits[v >> 6 & 63] : '=');
+		s.push_back(i + 2 < n ? digits[v & 63] : '=');
+	}
+	return s;
+}
+
+// ---- AccessorEdits
+
+qr_status
+AccessorEdits::want_index(uint32_t a, const Xform &x, size_t *use)
+{
+	bool seen = false;
+
+	*use = a;
+	if (x.op == Op::None)
+		return QR_OK;
+	for (const Job &j : jobs_) {
+		if (j.source != a)
+			continue;
+		if (j.x == x) {
+			*use = j.index;
+			return QR_OK;
+		}
+		seen = seen || j.index == a;
+	}
+	if (!seen) {
+		jobs_.push_back(Job{a, a, x, "", false, false, false, 0, false});
+		return QR_OK;
+	}
+	const qrj::Value *v = c_->doc.at("/accessors/" + std::to_string(a));
+
+	if (v == nullptr)
+		return fail_at(c_->diag, QR_ERR_INTERNAL, "/accessors",
+		    "accessor %u not found again", a);
+	Job j{a, 0, x, std::string(c_->doc.text(*v)), false, false, false, 0,
+	    false};
+
+	j.index = c_->accessors.add("");	// its text is set by apply()
+	*use = j.index;
+	jobs_.push_back(std::move(j));
+	return QR_OK;
+}
+
+qr_status
+AccessorEdits::want(uint32_t a, const Xform &x, const std::string &consumer)
+{
+	size_t use;
+	qr_status st = want_index(a, x, &use);
+
+	if (st != QR_OK || use == a)
+		return st;
+	const qrj::Value *v = c_->doc.at(consumer);
+
+	if (v == nullptr)
+		return fail_at(c_->diag, QR_ERR_INTERNAL, consumer,
+		    "consumer not found again");
+	c_->doc.replace(*v, std::to_string(use));
+	return QR_OK;
+}
+
+size_t
+AccessorEdits::add_matrices(const std::vector<float> &m, uint32_t buffer)
+{
+	size_t count = m.size() / 16;
+	size_t at = c_->buffers[buffer].append(m.data(), m.size() * 4);
+	size_t view = c_->views.add("{\"buffer\":" + std::to_string(buffer) +
+	    ",\"byteOffset\":" + std::to_string(at) + ",\"byteLength\":" +
+	    std::to_string(m.size() * 4) + "}");
+
+	return c_->accessors.add("{\"bufferView\":" + std::to_string(view) +
+	    ",\"componentType\":5126,\"count\":" + std::to_string(count) +
+	    ",\"type\":\"MAT4\"}");
+}
+
+namespace {
+
+using Part = AccessorEdits::Part;
+
+// The base and sparse-values parts of accessor a, in buffer terms.
+qr_status
+parts_of(const qr_gltf *g, uint32_t a, qr_gltf_accessor_info *info,
+    Part *base, Part *values)
+{
+	if (qr_gltf_accessor(g, a, info) != QR_OK)
+		return QR_ERR_INTERNAL;
+	auto place = [&](int64_t view, uint64_t offset, Part *p) {
+		qr_gltf_buffer_view_info v;
+
+		if (view < 0 || qr_gltf_buffer_view(g, (size_t)view, &v) !=
+		    QR_OK)
+			return;
+		p->view = view;
+		p->buffer = v.buffer;
+		p->start = v.byte_offset + offset;
+	};
+	place(info->buffer_view, info->byte_offset, base);
+	base->data = const_cast<unsigned char *>(info->data);
+	base->count = base->data != nullptr ? info->count : 0;
+	base->stride = info->stride;
+	if (info->sparse_count > 0) {
+		place(info->sparse_values_view, info->sparse_values_offset,
+		    values);
+		values->data = const_cast<unsigned char *>(info->sparse_values);
+		values->count = info->sparse_count;
+		values->stride = info->element_size;
+	}
+	return QR_OK;
+}
+
+bool
+overlaps(const Footprint &a, const Footprint &b)
+{
+	return a.buffer == b.buffer && a.start < b.end && b.start < a.end;
+}
+
+// Interleaved and apart: the same stride, element windows that never
+// meet.
+bool
+interleaved_apart(const Footprint &a, const Footprint &b)
+{
+	if (a.stride != b.stride || a.stride == 0)
+		return false;
+	uint64_t ra = a.start % a.stride, rb = b.start % a.stride;
+	uint64_t d = (rb + a.stride - ra) % a.stride;	// b after a
+
+	return d >= a.elem && a.stride - d >= b.elem;
+}
+
+bool
+same_footprint(const Footprint &a, const Footprint &b)
+{
+	return a.start == b.start && a.stride == b.stride &&
+	    a.elem == b.elem && a.count == b.count && a.ctype == b.ctype &&
+	    a.comps == b.comps;
+}
+
+} // namespace
+
+// Decides which jobs rotate in place, which share another job's bytes
+// (alias) and which must first be copied to new storage (relocate): a
+// job may write in place only bytes that nothing else reads in another
+// way.
+qr_status
+AccessorEdits::resolve_sharing()
+{
+	std::vector<Footprint> fp;
+	size_t naccessors = qr_gltf_count(c_->g, QR_GLTF_ACCESSORS);
+	std::vector<size_t> job_of(naccessors, SIZE_MAX);
+
+	for (size_t j = 0; j < jobs_.size(); j++)
+		if (jobs_[j].index < naccessors)
+			job_of[jobs_[j].index] = j;
+	auto add = [&](size_t job, const qr_gltf_accessor_info &info,
+	    const Part &p, size_t count) {
+		if (p.view < 0 || count == 0)
+			return;
+		fp.push_back(Footprint{job, p.buffer, p.start,
+		    p.start + (count - 1) * p.stride + info.element_size,
+		    p.stride, info.element_size, info.component_type,
+		    info.components, count});
+	};
+	// Every accessor reads its bytes: untouched ones (job SIZE_MAX)
+	// included, and sparse indices, which nothing transforms.
+	for (size_t a = 0; a < naccessors; a++) {
+		qr_gltf_accessor_info info;
+		Part base, values;
+
+		if (parts_of(c_->g, (uint32_t)a, &info, &base, &values) !=
+		    QR_OK)
+			return QR_ERR_INTERNAL;
+		add(job_of[a], info, base, info.count);
+		add(job_of[a], info, values, info.sparse_count);
+		if (info.sparse_count > 0 && info.sparse_indices_view >= 0) {
+			qr_gltf_buffer_view_info v;
+			uint32_t is = info.sparse_index_type == GL_UNSIGNED_BYTE ?
+			    1 : info.sparse_index_type == GL_UNSIGNED_SHORT ? 2 : 4;
+
+			qr_gltf_buffer_view(c_->g,
+			    (size_t)info.sparse_indices_view, &v);
+			uint64_t s = v.byte_offset + info.sparse_indices_offset;
+
+			fp.push_back(Footprint{SIZE_MAX, v.buffer, s,
+			    s + info.sparse_count * is, is, is,
+			    info.sparse_index_type, 1, info.sparse_count});
+		}
+	}
+	// Copies read the bytes of their source.
+	for (size_t j = 0; j < jobs_.size(); j++) {
+		if (jobs_[j].index < naccessors)
+			continue;
+		qr_gltf_accessor_info info;
+		Part base, values;
+
+		if (parts_of(c_->g, jobs_[j].source, &info, &base, &values) !=
+		    QR_OK)
+			return QR_ERR_INTERNAL;
+		add(j, info, base, info.count);
+		add(j, info, values, info.sparse_count);
+	}
+	std::sort(fp.begin(), fp.end(), [](const Footprint &a,
+	    const Footprint &b) {
+		return a.buffer != b.buffer ? a.buffer < b.buffer :
+		    a.start < b.start;
+	});
+	for (size_t i = 0; i < fp.size(); i++) {
+		for (size_t k = i + 1; k < fp.size() && overlaps(fp[i], fp[k]);
+		    k++) {
+			Footprint &a = fp[i], &b = fp[k];
+			Job *ja = a.job != SIZE_MAX ? &jobs_[a.job] : nullptr;
+			Job *jb = b.job != SIZE_MAX ? &jobs_[b.job] : nullptr;
+
+			if (ja == jb || interleaved_apart(a, b))
+				continue;
+			if (ja != nullptr && ja->relocate)
+				ja = nullptr, a.job = SIZE_MAX;
+			if (jb != nullptr && jb->relocate)
+				jb = nullptr, b.job = SIZE_MAX;
+			if (ja == nullptr && jb == nullptr)
+				continue;	// both only read
+			if (ja != nullptr && jb != nullptr && ja->x == jb->x &&
+			    same_footprint(a, b) && !ja->alias && !jb->alias) {
+				jb->alias = true;	// a's rotation does it
+				jb->master = a.job;
+				continue;
+			}
+			if (ja != nullptr && jb != nullptr && ja->alias &&
+			    jb->alias)
+				continue;
+			// Somebody reads these bytes another way: the later
+			// writer (or the only one) moves to new storage.
+			Job *moving = jb != nullptr ? jb : ja;
+
+			moving->relocate = true;
+			moving->alias = false;
+		}
+	}
+	return QR_OK;
+}
+
+namespace {
+
+// Reads element k of a part into v (n logical components).
+void
+load_element(const qr_gltf_accessor_info &info, const uint32_t *off,
+    const unsigned char *e, double *v)
+{
+	for (uint32_t i = 0; i < info.components; i++)
+		v[i] = component(e + off[i], info.component_type,
+		    info.normalized);
+}
+
+// The integer code nearest x for a quantized component.
+double
+encode(uint32_t type, int normalized, double x)
+{
+	double s = normalized ? norm_scale(type) : 1;
+
+	return std::nearbyint(x * s);
+}
+
+bool
+fits(uint32_t type, int normalized, double code)
+{
+	double lo = normalized && (type == GL_BYTE || type == GL_SHORT) ?
+	    -norm_scale(type) : type_min(type);
+
+	return code >= lo && code <= type_max(type);
+}
+
+// Quantized unit vectors: rounding each component can leave |v| outside
+// the validator's tolerance; picks among the neighbouring codes the one
+// nearest in direction whose length is within it.
+void
+unit_codes(uint32_t type, const double *want, double *code)
+{
+	const double tol = 0.005;
+	double s = norm_scale(type), best = -2;
+	double len = std::sqrt(code[0] * code[0] + code[1] * code[1] +
+	    code[2] * code[2]) / s;
+
+	if (std::fabs(len - 1) <= tol)
+		return;
+	double lo[3], pick[3];
+
+	for (int i = 0; i < 3; i++)
+		lo[i] = std::floor(want[i] * s);
+	std::memcpy(pick, code, sizeof(pick));
+	for (int m = 0; m < 8; m++) {
+		double c[3], n2 = 0, dot = 0;
+
+		for (int i = 0; i < 3; i++) {
+			c[i] = lo[i] + (m >> i & 1);
+			n2 += c[i] * c[i];
+			dot += c[i] * want[i];
+		}
+		double l = std::sqrt(n2);
+
+		if (l == 0 || std::fabs(l / s - 1) > tol || !fits(type, 1, c[0]) ||
+		    !fits(type, 1, c[1]) || !fits(type, 1, c[2]))
+			continue;
+		if (dot / l > best) {
+			best = dot / l;
+			std::memcpy(pick, c, sizeof(pick));
+		}
+	}
+	std::memcpy(code, pick, sizeof(pick));
+}
+
+} // namespace
+
+// Integer data: does every transformed value fit the type?  If not the
+// job is widened to float (and relocated).
+qr_status
+AccessorEdits::check_fit(Job *j)
+{
+	qr_gltf_accessor_info info;
+	Part base, values;
+
+	if (parts_of(c_->g, j->source, &info, &base, &values) != QR_OK)
+		return QR_ERR_INTERNAL;
+	bool affine = j->x.op == Op::Affine || j->x.op == Op::AffineCubic;
+
+	if (info.buffer_view < 0 && affine && (j->x.t[0] != 0 ||
+	    j->x.t[1] != 0 || j->x.t[2] != 0))
+		j->materialize = j->relocate = true;
+	if (info.component_type == GL_FLOAT)
+		return QR_OK;
+	uint32_t off[16];
+	double v[16], out[16];
+
+	component_offsets(info, off);
+	if (j->materialize) {
+		// Every element is zero: one stands for all.
+		for (uint32_t i = 0; i < info.components; i++)
+			v[i] = 0;
+		apply_op(c_->rot, j->x, 1, v, out, info.components);
+		for (uint32_t i = 0; i < info.components; i++)
+			if (!fits(info.component_type, info.normalized,
+			    encode(info.component_type, info.normalized,
+			    out[i])))
+				j->widen = true;
+	}
+	for (const Part *p : { &base, &values })
+		for (size_t k = 0; k < p->count && !j->widen; k++) {
+			load_element(info, off, p->data + k * p->stride, v);
+			apply_op(c_->rot, j->x, k, v, out, info.components);
+			for (uint32_t i = 0; i < info.components; i++)
+				if (!fits(info.component_type, info.normalized,
+				    encode(info.component_type,
+				    info.normalized, out[i])))
+					j->widen = true;
+		}
+	if (j->widen && info.sparse_count > 0)
+		return fail_at(c_->diag, QR_ERR_UNSUPPORTED, "/accessors/" +
+		    std::to_string(j->source), "rotated sparse quantized "
+		    "values do not fit their type; widening sparse data is "
+		    "not supported; nothing was written");
+	if (j->widen)
+		j->relocate = true;
+	return QR_OK;
+}
+
+// Copies the job's elements to new storage at the end of their buffer
+// (as floats when widened); the job then transforms the copy.
+qr_status
+AccessorEdits::relocate(Job *j)
+{
+	qr_gltf_accessor_info info;
+	Part base, values;
+	size_t ji = (size_t)(j - jobs_.data());
+
+	if (parts_of(c_->g, j->source, &info, &base, &values) != QR_OK)
+		return QR_ERR_INTERNAL;
+	uint32_t off[16];
+
+	component_offsets(info, off);
+	for (int which = 0; which < 2; which++) {
+		Part p = which == 0 ? base : values;
+		qr_gltf_buffer_view_info v{};
+
+		if (which == 0 && j->materialize) {
+			// Zeros no view holds: written out, to be moved.
+			p.count = info.count;
+			p.buffer = values.data != nullptr ? values.buffer :
+			    c_->buffers.empty() ? c_->add_buffer() : 0;
+		} else if (p.data == nullptr || p.count == 0) {
+			continue;
+		} else {
+			qr_gltf_buffer_view(c_->g, (size_t)p.view, &v);
+		}
+		size_t elem = j->widen ? 4 * (size_t)info.components :
+		    info.element_size;
+		// Vertex attributes keep their elements 4-byte aligned.
+		size_t stride = which == 0 ? (elem + 3) & ~(size_t)3 : elem;
+		std::string bytes(p.count * stride, '\0');
+
+		for (size_t k = 0; k < p.count && p.data != nullptr; k++) {
+			const unsigned char *e = p.data + k * p.stride;
+			unsigned char *d = (unsigned char *)&bytes[k * stride];
+
+			if (!j->widen) {
+				std::memcpy(d, e, info.element_size);
+				continue;
+			}
+			double val[16];
+
+			load_element(info, off, e, val);
+			for (uint32_t i = 0; i < info.components; i++)
+				store_value(GL_FLOAT, val[i], d + 4 * i);
+		}
+		Buffer &buf = c_->buffers[p.buffer];
+		size_t at = buf.append(bytes.data(), bytes.size());
+		std::string view = "{\"buffer\":" + std::to_string(p.buffer) +
+		    ",\"byteOffset\":" + std::to_string(at) +
+		    ",\"byteLength\":" + std::to_string(bytes.size());
+
+		if (which == 0 && (stride != elem || v.byte_stride != 0))
+			view += ",\"byteStride\":" + std::to_string(stride);
+		if (which == 0 && v.target != 0)
+			view += ",\"target\":" + std::to_string(v.target);
+		size_t index = c_->views.add(view + "}");
+
+		(which == 0 ? base_view_ : values_view_)[ji] = (int64_t)index;
+		reloc_at_[ji][which] = at;
+		reloc_buf_[ji][which] = p.buffer;
+	}
+	return QR_OK;
+}
+
+// A part as the job transforms it: where it was, or its relocated copy
+// at the end of a buffer.
+AccessorEdits::Part
+AccessorEdits::located(const Job &j, const qr_gltf_accessor_info &info,
+    Part p, int which) const
+{
+	size_t ji = (size_t)(&j - jobs_.data());
+
+	if (!j.relocate || (p.data == nullptr && !(which == 0 &&
+	    j.materialize)))
+		return p;
+	size_t elem = j.widen ? 4 * (size_t)info.components :
+	    info.element_size;
+	Buffer &buf = c_->buffers[reloc_buf_[ji][which]];
+
+	p.buffer = reloc_buf_[ji][which];
+	p.count = which == 0 ? info.count : info.sparse_count;
+	p.data = (unsigned char *)&buf.tail[reloc_at_[ji][which] -
+	    buf.tail_at()];
+	p.stride = which == 0 ? (elem + 3) & ~(size_t)3 : elem;
+	return p;
+}
+
+// Transforms the job's bytes where they are (the original, or the
+// relocated copy at the end of the buffer).
+qr_status
+AccessorEdits::transform(Job *j)
+{
+	qr_gltf_accessor_info info;
+	Part base, values;
+
+	if (parts_of(c_->g, j->source, &info, &base, &values) != QR_OK)
+		return QR_ERR_INTERNAL;
+	uint32_t ctype = j->widen ? GL_FLOAT : info.component_type;
+	uint32_t off[16];
+
+	component_offsets(info, off);
+	if (j->widen)
+		for (uint32_t i = 0; i < info.components; i++)
+			off[i] = 4 * i;
+	for (int which = 0; which < 2; which++) {
+		Part p = located(*j, info, which == 0 ? base : values, which);
+
+		if (p.data == nullptr || p.count == 0)
+			continue;
+		c_->buffers[p.buffer].changed = true;
+		bool vec = info.components >= 3 && (info.components <= 4);
+
+		if (ctype == GL_FLOAT && vec && (j->x.op == Op::Linear ||
+		    j->x.op == Op::Affine ||
+		    (j->x.op == Op::AffineCubic && which == 0))) {
+			qr_rotation r = *c_->rot;
+
+			std::memcpy(r.t, j->x.t, sizeof(r.t));
+			if (j->x.op == Op::Linear) {
+				qr_rotate(&r, QR_DIRECTIONS, QR_F32, p.data,
+				    p.count, p.stride);
+			} else if (j->x.op == Op::Affine) {
+				qr_rotate(&r, QR_POINTS, QR_F32, p.data,
+				    p.count, p.stride);
+			} else {
+				// Triplets: in-tangent, value, out-tangent.
+				size_t n = p.count / 3;
+
+				qr_rotate(&r, QR_DIRECTIONS, QR_F32, p.data, n,
+				    3 * p.stride);
+				qr_rotate(&r, QR_POINTS, QR_F32,
+				    p.data + p.stride, n, 3 * p.stride);
+				qr_rotate(&r, QR_DIRECTIONS, QR_F32,
+				    p.data + 2 * p.stride, n, 3 * p.stride);
+			}
+			continue;
+		}
+		for (size_t k = 0; k < p.count; k++) {
+			unsigned char *e = p.data + k * p.stride;
+			double v[16], out[16];
+
+			for (uint32_t i = 0; i < info.components; i++)
+				v[i] = component(e + off[i], ctype,
+				    j->widen ? 0 : info.normalized);
+			apply_op(c_->rot, j->x, which == 0 ? k :
+			    (size_t)load_value(info.sparse_index_type,
+			    info.sparse_indices + k *
+			    (info.sparse_index_type == GL_UNSIGNED_BYTE ? 1 :
+			    info.sparse_index_type == GL_UNSIGNED_SHORT ? 2 : 4)),
+			    v, out, info.components);
+			if (ctype == GL_FLOAT) {
+				for (uint32_t i = 0; i < info.components; i++)
+					store_value(GL_FLOAT, out[i], e + off[i]);
+				continue;
+			}
+			double code[16];
+
+			for (uint32_t i = 0; i < info.components; i++)
+				code[i] = encode(ctype, info.normalized, out[i]);
+			if (j->x.unit && info.normalized && vec)
+				unit_codes(ctype, out, code);
+			for (uint32_t i = 0; i < info.components; i++)
+				store_value(ctype, code[i], e + off[i]);
+		}
+	}
+	return QR_OK;
+}
+
+// min and max of the stored values after the transform (sparse values
+// substituted), as JSON arrays.
+qr_status
+AccessorEdits::bounds(const Job &j, std::string *min, std::string *max)
+{
+	qr_gltf_accessor_info info;
+	Part base, values;
+
+	if (parts_of(c_->g, j.source, &info, &base, &values) != QR_OK)
+		return QR_ERR_INTERNAL;
+	uint32_t ctype = j.widen ? GL_FLOAT : info.component_type;
+	uint32_t off[16];
+	double lo[16], hi[16];
+
+	component_offsets(info, off);
+	if (j.widen)
+		for (uint32_t i = 0; i < info.components; i++)
+			off[i] = 4 * i;
+	base = located(j, info, base, 0);
+	values = located(j, info, values, 1);
+	for (uint32_t i = 0; i < info.components; i++) {
+		lo[i] = INFINITY;
+		hi[i] = -INFINITY;
+	}
+	uint32_t is = info.sparse_index_type == GL_UNSIGNED_BYTE ? 1 :
+	    info.sparse_index_type == GL_UNSIGNED_SHORT ? 2 : 4;
+	size_t s = 0;
+
+	for (size_t k = 0; k < info.count; k++) {
+		const unsigned char *e = base.data != nullptr ?
+		    base.data + k * base.stride : nullptr;
+
+		if (s < values.count && (size_t)load_value(
+		    info.sparse_index_type, info.sparse_indices + s * is) == k)
+			e = values.data + s++ * values.stride;
+		for (uint32_t i = 0; i < info.components; i++) {
+			double v = e != nullptr ? load_value(ctype, e + off[i]) : 0;
+
+			lo[i] = std::fmin(lo[i], v);
+			hi[i] = std::fmax(hi[i], v);
+		}
+	}
+	*min = number_list(lo, info.components);
+	*max = number_list(hi, info.components);
+	return QR_OK;
+}
+
+qr_status
+AccessorEdits::edit_json(Job *j)
+{
+	size_t ji = (size_t)(j - jobs_.data());
+	qrj::Document sub;
+	qrj::Document *d = &c_->doc;
+	const qrj::Value *acc;
+	std::string text = j->text, min, max;
+	qr_status st;
+
+	if (j->index >= qr_gltf_count(c_->g, QR_GLTF_ACCESSORS)) {
+		std::string error;
+		size_t offset;
+
+		if (!sub.scan(text, 64, &error, &offset))
+			return QR_ERR_INTERNAL;
+		d = &sub;
+		acc = &sub.root();
+	} else {
+		acc = d->at("/accessors/" + std::to_string(j->index));
+	}
+	if (acc == nullptr)
+		return QR_ERR_INTERNAL;
+	auto set = [&](const qrj::Value *obj, const char *key,
+	    const std::string &value, bool add) {
+		const qrj::Value *m = obj != nullptr ? d->member(*obj, key) :
+		    nullptr;
+
+		if (m != nullptr)
+			d->replace(*m, value);
+		else if (obj != nullptr && add)
+			d->add_member(*obj, key, value);
+	};
+	if (base_view_[ji] >= 0) {
+		set(acc, "bufferView", std::to_string(base_view_[ji]), true);
+		set(acc, "byteOffset", "0", false);
+	}
+	if (values_view_[ji] >= 0) {
+		const qrj::Value *sp = d->member(*acc, "sparse");
+		const qrj::Value *vals = sp != nullptr ?
+		    d->member(*sp, "values") : nullptr;
+
+		set(vals, "bufferView", std::to_string(values_view_[ji]), true);
+		set(vals, "byteOffset", "0", false);
+	}
+	if (j->widen) {
+		set(acc, "componentType", "5126", true);
+		d->remove_member(*acc, "normalized");
+	}
+	if (d->member(*acc, "min") != nullptr ||
+	    d->member(*acc, "max") != nullptr) {
+		if ((st = bounds(*j, &min, &max)) != QR_OK)
+			return st;
+		set(acc, "min", min, false);
+		set(acc, "max", max, false);
+	}
+	if (d == &sub)
+		c_->accessors.set(j->index, sub.apply());
+	return QR_OK;
+}
+
+qr_status
+AccessorEdits::apply()
+{
+	qr_status st;
+
+	base_view_.assign(jobs_.size(), -1);
+	values_view_.assign(jobs_.size(), -1);
+	reloc_at_.assign(jobs_.size(), { 0, 0 });
+	reloc_buf_.assign(jobs_.size(), { 0, 0 });
+	if ((st = resolve_sharing()) != QR_OK)
+		return st;
+	for (Job &j : jobs_)
+		if (!j.alias && (st = check_fit(&j)) != QR_OK)
+			return st;
+	// An alias whose master moves must move too.
+	for (bool again = true; again;) {
+		again = false;
+		for (Job &j : jobs_)
+			if (j.alias && jobs_[j.master].relocate) {
+				j.alias = false;
+				j.relocate = again = true;
+				if ((st = check_fit(&j)) != QR_OK)
+					return st;
+			}
+	}
+	// Copies first, from the bytes as they were.
+	for (Job &j : jobs_)
+		if (j.relocate && (st = relocate(&j)) != QR_OK)
+			return st;
+	for (Job &j : jobs_)
+		if (!j.alias && (st = transform(&j)) != QR_OK)
+			return st;
+	for (Job &j : jobs_)
+		if ((st = edit_json(&j)) != QR_OK)
+			return st;
+	return QR_OK;
+}
+
+// Rule 1: POSITION, NORMAL, TANGENT and their morph-target deltas.
+qr_status
+want_mesh(Context *c, AccessorEdits *e, size_t m, const double *t)
+{
+	size_t prims = qr_gltf_primitive_count(c->g, m);
+	static const char *const semantics[] = { "POSITION", "NORMAL",
+	    "TANGENT" };
+	qr_status st;
+
+	for (size_t p = 0; p < prims; p++) {
+		qr_gltf_primitive_info pi;
+		std::string pp = "/meshes/" + std::to_string(m) +
+		    "/primitives/" + std::to_string(p);
+
+		if (qr_gltf_primitive(c->g, m, p, &pi) != QR_OK)
+			return QR_ERR_INTERNAL;
+		if (pi.draco_buffer_view >= 0)
+			return fail_at(c->diag, QR_ERR_UNSUPPORTED,
+			    pp + "/extensions/KHR_draco_mesh_compression",
+			    "Draco-compressed data cannot be re-encoded by "
+			    "this build; --mode root leaves it as it is; "
+			    "nothing was written");
+		for (int64_t k = -1; k < (int64_t)pi.target_count; k++)
+			for (const char *s : semantics) {
+				int64_t a = qr_gltf_find_attribute(c->g, m, p,
+				    k, s);
+				Xform x;
+
+				if (a < 0)
+					continue;
+				bool position = std::strcmp(s, "POSITION") == 0;
+
+				x.op = position && k < 0 && t != nullptr ?
+				    Op::Affine : Op::Linear;
+				if (x.op == Op::Affine)
+					std::memcpy(x.t, t, sizeof(x.t));
+				x.unit = k < 0 && !position;
+				std::string consumer = k < 0 ?
+				    ptr_key(pp + "/attributes", s) :
+				    ptr_key(pp + "/targets/" + std::to_string(k),
+				    s);
+
+				if ((st = e->want((uint32_t)a, x, consumer)) !=
+				    QR_OK)
+					return st;
+			}
+	}
+	return QR_OK;
+}
+
+} // namespace qrg

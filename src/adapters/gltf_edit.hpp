@@ -1,0 +1,233 @@
+// Editing a loaded glTF asset: what bake, local and root mode share.
+//
+//   gltf_edit.cpp	accessor data: each accessor transformed once, copied
+//			where consumers need different transforms or where
+//			its bytes are shared, quantized data re-encoded or
+//			widened, min/max recomputed
+//   gltf_output.cpp	the output files: GLB chunks or .gltf with its
+//			changed buffers, -t conversion between the two
+//   gltf_root.cpp	--mode root
+//   gltf_bake.cpp	--mode bake: which node is conjugated, which data
+//			rotated (DESIGN.md section 3)
+//   gltf_local.cpp	--mode local
+//
+// The JSON is never re-serialized: every change is an edit spliced into
+// the original text (json_splice.hpp).  Buffer bytes are rotated where
+// they are, in the input's memory, so a large GLB costs little more than
+// its own size; new data (copies, widened accessors) is appended to the
+// end of a buffer.
+#ifndef QUATROT_GLTF_EDIT_HPP
+#define QUATROT_GLTF_EDIT_HPP
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "json_splice.hpp"
+#include "quatrot/gltf.h"
+#include "quatrot/gltf_rotate.h"
+#include "quatrot/kernel.h"
+
+namespace qrg {
+
+// What the elements of an accessor undergo (R the rotation, q its
+// quaternion).
+enum class Op : uint8_t {
+	None,
+	Linear,		// xyz <- R xyz; a VEC4's w kept (tangents, and
+			// quaternions conjugated: q r q^-1 = (R r.xyz, r.w))
+	Affine,		// xyz <- R xyz + t
+	AffineCubic,	// CUBICSPLINE (in-tangent, value, out-tangent):
+			// values Affine, tangents Linear
+	QuatLeft,	// quaternion r <- q r
+	ScalePerm,	// s_i <- s_perm[i] (R a signed axis permutation)
+	Matrix		// MAT4 M <- L M Rt, per element: bit 0 of flags[k]
+			// puts R on the left, bit 1 R^-1 on the right
+};
+
+struct Xform {
+	Op			 op = Op::None;
+	bool			 unit = false;	// unit vectors (NORMAL, TANGENT):
+						// quantized codes keep |v| ~ 1
+	double			 t[3] = { 0, 0, 0 };	// Affine
+	std::vector<uint8_t>	 flags;		// Matrix
+
+	bool	operator==(const Xform &o) const;
+};
+
+// Items added to a top-level array ("nodes", "accessors", ...): indices
+// are handed out at once, the text goes into the JSON at flush().
+class NewItems {
+public:
+	NewItems(const char *array, size_t existing)
+	    : array_(array), next_(existing) {}
+	size_t	add(std::string text)
+	{
+		items_.push_back(std::move(text));
+		return next_++;
+	}
+	size_t	next() const { return next_; }
+	// Replaces the text of an item this added.
+	void	set(size_t index, std::string text)
+	{
+		items_[index - (next_ - items_.size())] = std::move(text);
+	}
+	void	flush(qrj::Document *doc) const;
+	std::vector<std::string> &items() { return items_; }
+
+private:
+	const char		*array_;
+	size_t			 next_;
+	std::vector<std::string> items_;
+};
+
+// A buffer's bytes as they will be written: data[0, size) is the
+// original (rotated in place), tail is appended at tail_at (size rounded
+// up to 4).
+struct Buffer {
+	unsigned char	*data = nullptr;
+	size_t		 size = 0;
+	std::string	 tail;
+	bool		 changed = false;
+
+	size_t	tail_at() const { return (size + 3) & ~(size_t)3; }
+	// Appends bytes, 4-aligned; returns their offset in the buffer.
+	size_t	append(const void *bytes, size_t n);
+};
+
+// Everything an edit of one asset works on.
+struct Context {
+	const qr_gltf		*g;
+	const qr_rotation	*rot;
+	qrj::Document		 doc;
+	std::vector<Buffer>	 buffers;
+	NewItems		 nodes{"nodes", 0};
+	NewItems		 views{"bufferViews", 0};
+	NewItems		 accessors{"accessors", 0};
+	NewItems		 new_buffers{"buffers", 0};
+	std::string		 warnings;	// lines, each ending in '\n'
+	qr_gltf_diag		*diag = nullptr;
+
+	// Scans the JSON of bytes[0, len) (a .gltf, or a GLB's JSON chunk)
+	// and takes the buffers' bytes; bytes must be what g was loaded from.
+	qr_status	open(const qr_gltf *asset, unsigned char *bytes,
+			    size_t len, const qr_rotation *rotation,
+			    qr_gltf_diag *d);
+	void		warn(const std::string &line) { warnings += line + "\n"; }
+	// A new, empty buffer (written as a data: URI); its index.
+	size_t		add_buffer();
+};
+
+// Accessor transforms: ask for each consumer's, then apply() once.
+class AccessorEdits {
+public:
+	// Where an accessor part's elements are.
+	struct Part {
+		unsigned char	*data = nullptr;	// first element, or NULL
+		size_t		 count = 0;
+		size_t		 stride = 0;
+		uint32_t	 buffer = 0;
+		uint64_t	 start = 0;		// in the buffer
+		int64_t		 view = -1;
+	};
+	explicit AccessorEdits(Context *c) : c_(c) {}
+	// The value at JSON pointer consumer holds accessor a and needs it
+	// transformed by x.  When a already goes another way, a copy of a
+	// is made (or one reused) and consumer is pointed at it.
+	qr_status	want(uint32_t a, const Xform &x, const std::string &consumer);
+	// The same for a consumer that is new text: *use is the accessor
+	// it must name.
+	qr_status	want_index(uint32_t a, const Xform &x, size_t *use);
+	// A new float MAT4 accessor holding m (count 4x4 column-major
+	// matrices), stored in buffer; returns its index.
+	size_t		add_matrices(const std::vector<float> &m, uint32_t buffer);
+	// Transforms the data, relocating and widening where needed, and
+	// recomputes min/max; edits c->doc.
+	qr_status	apply();
+
+private:
+	struct Job {
+		uint32_t	 source;	// accessor whose bytes it reads
+		size_t		 index;		// its own index
+		Xform		 x;
+		std::string	 text;		// copies: the JSON of source
+		bool		 relocate = false;
+		bool		 widen = false;
+		bool		 alias = false;	// its bytes are another job's
+		size_t		 master = 0;	// (alias) that job
+		bool		 materialize = false; // zeros without a view
+					// written out (they move)
+	};
+	Part		located(const Job &j, const qr_gltf_accessor_info &info,
+			    Part p, int which) const;
+	qr_status	resolve_sharing();
+	qr_status	check_fit(Job *j);
+	qr_status	relocate(Job *j);
+	qr_status	transform(Job *j);
+	qr_status	bounds(const Job &j, std::string *min, std::string *max);
+	qr_status	edit_json(Job *j);
+
+	Context			*c_;
+	std::vector<Job>	 jobs_;
+	// Relocation results, by job: new base and sparse-values views.
+	std::vector<int64_t>	 base_view_, values_view_;
+	// Where those copies start in their buffers.
+	std::vector<std::array<size_t, 2>> reloc_at_;
+	std::vector<std::array<uint32_t, 2>> reloc_buf_;
+};
+
+// Output: the JSON applied, the buffers written, GLB chunks rebuilt.
+// It owns the Context whose buffers its pieces point into.
+struct Output {
+	Context			 context;
+	qr_gltf_output		 out{};
+	std::deque<std::string>	 store;		// bytes the pieces point into
+	std::vector<std::vector<qr_gltf_piece>> pieces;
+	std::vector<std::string> paths;
+	std::vector<qr_gltf_file> files;
+	std::string		 warning_text;
+};
+
+qr_status	finish(Context *c, const unsigned char *bytes, size_t len,
+		    const qr_gltf_request *req, Output *out);
+
+// The modes: each edits c->doc and the data.
+qr_status	edit_root(Context *c);
+qr_status	edit_bake(Context *c);
+qr_status	edit_local(Context *c, const qr_gltf_request *req);
+
+// Asks for the vertex data of mesh m (POSITION, NORMAL, TANGENT, and
+// their morph-target deltas) to be rotated; positions also moved by t
+// when t is not NULL.
+qr_status	want_mesh(Context *c, AccessorEdits *e, size_t m,
+		    const double *t);
+
+// Bounds and sum of POSITION values.
+struct Pivots {
+	double		min[3] = { INFINITY, INFINITY, INFINITY };
+	double		max[3] = { -INFINITY, -INFINITY, -INFINITY };
+	long double	sum[3] = { 0, 0, 0 };
+	uint64_t	count = 0;
+};
+
+// Adds the POSITION values of mesh m's primitives, placed by world;
+// QR_ERR_UNSUPPORTED for compressed positions.
+qr_status	add_mesh_positions(const qr_gltf *g, size_t m,
+		    const double world[16], Pivots *pv, qr_gltf_diag *diag);
+
+// Shared pieces of arithmetic and text.
+std::string	number(double v);		// shortest round trip; -0 -> 0
+std::string	number_list(const double *v, size_t n);
+void		mat4_mul(const double a[16], const double b[16], double out[16]);
+void		local_matrix(const qr_gltf_node_info &n, double m[16]);
+// One component as glTF reads it: normalized integers mapped to [0, 1]
+// or [-1, 1].
+double		component(const unsigned char *p, uint32_t type, int normalized);
+std::string	base64(const unsigned char *p, size_t n);
+
+} // namespace qrg
+
+#endif // !QUATROT_GLTF_EDIT_HPP

@@ -1,0 +1,438 @@
+// The output files of an edited asset: the JSON with every edit applied,
+// a GLB's chunks rebuilt around it, changed buffers written, and the
+// conversions of -t between .gltf and .glb.  See gltf_edit.hpp.
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <new>
+
+#include "gltf_edit.hpp"
+#include "gltf_internal.hpp"
+
+namespace qrg {
+
+namespace {
+
+void
+put_u32(std::string *out, uint32_t v)
+{
+	for (int i = 0; i < 4; i++)
+		out->push_back((char)(v >> (8 * i) & 0xff));
+}
+
+const char zeros[4] = { 0, 0, 0, 0 };
+
+// An image file's media type, from its first bytes.
+const char *
+image_mime(const std::string &b)
+{
+	if (b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0)
+		return "image/png";
+	if (b.compare(0, 3, "\xff\xd8\xff") == 0)
+		return "image/jpeg";
+	if (b.size() >= 12 && b.compare(0, 4, "RIFF") == 0 &&
+	    b.compare(8, 4, "WEBP") == 0)
+		return "image/webp";
+	if (b.compare(0, 12, "\xabKTX 20\xbb\r\n\x1a\n") == 0)
+		return "image/ktx2";
+	return nullptr;
+}
+
+class Writer {
+public:
+	Writer(Context *c, Output *o) : c_(c), o_(o) {}
+
+	// A new file; pieces added go to it.
+	void	file(std::string path, int64_t buffer)
+	{
+		o_->paths.push_back(std::move(path));
+		o_->pieces.emplace_back();
+		buffers_.push_back(buffer);
+	}
+	void	piece(const void *p, size_t n)
+	{
+		if (n > 0)
+			o_->pieces.back().push_back(
+			    qr_gltf_piece{(const unsigned char *)p, n});
+	}
+	void	own(std::string bytes)
+	{
+		o_->store.push_back(std::move(bytes));
+		piece(o_->store.back().data(), o_->store.back().size());
+	}
+	// A buffer's bytes: its data, padding, its tail.
+	void	buffer(const Buffer &b)
+	{
+		piece(b.data, b.size);
+		piece(zeros, b.tail_at() - b.size);
+		piece(b.tail.data(), b.tail.size());
+	}
+	void	done();
+
+private:
+	Context		*c_;
+	Output		*o_;
+	std::vector<int64_t> buffers_;
+	std::vector<qr_gltf_file> files_;
+};
+
+void
+Writer::done()
+{
+	files_.resize(o_->paths.size());
+	for (size_t i = 0; i < files_.size(); i++)
+		files_[i] = qr_gltf_file{o_->paths[i].c_str(), buffers_[i],
+		    o_->pieces[i].data(), o_->pieces[i].size()};
+	o_->files = std::move(files_);
+	o_->out.files = o_->files.data();
+	o_->out.file_count = o_->files.size();
+	o_->warning_text = c_->warnings;
+	o_->out.warnings = o_->warning_text.c_str();
+}
+
+size_t
+buffer_length(const Buffer &b, uint64_t declared)
+{
+	return b.tail.empty() ? (size_t)declared : b.tail_at() + b.tail.size();
+}
+
+void
+set_member(qrj::Document *d, const qrj::Value &obj, const char *key,
+    const std::string &text)
+{
+	const qrj::Value *m = d->member(obj, key);
+
+	if (m != nullptr)
+		d->replace(*m, text);
+	else
+		d->add_member(obj, key, text);
+}
+
+// Renumbers the buffer and shifts the byteOffset of views added as text.
+bool
+rebase_views(NewItems *views, const std::vector<int64_t> &index,
+    const std::vector<size_t> &base)
+{
+	for (std::string &text : views->items()) {
+		qrj::Document d;
+		std::string error, copy = text;
+		size_t offset;
+
+		if (!d.scan(copy, 8, &error, &offset))
+			return false;
+		const qrj::Value *b = d.member(d.root(), "buffer");
+		const qrj::Value *o = d.member(d.root(), "byteOffset");
+
+		if (b == nullptr || o == nullptr)
+			return false;
+		size_t old = std::stoul(std::string(d.text(*b)));
+
+		d.replace(*b, std::to_string(index[old]));
+		d.replace(*o, std::to_string(std::stoull(std::string(d.text(*o))) +
+		    base[old]));
+		text = d.apply();
+	}
+	return true;
+}
+
+} // namespace
+
+qr_status
+finish(Context *c, const unsigned char *bytes, size_t len,
+    const qr_gltf_request *req, Output *out)
+{
+	bool glb_in = qr_gltf_is_glb(c->g);
+	bool glb_out = req->container == QR_GLTF_TO_GLB ||
+	    (req->container == QR_GLTF_KEEP && glb_in);
+	qrj::Document &doc = c->doc;
+	Writer w(c, out);
+	size_t nbuf = qr_gltf_count(c->g, QR_GLTF_BUFFERS);
+	std::vector<size_t> changed_files;
+	// -t glb: the file buffers, in order, become one BIN buffer.
+	std::vector<size_t> embedded, base(nbuf, 0);
+	std::vector<int64_t> new_index(nbuf, -1);
+	std::string images;	// image bytes embedded, after the buffers
+	size_t bin_size = 0;
+	int64_t bin_buffer = -1;	// the buffer stored in the BIN chunk
+
+	// Buffers the edit added hold little (zeros it had to write out):
+	// data: URIs, in GLB and .gltf alike.
+	for (size_t b = nbuf; b < c->buffers.size(); b++) {
+		const Buffer &buf = c->buffers[b];
+		std::string all(buf.tail_at(), '\0');
+
+		all += buf.tail;
+		c->new_buffers.add("{\"byteLength\":" +
+		    std::to_string(all.size()) + ",\"uri\":\"data:application/"
+		    "octet-stream;base64," + base64((const unsigned char *)
+		    all.data(), all.size()) + "\"}");
+	}
+	for (size_t b = 0; b < nbuf; b++) {
+		qr_gltf_buffer_info info;
+		const qrj::Value *bv = doc.at("/buffers/" + std::to_string(b));
+		Buffer &buf = c->buffers[b];
+
+		if (qr_gltf_buffer(c->g, b, &info) != QR_OK || bv == nullptr)
+			return QR_ERR_INTERNAL;
+		if (info.source == QR_GLTF_SOURCE_GLB) {
+			bin_buffer = (int64_t)b;
+			if (!buf.tail.empty())
+				set_member(&doc, *bv, "byteLength",
+				    std::to_string(buffer_length(buf,
+				    info.byte_length)));
+			if (!glb_out) {
+				std::string uri;
+
+				if (req->bin_stem != nullptr) {
+					uri = std::string(req->bin_stem) +
+					    ".bin";
+					changed_files.push_back(b);
+				} else {
+					std::string all((const char *)buf.data,
+					    buf.size);
+
+					all.append(buf.tail_at() - buf.size, '\0');
+					all += buf.tail;
+					uri = "data:application/octet-stream;"
+					    "base64," + base64((const unsigned
+					    char *)all.data(), all.size());
+				}
+				doc.add_member(*bv, "uri", qrj::quote(uri));
+			}
+			continue;
+		}
+		if (info.source == QR_GLTF_SOURCE_FILE && glb_out && !glb_in) {
+			embedded.push_back(b);
+			continue;
+		}
+		if (!buf.changed)
+			continue;
+		if (!buf.tail.empty())
+			set_member(&doc, *bv, "byteLength",
+			    std::to_string(buffer_length(buf, info.byte_length)));
+		if (info.source == QR_GLTF_SOURCE_DATA) {
+			UriRef ref;
+			std::string why, all((const char *)buf.data, buf.size);
+
+			uri_parse(info.uri, &ref, &why);
+			all.append(buf.tail_at() - buf.size, '\0');
+			all += buf.tail;
+			std::string uri = std::string(info.uri, ref.payload) +
+			    base64((const unsigned char *)all.data(), all.size());
+
+			set_member(&doc, *bv, "uri", qrj::quote(uri));
+		} else if (info.source == QR_GLTF_SOURCE_FILE) {
+			changed_files.push_back(b);
+		}
+	}
+	// .gltf -> .glb: file buffers concatenated into buffer 0, the
+	// others (data: URIs) after it, views renumbered; file images
+	// embedded after the buffers as new views.
+	if (!embedded.empty() || (glb_out && !glb_in)) {
+		bool file_images = false;
+
+		for (size_t i = 0; i < qr_gltf_count(c->g, QR_GLTF_IMAGES); i++) {
+			qr_gltf_image_info im;
+
+			file_images |= qr_gltf_image(c->g, i, &im) == QR_OK &&
+			    im.source == QR_GLTF_IMAGE_FILE;
+		}
+		size_t next = embedded.empty() && !file_images ? 0 : 1;
+
+		for (size_t b : embedded) {
+			bin_size = (bin_size + 3) & ~(size_t)3;
+			base[b] = bin_size;
+			new_index[b] = 0;
+			bin_size += buffer_length(c->buffers[b],
+			    c->buffers[b].size);
+		}
+		for (size_t b = 0; b < nbuf; b++)
+			if (new_index[b] < 0)
+				new_index[b] = (int64_t)next++;
+		size_t views = qr_gltf_count(c->g, QR_GLTF_BUFFER_VIEWS);
+
+		for (size_t v = 0; v < views; v++) {
+			qr_gltf_buffer_view_info info;
+			std::string p = "/bufferViews/" + std::to_string(v);
+			const qrj::Value *vv = doc.at(p);
+
+			qr_gltf_buffer_view(c->g, v, &info);
+			if (vv == nullptr)
+				return QR_ERR_INTERNAL;
+			if (new_index[info.buffer] != (int64_t)info.buffer)
+				set_member(&doc, *vv, "buffer",
+				    std::to_string(new_index[info.buffer]));
+			if (base[info.buffer] != 0)
+				set_member(&doc, *vv, "byteOffset",
+				    std::to_string(info.byte_offset +
+				    base[info.buffer]));
+		}
+		// Views the edit added are renumbered the same way.
+		if (!rebase_views(&c->views, new_index, base))
+			return QR_ERR_INTERNAL;
+		size_t nimages = qr_gltf_count(c->g, QR_GLTF_IMAGES);
+
+		for (size_t i = 0; i < nimages; i++) {
+			qr_gltf_image_info im;
+			std::string p = "/images/" + std::to_string(i);
+			const qrj::Value *iv = doc.at(p);
+
+			if (qr_gltf_image(c->g, i, &im) != QR_OK || iv == nullptr)
+				return QR_ERR_INTERNAL;
+			if (im.source != QR_GLTF_IMAGE_FILE)
+				continue;
+			std::ifstream f(im.path, std::ios::binary);
+			std::string data((std::istreambuf_iterator<char>(f)),
+			    std::istreambuf_iterator<char>());
+
+			if (!f.good() && !f.eof())
+				return fail_at(c->diag, QR_ERR_IO, p + "/uri",
+				    "cannot read %s", im.path);
+			const qrj::Value *mime = doc.member(*iv, "mimeType");
+			const char *type = image_mime(data);
+
+			if (mime == nullptr && type == nullptr)
+				return fail_at(c->diag, QR_ERR_UNSUPPORTED,
+				    p + "/uri", "the image's media type is not "
+				    "known, so it cannot be embedded in a GLB; "
+				    "nothing was written");
+			while ((bin_size + images.size()) % 4 != 0)
+				images.push_back('\0');
+			size_t at = bin_size + images.size();
+
+			images += data;
+			size_t view = c->views.add("{\"buffer\":0,"
+			    "\"byteOffset\":" + std::to_string(at) +
+			    ",\"byteLength\":" + std::to_string(data.size()) +
+			    "}");
+
+			doc.remove_member(*iv, "uri");
+			doc.add_member(*iv, "bufferView", std::to_string(view));
+			if (mime == nullptr)
+				doc.add_member(*iv, "mimeType", qrj::quote(type));
+		}
+		// The buffers array: the BIN buffer, then the data: URI
+		// buffers in their order.
+		const qrj::Value *list = doc.at("/buffers");
+		std::string text = "[";
+		size_t total = bin_size + images.size();
+
+		if (!embedded.empty() || !images.empty())
+			text += "{\"byteLength\":" + std::to_string(total) + "}";
+		for (size_t b = 0; b < nbuf; b++) {
+			if (std::find(embedded.begin(), embedded.end(), b) !=
+			    embedded.end())
+				continue;
+			const qrj::Value *bv = doc.at("/buffers/" +
+			    std::to_string(b));
+
+			text += (text.size() > 1 ? "," : "") +
+			    std::string(doc.text(*bv));
+		}
+		text += "]";
+		if (list != nullptr && (!embedded.empty() || !images.empty()))
+			doc.replace(*list, text);
+		else if (list == nullptr && !images.empty())
+			doc.add_member(doc.root(), "buffers", text);
+		bin_buffer = !embedded.empty() || !images.empty() ? 0 : -1;
+	}
+	// Changed external buffers: written under their own name, or renamed
+	// when the output shares the input's folder.
+	std::vector<std::string> file_paths;
+
+	for (size_t b : changed_files) {
+		qr_gltf_buffer_info info;
+		UriRef ref;
+		std::string why, path;
+
+		qr_gltf_buffer(c->g, b, &info);
+		if (info.source == QR_GLTF_SOURCE_GLB) {
+			path = std::string(req->bin_stem) + ".bin";
+		} else if (req->rename_buffers && req->bin_stem != nullptr) {
+			path = std::string(req->bin_stem) +
+			    (changed_files.size() > 1 ? "-" + std::to_string(b) :
+			    "") + ".bin";
+			set_member(&doc, *doc.at("/buffers/" + std::to_string(b)),
+			    "uri", qrj::quote(path));
+		} else {
+			if (!uri_parse(info.uri, &ref, &why))
+				return QR_ERR_INTERNAL;
+			path = ref.path;
+		}
+		file_paths.push_back(path);
+	}
+	c->new_buffers.flush(&doc);
+	c->nodes.flush(&doc);
+	c->views.flush(&doc);
+	c->accessors.flush(&doc);
+	std::string text = doc.apply();
+
+	w.file("", -1);
+	if (!glb_out) {
+		w.own(std::move(text));
+	} else {
+		GlbParts parts;
+		std::string head, bin_head;
+		size_t bin_len = 0, rest_at = len, rest = 0;
+
+		if (glb_in && glb_split(bytes, len, &parts, c->diag) != QR_OK)
+			return QR_ERR_INTERNAL;
+		if (glb_in) {
+			rest_at = parts.bin != nullptr ? parts.bin_offset +
+			    parts.bin_len : 20 + parts.json_len;
+			rest = len - rest_at;
+		}
+		while (text.size() % 4 != 0)
+			text.push_back(' ');
+		if (glb_in && bin_buffer >= 0)
+			bin_len = buffer_length(c->buffers[(size_t)bin_buffer],
+			    c->buffers[(size_t)bin_buffer].size);
+		else if (bin_buffer >= 0)
+			bin_len = bin_size + images.size();
+		size_t padded = (bin_len + 3) & ~(size_t)3;
+		uint64_t total = 12 + 8 + (uint64_t)text.size() +
+		    (bin_buffer >= 0 ? 8 + padded : 0) + rest;
+
+		if (total > UINT32_MAX)
+			return fail_at(c->diag, QR_ERR_UNSUPPORTED, "",
+			    "the GLB would exceed 4 GiB; nothing was written");
+		head = "glTF";
+		put_u32(&head, 2);
+		put_u32(&head, (uint32_t)total);
+		put_u32(&head, (uint32_t)text.size());
+		head += "JSON";
+		w.own(std::move(head));
+		w.own(std::move(text));
+		if (bin_buffer >= 0) {
+			put_u32(&bin_head, (uint32_t)padded);
+			bin_head.append("BIN\0", 4);
+			w.own(std::move(bin_head));
+			if (glb_in) {
+				w.buffer(c->buffers[(size_t)bin_buffer]);
+			} else {
+				size_t at = 0;
+
+				for (size_t b : embedded) {
+					w.piece(zeros, base[b] - at);
+					w.buffer(c->buffers[b]);
+					at = base[b] + buffer_length(
+					    c->buffers[b], c->buffers[b].size);
+				}
+				w.piece(zeros, (bin_size - at));
+				w.own(std::move(images));
+			}
+			w.piece(zeros, padded - bin_len);
+		}
+		w.piece(bytes + rest_at, rest);
+	}
+	for (size_t i = 0; i < changed_files.size(); i++) {
+		w.file(file_paths[i], (int64_t)changed_files[i]);
+		w.buffer(c->buffers[changed_files[i]]);
+	}
+	w.done();
+	return QR_OK;
+}
+
+} // namespace qrg

@@ -1,1 +1,0 @@
-printf "{\"asset\":{\"version\":\"2.0\"}}" > "$SCRATCH/a.gltf"; cd "$SCRATCH" && "$QUATROT" -r z:90 -o out.gltf a.gltf; s=$?; test ! -e out.gltf && exit $s
