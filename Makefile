@@ -35,7 +35,7 @@ endif
 QR_CPPFLAGS = -Iinclude -Isrc -D_GNU_SOURCE
 QR_CFLAGS   = -std=c11 $(WARN) -ffp-contract=off -fno-math-errno
 QR_CXXFLAGS = -std=c++17 -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
-QR_LDLIBS   = -lm -pthread
+QR_LDLIBS   = -ldraco -lm -pthread
 
 ifeq ($(VARIANT),asan)
 SANITIZE    = -O1 -g -fno-omit-frame-pointer \
@@ -69,7 +69,7 @@ GLTF_SRC = src/adapters/gltf_container.cpp src/adapters/gltf_json.cpp \
 	   src/adapters/gltf_root.cpp src/adapters/json_splice.cpp \
 	   src/adapters/gltf_edit.cpp src/adapters/gltf_output.cpp \
 	   src/adapters/gltf_bake.cpp src/adapters/gltf_local.cpp \
-	   src/adapters/gltf_rotate.cpp
+	   src/adapters/gltf_rotate.cpp src/adapters/gltf_draco.cpp
 CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o) \
 	   $(GLTF_SRC:src/%.cpp=$(OUT)/%.o)
 # tinygltf's implementation is compiled from Debian's header into our own
@@ -85,7 +85,7 @@ UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 SUDO	:= $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps deps-python deps-node check test test-unit test-cli \
-	test-corpus test-gltf test-gltf-root test-install \
+	test-corpus test-gltf test-install \
 	lint-man bench demo install uninstall clean
 
 all: deps quatrot
@@ -189,8 +189,9 @@ check: deps deps-python deps-node lint-man
 	@echo "== glTF harness self-test"
 	@cd tests/gltf && python3 -B -m unittest -q test_harness
 	$(MAKE) --no-print-directory VARIANT=release test
-	@$(MAKE) --no-print-directory test-gltf-root
+	@$(MAKE) --no-print-directory VARIANT=release test-gltf
 	$(MAKE) --no-print-directory VARIANT=asan test
+	@$(MAKE) --no-print-directory VARIANT=asan test-gltf
 	$(MAKE) --no-print-directory VARIANT=scalar test
 	@echo "== fuzz corpus replay (gcc, ASan+UBSan)"
 	@$(MAKE) --no-print-directory -s -f tests/fuzz/Makefile.fuzz replay-gcc
@@ -230,25 +231,14 @@ test-corpus: $(OUT)/quatrot
 	@echo "== corpus check ($(VARIANT))"
 	@python3 tests/corpus/check.py $(OUT)/quatrot --corpus $(CORPUS)
 
-# The glTF harness over ../shared/corpus/gltf: validator, world-space and
-# JSON-diff checks of every mode.  Not yet part of test: quatrot reads no
-# glTF yet, which GLTF_CHECK_FLAGS lets through.
-GLTF_CHECK_FLAGS ?= --allow-unsupported
+# The glTF harness over ../shared/corpus/gltf (every valid asset in bake,
+# root and local mode, every bad one refused): validator, world-space and
+# JSON-diff checks; make check runs it on the release and sanitizer builds.
+GLTF_CHECK_FLAGS ?= -j 2
 test-gltf: $(OUT)/quatrot deps-node deps-python
 	@echo "== glTF check ($(VARIANT))"
 	@python3 tests/gltf/check.py $(OUT)/quatrot --corpus $(CORPUS) \
 	    $(GLTF_CHECK_FLAGS)
-
-# What glTF support exists, --mode root, judged by the same harness on
-# every corpus asset, once, on the release build.  simple_skin is left out
-# while root mode leaves its skinned node below the new root, which the
-# validator warns about (NODE_SKINNED_MESH_NON_ROOT); see issue 4.
-test-gltf-root: deps-node deps-python
-	@$(MAKE) --no-print-directory VARIANT=release build/release/quatrot
-	@echo "== glTF check, --mode root (release)"
-	@python3 tests/gltf/check.py build/release/quatrot --corpus $(CORPUS) \
-	    --modes root --allow-unsupported -j 2 \
-	    --only '^(?!.*simple-skin-embedded/)'
 
 lint-man:
 	@echo "== man page lint"

@@ -1025,19 +1025,22 @@ want_mesh(Context *c, AccessorEdits *e, size_t m, const double *t)
 
 		if (qr_gltf_primitive(c->g, m, p, &pi) != QR_OK)
 			return QR_ERR_INTERNAL;
-		if (pi.draco_buffer_view >= 0)
-			return fail_at(c->diag, QR_ERR_UNSUPPORTED,
-			    pp + "/extensions/KHR_draco_mesh_compression",
-			    "Draco-compressed data cannot be re-encoded by "
-			    "this build; --mode root leaves it as it is; "
-			    "nothing was written");
+		if (pi.draco_buffer_view >= 0 &&
+		    (st = rotate_draco(c, m, p, t)) != QR_OK)
+			return st;
 		for (int64_t k = -1; k < (int64_t)pi.target_count; k++)
 			for (const char *s : semantics) {
 				int64_t a = qr_gltf_find_attribute(c->g, m, p,
 				    k, s);
 				Xform x;
 
-				if (a < 0)
+				qr_gltf_accessor_info ai;
+
+				// Draco data is rotated above; only fallback
+				// accessors that hold data are rotated here.
+				if (a < 0 || (pi.draco_buffer_view >= 0 &&
+				    (qr_gltf_accessor(c->g, (size_t)a, &ai) !=
+				    QR_OK || ai.buffer_view < 0)))
 					continue;
 				bool position = std::strcmp(s, "POSITION") == 0;
 

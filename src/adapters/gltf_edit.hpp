@@ -205,6 +205,11 @@ qr_status	edit_local(Context *c, const qr_gltf_request *req);
 qr_status	want_mesh(Context *c, AccessorEdits *e, size_t m,
 		    const double *t);
 
+// Rotates the Draco-compressed data of primitive (m, p) (positions also
+// moved by t when not NULL): decoded, rotated, re-encoded with the same
+// method and quantization, appended to its buffer (gltf_draco.cpp).
+qr_status	rotate_draco(Context *c, size_t m, size_t p, const double *t);
+
 // Bounds and sum of POSITION values.
 struct Pivots {
 	double		min[3] = { INFINITY, INFINITY, INFINITY };

@@ -123,11 +123,41 @@ add_mesh_positions(const qr_gltf *g, size_t m, const double world[16], Pivots *p
 	return QR_OK;
 }
 
+// A scene root that keeps its place: a skinned mesh whose node has the
+// identity transform and no animation.  Skinned vertices ignore their
+// node's transform, and the validator warns (NODE_SKINNED_MESH_NON_ROOT)
+// when such a node gets a parent; so it stays a scene root, and its
+// children, if any, go under a new rotating node inserted below it.
+static bool
+keeps_root(const qr_gltf *g, uint32_t n, const std::vector<bool> &animated)
+{
+	static const double id[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0,
+	    0, 0, 1 };
+	qr_gltf_node_info i;
+	double m[16];
+
+	if (qr_gltf_node(g, n, &i) != QR_OK || i.skin < 0 || i.mesh < 0 ||
+	    i.camera >= 0 || animated[n])
+		return false;
+	local_matrix(i, m);
+	return std::memcmp(m, id, sizeof(m)) == 0;
+}
+
 qr_status
 edit_root(Context *c)
 {
 	size_t scenes = qr_gltf_count(c->g, QR_GLTF_SCENES);
+	size_t nodes = qr_gltf_count(c->g, QR_GLTF_NODES);
+	std::vector<bool> animated(nodes, false), inserted(nodes, false);
 
+	for (size_t a = 0; a < qr_gltf_count(c->g, QR_GLTF_ANIMATIONS); a++)
+		for (size_t k = 0; k < qr_gltf_channel_count(c->g, a); k++) {
+			qr_gltf_channel_info ch;
+
+			if (qr_gltf_channel(c->g, a, k, &ch) == QR_OK &&
+			    ch.node >= 0 && std::strcmp(ch.path, "weights") != 0)
+				animated[(size_t)ch.node] = true;
+		}
 	for (size_t s = 0; s < scenes; s++) {
 		std::string pointer = "/scenes/" + std::to_string(s);
 		const qrj::Value *scene = c->doc.at(pointer);
@@ -138,8 +168,34 @@ edit_root(Context *c)
 		    scene == nullptr)
 			return fail_at(c->diag, QR_ERR_INTERNAL, pointer,
 			    "scene not found again");
-		size_t node = c->nodes.add(root_node(c->rot, roots, count));
-		std::string list = "[" + std::to_string(node) + "]";
+		std::vector<uint32_t> moved, kept;
+
+		for (size_t i = 0; i < count; i++)
+			(keeps_root(c->g, roots[i], animated) ? kept : moved)
+			    .push_back(roots[i]);
+		std::string list = "[";
+
+		if (!moved.empty() || kept.empty())
+			list += std::to_string(c->nodes.add(root_node(c->rot,
+			    moved.data(), moved.size())));
+		for (uint32_t n : kept) {
+			qr_gltf_node_info i;
+			std::string np = "/nodes/" + std::to_string(n);
+			const qrj::Value *node = c->doc.at(np);
+
+			list += (list.size() > 1 ? "," : "") + std::to_string(n);
+			if (qr_gltf_node(c->g, n, &i) != QR_OK || node == nullptr)
+				return QR_ERR_INTERNAL;
+			if (i.child_count == 0 || inserted[n])
+				continue;
+			inserted[n] = true;
+			size_t q = c->nodes.add(root_node(c->rot, i.children,
+			    i.child_count));
+
+			c->doc.replace(*c->doc.member(*node, "children"),
+			    "[" + std::to_string(q) + "]");
+		}
+		list += "]";
 		const qrj::Value *old = c->doc.member(*scene, "nodes");
 
 		if (old != nullptr)

@@ -203,7 +203,8 @@ BAKE = STORAGE + [
     "changed:/animations/*/samplers/*/output", "added:/animations/*/samplers/*",
     "changed:/animations/*/channels/*/sampler", "changed:/animations/*/channels/*/target/node",
 ]
-ROOT = ["added:/nodes", "added:/nodes/*", "/scenes/*/nodes", "/scenes/*/nodes/**"]
+ROOT = ["added:/nodes", "added:/nodes/*", "/scenes/*/nodes", "/scenes/*/nodes/**",
+        "/nodes/*/children", "/nodes/*/children/**"]
 LOCAL = STORAGE
 CONVERT = ["/buffers/**", "removed:/buffers/*", "/bufferViews/*/buffer", "/bufferViews/*/byteOffset",
            "added:/bufferViews/*", "added:/bufferViews",
@@ -396,25 +397,57 @@ def check_json(oc, src, out, ia, oa, case):
     for c in jsondiff.disallowed(changes, pats)[:8]:
         oc.problems.append(f"json: not allowed in {case.mode} mode: {c}")
     if case.mode == "root":
-        n_in = len(a.get("nodes", []))
-        sa, sb = a.get("scenes", []), b.get("scenes", [])
-        added = len(b.get("nodes", [])) - n_in
-        want = sum(1 for x in sa if x.get("nodes"))
-        if added != want:
-            oc.problems.append(f"root: {added} nodes added for {want} scenes with nodes")
-        for si, (x, y) in enumerate(zip(sa, sb)):
-            yn = y.get("nodes", [])
-            if not x.get("nodes"):
-                if yn != x.get("nodes", yn):
-                    oc.problems.append(f"root: /scenes/{si}/nodes changed in a scene without nodes")
-                continue
-            if len(yn) != 1 or not isinstance(yn[0], int) or yn[0] < n_in:
+        check_root_structure(oc, a, b)
+
+
+def check_root_structure(oc, a, b):
+    """One new root per scene, parent of the old roots; except that a
+    skinned-mesh root with the identity transform may stay a scene root
+    (skinned vertices ignore their node's transform, and the validator
+    warns when such a node gets a parent), its children then under one
+    new node inserted below it."""
+    n_in = len(a.get("nodes", []))
+    an, bn = a.get("nodes", []), b.get("nodes", [])
+    sa, sb = a.get("scenes", []), b.get("scenes", [])
+    ident = {"translation": [0, 0, 0], "rotation": [0, 0, 0, 1], "scale": [1, 1, 1],
+             "matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}
+    inserted = set()
+    for si, (x, y) in enumerate(zip(sa, sb)):
+        xn, yn = x.get("nodes", []), y.get("nodes", [])
+        if not xn:
+            if yn != x.get("nodes", yn):
+                oc.problems.append(f"root: /scenes/{si}/nodes changed in a scene without nodes")
+            continue
+        kept = [n for n in yn if isinstance(n, int) and n < n_in]
+        new = [n for n in yn if not (isinstance(n, int) and n < n_in)]
+        for n in kept:
+            node = an[n]
+            if not ("skin" in node and "mesh" in node and
+                    all(node.get(k, v) == v for k, v in ident.items())):
+                oc.problems.append(f"root: old root {n} of scene {si} kept, "
+                                   "but it is not an identity skinned mesh")
+            kids = an[n].get("children", [])
+            if kids:
+                got = bn[n].get("children", [])
+                if (len(got) != 1 or got[0] < n_in or
+                        bn[got[0]].get("children", []) != kids):
+                    oc.problems.append(f"root: kept root {n}: children {got}, not one "
+                                       f"new node holding {kids}")
+                else:
+                    inserted.add(got[0])
+        moved = [n for n in xn if n not in kept]
+        if moved or not kept:
+            if len(new) != 1 or not isinstance(new[0], int):
                 oc.problems.append(f"root: /scenes/{si}/nodes is {yn}, not one new root")
                 continue
-            kids = b["nodes"][yn[0]].get("children", [])
-            if kids != x.get("nodes", []):
+            kids = bn[new[0]].get("children", [])
+            if kids != moved:
                 oc.problems.append(f"root: the new root of scene {si} has children {kids}, "
-                                   f"not the old roots {x.get('nodes', [])}")
+                                   f"not the old roots {moved}")
+            inserted.add(new[0])
+    added = len(bn) - n_in
+    if added != len(inserted):
+        oc.problems.append(f"root: {added} nodes added, {len(inserted)} accounted for")
 
 
 def check_bytes(oc, ia, oa, case):
