@@ -232,13 +232,20 @@ test-corpus: $(OUT)/quatrot
 	@python3 tests/corpus/check.py $(OUT)/quatrot --corpus $(CORPUS)
 
 # The glTF harness over ../shared/corpus/gltf (every valid asset in bake,
-# root and local mode, every bad one refused): validator, world-space and
-# JSON-diff checks; make check runs it on the release and sanitizer builds.
+# root and local mode, every bad one refused) and over the synthetic
+# assets of tests/gltf/synthetic.py (the rules no corpus asset exercises):
+# validator, world-space and JSON-diff checks; make check runs it on the
+# release and sanitizer builds.
 GLTF_CHECK_FLAGS ?= -j 2
 test-gltf: $(OUT)/quatrot deps-node deps-python
 	@echo "== glTF check ($(VARIANT))"
 	@python3 tests/gltf/check.py $(OUT)/quatrot --corpus $(CORPUS) \
 	    $(GLTF_CHECK_FLAGS)
+	@echo "== glTF check, synthetic assets ($(VARIANT))"
+	@d=$$(mktemp -d /tmp/quatrot-synthetic.XXXXXX) && \
+	python3 tests/gltf/synthetic.py $$d && \
+	python3 tests/gltf/check.py $(OUT)/quatrot --corpus $$d \
+	    $(GLTF_CHECK_FLAGS); status=$$?; rm -rf $$d; exit $$status
 
 lint-man:
 	@echo "== man page lint"

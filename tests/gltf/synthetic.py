@@ -1,0 +1,240 @@
+#!/usr/bin/env python3
+"""Synthetic glTF assets for the cases the real corpus lacks.
+
+usage: synthetic.py DIR
+
+Writes DIR/gltf/*.glb, each built here from numpy arrays (with
+test_harness.py's builder), each aimed at one rule of DESIGN.md section 3
+that no corpus asset exercises: fallback roots for non-uniform scale,
+meshes instanced inside and outside a fallback subtree, cameras and lights
+that need carriers, skins that need new inverse bind matrices, one
+animation output shared by consumers that need different transforms,
+EXT_mesh_gpu_instancing, quantized normals and positions that must be
+re-encoded or widened, a mesh no node uses.  check.py then judges
+quatrot's output on them (`check.py QUATROT --corpus DIR`) exactly as it
+judges the corpus: validator, world space, JSON diff.  Nothing of quatrot
+is used here.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.dont_write_bytecode = True
+
+import test_harness as th  # noqa: E402
+import worldspace as ws  # noqa: E402
+
+Data = th.Data
+
+
+def tri():
+    pos = np.array([[0, 0, 0], [1, 0, 0.25], [0, 1, 0.5]], dtype=float)
+    return pos, th.tri_normals(pos)
+
+
+def patch(glb: bytes, edit) -> bytes:
+    """The GLB with edit(doc) applied to its JSON (BIN chunk kept)."""
+    js, _, _, _ = ws.parse_container(glb)
+    doc = js if isinstance(js, dict) else json.loads(js)
+    edit(doc)
+    return th.glb_with_json(glb, doc)
+
+
+def fallback():
+    """A non-uniform scale under a rotated root, its mesh also instanced at
+    a conjugated leaf and at a conjugated node with children (rule 7), a
+    camera on a node with children (rule 6, carrier) and one on a leaf."""
+    pos, nrm = tri()
+    model = {
+        "scenes": [[0, 3]],
+        "nodes": [
+            {"translation": [1, 0, 0], "rotation": th.xyzw(th.quat_axis_angle([0, 0, 1], 20)),
+             "children": [1, 2]},
+            {"scale": [1, 2, 3], "translation": [0, 1, 0], "mesh": 0, "children": [4]},
+            {"mesh": 0, "translation": [2, 0, 0]},
+            {"mesh": 0, "translation": [0, 0, -2], "children": [5]},
+            {"translation": [0, 0, 1], "mesh": 0},
+            {"translation": [0, 3, 0]},
+        ],
+        "meshes": [{"primitives": [{"attributes": {
+            "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}],
+    }
+
+    def edit(doc):
+        doc["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}}]
+        doc["nodes"][3]["camera"] = 0
+        doc["nodes"][5]["camera"] = 0
+    return patch(th.build(model), edit)
+
+
+def lights():
+    """Lights on a node with children and on an animated leaf."""
+    pos, nrm = tri()
+    t = np.array([0.0, 1.0])
+    rots = np.array([th.xyzw(th.quat_axis_angle([1, 0, 0], a)) for a in (0, 90)])
+    model = {
+        "scenes": [[0]],
+        "nodes": [
+            {"translation": [0, 2, 0], "children": [1, 2], "mesh": 0},
+            {"translation": [1, 0, 0]},
+            {"translation": [0, 0, 1], "mesh": 0},
+        ],
+        "meshes": [{"primitives": [{"attributes": {
+            "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}],
+        "animations": [{"samplers": [(t, Data(rots), "LINEAR")],
+                        "channels": [(1, "rotation", 0)]}],
+    }
+
+    def edit(doc):
+        doc["extensionsUsed"] = ["KHR_lights_punctual"]
+        doc["extensions"] = {"KHR_lights_punctual": {"lights": [
+            {"type": "spot", "spot": {}}, {"type": "directional"}]}}
+        doc["nodes"][0]["extensions"] = {"KHR_lights_punctual": {"light": 0}}
+        doc["nodes"][1]["extensions"] = {"KHR_lights_punctual": {"light": 1}}
+    return patch(th.build(model), edit)
+
+
+def shared_output():
+    """One translation output used by a root and by a child (pivot term on
+    one only), through two samplers and through one shared sampler."""
+    pos, nrm = tri()
+    t = np.array([0.0, 1.0, 2.0])
+    vals = np.array([[0, 0, 0], [1, 2, 0], [0, 1, 3]], dtype=float)
+    model = {
+        "scenes": [[0]],
+        "nodes": [
+            {"children": [1, 2], "mesh": 0},
+            {"mesh": 0},
+            {"mesh": 0, "translation": [0, 0, 1]},
+        ],
+        "meshes": [{"primitives": [{"attributes": {
+            "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}],
+        "animations": [{"samplers": [(t, Data(vals), "LINEAR")],
+                        "channels": [(0, "translation", 0), (1, "translation", 0)]}],
+    }
+
+    def edit(doc):
+        a = doc["animations"][0]
+        # A second sampler naming the same output accessor, for node 2.
+        a["samplers"].append(dict(a["samplers"][0]))
+        a["channels"].append({"sampler": 1, "target": {"node": 2, "path": "translation"}})
+    return patch(th.build(model), edit)
+
+
+def skin_fallback():
+    """Joints under a non-uniform root, skin without inverse bind matrices:
+    its skinned data is rotated but its joints are not, so IBMs are made."""
+    pos = np.array([[x, y, 0] for y in (0, 1) for x in (-0.5, 0.5)], dtype=float)
+    nrm = np.tile([0, 0, 1.0], (len(pos), 1))
+    joints = np.array([[0, 1, 0, 0]] * len(pos), dtype=float)
+    w = np.array([[1, 0, 0, 0], [1, 0, 0, 0], [0, 1, 0, 0], [0, 1, 0, 0]], dtype=float)
+    model = {
+        "scenes": [[0, 3]],
+        "nodes": [
+            {"scale": [1, 2, 1], "children": [1]},
+            {"translation": [0, 0.5, 0], "children": [2]},
+            {"translation": [0, 0.5, 0]},
+            {"mesh": 0, "skin": 0},
+        ],
+        "meshes": [{"primitives": [{"attributes": {
+            "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm),
+            "JOINTS_0": Data(joints, th.UBYTE), "WEIGHTS_0": Data(w)}}]}],
+        "skins": [{"joints": [1, 2], "ibm": np.stack([np.eye(4), np.eye(4)])}],
+    }
+
+    def edit(doc):
+        del doc["skins"][0]["inverseBindMatrices"]
+    return patch(th.build(model), edit)
+
+
+def instancing():
+    """EXT_mesh_gpu_instancing with uniform instance scales."""
+    pos, nrm = tri()
+    b = th.Builder()
+    j = b.j
+    j["extensionsUsed"] = ["EXT_mesh_gpu_instancing"]
+    tr = b.accessor(Data(np.array([[0, 0, 0], [2, 0, 0], [0, 2, 1]], dtype=float)))
+    ro = b.accessor(Data(np.array([th.xyzw(th.quat_axis_angle([0, 1, 0], a))
+                                   for a in (0, 45, 90)])))
+    sc = b.accessor(Data(np.array([[1, 1, 1], [2, 2, 2], [0.5, 0.5, 0.5]], dtype=float)))
+    j["scene"] = 0
+    j["scenes"] = [{"nodes": [0]}]
+    j["nodes"] = [{"mesh": 0, "translation": [0, 1, 0], "extensions": {
+        "EXT_mesh_gpu_instancing": {"attributes": {
+            "TRANSLATION": tr, "ROTATION": ro, "SCALE": sc}}}}]
+    j["meshes"] = [{"primitives": [{"attributes": {
+        "POSITION": b.accessor(Data(pos, minmax=True), 34962),
+        "NORMAL": b.accessor(Data(nrm), 34962)}}]}]
+    return b.glb()
+
+
+def quantized():
+    """KHR_mesh_quantization: normalized int8 normals and tangents re-encoded
+    (with |n| kept within the unit tolerance), int16 normalized positions
+    near the corners of the cube (which a general rotation pushes out of
+    [-1, 1], so they are widened to float), a mesh no node uses."""
+    rng = np.random.default_rng(11)
+    pos = rng.uniform(-0.99, 0.99, size=(30, 3))
+    pos[:4] = [[0.99, 0.99, 0.99], [-0.99, 0.99, -0.99], [0.99, -0.99, 0.5], [0, 0, 0.99]]
+    nrm = rng.normal(size=(30, 3))
+    nrm /= np.linalg.norm(nrm, axis=1)[:, None]
+    tan = np.cross(nrm, [0.3, 0.5, 0.8])
+    tan /= np.linalg.norm(tan, axis=1)[:, None]
+    tan = np.concatenate([tan, np.ones((30, 1))], axis=1)
+    model = {
+        "extensionsUsed": ["KHR_mesh_quantization"],
+        "extensionsRequired": ["KHR_mesh_quantization"],
+        "scenes": [[0]],
+        "nodes": [{"translation": [1, 0, 0], "mesh": 0}],
+        "meshes": [
+            {"primitives": [{"attributes": {
+                "POSITION": Data(pos, th.SHORT, True, stride=8, minmax=True),
+                "NORMAL": Data(nrm, th.BYTE, True, stride=4).unit_snap(),
+                "TANGENT": Data(tan, th.BYTE, True).unit_snap()}}]},
+            {"primitives": [{"attributes": {
+                "POSITION": Data(pos * 0.25, th.SHORT, True, stride=8,
+                                 minmax=True)}}]},
+        ],
+    }
+    return th.build(model)
+
+
+ASSETS = {
+    "fallback.glb": fallback,
+    "lights.glb": lights,
+    "shared-output.glb": shared_output,
+    "skin-fallback.glb": skin_fallback,
+    "instancing.glb": instancing,
+    "quantized.glb": quantized,
+    "hierarchy.glb": th.make_hierarchy,
+    "animated.glb": th.make_animated,
+    "skinned.glb": th.make_skinned,
+    "sparse.glb": th.make_sparse,
+    "quantized-interleaved.glb": th.make_quantized,
+}
+
+
+def main(argv):
+    if len(argv) != 1:
+        print(__doc__.strip().splitlines()[2], file=sys.stderr)
+        return 2
+    out = os.path.join(argv[0], "gltf")
+    os.makedirs(out, exist_ok=True)
+    for name, make in ASSETS.items():
+        data = make()
+        if isinstance(data, dict):
+            data = th.build(data)
+        with open(os.path.join(out, name), "wb") as f:
+            f.write(data)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
