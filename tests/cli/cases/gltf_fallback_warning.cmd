@@ -1,0 +1,1 @@
+d="$SCRATCH/fallback"; python3 ../tools/gltf_asset.py scaled "$d" && cd "$d" && "$QUATROT" -r 1,1,0:30 -o t.gltf s.gltf && "$QUATROT" --quiet -r 1,1,0:30 -o q.gltf s.gltf && cmp t.gltf q.gltf && "$QUATROT" -r z:90 -o p.gltf s.gltf

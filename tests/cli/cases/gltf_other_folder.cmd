@@ -1,0 +1,1 @@
+d="$SCRATCH/other"; python3 ../tools/gltf_asset.py make "$d" && mkdir -p "$d/out" && "$QUATROT" -r z:-90 -o "$d/out/a.gltf" "$d/a.gltf" && ls "$d/out" && cmp "$d/img.png" "$d/out/img.png" && python3 ../tools/gltf_asset.py show "$d/out/a.gltf" && python3 ../tools/gltf_asset.py show "$d/a.gltf" | grep positions

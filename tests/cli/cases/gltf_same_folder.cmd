@@ -1,0 +1,1 @@
+d="$SCRATCH/same"; python3 ../tools/gltf_asset.py make "$d" && cp "$d/a.bin" "$d/orig.bin" && "$QUATROT" -r z:90 -o "$d/b.gltf" "$d/a.gltf" && cmp "$d/a.bin" "$d/orig.bin" && ls "$d" && python3 ../tools/gltf_asset.py show "$d/b.gltf"

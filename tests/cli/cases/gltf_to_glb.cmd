@@ -1,0 +1,1 @@
+d="$SCRATCH/to_glb"; python3 ../tools/gltf_asset.py make "$d" && mkdir -p "$d/out" && "$QUATROT" -r z:90 -t glb -o "$d/out/x.glb" "$d/a.gltf" && ls "$d/out" && python3 ../tools/gltf_asset.py show "$d/out/x.glb"
