@@ -128,6 +128,83 @@ write_obj(const char *path, size_t n)
 	finish(f, path);
 }
 
+static void
+put_u32(FILE *f, uint32_t v)
+{
+	unsigned char b[4] = { v & 0xff, v >> 8 & 0xff, v >> 16 & 0xff,
+	    v >> 24 };
+
+	fwrite(b, 1, 4, f);
+}
+
+/*
+ * A GLB: one mesh of n vertices (float POSITION and NORMAL in two views)
+ * and n/2 triangles of uint32 indices, on one node.
+ */
+static void
+write_glb(const char *path, size_t n)
+{
+	FILE *f = create(path);
+	float (*v)[6] = malloc(n * sizeof(*v)), lo[3], hi[3];
+	size_t i, tris = n / 2, pos = n * 12, idx = tris * 12;
+	char json[2048];
+	int len;
+
+	if (v == NULL)
+		exit(1);
+	for (i = 0; i < n; i++)
+		random_vertex(v[i]);
+	for (i = 0; i < 3; i++)
+		lo[i] = hi[i] = v[0][i];
+	for (i = 0; i < n * 3; i++) {
+		float x = v[i / 3][i % 3];
+
+		lo[i % 3] = x < lo[i % 3] ? x : lo[i % 3];
+		hi[i % 3] = x > hi[i % 3] ? x : hi[i % 3];
+	}
+	len = snprintf(json, sizeof(json),
+	    "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,"
+	    "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],"
+	    "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,"
+	    "\"NORMAL\":1},\"indices\":2}]}],\"accessors\":["
+	    "{\"bufferView\":0,\"componentType\":5126,\"count\":%zu,"
+	    "\"type\":\"VEC3\",\"min\":[%.9g,%.9g,%.9g],"
+	    "\"max\":[%.9g,%.9g,%.9g]},"
+	    "{\"bufferView\":1,\"componentType\":5126,\"count\":%zu,"
+	    "\"type\":\"VEC3\"},"
+	    "{\"bufferView\":2,\"componentType\":5125,\"count\":%zu,"
+	    "\"type\":\"SCALAR\"}],\"bufferViews\":["
+	    "{\"buffer\":0,\"byteLength\":%zu,\"target\":34962},"
+	    "{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":%zu,"
+	    "\"target\":34962},"
+	    "{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":%zu,"
+	    "\"target\":34963}],\"buffers\":[{\"byteLength\":%zu}]}",
+	    n, (double)lo[0], (double)lo[1], (double)lo[2], (double)hi[0],
+	    (double)hi[1], (double)hi[2], n, tris * 3, pos, pos, pos, 2 * pos,
+	    idx, 2 * pos + idx);
+	while (len % 4 != 0)
+		json[len++] = ' ';
+	put_u32(f, 0x46546C67);
+	put_u32(f, 2);
+	put_u32(f, (uint32_t)(12 + 8 + len + 8 + 2 * pos + idx));
+	put_u32(f, (uint32_t)len);
+	put_u32(f, 0x4E4F534A);
+	fwrite(json, 1, (size_t)len, f);
+	put_u32(f, (uint32_t)(2 * pos + idx));
+	put_u32(f, 0x004E4942);
+	for (i = 0; i < n; i++)
+		fwrite(v[i], 4, 3, f);
+	for (i = 0; i < n; i++)
+		fwrite(v[i] + 3, 4, 3, f);
+	for (i = 0; i < tris * 3; i++) {
+		uint32_t k = (uint32_t)((i / 3 + i % 3) % n);
+
+		fwrite(&k, 4, 1, f);
+	}
+	free(v);
+	finish(f, path);
+}
+
 static double
 now(void)
 {
@@ -137,9 +214,14 @@ now(void)
 	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
-/* Runs argv; returns the wall time in seconds and the peak RSS in KiB. */
+/*
+ * Runs argv; returns the best wall time in seconds and the peak RSS in
+ * KiB.  The output is removed before each run, so that neither tool pays
+ * for replacing a file the last run wrote (ext4 flushes the data of a file
+ * renamed over another).
+ */
 static double
-run(char *const argv[], long *peak_kib)
+run(char *const argv[], const char *out, long *peak_kib)
 {
 	double best = 1e30;
 	int r;
@@ -147,9 +229,13 @@ run(char *const argv[], long *peak_kib)
 	*peak_kib = 0;
 	for (r = 0; r < RUNS; r++) {
 		struct rusage ru;
-		double t0 = now(), t;
+		double t0, t;
 		int status;
-		pid_t pid = fork();
+		pid_t pid;
+
+		unlink(out);
+		t0 = now();
+		pid = fork();
 
 		if (pid == 0) {
 			execvp(argv[0], argv);
@@ -182,14 +268,16 @@ bench(char *quatrot, char *in, char *out, const char *name)
 	if (stat(in, &st) != 0)
 		exit(1);
 	mb = (double)st.st_size / 1e6;
-	tq = run(rotate, &kq);
-	tc = run(copy, &kc);
+	tq = run(rotate, out, &kq);
+	tc = run(copy, out, &kc);
 	printf("BENCH %s_size %.1f MB\n", name, mb);
 	printf("BENCH %s_quatrot_time %.3f s\n", name, tq);
 	printf("BENCH %s_quatrot_throughput %.0f MB/s\n", name, mb / tq);
 	printf("BENCH %s_quatrot_peak_rss %.1f MB\n", name, (double)kq / 1024);
 	printf("BENCH %s_cp_time %.3f s\n", name, tc);
 	printf("BENCH %s_vs_cp %.2f ratio\n", name, tq / tc);
+	printf("BENCH %s_peak_rss_beyond_file %.1f MB\n", name,
+	    (double)kq / 1024 - (double)st.st_size / (1024 * 1024));
 	fflush(stdout);
 }
 
@@ -217,6 +305,13 @@ main(int argc, char *argv[])
 		snprintf(out, sizeof(out), "%s/out.obj", argv[2]);
 		snprintf(name, sizeof(name), "e2e_obj_%zum", n / 1000000);
 		write_obj(in, n);
+		bench(argv[1], in, out, name);
+		unlink(in);
+		unlink(out);
+		snprintf(in, sizeof(in), "%s/mesh%zum.glb", argv[2], n / 1000000);
+		snprintf(out, sizeof(out), "%s/out.glb", argv[2]);
+		snprintf(name, sizeof(name), "e2e_glb_%zum", n / 1000000);
+		write_glb(in, n);
 		bench(argv[1], in, out, name);
 		unlink(in);
 		unlink(out);

@@ -891,7 +891,31 @@ AccessorEdits::bounds(const Job &j, std::string *min, std::string *max)
 	    info.sparse_index_type == GL_UNSIGNED_SHORT ? 2 : 4;
 	size_t s = 0;
 
-	for (size_t k = 0; k < info.count; k++) {
+	// Plain float data, the common case: loads without conversions.
+	// Values are finite (the loader refuses NaN and infinities).
+	if (ctype == GL_FLOAT && values.count == 0 && base.data != nullptr) {
+		float flo[16], fhi[16];
+
+		for (uint32_t i = 0; i < info.components; i++) {
+			std::memcpy(&flo[i], base.data + off[i], 4);
+			fhi[i] = flo[i];
+		}
+		for (size_t k = 0; k < info.count; k++)
+			for (uint32_t i = 0; i < info.components; i++) {
+				float v;
+
+				std::memcpy(&v, base.data + k * base.stride + off[i],
+				    4);
+				flo[i] = v < flo[i] ? v : flo[i];
+				fhi[i] = v > fhi[i] ? v : fhi[i];
+			}
+		for (uint32_t i = 0; i < info.components; i++) {
+			lo[i] = flo[i];
+			hi[i] = fhi[i];
+		}
+		s = SIZE_MAX;	// done
+	}
+	for (size_t k = 0; k < info.count && s != SIZE_MAX; k++) {
 		const unsigned char *e = base.data != nullptr ?
 		    base.data + k * base.stride : nullptr;
 

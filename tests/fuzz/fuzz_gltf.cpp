@@ -10,8 +10,9 @@
  * (0.5, -1, 2), in each of the three modes; then once more in bake mode
  * with the container converted (GLB to .gltf with a .bin and with a
  * data: URI, .gltf to GLB), and in local mode with the pivots "center"
- * (local_pivot 1) and "centroid" (local_pivot 2).  The scene pivots are
- * measured once as main.c does for those pivots in the other modes.
+ * (local_pivot 1) and "centroid" (local_pivot 2), there about the
+ * origin as main.c does.  The scene pivots are measured once, as main.c
+ * does for those pivots in the other modes.
  *
  * The rotation edits the input's bytes and the loaded buffers in place,
  * so each rotation works on a fresh copy of the input, loaded again.
@@ -21,6 +22,7 @@
  * string inside its array, files[0] is the output itself (path ""), and
  * a GLB output starts with a GLB header whose length is the output's.
  */
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,9 +35,13 @@
 
 namespace {
 
-/* The two rotations, prepared once. */
+/*
+ * The rotations, prepared once: the general one also without its pivot,
+ * as main.c passes it with the per-mesh pivots of local mode.
+ */
 struct qr_rotation rot_quarter;
 struct qr_rotation rot_general;
+struct qr_rotation rot_general_origin;
 
 /* The byte sum of everything read, kept so that no read is optimized out. */
 volatile uint64_t touched;
@@ -226,7 +232,9 @@ LLVMFuzzerInitialize(int *argc, char ***argv)
 	(void)argv;
 	make_rotation(0, 0, 1, 90, NULL, &rot_quarter);
 	make_rotation(1, 2, 3, 37, &general_pivot, &rot_general);
-	if (!rot_quarter.is_permutation || rot_general.is_permutation)
+	make_rotation(1, 2, 3, 37, NULL, &rot_general_origin);
+	if (!rot_quarter.is_permutation || rot_general.is_permutation ||
+	    rot_general_origin.is_permutation)
 		fail("the fixed rotations are not what the harness expects");
 	return 0;
 }
@@ -271,8 +279,9 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		rotate_once(data, size, &rot_general, QR_GLTF_BAKE,
 		    QR_GLTF_TO_GLB, "out", 0);
 	}
-	rotate_once(data, size, &rot_general, QR_GLTF_LOCAL, QR_GLTF_KEEP,
-	    "out", 1);
+	/* main.c rotates about the origin when the pivot is per mesh. */
+	rotate_once(data, size, &rot_general_origin, QR_GLTF_LOCAL,
+	    QR_GLTF_KEEP, "out", 1);
 	rotate_once(data, size, &rot_quarter, QR_GLTF_LOCAL, QR_GLTF_KEEP,
 	    "out", 2);
 	return 0;
