@@ -35,7 +35,7 @@ endif
 QR_CPPFLAGS = -Iinclude -Isrc -D_GNU_SOURCE
 QR_CFLAGS   = -std=c11 $(WARN) -ffp-contract=off -fno-math-errno
 QR_CXXFLAGS = -std=c++17 -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
-QR_LDLIBS   = -ldraco -lm -pthread
+QR_LDLIBS   = -ldraco -lmeshoptimizer -lm -pthread
 
 ifeq ($(VARIANT),asan)
 SANITIZE    = -O1 -g -fno-omit-frame-pointer \
@@ -69,7 +69,8 @@ GLTF_SRC = src/adapters/gltf_container.cpp src/adapters/gltf_json.cpp \
 	   src/adapters/gltf_root.cpp src/adapters/json_splice.cpp \
 	   src/adapters/gltf_edit.cpp src/adapters/gltf_output.cpp \
 	   src/adapters/gltf_bake.cpp src/adapters/gltf_local.cpp \
-	   src/adapters/gltf_rotate.cpp src/adapters/gltf_draco.cpp
+	   src/adapters/gltf_rotate.cpp src/adapters/gltf_draco.cpp \
+	   src/adapters/gltf_meshopt.cpp
 CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o) \
 	   $(GLTF_SRC:src/%.cpp=$(OUT)/%.o)
 # tinygltf's implementation is compiled from Debian's header into our own
@@ -100,6 +101,7 @@ deps:
 	pkg-config --exists nlohmann_json 2>/dev/null || missing="$$missing nlohmann-json3-dev"; \
 	pkg-config --exists draco 2>/dev/null || missing="$$missing libdraco-dev"; \
 	pkg-config --exists stb 2>/dev/null || missing="$$missing libstb-dev"; \
+	[ -f /usr/include/meshoptimizer.h ] || missing="$$missing libmeshoptimizer-dev"; \
 	command -v mandoc >/dev/null || missing="$$missing mandoc"; \
 	command -v python3 >/dev/null || missing="$$missing python3 python3-pip"; \
 	if [ -n "$$missing" ]; then \

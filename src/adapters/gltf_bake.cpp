@@ -755,11 +755,6 @@ Bake::run()
 qr_status
 edit_bake(Context *c)
 {
-	if (qr_gltf_uses_extension(c->g, "EXT_meshopt_compression"))
-		return fail_at(c->diag, QR_ERR_UNSUPPORTED, "/extensionsUsed",
-		    "EXT_meshopt_compression data cannot be re-encoded by "
-		    "this build; --mode root leaves it as it is; nothing was "
-		    "written");
 	Bake b(c);
 
 	return b.run();

@@ -85,8 +85,10 @@ Context::open(const qr_gltf *asset, unsigned char *bytes, size_t len,
 		// The loader's buffers are its own heap memory or the
 		// caller's (writable) bytes; they are rotated where they are.
 		buffers[b].data = const_cast<unsigned char *>(info.data);
+		// A buffer without data (a meshopt fallback) still has its
+		// declared length: what is appended goes after it.
 		buffers[b].size = info.data != nullptr ?
-		    (size_t)info.data_size : 0;
+		    (size_t)info.data_size : (size_t)info.byte_length;
 	}
 	return QR_OK;
 }
@@ -409,32 +411,63 @@ namespace {
 using Part = AccessorEdits::Part;
 
 // The base and sparse-values parts of accessor a, in buffer terms.
+// Parts in EXT_meshopt_compression views are decoded; their "buffer" is
+// then a number of their own for each view (no real buffer holds them).
 qr_status
-parts_of(const qr_gltf *g, uint32_t a, qr_gltf_accessor_info *info,
-    Part *base, Part *values)
+parts_of(Context *c, uint32_t a, qr_gltf_accessor_info *info, Part *base,
+    Part *values, bool decode = true)
 {
+	const qr_gltf *g = c->g;
+
 	if (qr_gltf_accessor(g, a, info) != QR_OK)
 		return QR_ERR_INTERNAL;
-	auto place = [&](int64_t view, uint64_t offset, Part *p) {
+	auto place = [&](int64_t view, uint64_t offset, const unsigned char *data,
+	    Part *p) {
 		qr_gltf_buffer_view_info v;
+		const unsigned char *decoded;
 
+		p->data = const_cast<unsigned char *>(data);
 		if (view < 0 || qr_gltf_buffer_view(g, (size_t)view, &v) !=
 		    QR_OK)
-			return;
+			return QR_OK;
 		p->view = view;
 		p->buffer = v.buffer;
 		p->start = v.byte_offset + offset;
+		if (!v.meshopt)
+			return QR_OK;
+		p->meshopt = view;
+		p->buffer = 0x80000000u + (uint32_t)view;
+		if (!decode)
+			return QR_OK;
+		qr_status st = meshopt_decoded(c, (size_t)view, &decoded);
+
+		if (st != QR_OK)
+			return st;
+		p->meshopt = view;
+		p->buffer = 0x80000000u + (uint32_t)view;
+		p->start = offset;
+		p->data = const_cast<unsigned char *>(decoded) + offset;
+		return QR_OK;
 	};
-	place(info->buffer_view, info->byte_offset, base);
-	base->data = const_cast<unsigned char *>(info->data);
+	qr_status st = place(info->buffer_view, info->byte_offset, info->data,
+	    base);
+
+	if (st != QR_OK)
+		return st;
 	base->count = base->data != nullptr ? info->count : 0;
 	base->stride = info->stride;
 	if (info->sparse_count > 0) {
-		place(info->sparse_values_view, info->sparse_values_offset,
-		    values);
-		values->data = const_cast<unsigned char *>(info->sparse_values);
+		if ((st = place(info->sparse_values_view,
+		    info->sparse_values_offset, info->sparse_values, values)) !=
+		    QR_OK)
+			return st;
 		values->count = info->sparse_count;
 		values->stride = info->element_size;
+		if (info->sparse_indices == nullptr)
+			return fail_at(c->diag, QR_ERR_UNSUPPORTED,
+			    "/accessors/" + std::to_string(a) + "/sparse",
+			    "sparse indices in a compressed view are not "
+			    "read by this version; nothing was written");
 	}
 	return QR_OK;
 }
@@ -482,9 +515,11 @@ AccessorEdits::resolve_sharing()
 	for (size_t j = 0; j < jobs_.size(); j++)
 		if (jobs_[j].index < naccessors)
 			job_of[jobs_[j].index] = j;
+	// Parts in meshopt views are never written in place (their jobs
+	// relocate), so they take no part here.
 	auto add = [&](size_t job, const qr_gltf_accessor_info &info,
 	    const Part &p, size_t count) {
-		if (p.view < 0 || count == 0)
+		if (p.view < 0 || count == 0 || p.meshopt >= 0)
 			return;
 		fp.push_back(Footprint{job, p.buffer, p.start,
 		    p.start + (count - 1) * p.stride + info.element_size,
@@ -497,9 +532,11 @@ AccessorEdits::resolve_sharing()
 		qr_gltf_accessor_info info;
 		Part base, values;
 
-		if (parts_of(c_->g, (uint32_t)a, &info, &base, &values) !=
-		    QR_OK)
-			return QR_ERR_INTERNAL;
+		qr_status st = parts_of(c_, (uint32_t)a, &info, &base, &values,
+		    job_of[a] != SIZE_MAX);
+
+		if (st != QR_OK)
+			return st;
 		add(job_of[a], info, base, info.count);
 		add(job_of[a], info, values, info.sparse_count);
 		if (info.sparse_count > 0 && info.sparse_indices_view >= 0) {
@@ -523,7 +560,7 @@ AccessorEdits::resolve_sharing()
 		qr_gltf_accessor_info info;
 		Part base, values;
 
-		if (parts_of(c_->g, jobs_[j].source, &info, &base, &values) !=
+		if (parts_of(c_, jobs_[j].source, &info, &base, &values) !=
 		    QR_OK)
 			return QR_ERR_INTERNAL;
 		add(j, info, base, info.count);
@@ -648,10 +685,30 @@ AccessorEdits::check_fit(Job *j)
 	qr_gltf_accessor_info info;
 	Part base, values;
 
-	if (parts_of(c_->g, j->source, &info, &base, &values) != QR_OK)
+	if (parts_of(c_, j->source, &info, &base, &values) != QR_OK)
 		return QR_ERR_INTERNAL;
 	bool affine = j->x.op == Op::Affine || j->x.op == Op::AffineCubic;
 
+	// Compressed data is decoded, rotated, and encoded into a new view.
+	if (base.meshopt >= 0 || values.meshopt >= 0) {
+		j->relocate = true;
+		for (const Part *p : { &base, &values })
+			for (size_t k = 0; info.component_type == GL_FLOAT &&
+			    k < p->count; k++)
+				for (uint32_t i = 0; i < info.components; i++) {
+					float f;
+
+					std::memcpy(&f, p->data + k * p->stride +
+					    4 * i, 4);
+					if (!std::isfinite(f))
+						return fail_at(c_->diag,
+						    QR_ERR_PARSE, "/accessors/" +
+						    std::to_string(j->source),
+						    "element %zu is not finite "
+						    "(decoded from "
+						    "EXT_meshopt_compression)", k);
+				}
+	}
 	if (info.buffer_view < 0 && affine && (j->x.t[0] != 0 ||
 	    j->x.t[1] != 0 || j->x.t[2] != 0))
 		j->materialize = j->relocate = true;
@@ -701,7 +758,7 @@ AccessorEdits::relocate(Job *j)
 	Part base, values;
 	size_t ji = (size_t)(j - jobs_.data());
 
-	if (parts_of(c_->g, j->source, &info, &base, &values) != QR_OK)
+	if (parts_of(c_, j->source, &info, &base, &values) != QR_OK)
 		return QR_ERR_INTERNAL;
 	uint32_t off[16];
 
@@ -740,6 +797,10 @@ AccessorEdits::relocate(Job *j)
 			for (uint32_t i = 0; i < info.components; i++)
 				store_value(GL_FLOAT, val[i], d + 4 * i);
 		}
+		// A decoded part goes to the buffer its view names (for
+		// meshopt, the fallback buffer), to be compressed later.
+		if (p.meshopt >= 0)
+			p.buffer = v.buffer;
 		Buffer &buf = c_->buffers[p.buffer];
 		size_t at = buf.append(bytes.data(), bytes.size());
 		std::string view = "{\"buffer\":" + std::to_string(p.buffer) +
@@ -750,9 +811,11 @@ AccessorEdits::relocate(Job *j)
 			view += ",\"byteStride\":" + std::to_string(stride);
 		if (which == 0 && v.target != 0)
 			view += ",\"target\":" + std::to_string(v.target);
-		size_t index = c_->views.add(view + "}");
+		size_t index = c_->views.add(p.meshopt >= 0 ? view : view + "}");
 
 		(which == 0 ? base_view_ : values_view_)[ji] = (int64_t)index;
+		reloc_from_[ji][which] = p.meshopt;
+		reloc_view_[ji][which] = (int64_t)index;
 		reloc_at_[ji][which] = at;
 		reloc_buf_[ji][which] = p.buffer;
 	}
@@ -790,7 +853,7 @@ AccessorEdits::transform(Job *j)
 	qr_gltf_accessor_info info;
 	Part base, values;
 
-	if (parts_of(c_->g, j->source, &info, &base, &values) != QR_OK)
+	if (parts_of(c_, j->source, &info, &base, &values) != QR_OK)
 		return QR_ERR_INTERNAL;
 	uint32_t ctype = j->widen ? GL_FLOAT : info.component_type;
 	uint32_t off[16];
@@ -863,6 +926,43 @@ AccessorEdits::transform(Job *j)
 	return QR_OK;
 }
 
+// Relocated parts that came from EXT_meshopt_compression views are
+// compressed again, into a view that keeps the extension.
+qr_status
+AccessorEdits::recompress(Job *j)
+{
+	size_t ji = (size_t)(j - jobs_.data());
+	qr_gltf_accessor_info info;
+	Part base, values;
+	qr_status st;
+
+	if ((st = parts_of(c_, j->source, &info, &base, &values)) != QR_OK)
+		return st;
+	for (int which = 0; which < 2; which++) {
+		int64_t from = reloc_from_[ji][which];
+
+		if (from < 0)
+			continue;
+		Part p = located(*j, info, which == 0 ? base : values, which);
+
+		if (p.stride % 4 != 0 || p.stride > 256)
+			return fail_at(c_->diag, QR_ERR_UNSUPPORTED,
+			    "/accessors/" + std::to_string(j->source),
+			    "rotated elements of %zu bytes cannot be "
+			    "compressed again; nothing was written", p.stride);
+		std::vector<unsigned char> copy(p.data, p.data +
+		    p.count * p.stride);
+		size_t view = (size_t)reloc_view_[ji][which];
+		std::string ext = meshopt_encoded(c_, (size_t)from, copy.data(),
+		    p.count, p.stride);
+
+		c_->views.set(view, c_->views.get(view) +
+		    ",\"extensions\":{\"EXT_meshopt_compression\":" + ext +
+		    "}}");
+	}
+	return QR_OK;
+}
+
 // min and max of the stored values after the transform (sparse values
 // substituted), as JSON arrays.
 qr_status
@@ -871,7 +971,7 @@ AccessorEdits::bounds(const Job &j, std::string *min, std::string *max)
 	qr_gltf_accessor_info info;
 	Part base, values;
 
-	if (parts_of(c_->g, j.source, &info, &base, &values) != QR_OK)
+	if (parts_of(c_, j.source, &info, &base, &values) != QR_OK)
 		return QR_ERR_INTERNAL;
 	uint32_t ctype = j.widen ? GL_FLOAT : info.component_type;
 	uint32_t off[16];
@@ -1004,6 +1104,8 @@ AccessorEdits::apply()
 	values_view_.assign(jobs_.size(), -1);
 	reloc_at_.assign(jobs_.size(), { 0, 0 });
 	reloc_buf_.assign(jobs_.size(), { 0, 0 });
+	reloc_from_.assign(jobs_.size(), { -1, -1 });
+	reloc_view_.assign(jobs_.size(), { -1, -1 });
 	if ((st = resolve_sharing()) != QR_OK)
 		return st;
 	for (Job &j : jobs_)
@@ -1026,6 +1128,9 @@ AccessorEdits::apply()
 			return st;
 	for (Job &j : jobs_)
 		if (!j.alias && (st = transform(&j)) != QR_OK)
+			return st;
+	for (Job &j : jobs_)
+		if ((st = recompress(&j)) != QR_OK)
 			return st;
 	for (Job &j : jobs_)
 		if ((st = edit_json(&j)) != QR_OK)

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -70,7 +71,11 @@ public:
 		return next_++;
 	}
 	size_t	next() const { return next_; }
-	// Replaces the text of an item this added.
+	// The text of an item this added, and its replacement.
+	const std::string &get(size_t index) const
+	{
+		return items_[index - (next_ - items_.size())];
+	}
 	void	set(size_t index, std::string text)
 	{
 		items_[index - (next_ - items_.size())] = std::move(text);
@@ -109,6 +114,8 @@ struct Context {
 	NewItems		 accessors{"accessors", 0};
 	NewItems		 new_buffers{"buffers", 0};
 	std::string		 warnings;	// lines, each ending in '\n'
+	// EXT_meshopt_compression views decoded so far, by view.
+	std::map<size_t, std::vector<unsigned char>> decoded;
 	qr_gltf_diag		*diag = nullptr;
 
 	// Scans the JSON of bytes[0, len) (a .gltf, or a GLB's JSON chunk)
@@ -132,6 +139,7 @@ public:
 		uint32_t	 buffer = 0;
 		uint64_t	 start = 0;		// in the buffer
 		int64_t		 view = -1;
+		int64_t		 meshopt = -1;	// decoded from this view
 	};
 	explicit AccessorEdits(Context *c) : c_(c) {}
 	// The value at JSON pointer consumer holds accessor a and needs it
@@ -167,6 +175,7 @@ private:
 	qr_status	check_fit(Job *j);
 	qr_status	relocate(Job *j);
 	qr_status	transform(Job *j);
+	qr_status	recompress(Job *j);
 	qr_status	bounds(const Job &j, std::string *min, std::string *max);
 	qr_status	edit_json(Job *j);
 
@@ -177,6 +186,9 @@ private:
 	// Where those copies start in their buffers.
 	std::vector<std::array<size_t, 2>> reloc_at_;
 	std::vector<std::array<uint32_t, 2>> reloc_buf_;
+	// The meshopt view a relocated part came from (-1: none), and the
+	// index of the view that replaces it.
+	std::vector<std::array<int64_t, 2>> reloc_from_, reloc_view_;
 };
 
 // Output: the JSON applied, the buffers written, GLB chunks rebuilt.
@@ -204,6 +216,16 @@ qr_status	edit_local(Context *c, const qr_gltf_request *req);
 // when t is not NULL.
 qr_status	want_mesh(Context *c, AccessorEdits *e, size_t m,
 		    const double *t);
+
+// The decoded bytes of an EXT_meshopt_compression view (ATTRIBUTES mode,
+// filters undone), kept in c->decoded (gltf_meshopt.cpp).
+qr_status	meshopt_decoded(Context *c, size_t view,
+		    const unsigned char **out);
+// Encodes count elements of stride bytes at data as the extension of a
+// view replacing view (into the same compressed buffer); returns the
+// extension's JSON object.
+std::string	meshopt_encoded(Context *c, size_t view,
+		    const unsigned char *data, size_t count, size_t stride);
 
 // Rotates the Draco-compressed data of primitive (m, p) (positions also
 // moved by t when not NULL): decoded, rotated, re-encoded with the same

@@ -18,11 +18,6 @@ edit_local(Context *c, const qr_gltf_request *req)
 	size_t meshes = qr_gltf_count(c->g, QR_GLTF_MESHES);
 	qr_status st;
 
-	if (qr_gltf_uses_extension(c->g, "EXT_meshopt_compression"))
-		return fail_at(c->diag, QR_ERR_UNSUPPORTED, "/extensionsUsed",
-		    "EXT_meshopt_compression data cannot be re-encoded by "
-		    "this build; --mode root leaves it as it is; nothing was "
-		    "written");
 	for (size_t m = 0; m < meshes; m++) {
 		double t[3];
 

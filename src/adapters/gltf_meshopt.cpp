@@ -1,0 +1,112 @@
+// EXT_meshopt_compression: bufferViews decoded with Debian's
+// libmeshoptimizer (its vertex codec is lossless and bit-exact), and
+// rotated data encoded again into new compressed views.  See
+// gltf_edit.hpp.
+#include <cstring>
+#include <string>
+
+#include <meshoptimizer.h>
+
+#include "gltf_edit.hpp"
+#include "gltf_internal.hpp"
+
+namespace qrg {
+
+namespace {
+
+// The text of a member of the view's extension object, or "".
+std::string
+ext_text(const Context *c, size_t view, const char *key)
+{
+	const qrj::Value *v = c->doc.at("/bufferViews/" + std::to_string(view) +
+	    "/extensions/EXT_meshopt_compression/" + key);
+
+	return v != nullptr ? std::string(c->doc.text(*v)) : "";
+}
+
+uint64_t
+ext_uint(const Context *c, size_t view, const char *key)
+{
+	std::string t = ext_text(c, view, key);
+
+	return t.empty() ? 0 : std::stoull(t);
+}
+
+} // namespace
+
+qr_status
+meshopt_decoded(Context *c, size_t view, const unsigned char **out)
+{
+	auto it = c->decoded.find(view);
+
+	if (it != c->decoded.end()) {
+		*out = it->second.data();
+		return QR_OK;
+	}
+	std::string p = "/bufferViews/" + std::to_string(view) +
+	    "/extensions/EXT_meshopt_compression";
+	std::string mode = ext_text(c, view, "mode");
+	std::string filter = ext_text(c, view, "filter");
+	uint64_t buffer = ext_uint(c, view, "buffer");
+	uint64_t offset = ext_uint(c, view, "byteOffset");
+	uint64_t length = ext_uint(c, view, "byteLength");
+	uint64_t stride = ext_uint(c, view, "byteStride");
+	uint64_t count = ext_uint(c, view, "count");
+	qr_gltf_buffer_info b;
+
+	// The loader checked the extension's fields, its range in its
+	// buffer, and count * byteStride = the view's byteLength.
+	if (qr_gltf_buffer(c->g, (size_t)buffer, &b) != QR_OK ||
+	    b.data == nullptr)
+		return QR_ERR_INTERNAL;
+	if (mode != "\"ATTRIBUTES\"")
+		return fail_at(c->diag, QR_ERR_UNSUPPORTED, p + "/mode",
+		    "only ATTRIBUTES data is rotated; nothing was written");
+	// Refuse decompression bombs before allocating.
+	if (count * stride > 256 * length + ((uint64_t)1 << 20))
+		return fail_at(c->diag, QR_ERR_UNSUPPORTED, p + "/count",
+		    "%llu bytes from %llu compressed ones is more than quatrot "
+		    "decodes; nothing was written",
+		    (unsigned long long)(count * stride),
+		    (unsigned long long)length);
+	std::vector<unsigned char> &d = c->decoded[view];
+
+	d.resize((size_t)(count * stride));
+	if (meshopt_decodeVertexBuffer(d.data(), (size_t)count, (size_t)stride,
+	    b.data + offset, (size_t)length) != 0) {
+		c->decoded.erase(view);
+		return fail_at(c->diag, QR_ERR_PARSE, p, "the compressed data "
+		    "does not decode");
+	}
+	if (filter == "\"OCTAHEDRAL\"" && (stride == 4 || stride == 8))
+		meshopt_decodeFilterOct(d.data(), (size_t)count, (size_t)stride);
+	else if (filter == "\"QUATERNION\"" && stride == 8)
+		meshopt_decodeFilterQuat(d.data(), (size_t)count, (size_t)stride);
+	else if (filter == "\"EXPONENTIAL\"")
+		meshopt_decodeFilterExp(d.data(), (size_t)count, (size_t)stride);
+	else if (!filter.empty() && filter != "\"NONE\"")
+		return fail_at(c->diag, QR_ERR_PARSE, p + "/filter",
+		    "filter %s does not fit byteStride %llu", filter.c_str(),
+		    (unsigned long long)stride);
+	*out = d.data();
+	return QR_OK;
+}
+
+std::string
+meshopt_encoded(Context *c, size_t view, const unsigned char *data,
+    size_t count, size_t stride)
+{
+	uint32_t buffer = (uint32_t)ext_uint(c, view, "buffer");
+	std::vector<unsigned char> out(meshopt_encodeVertexBufferBound(count,
+	    stride));
+	size_t n = meshopt_encodeVertexBuffer(out.data(), out.size(), data,
+	    count, stride);
+	size_t at = c->buffers[buffer].append(out.data(), n);
+
+	return "{\"buffer\":" + std::to_string(buffer) + ",\"byteOffset\":" +
+	    std::to_string(at) + ",\"byteLength\":" + std::to_string(n) +
+	    ",\"byteStride\":" + std::to_string(stride) + ",\"count\":" +
+	    std::to_string(count) + ",\"mode\":\"ATTRIBUTES\"}";
+}
+
+} // namespace qrg
