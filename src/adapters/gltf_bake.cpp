@@ -485,14 +485,9 @@ Bake::want_skins()
 		for (size_t k = 0; k < sk.joint_count; k++) {
 			double id[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0,
 			    0, 0, 0, 1 };
-			double r[16] = { 0 }, rt[16] = { 0 }, out[16];
+			double r[16], rt[16], out[16];
 
-			for (int i = 0; i < 3; i++)
-				for (int j = 0; j < 3; j++) {
-					r[j * 4 + i] = c_->rot->r.m[i * 3 + j];
-					rt[j * 4 + i] = c_->rot->r.m[j * 3 + i];
-				}
-			r[15] = rt[15] = 1;
+			rotation_mat4(c_->rot, r, rt);
 			mat4_mul(x.flags[k] & 1 ? r : id, x.flags[k] & 2 ? rt :
 			    id, out);
 			for (double v : out)
@@ -665,14 +660,9 @@ Bake::edit_nodes()
 				    number_list(v, len));
 		};
 		if (i.has_matrix) {
-			double r4[16] = { 0 }, rt4[16] = { 0 }, m[16];
+			double r4[16], rt4[16], m[16];
 
-			for (int a = 0; a < 3; a++)
-				for (int b = 0; b < 3; b++) {
-					r4[b * 4 + a] = rot->r.m[a * 3 + b];
-					rt4[b * 4 + a] = rot->r.m[b * 3 + a];
-				}
-			r4[15] = rt4[15] = 1;
+			rotation_mat4(rot, r4, rt4);
 			mat4_mul(r4, i.matrix, m);
 			if (k == Kind::Conj)
 				mat4_mul(m, rt4, m);
@@ -710,13 +700,7 @@ Bake::edit_nodes()
 				s[a] = rot->is_permutation ?
 				    i.scale[rot->perm[a]] : i.scale[a];
 		} else {
-			double qx = rot->q.x, qy = rot->q.y, qz = rot->q.z;
-			double qw = rot->q.w;
-
-			r[0] = qw * v[0] + v[3] * qx + (qy * v[2] - qz * v[1]);
-			r[1] = qw * v[1] + v[3] * qy + (qz * v[0] - qx * v[2]);
-			r[2] = qw * v[2] + v[3] * qz + (qx * v[1] - qy * v[0]);
-			r[3] = qw * v[3] - (qx * v[0] + qy * v[1] + qz * v[2]);
+			quat_left(rot, v, r);
 			std::memcpy(s, i.scale, sizeof(s));
 		}
 		put("translation", t, i.translation, 3, i.has_translation);

@@ -131,6 +131,30 @@ mat4_mul(const double a[16], const double b[16], double out[16])
 }
 
 void
+rotation_mat4(const qr_rotation *rot, double r[16], double rt[16])
+{
+	for (int i = 0; i < 16; i++)
+		r[i] = rt[i] = i % 5 == 0 ? 1 : 0;
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++) {
+			r[j * 4 + i] = rot->r.m[i * 3 + j];
+			rt[j * 4 + i] = rot->r.m[j * 3 + i];
+		}
+}
+
+void
+quat_left(const qr_rotation *rot, const double r[4], double out[4])
+{
+	struct qr_quat p = qr_quat_mul(rot->q,
+	    qr_quat_make(r[3], r[0], r[1], r[2]));
+
+	out[0] = p.x;
+	out[1] = p.y;
+	out[2] = p.z;
+	out[3] = p.w;
+}
+
+void
 local_matrix(const qr_gltf_node_info &n, double m[16])
 {
 	if (n.has_matrix) {
@@ -234,32 +258,18 @@ apply_op(const qr_rotation *rot, const Xform &x, size_t k, const double *in,
 			for (int i = 0; i < 3; i++)
 				out[i] += x.t[i];
 		break;
-	case Op::QuatLeft: {
-		// (q.w, q.v) (r.w, r.v) = (q.w r.w - q.v . r.v,
-		//     q.w r.v + r.w q.v + q.v x r.v)
-		double qx = rot->q.x, qy = rot->q.y, qz = rot->q.z;
-		double qw = rot->q.w;
-
-		out[0] = qw * in[0] + in[3] * qx + (qy * in[2] - qz * in[1]);
-		out[1] = qw * in[1] + in[3] * qy + (qz * in[0] - qx * in[2]);
-		out[2] = qw * in[2] + in[3] * qz + (qx * in[1] - qy * in[0]);
-		out[3] = qw * in[3] - (qx * in[0] + qy * in[1] + qz * in[2]);
+	case Op::QuatLeft:
+		quat_left(rot, in, out);
 		break;
-	}
 	case Op::ScalePerm:
 		for (int i = 0; i < 3; i++)
 			out[i] = in[rot->perm[i]];
 		break;
 	case Op::Matrix: {
 		uint8_t f = k < x.flags.size() ? x.flags[k] : 0;
-		double r4[16] = { 0 }, rt4[16] = { 0 }, m[16];
+		double r4[16], rt4[16], m[16];
 
-		for (int i = 0; i < 3; i++)
-			for (int j = 0; j < 3; j++) {
-				r4[j * 4 + i] = rot->r.m[i * 3 + j];
-				rt4[j * 4 + i] = rot->r.m[j * 3 + i];
-			}
-		r4[15] = rt4[15] = 1;
+		rotation_mat4(rot, r4, rt4);
 		std::memcpy(m, in, sizeof(m));
 		if (f & 2)
 			mat4_mul(m, rt4, m);

@@ -249,6 +249,12 @@ qr_status	add_mesh_positions(const qr_gltf *g, size_t m,
 std::string	number(double v);		// shortest round trip; -0 -> 0
 std::string	number_list(const double *v, size_t n);
 void		mat4_mul(const double a[16], const double b[16], double out[16]);
+// R and R^-1 = R^T as column-major 4x4 matrices.
+void		rotation_mat4(const qr_rotation *rot, double r[16],
+		    double rt[16]);
+// q r for a glTF quaternion r = (x, y, z, w), through qr_quat_mul.
+void		quat_left(const qr_rotation *rot, const double r[4],
+		    double out[4]);
 void		local_matrix(const qr_gltf_node_info &n, double m[16]);
 // One component as glTF reads it: normalized integers mapped to [0, 1]
 // or [-1, 1].

@@ -206,7 +206,30 @@ def quantized():
     return th.build(model)
 
 
+def aliased():
+    """Accessors over the same bytes: two meshes' POSITION accessors (one
+    rotation serves both) and a custom attribute that must keep them as
+    they were (so the positions move to new storage)."""
+    pos, nrm = tri()
+    b = th.Builder()
+    j = b.j
+    view = b.view(Data(pos).stored().tobytes(), stride=12, target=34962)
+    acc = lambda extra: dict({"bufferView": view, "componentType": th.FLOAT,
+                              "count": 3, "type": "VEC3"}, **extra)
+    mm = {"min": [float(x) for x in pos.min(0)], "max": [float(x) for x in pos.max(0)]}
+    j["accessors"] = [acc(mm), acc(mm), acc({})]
+    n = b.accessor(Data(nrm), 34962)
+    j["scene"] = 0
+    j["scenes"] = [{"nodes": [0, 1]}]
+    j["nodes"] = [{"mesh": 0}, {"mesh": 1, "translation": [0, 0, 2]}]
+    j["meshes"] = [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": n,
+                                                   "_REST": 2}}]},
+                   {"primitives": [{"attributes": {"POSITION": 1}}]}]
+    return b.glb()
+
+
 ASSETS = {
+    "aliased.glb": aliased,
     "fallback.glb": fallback,
     "lights.glb": lights,
     "shared-output.glb": shared_output,
