@@ -103,6 +103,8 @@ private:
 	std::vector<bool>	 pivot_;	// carries P
 };
 
+// A non-negative JSON integer at pointer, or -1 (absent, not an integer,
+// or too large to be an index).
 int64_t
 Bake::json_int(const std::string &pointer) const
 {
@@ -110,7 +112,12 @@ Bake::json_int(const std::string &pointer) const
 
 	if (v == nullptr || v->kind != qrj::Kind::Number)
 		return -1;
-	return std::stoll(std::string(c_->doc.text(*v)));
+	std::string t(c_->doc.text(*v));
+
+	if (t.empty() || t.size() > 12 ||
+	    t.find_first_not_of("0123456789") != std::string::npos)
+		return -1;
+	return std::stoll(t);
 }
 
 qr_status
@@ -123,6 +130,15 @@ Bake::scale_is_uniform(uint32_t accessor, bool *out)
 		return QR_ERR_INTERNAL;
 	if (a.components != 3)
 		return QR_OK;
+	if (a.data == nullptr && a.buffer_view >= 0) {
+		// In an EXT_meshopt_compression view: decoded first.
+		const unsigned char *d;
+		qr_status st = meshopt_decoded(c_, (size_t)a.buffer_view, &d);
+
+		if (st != QR_OK)
+			return st;
+		a.data = d + a.byte_offset;
+	}
 	for (uint64_t i = 0; i < a.count && *out; i++) {
 		double s[3];
 
@@ -166,9 +182,23 @@ Bake::read()
 		static const char *const names[] = { "TRANSLATION",
 		    "ROTATION", "SCALE" };
 
-		for (int k = 0; k < 3; k++)
-			instancing_[n][k] = json_int(p +
-			    "EXT_mesh_gpu_instancing/attributes/" + names[k]);
+		for (int k = 0; k < 3; k++) {
+			std::string ap = p + "EXT_mesh_gpu_instancing/attributes/" +
+			    names[k];
+			int64_t a = json_int(ap);
+			qr_gltf_accessor_info ai;
+
+			// The loader does not follow this extension: its
+			// accessors are checked here, before they are used.
+			if (c_->doc.at(ap) != nullptr && (a < 0 ||
+			    qr_gltf_accessor(g, (size_t)a, &ai) != QR_OK ||
+			    ai.component_type != GL_FLOAT ||
+			    ai.components != (k == 1 ? 4u : 3u)))
+				return fail_at(c_->diag, QR_ERR_PARSE, ap,
+				    "must name a float %s accessor",
+				    k == 1 ? "VEC4" : "VEC3");
+			instancing_[n][k] = a;
+		}
 		int64_t light = json_int(p + "KHR_lights_punctual/light");
 
 		// Point lights too: their frame is part of the scene.

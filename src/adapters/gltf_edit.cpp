@@ -725,7 +725,7 @@ AccessorEdits::check_fit(Job *j)
 	if (info.component_type == GL_FLOAT)
 		return QR_OK;
 	uint32_t off[16];
-	double v[16], out[16];
+	double v[16] = { 0 }, out[16];
 
 	component_offsets(info, off);
 	if (j->materialize) {
@@ -907,7 +907,7 @@ AccessorEdits::transform(Job *j)
 		}
 		for (size_t k = 0; k < p.count; k++) {
 			unsigned char *e = p.data + k * p.stride;
-			double v[16], out[16];
+			double v[16] = { 0 }, out[16];
 
 			for (uint32_t i = 0; i < info.components; i++)
 				v[i] = component(e + off[i], ctype,
