@@ -439,54 +439,81 @@ copy_resources(const struct request *req, const struct qr_gltf *g,
 }
 
 /*
- * Writes the files of a rotated glTF: the changed buffers first, each
- * atomically, then the asset itself (to target, NULL for stdout).
+ * Writes the files of a rotated glTF: every file goes to a temporary file
+ * first, unchanged external files are copied (when copy is set), and only
+ * then are they renamed into place, the changed buffers before the asset
+ * itself (to target, NULL for stdout).
  */
 static int
-write_gltf(const struct request *req, const struct qr_gltf_output *result,
-    const char *target, const char *out_dir)
+write_gltf(const struct request *req, const struct qr_gltf *g,
+    const struct qr_gltf_output *result, const char *target,
+    const char *in_dir, const char *out_dir, int copy)
 {
-	size_t f, k;
-	int err = 0;
+	struct qr_writer *out;
+	char **names;
+	size_t f, k, n = result->file_count, opened = 0;
+	int err = 0, status = 0;
 
-	for (f = 0; f < result->file_count; f++) {
-		const struct qr_gltf_file *file =
-		    &result->files[f == result->file_count - 1 ? 0 : f + 1];
-		struct qr_writer out;
-		char *path = NULL;
-		const char *name = target;
-
-		if (file != &result->files[0]) {
-			if (out_dir == NULL) {
-				fprintf(stderr, "%s: %s: buffer %" PRId64
-				    " changes and has nowhere to go next to "
-				    "stdout (use -o, or -t glb); nothing was "
-				    "written\n", progname, input_name(req),
-				    file->buffer);
-				return EXIT_LOSSY;
-			}
-			if ((path = path_in(out_dir, file->path)) == NULL)
-				return EXIT_INPUT;
-			name = path;
-		}
-		if (qr_writer_open(name, &out, &err) != QR_OK) {
-			fprintf(stderr, "%s: %s: cannot write: %s\n", progname,
-			    name != NULL ? name : "stdout", strerror(err));
-			free(path);
-			return EXIT_INPUT;
-		}
-		for (k = 0; k < file->piece_count; k++)
-			qr_writer_put(&out, file->pieces[k].data,
-			    file->pieces[k].len);
-		if (qr_writer_commit(&out) != QR_OK) {
-			fprintf(stderr, "%s: %s: %s\n", progname,
-			    name != NULL ? name : "stdout", strerror(out.error));
-			free(path);
-			return EXIT_INPUT;
-		}
-		free(path);
+	if (n > 1 && out_dir == NULL) {
+		fprintf(stderr, "%s: %s: buffer %" PRId64 " changes and has "
+		    "nowhere to go next to stdout (use -o, or -t glb); nothing "
+		    "was written\n", progname, input_name(req),
+		    result->files[1].buffer);
+		return EXIT_LOSSY;
 	}
-	return 0;
+	out = calloc(n, sizeof(*out));
+	names = calloc(n, sizeof(*names));
+	if (out == NULL || names == NULL) {
+		free(out);
+		free(names);
+		fprintf(stderr, "%s: %s\n", progname, strerror(ENOMEM));
+		return EXIT_INPUT;
+	}
+	/* files[0], the asset, goes last. */
+	for (f = 0; f < n && status == 0; f++, opened++) {
+		const struct qr_gltf_file *file = &result->files[(f + 1) % n];
+
+		if ((f + 1) % n != 0 &&
+		    (names[f] = path_in(out_dir, file->path)) == NULL)
+			status = EXIT_INPUT;
+		else if (qr_writer_open((f + 1) % n != 0 ? names[f] : target,
+		    &out[f], &err) != QR_OK) {
+			if ((f + 1) % n != 0)
+				fprintf(stderr, "%s: %s: cannot write %s next to "
+				    "the output: %s\n", progname,
+				    input_name(req), file->path, strerror(err));
+			else
+				fprintf(stderr, "%s: %s: cannot write: %s\n",
+				    progname, target != NULL ? target :
+				    "stdout", strerror(err));
+			status = EXIT_INPUT;
+		}
+		if (status != 0)
+			break;
+		for (k = 0; k < file->piece_count; k++)
+			qr_writer_put(&out[f], file->pieces[k].data,
+			    file->pieces[k].len);
+	}
+	/* Unchanged external files are copied (each atomically) before
+	 * anything is renamed into place. */
+	if (status == 0 && copy)
+		status = copy_resources(req, g, result, in_dir, out_dir);
+	for (f = 0; f < opened && status != 0; f++)
+		qr_writer_abort(&out[f]);
+	for (f = 0; f < n && status == 0; f++)
+		if (qr_writer_commit(&out[f]) != QR_OK) {
+			fprintf(stderr, "%s: %s: %s\n", progname,
+			    names[f] != NULL ? names[f] : target != NULL ?
+			    target : "stdout", strerror(out[f].error));
+			status = EXIT_INPUT;
+			for (k = f + 1; k < n; k++)
+				qr_writer_abort(&out[k]);
+		}
+	for (f = 0; f < n; f++)
+		free(names[f]);
+	free(names);
+	free(out);
+	return status;
 }
 
 /* The output's file name without folder and extension, malloc'd. */
@@ -613,10 +640,8 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	    how.container == QR_GLTF_TO_GLB))
 		usage_error("refusing to write GLB to a terminal; redirect it "
 		    "or use -o");
-	if (how.container != QR_GLTF_TO_GLB && from == QR_FORMAT_GLTF &&
-	    (status = copy_resources(req, g, &result, in_dir, out_dir)) != 0)
-		goto done;
-	if ((status = write_gltf(req, &result, target, out_dir)) != 0)
+	if ((status = write_gltf(req, g, &result, target, in_dir, out_dir,
+	    how.container != QR_GLTF_TO_GLB && from == QR_FORMAT_GLTF)) != 0)
 		goto done;
 	if (req->verbose)
 		fprintf(stderr, "%s: %s: %s, mode %s, %zu scenes\n",
