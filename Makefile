@@ -127,6 +127,9 @@ deps-python: deps
 	@python3 -c 'import numpy' 2>/dev/null || { \
 		echo "make: installing numpy with pip"; \
 		python3 -m pip install -q numpy || exit 1; }
+	@python3 -c 'import DracoPy' 2>/dev/null || { \
+		echo "make: installing DracoPy with pip (the glTF harness decodes Draco with it)"; \
+		python3 -m pip install -q DracoPy || exit 1; }
 
 quatrot: $(OUT)/quatrot
 	cp $(OUT)/quatrot $@

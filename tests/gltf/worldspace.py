@@ -1077,6 +1077,7 @@ def compare_world(inp: Asset, out: Asset, q, pivot, anim=True, unused=None,
             _compare_unused(res, inp, out, R, pivot, unused, max_report)
         if draco_bounds:
             check_draco_bounds(res, inp, out, R, pivot, False)
+            check_draco_points(res, inp, out, R, pivot, False)
         res.notes += _skip_notes("input", ei.skipped)
         res.notes += _skip_notes("output", eo.skipped - ei.skipped)
         res.notes += ["input: " + n for n in dict.fromkeys(inp.notes)]
@@ -1244,6 +1245,72 @@ def _bounds(asset: Asset, acc: int):
     return lo, hi
 
 
+def _draco_points(asset: Asset, prim: dict):
+    """The decoded Draco POSITION points and face count of a primitive,
+    with DracoPy (Google's decoder, from PyPI), or None without it."""
+    try:
+        import DracoPy
+    except ImportError:
+        return None
+    ext = prim["extensions"]["KHR_draco_mesh_compression"]
+    v = _get(asset.arr("bufferViews"), ext["bufferView"], "/bufferViews")
+    data = asset.buffer(v["buffer"])
+    if data is None:
+        return None
+    o = v.get("byteOffset", 0)
+    mesh = DracoPy.decode(bytes(data[o:o + v["byteLength"]]))
+    faces = getattr(mesh, "faces", None)
+    return (np.asarray(mesh.points, dtype=np.float64).reshape(-1, 3),
+            0 if faces is None else len(np.asarray(faces).reshape(-1, 3)))
+
+
+def _farthest_miss(a, b):
+    """max over points of a of the distance to the nearest point of b."""
+    worst = 0.0
+    for i in range(0, len(a), 512):
+        d = np.linalg.norm(a[i:i + 512, None, :] - b[None, :, :], axis=2)
+        worst = max(worst, float(d.min(axis=1).max()))
+    return worst
+
+
+def check_draco_points(res: Result, inp: Asset, out: Asset, R, pivot, local: bool):
+    """Draco primitives decoded on both sides (DracoPy): the output's points
+    must be the input's rotated (R p in bake mode, R (p - pivot) + pivot in
+    local mode) as a set -- Draco's edgebreaker may reorder points -- to
+    within 2^-9 of the extent (two re-quantizations), with the same point
+    and face counts."""
+    if not local and _may_fall_back(inp):
+        return
+    mi_o = out.arr("meshes")
+    for mi, mesh in enumerate(inp.arr("meshes")):
+        for pi, prim in enumerate(mesh.get("primitives", [])):
+            if "KHR_draco_mesh_compression" not in prim.get("extensions", {}):
+                continue
+            try:
+                po = mi_o[mi]["primitives"][pi]
+            except (IndexError, KeyError):
+                res.fail(f"mesh {mi} prim {pi}: missing in the output")
+                continue
+            a, b = _draco_points(inp, prim), _draco_points(out, po)
+            if a is None or b is None:
+                return
+            (pa, fa), (pb, fb) = a, b
+            want = pa @ R.T + ((pivot - R @ pivot) if local else 0)
+            res.compared += 1
+            if len(pa) != len(pb) or fa != fb:
+                res.fail(f"mesh {mi} prim {pi} (Draco): {len(pb)} points, {fb} faces; "
+                         f"the input has {len(pa)}, {fa}")
+                continue
+            ext = float(np.linalg.norm(want.max(axis=0) - want.min(axis=0))) if len(want) else 0
+            tol = 2.0 ** -9 * ext + 1e-9
+            miss = max(_farthest_miss(pb, want), _farthest_miss(want, pb)) if len(pa) else 0
+            if miss > tol:
+                res.fail(f"mesh {mi} prim {pi} (Draco, decoded): a point is {miss:.3g} away "
+                         f"from the rotated input's (tol {tol:.3g})")
+            res.notes.append(f"mesh {mi} prim {pi}: KHR_draco_mesh_compression decoded, "
+                             f"{len(pa)} points within {miss:.3g} (tol {tol:.3g})")
+
+
 def check_draco_bounds(res: Result, inp: Asset, out: Asset, R, pivot, local: bool):
     """Draco primitives without fallback data cannot be decoded here: their
     POSITION bounds are checked instead.  With R a signed axis permutation
@@ -1298,6 +1365,7 @@ def compare_local(inp: Asset, out: Asset, q, pivot, max_report=5, name=None) -> 
         for mi in range(len(inp.arr("meshes"))):
             _mesh_data_compare(res, f"mesh {mi}", inp, out, mi, R, pivot, False, max_report)
         check_draco_bounds(res, inp, out, R, pivot, True)
+        check_draco_points(res, inp, out, R, pivot, True)
         res.notes += ["input: " + n for n in dict.fromkeys(inp.notes)]
         res.notes += ["output: " + n for n in dict.fromkeys(out.notes)]
     except (ReadError, Skip, KeyError, TypeError, ValueError, IndexError) as e:
