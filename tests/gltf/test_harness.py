@@ -15,6 +15,7 @@ pass those and fail on deliberately wrong ones.  Nothing of quatrot is used.
 from __future__ import annotations
 
 import copy
+import importlib.util
 import json
 import math
 import os
@@ -680,6 +681,43 @@ class WorldSpace(unittest.TestCase):
         self.assertFalse(ws.compare_world(asset(inp), asset(same), q, [0, 0, 0], draco_bounds=True).ok)
         self.assertTrue(ws.compare_local(asset(inp), asset(good), q, [0, 0, 0]).ok)
         self.assertFalse(ws.compare_local(asset(inp), asset(good), q, [1, 0, 0]).ok)
+
+    @unittest.skipUnless(importlib.util.find_spec("DracoPy"), "DracoPy not installed")
+    def test_draco_points(self):
+        # Draco streams decoded on both sides: points compared as a set
+        import DracoPy
+        pts = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1]], dtype=float)
+        faces = np.array([[0, 1, 2], [0, 1, 3], [1, 2, 4]])
+        q = quat_axis_angle([1, 2, 3], 37)
+        R = ws.rotation_matrix_wxyz(q)
+
+        def draco(p):
+            stream = bytes(DracoPy.encode(p.astype(np.float32), faces, quantization_bits=14))
+            lo, hi = p.min(0), p.max(0)
+            doc = {"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_draco_mesh_compression"],
+                   "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+                   "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "extensions": {
+                       "KHR_draco_mesh_compression": {"bufferView": 0, "attributes": {"POSITION": 0}}}}]}],
+                   "accessors": [{"componentType": FLOAT, "count": len(p), "type": "VEC3",
+                                  "min": [float(x) for x in lo], "max": [float(x) for x in hi]}],
+                   "bufferViews": [{"buffer": 0, "byteLength": len(stream)}],
+                   "buffers": [{"byteLength": len(stream) + (-len(stream) % 4)}]}
+            js = json.dumps(doc).encode()
+            js += b" " * (-len(js) % 4)
+            body = stream + b"\0" * (-len(stream) % 4)
+            return (struct.pack("<4sII", b"glTF", 2, 28 + len(js) + len(body)) +
+                    struct.pack("<II", len(js), ws.CHUNK_JSON) + js +
+                    struct.pack("<II", len(body), ws.CHUNK_BIN) + body)
+        inp = asset(draco(pts))
+        good = ws.compare_world(inp, asset(draco(pts @ R.T)), q, [0, 0, 0], draco_bounds=True)
+        self.assertTrue(good.ok, ws.format_result(good))
+        self.assertTrue(any("decoded" in n for n in good.notes), good.notes)
+        # one point moved inside the bounds: only decoding sees it
+        moved = pts @ R.T
+        moved[4] = moved[:4].mean(axis=0)
+        wrong = ws.compare_world(inp, asset(draco(moved)), q, [0, 0, 0], draco_bounds=True)
+        self.assertFalse(wrong.ok)
+        self.assertFalse(ws.compare_local(inp, asset(draco(pts @ R)), q, [0, 0, 0]).ok)
 
     def test_camera_frames(self):
         m = make_hierarchy()

@@ -1258,7 +1258,10 @@ def _draco_points(asset: Asset, prim: dict):
     if data is None:
         return None
     o = v.get("byteOffset", 0)
-    mesh = DracoPy.decode(bytes(data[o:o + v["byteLength"]]))
+    try:
+        mesh = DracoPy.decode(bytes(data[o:o + v["byteLength"]]))
+    except Exception:   # DracoPy raises its own types for bad streams
+        return "undecodable"
     faces = getattr(mesh, "faces", None)
     return (np.asarray(mesh.points, dtype=np.float64).reshape(-1, 3),
             0 if faces is None else len(np.asarray(faces).reshape(-1, 3)))
@@ -1292,8 +1295,11 @@ def check_draco_points(res: Result, inp: Asset, out: Asset, R, pivot, local: boo
                 res.fail(f"mesh {mi} prim {pi}: missing in the output")
                 continue
             a, b = _draco_points(inp, prim), _draco_points(out, po)
-            if a is None or b is None:
-                return
+            if a is None or b is None or a == "undecodable":
+                continue
+            if b == "undecodable":
+                res.fail(f"mesh {mi} prim {pi} (Draco): the output stream does not decode")
+                continue
             (pa, fa), (pb, fb) = a, b
             want = pa @ R.T + ((pivot - R @ pivot) if local else 0)
             res.compared += 1
