@@ -712,7 +712,7 @@ class WorldSpace(unittest.TestCase):
         good = ws.compare_world(inp, asset(draco(pts @ R.T)), q, [0, 0, 0], draco_bounds=True)
         self.assertTrue(good.ok, ws.format_result(good))
         self.assertTrue(any("decoded" in n for n in good.notes), good.notes)
-        # one point moved inside the bounds: only decoding sees it
+        # one point moved: the decoded point sets differ
         moved = pts @ R.T
         moved[4] = moved[:4].mean(axis=0)
         wrong = ws.compare_world(inp, asset(draco(moved)), q, [0, 0, 0], draco_bounds=True)
