@@ -570,9 +570,11 @@ AccessorEdits::resolve_sharing()
 		qr_gltf_accessor_info info;
 		Part base, values;
 
-		if (parts_of(c_, jobs_[j].source, &info, &base, &values) !=
+		qr_status st;
+
+		if ((st = parts_of(c_, jobs_[j].source, &info, &base, &values)) !=
 		    QR_OK)
-			return QR_ERR_INTERNAL;
+			return st;
 		add(j, info, base, info.count);
 		add(j, info, values, info.sparse_count);
 	}
@@ -694,9 +696,11 @@ AccessorEdits::check_fit(Job *j)
 {
 	qr_gltf_accessor_info info;
 	Part base, values;
+	qr_status st;
 
-	if (parts_of(c_, j->source, &info, &base, &values) != QR_OK)
-		return QR_ERR_INTERNAL;
+	if ((st = parts_of(c_, j->source, &info, &base, &values)) !=
+	    QR_OK)
+		return st;
 	bool affine = j->x.op == Op::Affine || j->x.op == Op::AffineCubic;
 
 	// Compressed data is decoded, rotated, and encoded into a new view.
@@ -766,10 +770,12 @@ AccessorEdits::relocate(Job *j)
 {
 	qr_gltf_accessor_info info;
 	Part base, values;
+	qr_status st;
 	size_t ji = (size_t)(j - jobs_.data());
 
-	if (parts_of(c_, j->source, &info, &base, &values) != QR_OK)
-		return QR_ERR_INTERNAL;
+	if ((st = parts_of(c_, j->source, &info, &base, &values)) !=
+	    QR_OK)
+		return st;
 	uint32_t off[16];
 
 	component_offsets(info, off);
@@ -862,9 +868,11 @@ AccessorEdits::transform(Job *j)
 {
 	qr_gltf_accessor_info info;
 	Part base, values;
+	qr_status st;
 
-	if (parts_of(c_, j->source, &info, &base, &values) != QR_OK)
-		return QR_ERR_INTERNAL;
+	if ((st = parts_of(c_, j->source, &info, &base, &values)) !=
+	    QR_OK)
+		return st;
 	uint32_t ctype = j->widen ? GL_FLOAT : info.component_type;
 	uint32_t off[16];
 
@@ -980,9 +988,11 @@ AccessorEdits::bounds(const Job &j, std::string *min, std::string *max)
 {
 	qr_gltf_accessor_info info;
 	Part base, values;
+	qr_status st;
 
-	if (parts_of(c_, j.source, &info, &base, &values) != QR_OK)
-		return QR_ERR_INTERNAL;
+	if ((st = parts_of(c_, j.source, &info, &base, &values)) !=
+	    QR_OK)
+		return st;
 	uint32_t ctype = j.widen ? GL_FLOAT : info.component_type;
 	uint32_t off[16];
 	double lo[16], hi[16];
