@@ -35,7 +35,7 @@ endif
 QR_CPPFLAGS = -Iinclude -Isrc -D_GNU_SOURCE
 QR_CFLAGS   = -std=c11 $(WARN) -ffp-contract=off -fno-math-errno
 QR_CXXFLAGS = -std=c++17 -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
-QR_LDLIBS   = -ldraco -lmeshoptimizer -lm -pthread
+QR_LDLIBS   = $(QR_LIBS)
 
 ifeq ($(VARIANT),asan)
 SANITIZE    = -O1 -g -fno-omit-frame-pointer \
@@ -45,37 +45,21 @@ QR_CXXFLAGS += $(SANITIZE)
 QR_LDFLAGS += -fsanitize=address,undefined
 endif
 
-# The SIMD kernels exist for x86-64; each is compiled with its own ISA
-# flags and chosen at run time, so the rest of the program stays baseline.
+include src/sources.mk
+
 ARCH	:= $(shell $(CC) -dumpmachine 2>/dev/null | cut -d- -f1)
-KERNEL_SRC = src/kernel_scalar.c
 ifeq ($(VARIANT),scalar)
 QR_CPPFLAGS += -DQR_SCALAR_ONLY
+ISA_C	 =
 else ifeq ($(ARCH),x86_64)
-KERNEL_SRC += src/kernel_sse2.c src/kernel_avx2.c src/kernel_avx512.c
+ISA_C	 = $(QR_KERNEL_ISA_C)
 endif
-ISA_FLAGS_kernel_sse2	= -msse2
-ISA_FLAGS_kernel_avx2	= -mavx2
-ISA_FLAGS_kernel_avx512	= -mavx512f -mavx512vl -mavx512dq
 
-CORE_SRC = src/status.c src/quat.c src/rotation.c src/kernel.c \
-	   $(KERNEL_SRC) src/parse.c src/rotspec.c src/io.c src/detect.c \
-	   src/format.c src/textrot.c src/obj.c src/ply.c
-CORE_CXX = src/numtext.cpp
-# The glTF adapter, C++ behind extern "C" (include/quatrot/gltf*.h).
-GLTF_SRC = src/adapters/gltf_container.cpp src/adapters/gltf_json.cpp \
-	   src/adapters/gltf_uri.cpp src/adapters/gltf_validate.cpp \
-	   src/adapters/gltf_tinygltf.cpp src/adapters/gltf_load.cpp \
-	   src/adapters/gltf_root.cpp src/adapters/json_splice.cpp \
-	   src/adapters/gltf_edit.cpp src/adapters/gltf_output.cpp \
-	   src/adapters/gltf_bake.cpp src/adapters/gltf_local.cpp \
-	   src/adapters/gltf_rotate.cpp src/adapters/gltf_draco.cpp \
-	   src/adapters/gltf_meshopt.cpp
+CORE_SRC = $(addprefix src/,$(QR_CORE_C) $(ISA_C))
+CORE_CXX = $(addprefix src/,$(QR_CORE_CXX))
+GLTF_SRC = $(addprefix src/,$(QR_GLTF_CXX))
 CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o) \
 	   $(GLTF_SRC:src/%.cpp=$(OUT)/%.o)
-# tinygltf's implementation is compiled from Debian's header into our own
-# translation unit (gltf_tinygltf.cpp), its namespace renamed: libdraco
-# exports a clashing copy of the plain tinygltf symbols.
 
 UNIT_TESTS = test_quat test_kernel test_parse test_formats test_json_splice \
 	     test_gltf_load
