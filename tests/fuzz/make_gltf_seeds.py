@@ -396,7 +396,71 @@ def indexed_gltf():
     return gltf(b)
 
 
+def meshopt():
+    """EXT_meshopt_compression: float POSITION and int8 NORMAL (padded to
+    4 bytes) in compressed ATTRIBUTES views over a fallback buffer without
+    data, plain indices.  Compressed with Debian's libmeshoptimizer through
+    ctypes (the generator only; the seed is committed)."""
+    import ctypes
+    lib = ctypes.CDLL("libmeshoptimizer.so")
+    lib.meshopt_encodeVertexBufferBound.restype = ctypes.c_size_t
+    lib.meshopt_encodeVertexBufferBound.argtypes = [ctypes.c_size_t] * 2
+    lib.meshopt_encodeVertexBuffer.restype = ctypes.c_size_t
+    lib.meshopt_encodeVertexBuffer.argtypes = [ctypes.c_char_p, ctypes.c_size_t,
+                                               ctypes.c_char_p, ctypes.c_size_t,
+                                               ctypes.c_size_t]
+
+    def encode(raw, count, stride):
+        bound = lib.meshopt_encodeVertexBufferBound(count, stride)
+        out = ctypes.create_string_buffer(bound)
+        n = lib.meshopt_encodeVertexBuffer(out, bound, raw, count, stride)
+        return out.raw[:n]
+    pos, nrm, idx = quad()
+    praw = pos.astype("<f4").tobytes()
+    nq = np.round(nrm * 127).astype("<i1")
+    nraw = np.concatenate([nq, np.zeros((4, 1), dtype="<i1")], axis=1).tobytes()
+    body = bytearray()
+    views = []
+    fallback = 0
+    for raw, stride in ((praw, 12), (nraw, 4)):
+        while len(body) % 4:
+            body.append(0)
+        data = encode(raw, 4, stride)
+        views.append({"buffer": 1, "byteOffset": fallback, "byteLength": len(raw),
+                      "byteStride": stride, "target": ARRAY_BUFFER, "extensions": {
+                          "EXT_meshopt_compression": {
+                              "buffer": 0, "byteOffset": len(body), "byteLength": len(data),
+                              "byteStride": stride, "count": 4, "mode": "ATTRIBUTES"}}})
+        body += data
+        fallback += len(raw)
+    while len(body) % 4:
+        body.append(0)
+    views.append({"buffer": 0, "byteOffset": len(body), "byteLength": 12,
+                  "target": ELEMENT_ARRAY_BUFFER})
+    body += idx.astype("<u2").tobytes()
+    body += b"\0" * (-len(body) % 4)
+    ext = ["EXT_meshopt_compression", "KHR_mesh_quantization"]
+    j = {"asset": {"version": "2.0", "generator": "quatrot make_gltf_seeds.py"},
+         "extensionsUsed": ext, "extensionsRequired": ext,
+         "scene": 0, "scenes": [{"nodes": [0]}],
+         "nodes": [{"mesh": 0, "translation": [0, 0, 1]}],
+         "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1},
+                                     "indices": 2}]}],
+         "accessors": [
+             {"bufferView": 0, "componentType": FLOAT, "count": 4, "type": "VEC3",
+              "min": [0, 0, 0], "max": [1, 1, 0]},
+             {"bufferView": 1, "componentType": BYTE, "normalized": True, "count": 4,
+              "type": "VEC3"},
+             {"bufferView": 2, "componentType": USHORT, "count": 6, "type": "SCALAR"}],
+         "bufferViews": views,
+         "buffers": [{"byteLength": len(body)},
+                     {"byteLength": fallback, "extensions": {
+                         "EXT_meshopt_compression": {"fallback": True}}}]}
+    return pack_glb(j, bytes(body))
+
+
 SEEDS = {
+    "meshopt.glb": meshopt,
     "hierarchy.glb": hierarchy,
     "animation.glb": animation,
     "animation.gltf": lambda: animation(as_gltf=True),
