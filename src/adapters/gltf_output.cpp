@@ -151,8 +151,10 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 	size_t nbuf = qr_gltf_count(c->g, QR_GLTF_BUFFERS);
 	std::vector<size_t> changed_files;
 	// -t glb: the file buffers, in order, become one BIN buffer.
-	std::vector<size_t> embedded, base(nbuf, 0);
-	std::vector<int64_t> new_index(nbuf, -1);
+	std::vector<size_t> embedded, base(c->buffers.size(), 0);
+	std::vector<int64_t> new_index(c->buffers.size(), -1);
+	std::vector<std::string> added;	// JSON of the buffers the edit added
+	bool listed = false;		// added went into a rebuilt list
 	std::string images;	// image bytes embedded, after the buffers
 	size_t bin_size = 0;
 	int64_t bin_buffer = -1;	// the buffer stored in the BIN chunk
@@ -164,7 +166,7 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 		std::string all(buf.tail_at(), '\0');
 
 		all += buf.tail;
-		c->new_buffers.add("{\"byteLength\":" +
+		added.push_back("{\"byteLength\":" +
 		    std::to_string(all.size()) + ",\"uri\":\"data:application/"
 		    "octet-stream;base64," + base64((const unsigned char *)
 		    all.data(), all.size()) + "\"}");
@@ -248,7 +250,7 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			bin_size += buffer_length(c->buffers[b],
 			    c->buffers[b].size);
 		}
-		for (size_t b = 0; b < nbuf; b++)
+		for (size_t b = 0; b < c->buffers.size(); b++)
 			if (new_index[b] < 0)
 				new_index[b] = (int64_t)next++;
 		size_t views = qr_gltf_count(c->g, QR_GLTF_BUFFER_VIEWS);
@@ -331,10 +333,13 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			text += (text.size() > 1 ? "," : "") +
 			    std::string(doc.text(*bv));
 		}
+		for (const std::string &t : added)
+			text += (text.size() > 1 ? "," : "") + t;
 		text += "]";
-		if (list != nullptr && (!embedded.empty() || !images.empty()))
+		listed = !embedded.empty() || !images.empty();
+		if (list != nullptr && listed)
 			doc.replace(*list, text);
-		else if (list == nullptr && !images.empty())
+		else if (list == nullptr && listed)
 			doc.add_member(doc.root(), "buffers", text);
 		bin_buffer = !embedded.empty() || !images.empty() ? 0 : -1;
 	}
@@ -363,6 +368,8 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 		}
 		file_paths.push_back(path);
 	}
+	for (size_t i = 0; i < added.size() && !listed; i++)
+		c->new_buffers.add(added[i]);
 	c->new_buffers.flush(&doc);
 	c->nodes.flush(&doc);
 	c->views.flush(&doc);
