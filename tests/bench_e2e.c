@@ -10,6 +10,7 @@
  * memory is the child's maximum resident set size from wait4(2).
  */
 #include <errno.h>
+#include <malloc.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -267,6 +268,9 @@ bench(char *quatrot, char *in, char *out, const char *name)
 
 	if (stat(in, &st) != 0)
 		exit(1);
+	/* A forked child's peak RSS counts the pages it shared with this
+	 * process before exec: give the generator's memory back first. */
+	malloc_trim(0);
 	mb = (double)st.st_size / 1e6;
 	tq = run(rotate, out, &kq);
 	tc = run(copy, out, &kc);
