@@ -563,6 +563,47 @@ AccessorEdits::resolve_sharing()
 			    info.sparse_index_type, 1, info.sparse_count});
 		}
 	}
+	// Whole views that hold other things are read as they are: images,
+	// Draco streams, and the compressed bytes of meshopt views.
+	auto whole = [&](uint32_t buffer, uint64_t start, uint64_t length) {
+		if (length > 0)
+			fp.push_back(Footprint{SIZE_MAX, buffer, start,
+			    start + length, 0, length, 0, 1, 1});
+	};
+	auto view_bytes = [&](int64_t view) {
+		qr_gltf_buffer_view_info v;
+
+		if (view >= 0 && qr_gltf_buffer_view(c_->g, (size_t)view, &v) ==
+		    QR_OK && !v.meshopt)
+			whole(v.buffer, v.byte_offset, v.byte_length);
+	};
+	for (size_t i = 0; i < qr_gltf_count(c_->g, QR_GLTF_IMAGES); i++) {
+		qr_gltf_image_info im;
+
+		if (qr_gltf_image(c_->g, i, &im) == QR_OK)
+			view_bytes(im.buffer_view);
+	}
+	for (size_t m = 0; m < qr_gltf_count(c_->g, QR_GLTF_MESHES); m++)
+		for (size_t p = 0; p < qr_gltf_primitive_count(c_->g, m); p++) {
+			qr_gltf_primitive_info pi;
+
+			if (qr_gltf_primitive(c_->g, m, p, &pi) == QR_OK)
+				view_bytes(pi.draco_buffer_view);
+		}
+	for (size_t v = 0; v < qr_gltf_count(c_->g, QR_GLTF_BUFFER_VIEWS); v++) {
+		std::string e = "/bufferViews/" + std::to_string(v) +
+		    "/extensions/EXT_meshopt_compression/";
+		const qrj::Value *b = c_->doc.at(e + "buffer");
+		const qrj::Value *o = c_->doc.at(e + "byteOffset");
+		const qrj::Value *l = c_->doc.at(e + "byteLength");
+
+		// The loader checked these numbers.
+		if (b != nullptr && l != nullptr)
+			whole((uint32_t)std::stoul(std::string(c_->doc.text(*b))),
+			    o != nullptr ? std::stoull(std::string(
+			    c_->doc.text(*o))) : 0,
+			    std::stoull(std::string(c_->doc.text(*l))));
+	}
 	// Copies read the bytes of their source.
 	for (size_t j = 0; j < jobs_.size(); j++) {
 		if (jobs_[j].index < naccessors)

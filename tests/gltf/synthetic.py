@@ -228,7 +228,25 @@ def aliased():
     return b.glb()
 
 
+def image_overlap():
+    """An image whose bufferView covers the POSITION bytes: the image must
+    come out byte for byte, so the positions move to new storage."""
+    pos, _ = tri()
+    model = {"scenes": [[0]], "nodes": [{"mesh": 0}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos, minmax=True)}}]}]}
+
+    def edit(doc):
+        v = dict(doc["bufferViews"][doc["accessors"][0]["bufferView"]])
+        v.pop("target", None)
+        doc["bufferViews"].append(v)
+        doc["images"] = [{"bufferView": len(doc["bufferViews"]) - 1,
+                          "mimeType": "image/png"}]
+    return patch(th.build(model), edit)
+
+
 ASSETS = {
+    "image-overlap.glb": image_overlap,
     "aliased.glb": aliased,
     "fallback.glb": fallback,
     "lights.glb": lights,
