@@ -469,16 +469,19 @@ write_gltf(const struct request *req, const struct qr_gltf *g,
 		fprintf(stderr, "%s: %s\n", progname, strerror(ENOMEM));
 		return EXIT_INPUT;
 	}
-	/* files[0], the asset, goes last. */
-	for (f = 0; f < n && status == 0; f++, opened++) {
+	/* files[0], the asset, goes last: out[f] writes files[(f + 1) % n]. */
+	for (f = 0; f < n; f++, opened++) {
 		const struct qr_gltf_file *file = &result->files[(f + 1) % n];
+		int is_buffer = f + 1 < n;
 
-		if ((f + 1) % n != 0 &&
-		    (names[f] = path_in(out_dir, file->path)) == NULL)
+		if (is_buffer && (names[f] = path_in(out_dir, file->path)) ==
+		    NULL) {
 			status = EXIT_INPUT;
-		else if (qr_writer_open((f + 1) % n != 0 ? names[f] : target,
-		    &out[f], &err) != QR_OK) {
-			if ((f + 1) % n != 0)
+			break;
+		}
+		if (qr_writer_open(is_buffer ? names[f] : target, &out[f],
+		    &err) != QR_OK) {
+			if (is_buffer)
 				fprintf(stderr, "%s: %s: cannot write %s next to "
 				    "the output: %s\n", progname,
 				    input_name(req), file->path, strerror(err));
@@ -487,9 +490,8 @@ write_gltf(const struct request *req, const struct qr_gltf *g,
 				    progname, target != NULL ? target :
 				    "stdout", strerror(err));
 			status = EXIT_INPUT;
-		}
-		if (status != 0)
 			break;
+		}
 		for (k = 0; k < file->piece_count; k++)
 			qr_writer_put(&out[f], file->pieces[k].data,
 			    file->pieces[k].len);

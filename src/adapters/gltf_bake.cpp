@@ -83,8 +83,6 @@ private:
 	qr_status	want_animations();
 	qr_status	want_instancing();
 	qr_status	edit_nodes();
-	void		to_left(size_t n);
-	bool		gets_pivot(size_t n) const;
 	void		place_pivot(size_t n, size_t depth);
 	std::string	q_text() const;
 
@@ -348,14 +346,8 @@ void
 Bake::place_pivot(size_t n, size_t depth)
 {
 	const qr_gltf_node_info &i = info_[n];
-	static const double id[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0,
-	    0, 0, 1 };
-	double m[16];
 
-	local_matrix(i, m);
-	bool identity = std::memcmp(m, id, sizeof(m)) == 0;
-
-	if (i.skin >= 0 && i.mesh >= 0 && identity && !animated_[n] &&
+	if (i.skin >= 0 && i.mesh >= 0 && identity_node(i) && !animated_[n] &&
 	    i.camera < 0 && !oriented_light_[n] && instancing_[n][0] < 0 &&
 	    instancing_[n][1] < 0 && instancing_[n][2] < 0 &&
 	    depth < QR_GLTF_DEFAULT_MAX_NODE_DEPTH) {
@@ -364,18 +356,6 @@ Bake::place_pivot(size_t n, size_t depth)
 		return;
 	}
 	pivot_[n] = true;
-}
-
-bool
-Bake::gets_pivot(size_t n) const
-{
-	return pivot_[n];
-}
-
-void
-Bake::to_left(size_t n)
-{
-	kind_[n] = Kind::Left;
 }
 
 // Conjugated nodes whose attachments must not be conjugated: an
@@ -402,7 +382,7 @@ Bake::carriers()
 		if (leaf && !animated_[n] && !rotated_mesh &&
 		    instancing_[n][0] < 0 && instancing_[n][1] < 0 &&
 		    instancing_[n][2] < 0) {
-			to_left(n);
+			kind_[n] = Kind::Left;
 			continue;
 		}
 		std::string np = "/nodes/" + std::to_string(n);
@@ -556,7 +536,7 @@ Bake::want_animations()
 			continue;
 		}
 		Kind k = kind_[n];
-		bool root = gets_pivot(n);
+		bool root = pivot_[n];
 
 		if (k == Kind::Keep)
 			continue;
@@ -666,7 +646,7 @@ Bake::edit_nodes()
 		const qr_gltf_node_info &i = info_[n];
 		std::string np = "/nodes/" + std::to_string(n);
 		const qrj::Value *node = c_->doc.at(np);
-		bool root = gets_pivot(n);
+		bool root = pivot_[n];
 		Kind k = kind_[n];
 
 		if (k == Kind::Keep)

@@ -180,6 +180,17 @@ local_matrix(const qr_gltf_node_info &n, double m[16])
 	m[15] = 1;
 }
 
+bool
+identity_node(const qr_gltf_node_info &n)
+{
+	static const double id[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0,
+	    0, 0, 1 };
+	double m[16];
+
+	local_matrix(n, m);
+	return std::memcmp(m, id, sizeof(m)) == 0;
+}
+
 namespace {
 
 // The largest code of a normalized integer type (5120 ... 5123).
@@ -730,6 +741,36 @@ unit_codes(uint32_t type, const double *want, double *code)
 
 } // namespace
 
+namespace {
+
+// Element size and stride of a part's relocated copy: floats when
+// widened; vertex attributes (the base) keep 4-byte alignment.
+size_t
+copy_elem(bool widen, const qr_gltf_accessor_info &info)
+{
+	return widen ? 4 * (size_t)info.components : info.element_size;
+}
+
+size_t
+copy_stride(bool widen, const qr_gltf_accessor_info &info, int which)
+{
+	size_t elem = copy_elem(widen, info);
+
+	return which == 0 ? (elem + 3) & ~(size_t)3 : elem;
+}
+
+// Offsets of the components as the job's data is stored: the accessor's,
+// or packed floats when widened.
+void
+stored_offsets(bool widen, const qr_gltf_accessor_info &info, uint32_t *off)
+{
+	component_offsets(info, off);
+	for (uint32_t i = 0; widen && i < info.components; i++)
+		off[i] = 4 * i;
+}
+
+} // namespace
+
 // Integer data: does every transformed value fit the type?  If not the
 // job is widened to float (and relocated).
 qr_status
@@ -834,10 +875,8 @@ AccessorEdits::relocate(Job *j)
 		} else {
 			qr_gltf_buffer_view(c_->g, (size_t)p.view, &v);
 		}
-		size_t elem = j->widen ? 4 * (size_t)info.components :
-		    info.element_size;
-		// Vertex attributes keep their elements 4-byte aligned.
-		size_t stride = which == 0 ? (elem + 3) & ~(size_t)3 : elem;
+		size_t elem = copy_elem(j->widen, info);
+		size_t stride = copy_stride(j->widen, info, which);
 		std::string bytes(p.count * stride, '\0');
 
 		for (size_t k = 0; k < p.count && p.data != nullptr; k++) {
@@ -890,15 +929,13 @@ AccessorEdits::located(const Job &j, const qr_gltf_accessor_info &info,
 	if (!j.relocate || (p.data == nullptr && !(which == 0 &&
 	    j.materialize)))
 		return p;
-	size_t elem = j.widen ? 4 * (size_t)info.components :
-	    info.element_size;
 	Buffer &buf = c_->buffers[reloc_buf_[ji][which]];
 
 	p.buffer = reloc_buf_[ji][which];
 	p.count = which == 0 ? info.count : info.sparse_count;
 	p.data = (unsigned char *)&buf.tail[reloc_at_[ji][which] -
 	    buf.tail_at()];
-	p.stride = which == 0 ? (elem + 3) & ~(size_t)3 : elem;
+	p.stride = copy_stride(j.widen, info, which);
 	return p;
 }
 
@@ -917,10 +954,7 @@ AccessorEdits::transform(Job *j)
 	uint32_t ctype = j->widen ? GL_FLOAT : info.component_type;
 	uint32_t off[16];
 
-	component_offsets(info, off);
-	if (j->widen)
-		for (uint32_t i = 0; i < info.components; i++)
-			off[i] = 4 * i;
+	stored_offsets(j->widen, info, off);
 	for (int which = 0; which < 2; which++) {
 		Part p = located(*j, info, which == 0 ? base : values, which);
 
@@ -1038,10 +1072,7 @@ AccessorEdits::bounds(const Job &j, std::string *min, std::string *max)
 	uint32_t off[16];
 	double lo[16], hi[16];
 
-	component_offsets(info, off);
-	if (j.widen)
-		for (uint32_t i = 0; i < info.components; i++)
-			off[i] = 4 * i;
+	stored_offsets(j.widen, info, off);
 	base = located(j, info, base, 0);
 	values = located(j, info, values, 1);
 	for (uint32_t i = 0; i < info.components; i++) {

@@ -256,6 +256,8 @@ void		rotation_mat4(const qr_rotation *rot, double r[16],
 void		quat_left(const qr_rotation *rot, const double r[4],
 		    double out[4]);
 void		local_matrix(const qr_gltf_node_info &n, double m[16]);
+// A node whose local transform is the identity.
+bool		identity_node(const qr_gltf_node_info &n);
 // One component as glTF reads it: normalized integers mapped to [0, 1]
 // or [-1, 1].
 double		component(const unsigned char *p, uint32_t type, int normalized);

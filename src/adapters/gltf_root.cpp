@@ -17,6 +17,7 @@ using qrg::component;
 using qrg::local_matrix;
 using qrg::mat4_mul;
 using qrg::number_list;
+using qrg::identity_node;
 
 namespace {
 
@@ -131,16 +132,10 @@ add_mesh_positions(const qr_gltf *g, size_t m, const double world[16], Pivots *p
 static bool
 keeps_root(const qr_gltf *g, uint32_t n, const std::vector<bool> &animated)
 {
-	static const double id[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0,
-	    0, 0, 1 };
 	qr_gltf_node_info i;
-	double m[16];
 
-	if (qr_gltf_node(g, n, &i) != QR_OK || i.skin < 0 || i.mesh < 0 ||
-	    i.camera >= 0 || animated[n])
-		return false;
-	local_matrix(i, m);
-	return std::memcmp(m, id, sizeof(m)) == 0;
+	return qr_gltf_node(g, n, &i) == QR_OK && i.skin >= 0 && i.mesh >= 0 &&
+	    i.camera < 0 && !animated[n] && identity_node(i);
 }
 
 qr_status

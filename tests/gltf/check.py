@@ -99,20 +99,8 @@ def _axis(text):
     return v
 
 
-def quat_axis_angle(axis, degrees):
-    u = np.asarray(axis, dtype=float)
-    u = u / np.linalg.norm(u)
-    h = math.radians(degrees) / 2
-    return np.concatenate([[math.cos(h)], math.sin(h) * u])
-
-
-def qmul(a, b):
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return np.array([aw * bw - ax * bx - ay * by - az * bz,
-                     aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw])
+quat_axis_angle = ws.quat_axis_angle
+qmul = ws.qmul
 
 
 def quat_align(frm, to):

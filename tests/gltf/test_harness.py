@@ -49,20 +49,8 @@ TYPE = {1: "SCALAR", 2: "VEC2", 3: "VEC3", 4: "VEC4", 16: "MAT4"}
 # --------------------------------------------------------------------------
 # Quaternion helpers (w, x, y, z)
 
-def quat_axis_angle(axis, deg):
-    u = np.asarray(axis, dtype=float)
-    u = u / np.linalg.norm(u)
-    h = math.radians(deg) / 2
-    return np.concatenate([[math.cos(h)], math.sin(h) * u])
-
-
-def qmul(a, b):
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return np.array([aw * bw - ax * bx - ay * by - az * bz,
-                     aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw])
+quat_axis_angle = ws.quat_axis_angle
+qmul = ws.qmul
 
 
 def qconj(q):

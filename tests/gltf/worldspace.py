@@ -487,6 +487,24 @@ def quat_matrix(q_xyzw) -> np.ndarray:
         [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
 
 
+def quat_axis_angle(axis, degrees):
+    """(w, x, y, z) of a turn by degrees about axis."""
+    u = np.asarray(axis, dtype=float)
+    u = u / np.linalg.norm(u)
+    h = math.radians(degrees) / 2
+    return np.concatenate([[math.cos(h)], math.sin(h) * u])
+
+
+def qmul(a, b):
+    """The Hamilton product of two (w, x, y, z) quaternions."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return np.array([aw * bw - ax * bx - ay * by - az * bz,
+                     aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw])
+
+
 def rotation_matrix_wxyz(q) -> np.ndarray:
     w, x, y, z = q
     return quat_matrix([x, y, z, w])
