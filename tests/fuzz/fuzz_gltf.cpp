@@ -33,6 +33,10 @@
 #include "quatrot/kernel.h"
 #include "quatrot/quat.h"
 
+extern "C" {
+#include "fuzz_stream.h"	/* fz_fail */
+}
+
 namespace {
 
 /*
@@ -46,23 +50,6 @@ struct qr_rotation rot_general_origin;
 /* The byte sum of everything read, kept so that no read is optimized out. */
 volatile uint64_t touched;
 
-void	fail(const char *fmt, ...) __attribute__((format(printf, 1, 2),
-	    noreturn));
-
-/* Prints the broken invariant and aborts, so that libFuzzer keeps the input. */
-void
-fail(const char *fmt, ...)
-{
-	va_list ap;
-
-	fputs("fuzz invariant broken: ", stderr);
-	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fputc('\n', stderr);
-	abort();
-}
-
 void
 make_rotation(double x, double y, double z, double degrees,
     const struct qr_vec3 *pivot, struct qr_rotation *out)
@@ -72,7 +59,7 @@ make_rotation(double x, double y, double z, double degrees,
 
 	if (qr_quat_from_axis_angle_units(axis, degrees, QR_DEGREES, &q) !=
 	    QR_OK || qr_rotation_init(q, pivot, out) != QR_OK)
-		fail("cannot set up a rotation of %g degrees", degrees);
+		fz_fail("cannot set up a rotation of %g degrees", degrees);
 }
 
 /* The message of a failed call must end inside its array. */
@@ -81,7 +68,7 @@ check_diag(const struct qr_gltf_diag *diag, const char *what)
 {
 	if (memchr(diag->msg, '\0', sizeof(diag->msg)) == NULL ||
 	    memchr(diag->pointer, '\0', sizeof(diag->pointer)) == NULL)
-		fail("%s: the diagnostic is not a terminated string", what);
+		fz_fail("%s: the diagnostic is not a terminated string", what);
 }
 
 /*
@@ -94,7 +81,7 @@ copy_of(const uint8_t *data, size_t size)
 	unsigned char *buf = (unsigned char *)malloc(size > 0 ? size : 1);
 
 	if (buf == NULL)
-		fail("out of memory for a copy of %zu bytes", size);
+		fz_fail("out of memory for a copy of %zu bytes", size);
 	memcpy(buf, data, size);
 	return buf;
 }
@@ -111,11 +98,11 @@ touch_buffers(const struct qr_gltf *g)
 		uint64_t k;
 
 		if (qr_gltf_buffer(g, i, &b) != QR_OK)
-			fail("buffer %zu of %zu cannot be described", i, n);
+			fz_fail("buffer %zu of %zu cannot be described", i, n);
 		if (b.data == NULL)
 			continue;
 		if (b.data_size < b.byte_length)
-			fail("buffer %zu holds %llu bytes for a byteLength of "
+			fz_fail("buffer %zu holds %llu bytes for a byteLength of "
 			    "%llu", i, (unsigned long long)b.data_size,
 			    (unsigned long long)b.byte_length);
 		for (k = 0; k < b.data_size; k++)
@@ -137,25 +124,25 @@ touch_output(const struct qr_gltf_output *out, int glb)
 	size_t head_len = 0;
 
 	if (out->file_count < 1 || out->files == NULL)
-		fail("a rotation succeeded with no output file");
+		fz_fail("a rotation succeeded with no output file");
 	if (out->files[0].path == NULL || out->files[0].path[0] != '\0')
-		fail("files[0] is not the output itself");
+		fz_fail("files[0] is not the output itself");
 	if (out->warnings != NULL)
 		sum += strlen(out->warnings);
 	for (f = 0; f < out->file_count; f++) {
 		const struct qr_gltf_file *file = &out->files[f];
 
 		if (file->path == NULL)
-			fail("output file %zu has no path", f);
+			fz_fail("output file %zu has no path", f);
 		sum += strlen(file->path);
 		if (file->piece_count > 0 && file->pieces == NULL)
-			fail("output file %zu has %zu pieces at NULL", f,
+			fz_fail("output file %zu has %zu pieces at NULL", f,
 			    file->piece_count);
 		for (p = 0; p < file->piece_count; p++) {
 			const struct qr_gltf_piece *piece = &file->pieces[p];
 
 			if (piece->len > 0 && piece->data == NULL)
-				fail("piece %zu of file %zu: %zu bytes at NULL",
+				fz_fail("piece %zu of file %zu: %zu bytes at NULL",
 				    p, f, piece->len);
 			for (k = 0; k < piece->len; k++) {
 				sum += piece->data[k];
@@ -170,10 +157,10 @@ touch_output(const struct qr_gltf_output *out, int glb)
 	if (!glb)
 		return;
 	if (head_len < sizeof(head) || memcmp(head, "glTF", 4) != 0)
-		fail("a GLB output does not start with a GLB header");
+		fz_fail("a GLB output does not start with a GLB header");
 	if (((size_t)head[8] | (size_t)head[9] << 8 | (size_t)head[10] << 16 |
 	    (size_t)head[11] << 24) != total)
-		fail("a GLB output of %zu bytes says it has %u", total,
+		fz_fail("a GLB output of %zu bytes says it has %u", total,
 		    (unsigned)head[8] | (unsigned)head[9] << 8 |
 		    (unsigned)head[10] << 16 | (unsigned)head[11] << 24);
 }
@@ -197,7 +184,7 @@ rotate_once(const uint8_t *data, size_t size, const struct qr_rotation *rot,
 
 	memset(&diag, 0, sizeof(diag));
 	if ((st = qr_gltf_load(buf, size, NULL, NULL, &g, &diag)) != QR_OK)
-		fail("the input loaded once, then not (status %d): %.512s",
+		fz_fail("the input loaded once, then not (status %d): %.512s",
 		    (int)st, diag.msg);
 	glb = container == QR_GLTF_TO_GLB ||
 	    (container == QR_GLTF_KEEP && qr_gltf_is_glb(g));
@@ -235,7 +222,7 @@ LLVMFuzzerInitialize(int *argc, char ***argv)
 	make_rotation(1, 2, 3, 37, NULL, &rot_general_origin);
 	if (!rot_quarter.is_permutation || rot_general.is_permutation ||
 	    rot_general_origin.is_permutation)
-		fail("the fixed rotations are not what the harness expects");
+		fz_fail("the fixed rotations are not what the harness expects");
 	return 0;
 }
 
