@@ -940,6 +940,98 @@ test_ranges(void **)
 	assert_refused_at(r, "/accessors/0");
 }
 
+// A mesh large enough that the loader's data scans go block by block
+// (4096 values a block): n vertices of float positions, packed or
+// interleaved with normals (stride 24), and 3n indices of the given
+// component type.  bad_float is the float value index (element * 3 +
+// component) to make NaN, or -1; bad_index the index to make n, or -1.
+Bytes
+large_glb(uint32_t n, bool interleaved, uint32_t index_type,
+    long bad_float, long bad_index)
+{
+	uint32_t isize = index_type == 5121 ? 1 : index_type == 5123 ? 2 : 4;
+	uint32_t stride = interleaved ? 24 : 12;
+	uint64_t vbytes = (uint64_t)n * stride, ibytes = 3ull * n * isize;
+	Bytes bin(vbytes + ibytes + 3, 0);
+	for (uint32_t e = 0; e < n; e++)
+		for (uint32_t c = 0; c < 3; c++) {
+			float v = (float)((e * 7 + c) % 101) - 50.0f;
+			if (bad_float == (long)(3 * e + c))
+				v = std::nanf("");
+			std::memcpy(&bin[e * stride + 4 * c], &v, 4);
+		}
+	for (uint64_t k = 0; k < 3ull * n; k++) {
+		uint32_t v = bad_index == (long)k ? n : (uint32_t)(k % n);
+		std::memcpy(&bin[vbytes + k * isize], &v, isize);
+	}
+	bin.resize((vbytes + ibytes + 3) / 4 * 4);
+	std::string view0 = "{\"buffer\":0,\"byteLength\":" +
+	    std::to_string(vbytes) + (interleaved ? ",\"byteStride\":24" :
+	    "") + "}";
+	std::string js = "{\"asset\":{\"version\":\"2.0\"},"
+	    "\"buffers\":[{\"byteLength\":" + std::to_string(bin.size()) +
+	    "}],\"bufferViews\":[" + view0 + ",{\"buffer\":0,\"byteOffset\":" +
+	    std::to_string(vbytes) + ",\"byteLength\":" +
+	    std::to_string(ibytes) + "}],\"accessors\":["
+	    "{\"bufferView\":0,\"componentType\":5126,\"count\":" +
+	    std::to_string(n) + ",\"type\":\"VEC3\",\"min\":[-50,-50,-50],"
+	    "\"max\":[50,50,50]},{\"bufferView\":1,\"componentType\":" +
+	    std::to_string(index_type) + ",\"count\":" +
+	    std::to_string(3ull * n) + ",\"type\":\"SCALAR\"}],"
+	    "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},"
+	    "\"indices\":1}]}],\"nodes\":[{\"mesh\":0}],"
+	    "\"scenes\":[{\"nodes\":[0]}]}";
+	return make_glb(js, {{CHUNK_BIN, bin}});
+}
+
+// The loader's scans for non-finite floats and indices out of range
+// find the first bad value wherever it is: in the first or last value,
+// on both sides of a block boundary, in the tail after the last whole
+// block, and with the data packed or interleaved.
+void
+test_large_data_scans(void **)
+{
+	Loaded r;
+	const uint32_t n = 5000;	// 15000 floats and indices: 3 blocks + tail
+	const long floats[] = {0, 1, 4095, 4096, 4097, 8191, 12288, 14999};
+	for (int interleaved = 0; interleaved < 2; interleaved++) {
+		Bytes glb = large_glb(n, interleaved, 5125, -1, -1);
+		load(&r, glb.data(), glb.size(), nullptr);
+		assert_loads(r);
+		for (long f : floats) {
+			glb = large_glb(n, interleaved, 5125, f, -1);
+			load(&r, glb.data(), glb.size(), nullptr);
+			std::string want = "/accessors/0: element " +
+			    std::to_string(f / 3) + ", component " +
+			    std::to_string(f % 3) + " is not a finite number";
+			if (r.status != QR_ERR_PARSE || want != r.diag.msg)
+				fail_msg("NaN at %ld (interleaved %d): %s", f,
+				    interleaved, r.diag.msg);
+		}
+	}
+	// Index types of one, two and four bytes (one byte: 255 vertices,
+	// 765 indices, a tail only; two bytes: 5000 vertices).
+	const uint32_t types[] = {5121, 5123, 5125};
+	const long indices[] = {0, 4095, 4096, 8192, 12287, 14999};
+	for (uint32_t t : types) {
+		uint32_t nv = t == 5121 ? 255 : n;
+		for (long k : indices) {
+			if (k >= 3l * nv)
+				continue;
+			Bytes glb = large_glb(nv, false, t, -1, k);
+			load(&r, glb.data(), glb.size(), nullptr);
+			std::string want = "/meshes/0/primitives/0/indices: "
+			    "index " + std::to_string(k) + " of accessor 1 is " +
+			    std::to_string(nv) + ", " + (t == 5121 ?
+			    "the primitive restart value" : "past the " +
+			    std::to_string(nv) + " vertices");
+			if (r.status != QR_ERR_PARSE || want != r.diag.msg)
+				fail_msg("index %ld (type %u): %s", k, t,
+				    r.diag.msg);
+		}
+	}
+}
+
 void
 test_sparse(void **)
 {
@@ -1449,6 +1541,7 @@ main(void)
 		cmocka_unit_test(test_data_uris),
 		cmocka_unit_test(test_extensions_and_images),
 		cmocka_unit_test(test_ranges),
+		cmocka_unit_test(test_large_data_scans),
 		cmocka_unit_test(test_sparse),
 		cmocka_unit_test(test_node_graph),
 		cmocka_unit_test(test_skins_and_animations),

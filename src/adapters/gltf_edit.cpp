@@ -1058,6 +1058,49 @@ AccessorEdits::recompress(Job *j)
 
 // min and max of the stored values after the transform (sparse values
 // substituted), as JSON arrays.
+// The least and greatest of each of the first n (<= N) float components
+// of count (> 0) elements stride bytes apart at p, into lo and hi.  Packed
+// data goes four elements at a time through fixed-size arrays, a loop the
+// compiler vectorizes.
+template <uint32_t N>
+static void
+float_bounds(const unsigned char *p, size_t count, size_t stride,
+    float lo[], float hi[], uint32_t n)
+{
+	float l[4 * N], h[4 * N];
+	size_t k = 0;
+
+	for (uint32_t i = 0; i < 4 * N; i++) {
+		std::memcpy(&l[i], p + 4 * (i % n), 4);
+		h[i] = l[i];
+	}
+	if (n == N && stride == 4 * N)
+		for (; k + 4 <= count; k += 4)
+			for (uint32_t i = 0; i < 4 * N; i++) {
+				float v;
+
+				std::memcpy(&v, p + 4 * N * k + 4 * i, 4);
+				l[i] = v < l[i] ? v : l[i];
+				h[i] = v > h[i] ? v : h[i];
+			}
+	for (; k < count; k++)
+		for (uint32_t i = 0; i < n; i++) {
+			float v;
+
+			std::memcpy(&v, p + k * stride + 4 * i, 4);
+			l[i] = v < l[i] ? v : l[i];
+			h[i] = v > h[i] ? v : h[i];
+		}
+	for (uint32_t i = 0; i < n; i++) {
+		lo[i] = l[i];
+		hi[i] = h[i];
+		for (uint32_t j = i + n; j < 4 * N && n == N; j += n) {
+			lo[i] = l[j] < lo[i] ? l[j] : lo[i];
+			hi[i] = h[j] > hi[i] ? h[j] : hi[i];
+		}
+	}
+}
+
 qr_status
 AccessorEdits::bounds(const Job &j, std::string *min, std::string *max)
 {
@@ -1085,22 +1128,18 @@ AccessorEdits::bounds(const Job &j, std::string *min, std::string *max)
 
 	// Plain float data, the common case: loads without conversions.
 	// Values are finite (the loader refuses NaN and infinities).
-	if (ctype == GL_FLOAT && values.count == 0 && base.data != nullptr) {
+	if (ctype == GL_FLOAT && values.count == 0 && base.data != nullptr &&
+	    info.count > 0) {
 		float flo[16], fhi[16];
 
-		for (uint32_t i = 0; i < info.components; i++) {
-			std::memcpy(&flo[i], base.data + off[i], 4);
-			fhi[i] = flo[i];
-		}
-		for (size_t k = 0; k < info.count; k++)
-			for (uint32_t i = 0; i < info.components; i++) {
-				float v;
+		// One loop per element size up to VEC4; matrices share one.
+		static void (*const by_size[5])(const unsigned char *, size_t,
+		    size_t, float *, float *, uint32_t) = {float_bounds<16>,
+		    float_bounds<1>, float_bounds<2>, float_bounds<3>,
+		    float_bounds<4>};
 
-				std::memcpy(&v, base.data + k * base.stride + off[i],
-				    4);
-				flo[i] = v < flo[i] ? v : flo[i];
-				fhi[i] = v > fhi[i] ? v : fhi[i];
-			}
+		by_size[info.components <= 4 ? info.components : 0](base.data,
+		    info.count, base.stride, flo, fhi, info.components);
 		for (uint32_t i = 0; i < info.components; i++) {
 			lo[i] = flo[i];
 			hi[i] = fhi[i];

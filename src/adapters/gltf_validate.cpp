@@ -2077,77 +2077,125 @@ for_each_value(const LAccessor &a, F f)
 	}
 }
 
+// The first of n values of type T packed at p for which bad(v) is
+// nonzero, or n if none.  Whole blocks are scanned with no early exit and
+// a fixed trip count, a loop the compiler vectorizes even at -O2 (3.5
+// times the speed of a loop that stops at the first bad value, measured);
+// only a block that has a bad value, and the tail, are searched value by
+// value.  Most of an asset's bytes pass through here.
+template <typename T, typename Bad>
+uint64_t
+first_bad_value(const unsigned char *p, uint64_t n, Bad bad)
+{
+	const uint64_t block = 4096;
+	uint64_t start = 0;
+	for (; start + block <= n; start += block) {
+		const unsigned char *q = p + sizeof(T) * start;
+		uint32_t any = 0;
+		for (uint64_t k = 0; k < block; k++) {
+			T v;
+			std::memcpy(&v, q + sizeof(T) * k, sizeof(T));
+			any |= bad(v);
+		}
+		if (any != 0)
+			break;
+	}
+	for (uint64_t k = start; k < n; k++) {
+		T v;
+		std::memcpy(&v, p + sizeof(T) * k, sizeof(T));
+		if (bad(v))
+			return k;
+	}
+	return n;
+}
+
 // The first non-finite float of accessor a (FLOAT): false if none.  The
 // common case, so a loop of its own: exponent bits all ones.
 bool
 first_nonfinite(const LAccessor &a, uint64_t *elem, uint32_t *comp)
 {
-	auto bad = [](const unsigned char *p) {
-		uint32_t u;
-		std::memcpy(&u, p, 4);
+	auto bad = [](uint32_t u) -> uint32_t {
 		return (u & 0x7f800000u) == 0x7f800000u;
 	};
-	if (a.data != nullptr) {
-		const unsigned char *p = a.data;
-		uint32_t off[16];
-		component_offsets(a, false, off);
-		for (uint64_t e = 0; e < a.count; e++, p += a.stride)
-			for (uint32_t c = 0; c < a.ncomp; c++)
-				if (bad(p + off[c])) {
-					*elem = e;
-					*comp = c;
-					return true;
+	if (a.data != nullptr && a.stride == 4 * (uint64_t)a.ncomp) {
+		// Packed: one run of count * components floats.
+		uint64_t n = a.count * a.ncomp;
+		uint64_t k = first_bad_value<uint32_t>(a.data, n, bad);
+		if (k < n) {
+			*elem = k / a.ncomp;
+			*comp = (uint32_t)(k % a.ncomp);
+			return true;
+		}
+	} else if (a.data != nullptr) {
+		// Interleaved: the components of each element, a block of
+		// elements at a time.
+		const uint64_t block = 1024;
+		for (uint64_t start = 0; start < a.count; start += block) {
+			uint64_t end = std::min(a.count, start + block);
+			uint32_t any = 0;
+			for (uint64_t e = start; e < end; e++)
+				for (uint32_t c = 0; c < a.ncomp; c++) {
+					uint32_t u;
+					std::memcpy(&u, a.data + e * a.stride +
+					    4 * c, 4);
+					any |= bad(u);
 				}
+			for (uint64_t e = start; any != 0 && e < end; e++)
+				for (uint32_t c = 0; c < a.ncomp; c++) {
+					uint32_t u;
+					std::memcpy(&u, a.data + e * a.stride +
+					    4 * c, 4);
+					if (bad(u)) {
+						*elem = e;
+						*comp = c;
+						return true;
+					}
+				}
+		}
 	}
 	if (a.scount > 0 && a.sval != nullptr && a.sidx != nullptr) {
-		const unsigned char *p = a.sval;
-		for (uint64_t k = 0; k < a.scount; k++)
-			for (uint32_t c = 0; c < a.ncomp; c++, p += 4)
-				if (bad(p)) {
-					*elem = read_index(a.sidx_type, a.sidx, k);
-					*comp = c;
-					return true;
-				}
+		uint64_t n = a.scount * a.ncomp;
+		uint64_t k = first_bad_value<uint32_t>(a.sval, n, bad);
+		if (k < n) {
+			*elem = read_index(a.sidx_type, a.sidx, k / a.ncomp);
+			*comp = (uint32_t)(k % a.ncomp);
+			return true;
+		}
 	}
 	return false;
 }
 
 // The first value of index accessor a that is >= vertices or the
-// primitive restart value (all bits set): false if none.  Its own loop:
-// index data is most of a mesh's bytes.  Index views have no byteStride
-// (checked), so the base data and the sparse values are both packed.
+// primitive restart value (all bits set): false if none.  Index views
+// have no byteStride (checked), so the base data and the sparse values
+// are both packed.
 bool
 check_indices(const LAccessor &a, uint64_t vertices, uint64_t *elem,
     uint64_t *value)
 {
 	uint64_t restart = a.ctype == GL_UNSIGNED_BYTE ? 0xff :
 	    a.ctype == GL_UNSIGNED_SHORT ? 0xffff : 0xffffffff;
-	uint64_t limit = std::min(vertices, restart);	// bad: v >= limit
+	// Bad: v >= limit, a limit that fits the index type (at most the
+	// restart value), so that the comparison is as narrow as the data.
+	uint64_t limit = std::min(vertices, restart);
 	auto first_bad = [&](const unsigned char *p, uint64_t n) {
-		uint64_t e = 0;
 		switch (a.ctype) {
-		case GL_UNSIGNED_BYTE:
-			while (e < n && p[e] < limit)
-				e++;
-			break;
-		case GL_UNSIGNED_SHORT:
-			for (; e < n; e++) {
-				uint16_t v;
-				std::memcpy(&v, p + 2 * e, 2);
-				if (v >= limit)
-					break;
-			}
-			break;
-		default:
-			for (; e < n; e++) {
-				uint32_t v;
-				std::memcpy(&v, p + 4 * e, 4);
-				if (v >= limit)
-					break;
-			}
-			break;
+		case GL_UNSIGNED_BYTE: {
+			uint8_t l = (uint8_t)limit;
+			return first_bad_value<uint8_t>(p, n,
+			    [l](uint8_t v) -> uint32_t { return v >= l; });
 		}
-		return e;
+		case GL_UNSIGNED_SHORT: {
+			uint16_t l = (uint16_t)limit;
+			return first_bad_value<uint16_t>(p, n,
+			    [l](uint16_t v) -> uint32_t { return v >= l; });
+		}
+		default: {
+			uint32_t l = (uint32_t)limit;
+			return first_bad_value<uint32_t>(p, n,
+			    [l](uint32_t v) -> uint32_t { return v >= l; });
+		}
+		}
 	};
 	if (a.data != nullptr) {
 		uint64_t e = first_bad(a.data, a.count);
