@@ -2,6 +2,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -102,7 +103,10 @@ spool(struct qr_reader *r)
 		free(path);
 		return QR_ERR_IO;
 	}
-	r->spool = path;
+	/* Nameless from the start: nothing is left behind, whatever ends
+	 * the process. */
+	unlink(path);
+	free(path);
 	for (;;) {
 		size_t have = r->end - r->start;
 		const char *p = r->buf + r->start;
@@ -170,13 +174,53 @@ qr_reader_close(struct qr_reader *r)
 {
 	if (r->owns_fd && r->fd >= 0)
 		close(r->fd);
-	if (r->spool != NULL) {
-		unlink(r->spool);
-		free(r->spool);
-	}
 	free(r->buf);
 	memset(r, 0, sizeof(*r));
 	r->fd = -1;
+}
+
+/*
+ * The temporary files that exist now, for qr_remove_temporaries() to
+ * find from a signal handler: a list that handler only reads, changed
+ * with the catchable termination signals blocked.
+ */
+static struct qr_writer *volatile live_temporaries;
+
+static void
+block_termination(sigset_t *saved)
+{
+	sigset_t set;
+
+	sigemptyset(&set);
+	sigaddset(&set, SIGINT);
+	sigaddset(&set, SIGTERM);
+	sigaddset(&set, SIGHUP);
+	sigaddset(&set, SIGQUIT);
+	sigprocmask(SIG_BLOCK, &set, saved);
+}
+
+static void
+forget_temporary(struct qr_writer *w)
+{
+	struct qr_writer *volatile *p;
+	sigset_t saved;
+
+	block_termination(&saved);
+	for (p = &live_temporaries; *p != NULL; p = &(*p)->next_live)
+		if (*p == w) {
+			*p = w->next_live;
+			break;
+		}
+	sigprocmask(SIG_SETMASK, &saved, NULL);
+}
+
+void
+qr_remove_temporaries(void)
+{
+	struct qr_writer *w;
+
+	for (w = live_temporaries; w != NULL; w = w->next_live)
+		unlink(w->tmp_path);
 }
 
 /*
@@ -191,6 +235,7 @@ open_temporary(struct qr_writer *w, const char *path, int *err)
 	size_t dirlen = slash == NULL ? 0 : (size_t)(slash - path) + 1;
 	struct stat st;
 	mode_t mode, mask;
+	sigset_t saved;
 	char *real;
 
 	/* Writing through a symbolic link replaces what it points to. */
@@ -221,7 +266,13 @@ open_temporary(struct qr_writer *w, const char *path, int *err)
 		umask(mask);
 		mode = 0666 & ~mask;
 	}
+	block_termination(&saved);
 	w->fd = mkstemp(w->tmp_path);
+	if (w->fd >= 0) {
+		w->next_live = live_temporaries;
+		live_temporaries = w;
+	}
+	sigprocmask(SIG_SETMASK, &saved, NULL);
 	if (w->fd < 0) {
 		*err = errno;
 		free(w->tmp_path);
@@ -351,6 +402,7 @@ qr_writer_commit(struct qr_writer *w)
 		if (w->error == 0 && rename(w->tmp_path, w->final_path) != 0)
 			w->error = errno;
 		if (w->error == 0) {
+			forget_temporary(w);
 			free(w->tmp_path);
 			w->tmp_path = NULL;
 		}
@@ -376,6 +428,7 @@ qr_writer_abort(struct qr_writer *w)
 		if (w->fd >= 0)
 			close(w->fd);
 		unlink(w->tmp_path);
+		forget_temporary(w);
 		free(w->tmp_path);
 		w->tmp_path = NULL;
 	} else if (w->owns_fd && w->fd >= 0) {

@@ -29,7 +29,6 @@ struct qr_reader {
 	uint64_t	 offset;	/* input offset of buf[0] */
 	int		 eof;
 	int		 error;		/* errno of a failed read, or 0 */
-	char		*spool;		/* temporary copy of a pipe, or NULL */
 };
 
 /*
@@ -65,6 +64,7 @@ struct qr_writer {
 	uint64_t	 written;	/* bytes accepted so far */
 	int		 discard;	/* a dry run: nothing is written */
 	int		 owns_fd;	/* a device opened by name */
+	struct qr_writer *next_live;	/* see qr_remove_temporaries() */
 };
 
 /*
@@ -83,6 +83,13 @@ void		qr_writer_put(struct qr_writer *w, const void *data, size_t len);
 qr_status	qr_writer_commit(struct qr_writer *w);
 /* Discards the output: removes the temporary file, or truncates stdout. */
 void		qr_writer_abort(struct qr_writer *w);
+/*
+ * Removes every temporary file of a writer not yet committed or aborted.
+ * Async-signal-safe: for a handler of a signal that ends the process.
+ * A writer's memory must stay where it is while its file exists (the
+ * list of them is kept in the writers).
+ */
+void		qr_remove_temporaries(void);
 
 /*
  * Copies the file src to dst atomically (a temporary file beside dst,

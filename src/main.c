@@ -832,6 +832,43 @@ parse_digits(const char *arg)
 	return (int)v;
 }
 
+/*
+ * A signal that ends quatrot removes its temporary files first, then ends
+ * it as the signal would have (the exit status shows the signal).
+ */
+static void
+on_termination(int sig)
+{
+	qr_remove_temporaries();
+	signal(sig, SIG_DFL);
+	raise(sig);
+}
+
+/*
+ * Catches the signals that end a process from outside, unless they were
+ * ignored when quatrot started (nohup, a shell's background job).  A file
+ * size limit (ulimit -f) makes write(2) fail with EFBIG, reported like any
+ * other write error, instead of killing quatrot with SIGXFSZ.
+ */
+static void
+handle_signals(void)
+{
+	static const int ending[] = { SIGHUP, SIGINT, SIGQUIT, SIGTERM };
+	struct sigaction sa, old;
+	size_t i;
+
+	memset(&sa, 0, sizeof(sa));
+	sa.sa_handler = on_termination;
+	sigfillset(&sa.sa_mask);
+	for (i = 0; i < sizeof(ending) / sizeof(ending[0]); i++)
+		if (sigaction(ending[i], NULL, &old) == 0 &&
+		    old.sa_handler != SIG_IGN)
+			sigaction(ending[i], &sa, NULL);
+	signal(SIGXFSZ, SIG_IGN);
+	/* A closed pipe is a write error (EPIPE), reported as such. */
+	signal(SIGPIPE, SIG_IGN);
+}
+
 int
 main(int argc, char *argv[])
 {
@@ -843,8 +880,7 @@ main(int argc, char *argv[])
 	int c, print = 0, rotations = 0;
 
 	memset(&req, 0, sizeof(req));
-	/* A closed pipe is a write error (EPIPE), reported as such. */
-	signal(SIGPIPE, SIG_IGN);
+	handle_signals();
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, ":r:q:e:p:m:f:t:o:inhVv",
 	    long_options, NULL)) != -1) {
