@@ -45,6 +45,149 @@ decode(const unsigned char *p, size_t n, bool raw, std::string *why)
 	return std::move(so).value();
 }
 
+// What a Draco stream says of its size before any of it is decoded
+// (Draco bitstream specification: header, metadata, connectivity).
+struct DracoCounts {
+	bool		mesh = false;		// else a point cloud
+	uint64_t	faces = 0;
+	uint64_t	points = 0;		// sequential: exact; edgebreaker:
+						// encoded vertices (a lower bound)
+	bool		points_exact = false;
+};
+
+// A little-endian reader of the stream's leading fields that fails,
+// rather than reads, past the end.
+class StreamReader {
+public:
+	StreamReader(const unsigned char *p, size_t n) : p_(p), n_(n) {}
+	bool byte(uint64_t *v) { return fixed(1, v); }
+	bool fixed(size_t size, uint64_t *v)
+	{
+		if (n_ - at_ < size)
+			return false;
+		*v = 0;
+		for (size_t i = 0; i < size; i++)
+			*v |= (uint64_t)p_[at_ + i] << (8 * i);
+		at_ += size;
+		return true;
+	}
+	// An unsigned LEB128 varint of at most 32 bits, as Draco writes.
+	bool varint(uint64_t *v)
+	{
+		*v = 0;
+		for (int shift = 0; shift < 35; shift += 7) {
+			uint64_t b;
+			if (!byte(&b))
+				return false;
+			*v |= (b & 0x7f) << shift;
+			if ((b & 0x80) == 0)
+				return *v <= 0xffffffffu;
+		}
+		return false;
+	}
+	bool skip(uint64_t size)
+	{
+		if (n_ - at_ < size)
+			return false;
+		at_ += size;
+		return true;
+	}
+private:
+	const unsigned char *p_;
+	size_t n_, at_ = 0;
+};
+
+// Skips one metadata element and all of its sub-metadata.  Every
+// element below the first is its name then an element of the same form,
+// so a count of those still to read is enough (no recursion on input):
+// the element's entries (a name, a varint size and that many bytes) and
+// a varint count of sub-elements.  Each costs at least two bytes, so a
+// stream that lies about its counts runs out of bytes.
+bool
+skip_metadata_element(StreamReader *r)
+{
+	uint64_t pending = 1, size;
+	for (bool first = true; pending > 0; first = false) {
+		uint64_t entries, subs;
+		pending--;
+		if ((!first && (!r->byte(&size) || !r->skip(size))) ||
+		    !r->varint(&entries))
+			return false;
+		for (uint64_t e = 0; e < entries; e++)
+			if (!r->byte(&size) || !r->skip(size) ||
+			    !r->varint(&size) || !r->skip(size))
+				return false;
+		if (!r->varint(&subs))
+			return false;
+		pending += subs;
+	}
+	return true;
+}
+
+// Reads the counts of stream p[0, n) into *out; false (with *why) when
+// the header is malformed, or of a version this reader does not know.
+bool
+read_counts(const unsigned char *p, size_t n, DracoCounts *out,
+    std::string *why)
+{
+	StreamReader r(p, n);
+	uint64_t major, minor, type, method, flags = 0, v;
+
+	if (n < 5 || std::memcmp(p, "DRACO", 5) != 0 || !r.skip(5) ||
+	    !r.byte(&major) || !r.byte(&minor) || !r.byte(&type) ||
+	    !r.byte(&method)) {
+		*why = "no Draco header";
+		return false;
+	}
+	unsigned version = (unsigned)(major * 256 + minor);
+	if (major < 1 || major > 2 || (major == 2 && minor > 2)) {
+		*why = "Draco bitstream version " + std::to_string(major) +
+		    "." + std::to_string(minor) + " is not known";
+		return false;
+	}
+	if (version >= 0x0103 && !r.fixed(2, &flags)) {
+		*why = "the Draco header is cut short";
+		return false;
+	}
+	if (flags & 0x8000) {
+		uint64_t attributes;
+		bool ok = r.varint(&attributes);
+		for (uint64_t a = 0; ok && a < attributes; a++)
+			ok = r.varint(&v) && skip_metadata_element(&r);
+		if (!ok || !skip_metadata_element(&r)) {
+			*why = "the Draco metadata is malformed";
+			return false;
+		}
+	}
+	// Counts: 32-bit fields before version 2.0, varints since (2.2 for
+	// the sequential method).
+	auto count = [&](bool varint, uint64_t *c) {
+		return varint ? r.varint(c) : r.fixed(4, c);
+	};
+	bool ok;
+	out->mesh = type == 1;
+	if (type == 0) {			// point cloud: int32 points
+		ok = r.fixed(4, &out->points);
+		out->points_exact = true;
+	} else if (type == 1 && method == 0) {	// sequential
+		ok = count(version >= 0x0202, &out->faces) &&
+		    count(version >= 0x0202, &out->points);
+		out->points_exact = true;
+	} else if (type == 1 && method == 1) {	// edgebreaker
+		ok = r.byte(&v) && (version >= 0x0202 || r.fixed(4, &v)) &&
+		    count(version >= 0x0200, &out->points) &&
+		    count(version >= 0x0200, &out->faces);
+	} else {
+		*why = "unknown Draco encoder type or method";
+		return false;
+	}
+	if (!ok) {
+		*why = "the Draco connectivity header is cut short";
+		return false;
+	}
+	return true;
+}
+
 // The quantization bits an attribute was stored with, or -1.
 int
 bits_of(const draco::PointAttribute &att)
@@ -59,6 +202,58 @@ bits_of(const draco::PointAttribute &att)
 	return -1;
 }
 
+// Values a Draco stream may decode to per byte of it.  A regular grid of
+// a million vertices, the best case for Draco's predictors, measured 134
+// (Draco 1.5.5, 11-bit positions, compression level 10); a stream that
+// claims more is a decompression bomb, refused before Draco allocates.
+const uint64_t DRACO_VALUES_PER_BYTE = 1024;
+const uint64_t DRACO_VALUES_FREE = (uint64_t)1 << 20;
+
+// The stream's own counts, read before decoding, against the stream's size
+// and the primitive's accessors: Draco 1.5.5 allocates what the header
+// claims.  The decoded mesh is compared with the accessors again after.
+qr_status
+check_counts(Context *c, const qr_gltf_primitive_info &pi, size_t m,
+    size_t p, const qr_gltf_buffer_view_info &v, const std::string &ext)
+{
+	DracoCounts dc;
+	std::string why;
+	qr_gltf_accessor_info ai;
+
+	if (!read_counts(v.data, v.byte_length, &dc, &why))
+		return fail_at(c->diag, QR_ERR_PARSE, ext + "/bufferView",
+		    "%s", why.c_str());
+	uint64_t values = 3 * dc.faces + dc.points;
+	if (values > DRACO_VALUES_FREE + DRACO_VALUES_PER_BYTE *
+	    v.byte_length)
+		return fail_at(c->diag, QR_ERR_UNSUPPORTED, ext +
+		    "/bufferView", "the Draco stream of %llu bytes claims "
+		    "%llu faces and %llu points, more than quatrot decodes "
+		    "(%llu values a byte); nothing was written",
+		    (unsigned long long)v.byte_length,
+		    (unsigned long long)dc.faces,
+		    (unsigned long long)dc.points,
+		    (unsigned long long)DRACO_VALUES_PER_BYTE);
+	if (pi.indices >= 0 && pi.mode == 4 &&
+	    qr_gltf_accessor(c->g, (size_t)pi.indices, &ai) == QR_OK &&
+	    ai.count != 3 * dc.faces)
+		return fail_at(c->diag, QR_ERR_PARSE, "/accessors/" +
+		    std::to_string(pi.indices) + "/count", "%llu indices, "
+		    "but the Draco stream of /meshes/%zu/primitives/%zu has "
+		    "%llu faces", (unsigned long long)ai.count, m, p,
+		    (unsigned long long)dc.faces);
+	int64_t pos = qr_gltf_find_attribute(c->g, m, p, -1, "POSITION");
+	if (pos >= 0 && qr_gltf_accessor(c->g, (size_t)pos, &ai) == QR_OK &&
+	    (dc.points_exact ? ai.count != dc.points : ai.count < dc.points))
+		return fail_at(c->diag, QR_ERR_PARSE, "/accessors/" +
+		    std::to_string(pos) + "/count", "%llu positions, but the "
+		    "Draco stream of /meshes/%zu/primitives/%zu has %s%llu "
+		    "points", (unsigned long long)ai.count, m, p,
+		    dc.points_exact ? "" : "at least ",
+		    (unsigned long long)dc.points);
+	return QR_OK;
+}
+
 } // namespace
 
 qr_status
@@ -70,6 +265,7 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 	    std::to_string(p);
 	std::string ext = pp + "/extensions/KHR_draco_mesh_compression";
 	std::string why;
+	qr_status st;
 
 	if (qr_gltf_primitive(c->g, m, p, &pi) != QR_OK ||
 	    qr_gltf_buffer_view(c->g, (size_t)pi.draco_buffer_view, &v) !=
@@ -82,6 +278,8 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 	if (v.data == nullptr || v.byte_length < 9)
 		return fail_at(c->diag, QR_ERR_PARSE, ext + "/bufferView",
 		    "the Draco stream is missing or too short");
+	if ((st = check_counts(c, pi, m, p, v, ext)) != QR_OK)
+		return st;
 	std::unique_ptr<draco::Mesh> mesh = decode(v.data, v.byte_length,
 	    false, &why), raw;
 
@@ -148,12 +346,12 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 	enc.SetEncodingMethod(method == 0 ? draco::MESH_SEQUENTIAL_ENCODING :
 	    draco::MESH_EDGEBREAKER_ENCODING);
 	draco::EncoderBuffer out;
-	draco::Status st = enc.EncodeToBuffer(&out);
+	draco::Status encoded = enc.EncodeToBuffer(&out);
 
-	if (!st.ok())
+	if (!encoded.ok())
 		return fail_at(c->diag, QR_ERR_UNSUPPORTED, ext,
 		    "Draco cannot re-encode the rotated primitive: %s; nothing "
-		    "was written", st.error_msg_string().c_str());
+		    "was written", encoded.error_msg_string().c_str());
 	// The new stream must decode to the same counts and attributes.
 	std::unique_ptr<draco::Mesh> back = decode((const unsigned char *)
 	    out.data(), out.size(), false, &why);

@@ -245,7 +245,61 @@ def image_overlap():
     return patch(th.build(model), edit)
 
 
+def varint(n: int) -> bytes:
+    out = bytearray()
+    while True:
+        b = n & 0x7F
+        n >>= 7
+        out.append(b | (0x80 if n else 0))
+        if not n:
+            return bytes(out)
+
+
+def draco_metadata():
+    """A Draco primitive whose stream carries metadata (flag 0x8000 of the
+    header): file metadata with an entry and a sub-element with an entry
+    of its own, inserted after the 11-byte header of a stream DracoPy
+    encoded.  quatrot reads the stream's counts before Draco decodes it,
+    so it must skip the metadata the way Draco does."""
+    import DracoPy
+
+    g = np.linspace(0, 1, 6)
+    xs, ys = np.meshgrid(g, g)
+    pos = np.stack([xs.ravel(), ys.ravel(), 0.3 * xs.ravel() * ys.ravel()], 1)
+    n = len(g)
+    q = np.array([[i * n + j, i * n + j + 1, (i + 1) * n + j] for i in range(n - 1) for j in range(n - 1)] +
+                 [[i * n + j + 1, (i + 1) * n + j + 1, (i + 1) * n + j]
+                  for i in range(n - 1) for j in range(n - 1)], dtype=np.uint32)
+    plain = bytes(DracoPy.encode(pos.astype(np.float32), q, quantization_bits=14))
+    assert plain[:5] == b"DRACO" and plain[5:7] == b"\x02\x02"
+    flags = int.from_bytes(plain[9:11], "little") | 0x8000
+    entry = lambda k, v: bytes([len(k)]) + k + varint(len(v)) + v
+    meta = (varint(0)                                   # no attribute metadata
+            + varint(1) + entry(b"name", b"grid")        # file metadata: 1 entry
+            + varint(1) + bytes([3]) + b"sub"            # 1 sub-element, its key
+            + varint(1) + entry(b"k", b"vv") + varint(0))
+    stream = plain[:9] + flags.to_bytes(2, "little") + meta + plain[11:]
+    decoded = DracoPy.decode(stream)
+    assert len(decoded.faces) == len(q), "Draco must accept the metadata"
+    b = th.Builder()
+    view = b.view(stream)
+    p32 = np.asarray(decoded.points, dtype=np.float32)
+    b.j["accessors"] = [
+        {"componentType": th.FLOAT, "count": len(p32), "type": "VEC3",
+         "min": [float(x) for x in p32.min(0)], "max": [float(x) for x in p32.max(0)]},
+        {"componentType": 5125, "count": 3 * len(q), "type": "SCALAR"}]
+    b.j["extensionsUsed"] = ["KHR_draco_mesh_compression"]
+    b.j["extensionsRequired"] = ["KHR_draco_mesh_compression"]
+    b.j["scene"] = 0
+    b.j["scenes"] = [{"nodes": [0]}]
+    b.j["nodes"] = [{"mesh": 0, "translation": [0, 0, 1]}]
+    b.j["meshes"] = [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "extensions": {
+        "KHR_draco_mesh_compression": {"bufferView": view, "attributes": {"POSITION": 0}}}}]}]
+    return b.glb()
+
+
 ASSETS = {
+    "draco-metadata.glb": draco_metadata,
     "image-overlap.glb": image_overlap,
     "aliased.glb": aliased,
     "fallback.glb": fallback,

@@ -6,6 +6,13 @@ usage: gltf_asset.py make DIR      writes DIR/a.gltf with its buffer in
                                    DIR/a.bin and an image DIR/img.png
        gltf_asset.py scaled DIR    writes DIR/s.gltf: a node with scale
                                    (1, 2, 3) above a triangle
+       gltf_asset.py draco DIR FACES POINTS INDICES
+                                   writes DIR/d.glb: a Draco primitive
+                                   whose stream (edgebreaker, version 2.2)
+                                   claims FACES faces and POINTS encoded
+                                   vertices, with an indices accessor of
+                                   INDICES; only the stream's header is
+                                   there, the rest is cut off
        gltf_asset.py show FILE     prints what a case checks: container,
                                    buffers, images, node 0, and the values
                                    of accessor 0 (POSITION)
@@ -65,6 +72,40 @@ def scaled(folder):
         json.dump(d, f, indent=1)
 
 
+def varint(n):
+    out = bytearray()
+    while True:
+        out.append((n & 0x7F) | (0x80 if n > 0x7F else 0))
+        n >>= 7
+        if not n:
+            return bytes(out)
+
+
+def draco(folder, faces, points, indices):
+    os.makedirs(folder, exist_ok=True)
+    stream = (b"DRACO" + bytes([2, 2, 1, 1]) + b"\0\0"   # mesh, edgebreaker
+              + b"\0" + varint(int(points)) + varint(int(faces)) + b"\0" * 8)
+    stream += b"\0" * (-len(stream) % 4)
+    j = {"asset": {"version": "2.0"},
+         "extensionsUsed": ["KHR_draco_mesh_compression"],
+         "extensionsRequired": ["KHR_draco_mesh_compression"],
+         "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "extensions": {
+             "KHR_draco_mesh_compression": {"bufferView": 0, "attributes": {"POSITION": 0}}}}]}],
+         "accessors": [{"componentType": 5126, "count": int(points), "type": "VEC3",
+                        "min": [0, 0, 0], "max": [1, 1, 1]},
+                       {"componentType": 5125, "count": int(indices), "type": "SCALAR"}],
+         "bufferViews": [{"buffer": 0, "byteLength": len(stream)}],
+         "buffers": [{"byteLength": len(stream)}]}
+    js = json.dumps(j).encode()
+    js += b" " * (-len(js) % 4)
+    glb = struct.pack("<4sII", b"glTF", 2, 28 + len(js) + len(stream))
+    glb += struct.pack("<I4s", len(js), b"JSON") + js
+    glb += struct.pack("<I4s", len(stream), b"BIN\0") + stream
+    with open(os.path.join(folder, "d.glb"), "wb") as f:
+        f.write(glb)
+
+
 def load(path):
     raw = open(path, "rb").read()
     if raw[:4] == b"glTF":
@@ -118,4 +159,4 @@ def show(path):
 
 
 if __name__ == "__main__":
-    {"make": make, "scaled": scaled, "show": show}[sys.argv[1]](sys.argv[2])
+    {"make": make, "scaled": scaled, "show": show, "draco": draco}[sys.argv[1]](*sys.argv[2:])
