@@ -369,9 +369,9 @@ AccessorEdits::want_index(uint32_t a, const Xform &x, size_t *use)
 	*use = a;
 	if (x.op == Op::None)
 		return QR_OK;
-	for (const Job &j : jobs_) {
-		if (j.source != a)
-			continue;
+	std::vector<size_t> &mine = jobs_of_[a];
+	for (size_t k : mine) {
+		const Job &j = jobs_[k];
 		if (j.x == x) {
 			*use = j.index;
 			return QR_OK;
@@ -379,6 +379,7 @@ AccessorEdits::want_index(uint32_t a, const Xform &x, size_t *use)
 		seen = seen || j.index == a;
 	}
 	if (!seen) {
+		mine.push_back(jobs_.size());
 		jobs_.push_back(Job{a, a, x, "", false, false, false, 0, false});
 		return QR_OK;
 	}
@@ -392,6 +393,7 @@ AccessorEdits::want_index(uint32_t a, const Xform &x, size_t *use)
 
 	j.index = c_->accessors.add("");	// its text is set by apply()
 	*use = j.index;
+	mine.push_back(jobs_.size());
 	jobs_.push_back(std::move(j));
 	return QR_OK;
 }

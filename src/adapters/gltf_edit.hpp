@@ -25,6 +25,7 @@
 #include <deque>
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "json_splice.hpp"
@@ -181,6 +182,8 @@ private:
 
 	Context			*c_;
 	std::vector<Job>	 jobs_;
+	// The jobs of each source accessor, as positions in jobs_.
+	std::unordered_map<uint32_t, std::vector<size_t>> jobs_of_;
 	// Relocation results, by job: new base and sparse-values views.
 	std::vector<int64_t>	 base_view_, values_view_;
 	// Where those copies start in their buffers.

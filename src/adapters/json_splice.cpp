@@ -370,18 +370,11 @@ Document::append(const Value &array, std::string text)
 {
 	size_t at = array.elements.empty() ? array.end - 1 :
 	    values_[array.elements.back()].end;
-	size_t *count = nullptr;
+	size_t &count = added_[array.begin];
 
-	for (auto &a : added_)
-		if (a.first == array.begin)
-			count = &a.second;
-	if (count == nullptr) {
-		added_.emplace_back(array.begin, 0);
-		count = &added_.back().second;
-	}
-	if (!array.elements.empty() || *count > 0)
+	if (!array.elements.empty() || count > 0)
 		text.insert(0, ",");
-	(*count)++;
+	count++;
 	edits_.push_back(Edit{at, 0, std::move(text), edits_.size()});
 }
 
@@ -391,19 +384,12 @@ Document::add_member(const Value &object, std::string_view key,
 {
 	size_t at = object.members.empty() ? object.end - 1 :
 	    values_[object.members.back().second].end;
-	size_t *count = nullptr;
+	size_t &count = added_[object.begin];
 	std::string member = quote(key) + ":" + text;
 
-	for (auto &a : added_)
-		if (a.first == object.begin)
-			count = &a.second;
-	if (count == nullptr) {
-		added_.emplace_back(object.begin, 0);
-		count = &added_.back().second;
-	}
-	if (!object.members.empty() || *count > 0)
+	if (!object.members.empty() || count > 0)
 		member.insert(0, ",");
-	(*count)++;
+	count++;
 	edits_.push_back(Edit{at, 0, std::move(member), edits_.size(),
 	    (size_t)(&object - values_.data())});
 }
@@ -415,16 +401,13 @@ Document::remove_member(const Value &object, std::string_view key)
 
 	for (size_t m = 0; m < object.members.size(); m++)
 		if (object.members[m].first == key)
-			removed_.emplace_back(index, m);
+			removed_.emplace(index, m);
 }
 
 bool
 Document::removed(size_t object, size_t member) const
 {
-	for (const auto &r : removed_)
-		if (r.first == object && r.second == member)
-			return true;
-	return false;
+	return removed_.count({object, member}) > 0;
 }
 
 std::string
@@ -456,19 +439,24 @@ Document::apply() const
 	for (const Edit &e : removals)
 		order.push_back(&e);
 	std::vector<Edit> first_added;
+	// Per object: how many of its members go, and its first addition.
+	std::unordered_map<size_t, size_t> gone, first_addition;
 
+	for (const auto &r : removed_)
+		gone[r.first]++;
+	for (const Edit &e : edits_)
+		if (e.object != SIZE_MAX) {
+			auto it = first_addition.emplace(e.object, e.order).first;
+			it->second = std::min(it->second, e.order);
+		}
 	// An object that lost every member takes its first addition without
 	// the comma.
 	for (const Edit &e : edits_) {
 		bool emptied = e.object != SIZE_MAX &&
-		    !values_[e.object].members.empty();
+		    !values_[e.object].members.empty() &&
+		    gone[e.object] == values_[e.object].members.size() &&
+		    first_addition[e.object] == e.order;
 
-		for (size_t k = 0; emptied && k < values_[e.object].members.size();
-		    k++)
-			emptied = removed(e.object, k);
-		for (const Edit &f : edits_)
-			if (emptied && f.object == e.object && f.order < e.order)
-				emptied = false;
 		if (emptied)
 			first_added.push_back(Edit{e.at, e.length,
 			    e.text.substr(1), e.order, e.object});

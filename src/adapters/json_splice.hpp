@@ -11,8 +11,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <set>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -90,11 +92,12 @@ private:
 	std::string		*error_ = nullptr;
 	std::vector<Value>	 values_;
 	std::vector<Edit>	 edits_;
-	// Elements and members added so far to each array or object, so
-	// that a second addition is preceded by a comma too.
-	std::vector<std::pair<size_t, size_t>> added_;
+	// Elements and members added so far to each array or object (by
+	// its first byte), so that a second addition is preceded by a comma
+	// too.
+	std::unordered_map<size_t, size_t> added_;
 	// Removed members: (object's value index, member position).
-	std::vector<std::pair<size_t, size_t>> removed_;
+	std::set<std::pair<size_t, size_t>> removed_;
 };
 
 // A JSON string literal for s: quotes, and escapes for '"', '\\' and
