@@ -1,8 +1,9 @@
 /*
  * make bench, end to end: generates meshes of 1M and 5M vertices with
- * normals (and half as many triangles) as binary PLY and as OBJ, then
- * times quatrot rotating each file against cp(1) copying it, and reports
- * wall time, throughput and peak memory as "BENCH name value unit" lines.
+ * normals (and half as many triangles) as binary PLY, OBJ and GLB, and a
+ * GLB of 40000 one-triangle parts, then times quatrot rotating each file
+ * against cp(1) copying it, and reports wall time, throughput and peak
+ * memory as "BENCH name value unit" lines.
  *
  * usage: bench_e2e QUATROT_BINARY SCRATCH_FOLDER
  *
@@ -206,6 +207,66 @@ write_glb(const char *path, size_t n)
 	finish(f, path);
 }
 
+/*
+ * A GLB of many small parts: n nodes, each with a mesh of one triangle
+ * whose POSITION has a bufferView of its own, as a scene exported object
+ * by object looks.  Its time is the JSON and the per-accessor work.
+ */
+static void
+write_glb_parts(const char *path, size_t n)
+{
+	static const float tri[9] = { 0, 0, 0, 1, 0, 0, 0, 1, 0 };
+	FILE *f = create(path), *js = tmpfile();
+	long len;
+	size_t i;
+	char *json;
+
+	if (js == NULL)
+		exit(1);
+	fprintf(js, "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,"
+	    "\"scenes\":[{\"nodes\":[");
+	for (i = 0; i < n; i++)
+		fprintf(js, "%s%zu", i > 0 ? "," : "", i);
+	fprintf(js, "]}],\"nodes\":[");
+	for (i = 0; i < n; i++)
+		fprintf(js, "%s{\"mesh\":%zu,\"translation\":[%zu,0,0]}",
+		    i > 0 ? "," : "", i, i % 100);
+	fprintf(js, "],\"meshes\":[");
+	for (i = 0; i < n; i++)
+		fprintf(js, "%s{\"primitives\":[{\"attributes\":"
+		    "{\"POSITION\":%zu}}]}", i > 0 ? "," : "", i);
+	fprintf(js, "],\"accessors\":[");
+	for (i = 0; i < n; i++)
+		fprintf(js, "%s{\"bufferView\":%zu,\"componentType\":5126,"
+		    "\"count\":3,\"type\":\"VEC3\",\"min\":[0,0,0],"
+		    "\"max\":[1,1,0]}", i > 0 ? "," : "", i);
+	fprintf(js, "],\"bufferViews\":[");
+	for (i = 0; i < n; i++)
+		fprintf(js, "%s{\"buffer\":0,\"byteOffset\":%zu,"
+		    "\"byteLength\":36}", i > 0 ? "," : "", 36 * i);
+	fprintf(js, "],\"buffers\":[{\"byteLength\":%zu}]}", 36 * n);
+	while (ftell(js) % 4 != 0)
+		fputc(' ', js);
+	len = ftell(js);
+	json = malloc((size_t)len);
+	rewind(js);
+	if (json == NULL || fread(json, 1, (size_t)len, js) != (size_t)len)
+		exit(1);
+	fclose(js);
+	put_u32(f, 0x46546C67);
+	put_u32(f, 2);
+	put_u32(f, (uint32_t)(12 + 8 + len + 8 + 36 * n));
+	put_u32(f, (uint32_t)len);
+	put_u32(f, 0x4E4F534A);
+	fwrite(json, 1, (size_t)len, f);
+	put_u32(f, (uint32_t)(36 * n));
+	put_u32(f, 0x004E4942);
+	for (i = 0; i < n; i++)
+		fwrite(tri, 4, 9, f);
+	free(json);
+	finish(f, path);
+}
+
 static double
 now(void)
 {
@@ -323,5 +384,11 @@ main(int argc, char *argv[])
 		unlink(in);
 		unlink(out);
 	}
+	snprintf(in, sizeof(in), "%s/parts.glb", argv[2]);
+	snprintf(out, sizeof(out), "%s/out.glb", argv[2]);
+	write_glb_parts(in, 40000);
+	bench(argv[1], in, out, "e2e_glb_40k_parts");
+	unlink(in);
+	unlink(out);
 	return 0;
 }

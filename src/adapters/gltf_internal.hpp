@@ -281,25 +281,27 @@ bool		extension_known(const std::string &name);
 
 // ---- gltf_tinygltf.cpp
 
-// Builds tinygltf's model from root and the loaded buffers (moved in),
+// Builds tinygltf's model from *root and the loaded buffers (moved in),
 // checks it against lay and points lay's buffers at the model's data.
-qr_status	tinygltf_build(const json &root, Layout &lay,
+// *root is emptied as soon as tinygltf has its own text of it, so that
+// the two parses of a large JSON do not need memory at the same time.
+qr_status	tinygltf_build(json *root, Layout &lay,
 		    std::vector<std::vector<unsigned char>> &buffers,
 		    qr_tinygltf::Model *model, qr_gltf_diag *d);
 
 } // namespace qrg
 
 // The loaded asset (opaque to C).
+// A loaded asset: what validation found, and the bytes of the buffers
+// that are not the GLB BIN chunk (files and data: URIs, as tinygltf read
+// them through the confined callbacks).  The JSON DOM and tinygltf's model
+// are gone once loading has checked them: a scene of many small parts
+// would otherwise hold three trees of it (470 MB for 40000 parts).
 struct qr_gltf {
-	qrg::Layout		lay;
-	qrg::json		dom;		// the JSON as read
-	qr_tinygltf::Model	model;		// tinygltf's view of it
+	qrg::Layout				lay;
+	std::vector<std::vector<unsigned char>>	buffer_bytes;
 };
 
-// For later C++ steps: the JSON (edit this, never the model) and the
-// model tinygltf built (buffers hold the real bytes).
-const qrg::json			&qr_gltf_dom(const struct qr_gltf *g);
-const qr_tinygltf::Model	&qr_gltf_model(const struct qr_gltf *g);
 const qrg::Layout		&qr_gltf_layout(const struct qr_gltf *g);
 
 #endif // !QUATROT_GLTF_INTERNAL_HPP

@@ -222,7 +222,8 @@ load(const unsigned char *p, size_t n, const char *base_dir,
 		return st;
 
 	std::unique_ptr<qr_gltf> g(new qr_gltf);
-	if ((st = json_parse(text, text_len, base, lim.depth, &g->dom, d)) !=
+	json dom;
+	if ((st = json_parse(text, text_len, base, lim.depth, &dom, d)) !=
 	    QR_OK)
 		return st;
 	// An extension quatrot does not know but that the asset requires
@@ -230,9 +231,9 @@ load(const unsigned char *p, size_t n, const char *base_dir,
 	// malformed, and the message says both.
 	std::string unknown;
 	size_t unknown_at = 0;
-	auto ext = g->dom.is_object() ? g->dom.find("extensionsRequired") :
-	    g->dom.end();
-	if (g->dom.is_object() && ext != g->dom.end() && ext->is_array())
+	auto ext = dom.is_object() ? dom.find("extensionsRequired") :
+	    dom.end();
+	if (dom.is_object() && ext != dom.end() && ext->is_array())
 		for (size_t i = 0; i < ext->size() && unknown.empty(); i++)
 			if ((*ext)[i].is_string() &&
 			    !extension_known((*ext)[i].get<std::string>())) {
@@ -248,7 +249,7 @@ load(const unsigned char *p, size_t n, const char *base_dir,
 		    "%s, which quatrot does not know; maybe that is why: %s",
 		    unknown.c_str(), was.c_str());
 	};
-	if ((st = validate_structure(g->dom, glb, &parts, lim, &g->lay, d)) !=
+	if ((st = validate_structure(dom, glb, &parts, lim, &g->lay, d)) !=
 	    QR_OK)
 		return blame(st);
 
@@ -264,9 +265,13 @@ load(const unsigned char *p, size_t n, const char *base_dir,
 	}
 	if ((st = load_buffers(g->lay, parts, res, lim, &buffers, d)) != QR_OK)
 		return blame(st);
-	if ((st = tinygltf_build(g->dom, g->lay, buffers, &g->model, d)) !=
-	    QR_OK)
+	qr_tinygltf::Model model;
+	if ((st = tinygltf_build(&dom, g->lay, buffers, &model, d)) != QR_OK)
 		return blame(st);
+	// The buffers' bytes stay where they are (lay points into them).
+	for (qr_tinygltf::Buffer &b : model.buffers)
+		g->buffer_bytes.push_back(std::move(b.data));
+	model = qr_tinygltf::Model();
 	for (LBuffer &b : g->lay.buffers)
 		if (b.source == QR_GLTF_SOURCE_GLB) {
 			b.data = parts.bin;
@@ -606,18 +611,6 @@ qr_gltf_image(const struct qr_gltf *g, size_t i, struct qr_gltf_image_info *out)
 	out->why = im->source == QR_GLTF_IMAGE_MISSING ||
 	    im->source == QR_GLTF_IMAGE_REFUSED ? im->why.c_str() : nullptr;
 	return QR_OK;
-}
-
-const qrg::json &
-qr_gltf_dom(const struct qr_gltf *g)
-{
-	return g->dom;
-}
-
-const qr_tinygltf::Model &
-qr_gltf_model(const struct qr_gltf *g)
-{
-	return g->model;
 }
 
 const qrg::Layout &

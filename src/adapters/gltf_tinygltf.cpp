@@ -384,7 +384,7 @@ Check::run()
 } // namespace
 
 qr_status
-tinygltf_build(const json &root, Layout &lay,
+tinygltf_build(json *root, Layout &lay,
     std::vector<std::vector<unsigned char>> &buffers, tg::Model *model,
     qr_gltf_diag *d)
 {
@@ -396,7 +396,8 @@ tinygltf_build(const json &root, Layout &lay,
 			buffers[i].assign(1, 0);	// no data: a stand-in
 		served.files[placeholder(i)] = &buffers[i];
 	}
-	std::string text = tinygltf_text(root, lay, buffers, &hidden);
+	std::string text = tinygltf_text(*root, lay, buffers, &hidden);
+	*root = json();
 	if (text.size() >= UINT_MAX)
 		return fail_at(d, QR_ERR_UNSUPPORTED, "", "JSON of %zu bytes: "
 		    "too big for tinygltf", text.size());
