@@ -12,8 +12,9 @@ STEP and CUBICSPLINE), a skin with inverse bind matrices, sparse
 accessors, morph targets with a weights animation, KHR_mesh_quantization
 int8 and int16 attributes, cameras and KHR_lights_punctual, the
 EXT_mesh_gpu_instancing attributes, accessors that share bytes, and .gltf
-files whose buffer is a data: URI.  Nothing of quatrot is used here, and
-the output is the same on every run.
+files whose buffer is a data: URI, a Draco primitive whose stream carries
+metadata.  Nothing of quatrot is used here, and the output is the same on
+every run.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "gltf"))
 sys.dont_write_bytecode = True
 
+import synthetic  # noqa: E402
 import test_harness as th  # noqa: E402
 
 Data = th.Data
@@ -460,6 +462,9 @@ def meshopt():
 
 
 SEEDS = {
+    # KHR_draco_mesh_compression, its stream with Draco metadata (built by
+    # tests/gltf/synthetic.py with DracoPy).
+    "draco-metadata.glb": synthetic.draco_metadata,
     "meshopt.glb": meshopt,
     "hierarchy.glb": hierarchy,
     "animation.glb": animation,
