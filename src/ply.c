@@ -681,6 +681,14 @@ record_size(const struct ply_element *e, const unsigned char *p,
 	size_t at = 0, i;
 
 	*bad_count = 0;
+	/* The usual face, one list with a uchar count, without conversions:
+	 * most of a mesh's records. */
+	if (e->nprops == 1 && e->props[0].is_list &&
+	    e->props[0].count_type == T_UINT8) {
+		at = avail > 0 ? 1 + (size_t)p[0] *
+		    types[e->props[0].type].size : 0;
+		return at <= avail ? at : 0;
+	}
 	for (i = 0; i < e->nprops; i++) {
 		const struct ply_property *q = &e->props[i];
 
@@ -756,34 +764,124 @@ stored_non_finite(const unsigned char *p, enum ply_type t, int swap)
 	}
 }
 
+/* Records checked at a time by check_finite(). */
+#define FINITE_BLOCK	256
+
+/* Whether every coordinate is a float32 at a 4-byte offset of records of
+ * a multiple of 4 bytes. */
+static int
+words_aligned(size_t size, const size_t *at, const int *width, int count)
+{
+	int k;
+
+	if (size % 4 != 0)
+		return 0;
+	for (k = 0; k < count; k++)
+		if (width[k] != 4 || at[k] % 4 != 0)
+			return 0;
+	return 1;
+}
+
 /*
- * Checks a block of binary records for non-finite coordinates, on the
- * exponent bits, which is fast enough not to show beside the rotation.
+ * Whether any of the n 32-bit words at p has all the bits of mask set.
+ * Chunks of a fixed count are tested with no branch, a loop gcc
+ * vectorizes at -O2; the rest one by one.
+ */
+static int
+any_word_masked(const unsigned char *p, size_t n, uint32_t mask)
+{
+	enum { CHUNK = 256 };
+	unsigned any = 0;
+	size_t i = 0, k;
+
+	for (; i + CHUNK <= n && !any; i += CHUNK)
+		for (k = 0; k < CHUNK; k++) {
+			uint32_t u;
+
+			memcpy(&u, p + 4 * (i + k), 4);
+			any |= (u & mask) == mask;
+		}
+	for (; i < n && !any; i++) {
+		uint32_t u;
+
+		memcpy(&u, p + 4 * i, 4);
+		any |= (u & mask) == mask;
+	}
+	return any != 0;
+}
+
+/*
+ * Checks a block of n binary records, size bytes apart from p, for
+ * non-finite coordinates, and names the first.  One pass over the records
+ * tests every float or double coordinate of each, without a branch: the
+ * exponent bits against a mask in the stored byte order, so that the loop
+ * runs at the speed of its loads; only a block of records with a bad value
+ * is searched again.  (A pass per coordinate, each stopping at the first
+ * bad value, made this check 30% of a binary PLY's time.)
  */
 static qr_status
 check_finite(const struct vertex_plan *plan, const unsigned char *p,
     size_t n, size_t size, size_t off[2][3], int swap,
     uint64_t offset, struct qr_job *job)
 {
-	size_t i;
-	int g, j;
+	uint32_t m32 = swap ? 0x0000807fu : 0x7f800000u;
+	uint64_t m64 = swap ? 0x000000000000f07full : 0x7ff0000000000000ull;
+	size_t at[6], start, i;
+	int width[6], which[6][2], k, count = 0, g, j;
 
-	for (g = 0; g < plan->groups; g++) {
+	for (g = 0; g < plan->groups; g++)
 		for (j = 0; j < 3; j++) {
 			enum ply_type t = plan->e->props[plan->idx[g][j]].type;
 
 			/* Integers are always finite. */
 			if (is_integer(t))
 				continue;
-			for (i = 0; i < n; i++)
-				if (stored_non_finite(p + i * size + off[g][j],
-				    t, swap))
+			at[count] = off[g][j];
+			width[count] = t == T_FLOAT32 ? 4 : 8;
+			which[count][0] = g;
+			which[count][1] = j;
+			count++;
+		}
+	for (start = 0; start < n && count > 0; start += FINITE_BLOCK) {
+		size_t end = n - start < FINITE_BLOCK ? n : start + FINITE_BLOCK;
+		unsigned any = 0;
+
+		if (words_aligned(size, at, width, count)) {
+			/* Every coordinate is a whole word of the block: a
+			 * scan of all its words misses none (other words
+			 * may look bad; the search below tells). */
+			if (!any_word_masked(p + start * size,
+			    (end - start) * size / 4, m32))
+				continue;
+			any = 1;
+		}
+		for (i = start; i < end && !any; i++)
+			for (k = 0; k < count; k++) {
+				const unsigned char *v = p + i * size + at[k];
+
+				if (width[k] == 4) {
+					uint32_t u;
+
+					memcpy(&u, v, 4);
+					any |= (u & m32) == m32;
+				} else {
+					uint64_t u;
+
+					memcpy(&u, v, 8);
+					any |= (u & m64) == m64;
+				}
+			}
+		for (i = start; any && i < end; i++)
+			for (k = 0; k < count; k++) {
+				g = which[k][0];
+				j = which[k][1];
+				if (stored_non_finite(p + i * size + at[k],
+				    plan->e->props[plan->idx[g][j]].type, swap))
 					return qr_diag_offset(&job->diag,
 					    QR_ERR_PARSE, offset + i * size +
-					    off[g][j], "vertex %s is not "
-					    "finite", plan->e->props[
-					    plan->idx[g][j]].name);
-		}
+					    at[k], "vertex %s is not finite",
+					    plan->e->props[plan->idx[g][j]].name);
+			}
 	}
 	return QR_OK;
 }

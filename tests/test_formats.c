@@ -491,6 +491,94 @@ test_ply_integer_refusals(void **state)
 	    QR_ERR_UNSUPPORTED, 0, "quarter-turns");
 }
 
+/*
+ * A binary PLY of n records: x, y, z, nx, ny, nz and a float "quality"
+ * (not a coordinate), then four uchars (32 bytes a record, every
+ * coordinate a whole word), or with a leading uchar "flag" instead of the
+ * four (29 bytes, no coordinate word-aligned).  Coordinate value index bad
+ * (record * 6 + component) is NaN, or none if bad < 0; quality is NaN and
+ * the uchars 0xff in every record.  *header is the header's length.
+ */
+static unsigned char *
+ply_records(size_t n, int aligned, long bad, size_t *len, size_t *header)
+{
+	char head[512];
+	size_t size = aligned ? 32 : 29, i, k;
+	unsigned char *b;
+	float nan = NAN;
+
+	*header = (size_t)snprintf(head, sizeof(head), "ply\n"
+	    "format binary_little_endian 1.0\nelement vertex %zu\n%s"
+	    "property float x\nproperty float y\nproperty float z\n"
+	    "property float nx\nproperty float ny\nproperty float nz\n"
+	    "property float quality\n%send_header\n", n,
+	    aligned ? "" : "property uchar flag\n", aligned ?
+	    "property uchar r\nproperty uchar g\nproperty uchar b\n"
+	    "property uchar a\n" : "");
+	*len = *header + n * size;
+	b = malloc(*len);
+	assert_non_null(b);
+	memcpy(b, head, *header);
+	for (i = 0; i < n; i++) {
+		unsigned char *r = b + *header + i * size;
+		size_t at = aligned ? 0 : 1;
+
+		memset(r, 0xff, size);
+		for (k = 0; k < 6; k++) {
+			float v = (long)(6 * i + k) == bad ? nan :
+			    (float)(i % 7) - 3.0f + 0.25f * (float)k;
+
+			memcpy(r + at + 4 * k, &v, 4);
+		}
+		memcpy(r + at + 24, &nan, 4);
+	}
+	return b;
+}
+
+/*
+ * Non-finite coordinates are found in any record, on both sides of the
+ * check's 256-record blocks, word-aligned or not, and nothing else counts:
+ * a NaN quality and 0xff bytes beside the coordinates pass.
+ */
+static void
+test_ply_binary_finite_check(void **state)
+{
+	static const long bad[] = { 0, 5, 6 * 255 + 2, 6 * 256, 6 * 256 + 4,
+	    6 * 511 + 5, 6 * 999 };
+	const size_t n = 1000;
+	size_t len, header, i;
+	int aligned;
+
+	(void)state;
+	for (aligned = 0; aligned < 2; aligned++) {
+		unsigned char *b = ply_records(n, aligned, -1, &len, &header);
+		struct result r = run(PLY, b, len, deg(0, 0, 1, 90), NULL, 0);
+
+		if (r.status != QR_OK)
+			fail_msg("aligned %d: %s", aligned, r.job.diag.msg);
+		assert_int_equal(r.len, len);
+		free(r.out);
+		free(b);
+		for (i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
+			size_t size = aligned ? 32 : 29, rec = bad[i] / 6;
+			uint64_t at = header + rec * size + (aligned ? 0 : 1) +
+			    4 * (bad[i] % 6);
+
+			b = ply_records(n, aligned, bad[i], &len, &header);
+			r = run(PLY, b, len, deg(0, 0, 1, 30), NULL, 0);
+			if (r.status != QR_ERR_PARSE || !r.job.diag.has_offset ||
+			    r.job.diag.offset != at ||
+			    strstr(r.job.diag.msg, "not finite") == NULL)
+				fail_msg("aligned %d, NaN %ld: status %d, offset "
+				    "%llu (expected %llu): %s", aligned, bad[i],
+				    r.status,
+				    (unsigned long long)r.job.diag.offset,
+				    (unsigned long long)at, r.job.diag.msg);
+			free(b);
+		}
+	}
+}
+
 static void
 test_ply_errors(void **state)
 {
@@ -640,6 +728,7 @@ main(void)
 		cmocka_unit_test(test_ply_binary_layouts),
 		cmocka_unit_test(test_ply_integers),
 		cmocka_unit_test(test_ply_integer_refusals),
+		cmocka_unit_test(test_ply_binary_finite_check),
 		cmocka_unit_test(test_ply_errors),
 		cmocka_unit_test(test_ply_crlf_end_header),
 		cmocka_unit_test(test_ply_header_too_long),
