@@ -24,7 +24,9 @@ namespace qrg {
 
 namespace {
 
-std::unique_ptr<draco::Mesh>
+// The geometry of a stream: a draco::Mesh when it is one (header byte 7
+// is 1), else a point cloud.
+std::unique_ptr<draco::PointCloud>
 decode(const unsigned char *p, size_t n, bool raw, std::string *why)
 {
 	draco::DecoderBuffer db;
@@ -36,7 +38,7 @@ decode(const unsigned char *p, size_t n, bool raw, std::string *why)
 		    t++)
 			d.SetSkipAttributeTransform(
 			    (draco::GeometryAttribute::Type)t);
-	auto so = d.DecodeMeshFromBuffer(&db);
+	auto so = d.DecodePointCloudFromBuffer(&db);
 
 	if (!so.ok()) {
 		*why = so.status().error_msg_string();
@@ -139,8 +141,10 @@ read_counts(const unsigned char *p, size_t n, DracoCounts *out,
 		*why = "no Draco header";
 		return false;
 	}
+	// Meshes are at 2.2 (the version KHR_draco_mesh_compression names),
+	// point clouds at 2.3 since Draco 1.4; Draco reads older streams.
 	unsigned version = (unsigned)(major * 256 + minor);
-	if (major < 1 || major > 2 || (major == 2 && minor > 2)) {
+	if (major < 1 || major > 2 || (major == 2 && minor > 3)) {
 		*why = "Draco bitstream version " + std::to_string(major) +
 		    "." + std::to_string(minor) + " is not known";
 		return false;
@@ -280,20 +284,25 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 		    "the Draco stream is missing or too short");
 	if ((st = check_counts(c, pi, m, p, v, ext)) != QR_OK)
 		return st;
-	std::unique_ptr<draco::Mesh> mesh = decode(v.data, v.byte_length,
-	    false, &why), raw;
+	std::unique_ptr<draco::PointCloud> mesh = decode(v.data,
+	    v.byte_length, false, &why), raw;
 
 	if (mesh != nullptr)
 		raw = decode(v.data, v.byte_length, true, &why);
 	if (mesh == nullptr || raw == nullptr)
 		return fail_at(c->diag, QR_ERR_PARSE, ext + "/bufferView",
 		    "Draco cannot decode the stream: %s", why.c_str());
-	int method = v.data[8];	// 0 sequential, 1 edgebreaker
+	// Header bytes 7 and 8: mesh (1) or point cloud (0); sequential (0),
+	// edgebreaker or kd-tree (1).
+	const draco::Mesh *faces = v.data[7] == 1 ?
+	    static_cast<const draco::Mesh *>(mesh.get()) : nullptr;
+	int method = v.data[8];
 	static const char *const semantics[] = { "POSITION", "NORMAL",
 	    "TANGENT" };
 	double lo[3] = { INFINITY, INFINITY, INFINITY };
 	double hi[3] = { -INFINITY, -INFINITY, -INFINITY };
-	draco::ExpertEncoder enc(*mesh);
+	draco::ExpertEncoder enc = faces != nullptr ?
+	    draco::ExpertEncoder(*faces) : draco::ExpertEncoder(*mesh);
 
 	// Every attribute keeps its quantization.
 	for (int a = 0; a < mesh->num_attributes(); a++) {
@@ -343,8 +352,14 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 			att->SetAttributeValue(i, f);
 		}
 	}
-	enc.SetEncodingMethod(method == 0 ? draco::MESH_SEQUENTIAL_ENCODING :
-	    draco::MESH_EDGEBREAKER_ENCODING);
+	if (faces != nullptr)
+		enc.SetEncodingMethod(method == 0 ?
+		    draco::MESH_SEQUENTIAL_ENCODING :
+		    draco::MESH_EDGEBREAKER_ENCODING);
+	else
+		enc.SetEncodingMethod(method == 0 ?
+		    draco::POINT_CLOUD_SEQUENTIAL_ENCODING :
+		    draco::POINT_CLOUD_KD_TREE_ENCODING);
 	draco::EncoderBuffer out;
 	draco::Status encoded = enc.EncodeToBuffer(&out);
 
@@ -353,15 +368,16 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 		    "Draco cannot re-encode the rotated primitive: %s; nothing "
 		    "was written", encoded.error_msg_string().c_str());
 	// The new stream must decode to the same counts and attributes.
-	std::unique_ptr<draco::Mesh> back = decode((const unsigned char *)
+	std::unique_ptr<draco::PointCloud> back = decode((const unsigned char *)
 	    out.data(), out.size(), false, &why);
 
 	if (back == nullptr || back->num_points() != mesh->num_points() ||
-	    back->num_faces() != mesh->num_faces() ||
+	    (faces != nullptr && static_cast<const draco::Mesh *>(
+	    back.get())->num_faces() != faces->num_faces()) ||
 	    back->num_attributes() != mesh->num_attributes())
 		return fail_at(c->diag, QR_ERR_INTERNAL, ext,
 		    "the re-encoded Draco stream does not decode to the same "
-		    "mesh");
+		    "geometry");
 	for (int a = 0; a < mesh->num_attributes(); a++)
 		if (back->GetAttributeByUniqueId(
 		    mesh->attribute(a)->unique_id()) == nullptr)

@@ -281,25 +281,52 @@ def draco_metadata():
     stream = plain[:9] + flags.to_bytes(2, "little") + meta + plain[11:]
     decoded = DracoPy.decode(stream)
     assert len(decoded.faces) == len(q), "Draco must accept the metadata"
+    return draco_asset(stream, len(q))
+
+
+def draco_points():
+    """A Draco point cloud (primitive mode 0; Draco writes point clouds
+    as bitstream 2.3, with the kd-tree method)."""
+    import DracoPy
+
+    rng = np.random.default_rng(7)
+    pts = rng.uniform(-1, 2, (40, 3)).astype(np.float32)
+    stream = bytes(DracoPy.encode(pts, quantization_bits=12))
+    assert stream[:7] == b"DRACO\x02\x03" and stream[7] == 0
+    return draco_asset(stream, 0)
+
+
+def draco_asset(stream: bytes, faces: int) -> bytes:
+    """A GLB of one Draco primitive on a node: triangles with indices when
+    the stream has faces, else points."""
+    import DracoPy
+
+    decoded = DracoPy.decode(stream)
     b = th.Builder()
     view = b.view(stream)
     p32 = np.asarray(decoded.points, dtype=np.float32)
     b.j["accessors"] = [
         {"componentType": th.FLOAT, "count": len(p32), "type": "VEC3",
-         "min": [float(x) for x in p32.min(0)], "max": [float(x) for x in p32.max(0)]},
-        {"componentType": 5125, "count": 3 * len(q), "type": "SCALAR"}]
+         "min": [float(x) for x in p32.min(0)], "max": [float(x) for x in p32.max(0)]}]
+    prim = {"attributes": {"POSITION": 0}, "extensions": {
+        "KHR_draco_mesh_compression": {"bufferView": view, "attributes": {"POSITION": 0}}}}
+    if faces:
+        b.j["accessors"].append({"componentType": 5125, "count": 3 * faces, "type": "SCALAR"})
+        prim["indices"] = 1
+    else:
+        prim["mode"] = 0
     b.j["extensionsUsed"] = ["KHR_draco_mesh_compression"]
     b.j["extensionsRequired"] = ["KHR_draco_mesh_compression"]
     b.j["scene"] = 0
     b.j["scenes"] = [{"nodes": [0]}]
     b.j["nodes"] = [{"mesh": 0, "translation": [0, 0, 1]}]
-    b.j["meshes"] = [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "extensions": {
-        "KHR_draco_mesh_compression": {"bufferView": view, "attributes": {"POSITION": 0}}}}]}]
+    b.j["meshes"] = [{"primitives": [prim]}]
     return b.glb()
 
 
 ASSETS = {
     "draco-metadata.glb": draco_metadata,
+    "draco-points.glb": draco_points,
     "image-overlap.glb": image_overlap,
     "aliased.glb": aliased,
     "fallback.glb": fallback,
