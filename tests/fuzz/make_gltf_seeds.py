@@ -11,10 +11,10 @@ and matrix nodes, animations of translation, rotation and scale (LINEAR,
 STEP and CUBICSPLINE), a skin with inverse bind matrices, sparse
 accessors, morph targets with a weights animation, KHR_mesh_quantization
 int8 and int16 attributes, cameras and KHR_lights_punctual, the
-EXT_mesh_gpu_instancing attributes, accessors that share bytes, and .gltf
-files whose buffer is a data: URI, a Draco primitive whose stream carries
-metadata.  Nothing of quatrot is used here, and the output is the same on
-every run.
+EXT_mesh_gpu_instancing attributes, accessors that share bytes, .gltf
+files whose buffer is a data: URI, a Draco mesh whose stream carries
+metadata and a Draco point cloud.  Nothing of quatrot is used here, and
+the output is the same on every run.
 """
 
 from __future__ import annotations
@@ -462,9 +462,10 @@ def meshopt():
 
 
 SEEDS = {
-    # KHR_draco_mesh_compression, its stream with Draco metadata (built by
-    # tests/gltf/synthetic.py with DracoPy).
+    # KHR_draco_mesh_compression: a mesh whose stream has Draco metadata,
+    # and a point cloud (built by tests/gltf/synthetic.py with DracoPy).
     "draco-metadata.glb": synthetic.draco_metadata,
+    "draco-points.glb": synthetic.draco_points,
     "meshopt.glb": meshopt,
     "hierarchy.glb": hierarchy,
     "animation.glb": animation,
