@@ -948,11 +948,17 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 
 		while (left > 0) {
 			size_t n = left < per ? (size_t)left : per, i;
+			size_t buffered = (in->end - in->start) / size;
 			unsigned char *p;
 
-			if ((st = need(in, n * size, job, "the vertex "
-			    "element")) != QR_OK)
+			/* Whole records already buffered go first, so that a
+			 * refill moves at most a partial record to the
+			 * front of the buffer, not half a block. */
+			if (buffered < n / 2 + 1 && (st = need(in, n * size,
+			    job, "the vertex element")) != QR_OK)
 				return st;
+			buffered = (in->end - in->start) / size;
+			n = n < buffered ? n : buffered;
 			p = (unsigned char *)in->buf + in->start;
 			if ((st = check_finite(plan, p, n, size, off, swap,
 			    in->offset + in->start, job)) != QR_OK)

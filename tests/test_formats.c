@@ -536,6 +536,53 @@ ply_records(size_t n, int aligned, long bad, size_t *len, size_t *header)
 }
 
 /*
+ * A quarter-turn about z of many records, over several of ply.c's blocks
+ * and reader refills (29 and 32 bytes a record, so blocks end inside
+ * records): x and y (and nx, ny) move exactly, every other byte stays.
+ * The expected bytes are made here by swapping and negating the floats.
+ */
+static void
+test_ply_binary_many_blocks(void **state)
+{
+	const size_t n = 200000;
+	size_t len, header, i;
+	int aligned;
+
+	(void)state;
+	for (aligned = 0; aligned < 2; aligned++) {
+		unsigned char *b = ply_records(n, aligned, -1, &len, &header);
+		unsigned char *want = malloc(len);
+		size_t size = aligned ? 32 : 29, at = aligned ? 0 : 1;
+		struct result r;
+		int g;
+
+		assert_non_null(want);
+		memcpy(want, b, len);
+		for (i = 0; i < n; i++)
+			for (g = 0; g < 2; g++) {
+				unsigned char *c = want + header + i * size +
+				    at + 12 * g;
+				float x, y;
+
+				memcpy(&x, c, 4);
+				memcpy(&y, c + 4, 4);
+				/* Negating a zero leaves it unsigned. */
+				y = y == 0 ? y : -y;
+				memcpy(c, &y, 4);
+				memcpy(c + 4, &x, 4);
+			}
+		r = run(PLY, b, len, deg(0, 0, 1, 90), NULL, 0);
+		if (r.status != QR_OK)
+			fail_msg("aligned %d: %s", aligned, r.job.diag.msg);
+		assert_int_equal(r.len, len);
+		assert_memory_equal(r.out, want, len);
+		free(r.out);
+		free(want);
+		free(b);
+	}
+}
+
+/*
  * Non-finite coordinates are found in any record, on both sides of the
  * check's 256-record blocks, word-aligned or not, and nothing else counts:
  * a NaN quality and 0xff bytes beside the coordinates pass.
@@ -729,6 +776,7 @@ main(void)
 		cmocka_unit_test(test_ply_integers),
 		cmocka_unit_test(test_ply_integer_refusals),
 		cmocka_unit_test(test_ply_binary_finite_check),
+		cmocka_unit_test(test_ply_binary_many_blocks),
 		cmocka_unit_test(test_ply_errors),
 		cmocka_unit_test(test_ply_crlf_end_header),
 		cmocka_unit_test(test_ply_header_too_long),
