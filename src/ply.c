@@ -815,20 +815,29 @@ any_word_masked(const unsigned char *p, size_t n, uint32_t mask)
  * non-finite coordinates, and names the first.  One pass over the records
  * tests every float or double coordinate of each, without a branch: the
  * exponent bits against a mask in the stored byte order, so that the loop
- * runs at the speed of its loads; only a block of records with a bad value
- * is searched again.  (A pass per coordinate, each stopping at the first
- * bad value, made this check 30% of a binary PLY's time.)
+ * runs at the speed of its loads; only a block of records with a flagged
+ * value is searched again.  (A pass per coordinate, each stopping at the
+ * first bad value, made this check 30% of a binary PLY's time.)
+ *
+ * The mask flags the top quarter of the exponents: non-finite values and
+ * magnitudes of 2^125 (float) or 2^1021 (double) and up.  *large (if not
+ * NULL) tells whether a finite coordinate was among them: only then can a
+ * rotation whose translation is small overflow, since a rotated vector is
+ * no longer than the original and each of its coordinates is at most
+ * sqrt(3) times the largest original one.
  */
 static qr_status
 check_finite(const struct vertex_plan *plan, const unsigned char *p,
     size_t n, size_t size, size_t off[2][3], int swap,
-    uint64_t offset, struct qr_job *job)
+    uint64_t offset, struct qr_job *job, int *large)
 {
-	uint32_t m32 = swap ? 0x0000807fu : 0x7f800000u;
-	uint64_t m64 = swap ? 0x000000000000f07full : 0x7ff0000000000000ull;
+	uint32_t m32 = swap ? 0x0000007eu : 0x7e000000u;
+	uint64_t m64 = swap ? 0x000000000000c07full : 0x7fc0000000000000ull;
 	size_t at[6], start, i;
 	int width[6], which[6][2], k, count = 0, g, j;
 
+	if (large != NULL)
+		*large = 0;
 	for (g = 0; g < plan->groups; g++)
 		for (j = 0; j < 3; j++) {
 			enum ply_type t = plan->e->props[plan->idx[g][j]].type;
@@ -849,7 +858,7 @@ check_finite(const struct vertex_plan *plan, const unsigned char *p,
 		if (words_aligned(size, at, width, count)) {
 			/* Every coordinate is a whole word of the block: a
 			 * scan of all its words misses none (other words
-			 * may look bad; the search below tells). */
+			 * may be flagged; the search below tells). */
 			if (!any_word_masked(p + start * size,
 			    (end - start) * size / 4, m32))
 				continue;
@@ -873,14 +882,20 @@ check_finite(const struct vertex_plan *plan, const unsigned char *p,
 			}
 		for (i = start; any && i < end; i++)
 			for (k = 0; k < count; k++) {
+				const unsigned char *v = p + i * size + at[k];
+				enum ply_type t;
+
 				g = which[k][0];
 				j = which[k][1];
-				if (stored_non_finite(p + i * size + at[k],
-				    plan->e->props[plan->idx[g][j]].type, swap))
+				t = plan->e->props[plan->idx[g][j]].type;
+				if (stored_non_finite(v, t, swap))
 					return qr_diag_offset(&job->diag,
 					    QR_ERR_PARSE, offset + i * size +
 					    at[k], "vertex %s is not finite",
 					    plan->e->props[plan->idx[g][j]].name);
+				if (large != NULL && fabs(load(v, t, swap)) >=
+				    (t == T_FLOAT32 ? 0x1p125 : 0x1p1021))
+					*large = 1;
 			}
 	}
 	return QR_OK;
@@ -931,6 +946,12 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 		size_t size = e->record_size, per = BLOCK / size + 1;
 		struct vertex_plan rest = *plan;
 		size_t rest_off[2][3];
+		/* A translation this small cannot make a coordinate below
+		 * check_finite()'s "large" overflow. */
+		int large = 0, far = job->rot != NULL &&
+		    (fabs(job->rot->t[0]) >= 0x1p100 ||
+		    fabs(job->rot->t[1]) >= 0x1p100 ||
+		    fabs(job->rot->t[2]) >= 0x1p100);
 
 		/* The triples the kernel does not take go one by one. */
 		rest.groups = 0;
@@ -961,7 +982,7 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 			n = n < buffered ? n : buffered;
 			p = (unsigned char *)in->buf + in->start;
 			if ((st = check_finite(plan, p, n, size, off, swap,
-			    in->offset + in->start, job)) != QR_OK)
+			    in->offset + in->start, job, &large)) != QR_OK)
 				return st;
 			for (g = 0; g < plan->groups; g++) {
 				enum ply_type t =
@@ -976,9 +997,9 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 				    p + off[g][0], n, size);
 			}
 			/* Near a type's limit a rotated value can overflow. */
-			if (job->rot != NULL && (st = check_finite(plan, p, n,
-			    size, off, swap, in->offset + in->start,
-			    job)) != QR_OK) {
+			if (job->rot != NULL && (large || far) &&
+			    (st = check_finite(plan, p, n, size, off, swap,
+			    in->offset + in->start, job, NULL)) != QR_OK) {
 				snprintf(job->diag.msg, sizeof(job->diag.msg),
 				    "a rotated coordinate does not fit its "
 				    "type");
@@ -1044,7 +1065,7 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 				o[g][j] = at;
 			}
 		if ((st = check_finite(plan, p, 1, size, o, swap, in->offset +
-		    in->start, job)) != QR_OK)
+		    in->start, job, NULL)) != QR_OK)
 			return st;
 		if (!rotate_record(job->rot, plan, p, o, swap, &job->bounds))
 			return qr_diag_offset(&job->diag, QR_ERR_UNSUPPORTED,

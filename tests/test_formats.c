@@ -672,6 +672,41 @@ test_ply_float_overflow_refused(void **state)
 	    QR_ERR_UNSUPPORTED, 0, "does not fit its type");
 }
 
+/*
+ * The check after rotating is skipped only where it cannot find anything:
+ * coordinates below 2^125 and a translation below 2^100.  Just below, a
+ * 45-degree turn fits; small coordinates about a far pivot overflow
+ * through the translation and are refused all the same.
+ */
+static void
+test_ply_float_overflow_bounds(void **state)
+{
+	static const char header[] = "ply\nformat binary_little_endian 1.0\n"
+	    "element vertex 1\nproperty float x\nproperty float y\n"
+	    "property float z\nend_header\n";
+	const struct qr_vec3 far = { 3e38, 0, 0 };
+	float xyz[3] = { 4e37f, 4e37f, 0 }, out[3];
+	unsigned char in[256];
+	size_t h = strlen(header);
+	struct result r;
+
+	(void)state;
+	memcpy(in, header, h);
+	memcpy(in + h, xyz, 12);
+	r = run(PLY, in, h + 12, deg(0, 0, 1, 45), NULL, 0);
+	assert_int_equal(r.status, QR_OK);
+	memcpy(out, r.out + h, 12);
+	assert_true(isfinite(out[1]) && fabs((double)out[1] - 4e37 * sqrt(2)) < 1e32);
+	free(r.out);
+	xyz[0] = 1;
+	xyz[1] = 0;
+	memcpy(in + h, xyz, 12);
+	r = run(PLY, in, h + 12, deg(0, 0, 1, 180), &far, 0);
+	if (r.status != QR_ERR_UNSUPPORTED ||
+	    strstr(r.job.diag.msg, "does not fit its type") == NULL)
+		fail_msg("status %d: %s", r.status, r.job.diag.msg);
+}
+
 /* A header without end_header is refused, however the reader buffers. */
 static void
 test_ply_header_too_long(void **state)
@@ -781,6 +816,7 @@ main(void)
 		cmocka_unit_test(test_ply_crlf_end_header),
 		cmocka_unit_test(test_ply_header_too_long),
 		cmocka_unit_test(test_ply_float_overflow_refused),
+		cmocka_unit_test(test_ply_float_overflow_bounds),
 		cmocka_unit_test(test_numtext),
 	};
 
