@@ -178,7 +178,10 @@ read_counts(const unsigned char *p, size_t n, DracoCounts *out,
 		    count(version >= 0x0202, &out->points);
 		out->points_exact = true;
 	} else if (type == 1 && method == 1) {	// edgebreaker
-		ok = r.byte(&v) && (version >= 0x0202 || r.fixed(4, &v)) &&
+		// The traversal type, then (before 2.2) a count of new
+		// vertices, then the encoded vertices and the faces.
+		ok = r.byte(&v) && (version >= 0x0202 ||
+		    count(version >= 0x0200, &v)) &&
 		    count(version >= 0x0200, &out->points) &&
 		    count(version >= 0x0200, &out->faces);
 	} else {
