@@ -9,6 +9,7 @@
  * only a line that does not fit in a block makes the buffer grow.
  */
 #include <pthread.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -359,9 +360,18 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 		runs[i].out = bufs[i];
 		runs[i].out.len = 0;
 	}
-	if (n == 2)
+	if (n == 2) {
+		sigset_t all, saved;
+
+		/* The helper thread takes no signal, so that a handler runs
+		 * on this thread, which changes the list of temporary files
+		 * only with those signals blocked (io.c). */
+		sigfillset(&all);
+		pthread_sigmask(SIG_BLOCK, &all, &saved);
 		threaded = pthread_create(&thread, NULL, process_run,
 		    &runs[1]) == 0;
+		pthread_sigmask(SIG_SETMASK, &saved, NULL);
+	}
 	process_run(&runs[0]);
 	if (n == 2) {
 		if (threaded)
