@@ -182,21 +182,17 @@ qr_reader_close(struct qr_reader *r)
 /*
  * The temporary files that exist now, for qr_remove_temporaries() to
  * find from a signal handler: a list that handler only reads, changed
- * with the catchable termination signals blocked.
+ * with every signal blocked (whichever ones main.c catches).
  */
 static struct qr_writer *volatile live_temporaries;
 
 static void
-block_termination(sigset_t *saved)
+block_signals(sigset_t *saved)
 {
-	sigset_t set;
+	sigset_t all;
 
-	sigemptyset(&set);
-	sigaddset(&set, SIGINT);
-	sigaddset(&set, SIGTERM);
-	sigaddset(&set, SIGHUP);
-	sigaddset(&set, SIGQUIT);
-	sigprocmask(SIG_BLOCK, &set, saved);
+	sigfillset(&all);
+	sigprocmask(SIG_BLOCK, &all, saved);
 }
 
 static void
@@ -205,7 +201,7 @@ forget_temporary(struct qr_writer *w)
 	struct qr_writer *volatile *p;
 	sigset_t saved;
 
-	block_termination(&saved);
+	block_signals(&saved);
 	for (p = &live_temporaries; *p != NULL; p = &(*p)->next_live)
 		if (*p == w) {
 			*p = w->next_live;
@@ -266,7 +262,7 @@ open_temporary(struct qr_writer *w, const char *path, int *err)
 		umask(mask);
 		mode = 0666 & ~mask;
 	}
-	block_termination(&saved);
+	block_signals(&saved);
 	w->fd = mkstemp(w->tmp_path);
 	if (w->fd >= 0) {
 		w->next_live = live_temporaries;

@@ -770,14 +770,15 @@ stored_non_finite(const unsigned char *p, enum ply_type t, int swap)
 /* Whether every coordinate is a float32 at a 4-byte offset of records of
  * a multiple of 4 bytes. */
 static int
-words_aligned(size_t size, const size_t *at, const int *width, int count)
+words_aligned(size_t size, const size_t *at,
+    const struct ply_property *const *prop, int count)
 {
 	int k;
 
 	if (size % 4 != 0)
 		return 0;
 	for (k = 0; k < count; k++)
-		if (width[k] != 4 || at[k] % 4 != 0)
+		if (prop[k]->type != T_FLOAT32 || at[k] % 4 != 0)
 			return 0;
 	return 1;
 }
@@ -833,29 +834,28 @@ check_finite(const struct vertex_plan *plan, const unsigned char *p,
 {
 	uint32_t m32 = swap ? 0x0000007eu : 0x7e000000u;
 	uint64_t m64 = swap ? 0x000000000000c07full : 0x7fc0000000000000ull;
+	const struct ply_property *prop[6];
 	size_t at[6], start, i;
-	int width[6], which[6][2], k, count = 0, g, j;
+	int k, count = 0, g, j;
 
 	if (large != NULL)
 		*large = 0;
 	for (g = 0; g < plan->groups; g++)
 		for (j = 0; j < 3; j++) {
-			enum ply_type t = plan->e->props[plan->idx[g][j]].type;
+			const struct ply_property *q =
+			    &plan->e->props[plan->idx[g][j]];
 
 			/* Integers are always finite. */
-			if (is_integer(t))
+			if (is_integer(q->type))
 				continue;
 			at[count] = off[g][j];
-			width[count] = t == T_FLOAT32 ? 4 : 8;
-			which[count][0] = g;
-			which[count][1] = j;
-			count++;
+			prop[count++] = q;
 		}
 	for (start = 0; start < n && count > 0; start += FINITE_BLOCK) {
 		size_t end = n - start < FINITE_BLOCK ? n : start + FINITE_BLOCK;
 		unsigned any = 0;
 
-		if (words_aligned(size, at, width, count)) {
+		if (words_aligned(size, at, prop, count)) {
 			/* Every coordinate is a whole word of the block: a
 			 * scan of all its words misses none (other words
 			 * may be flagged; the search below tells). */
@@ -868,7 +868,7 @@ check_finite(const struct vertex_plan *plan, const unsigned char *p,
 			for (k = 0; k < count; k++) {
 				const unsigned char *v = p + i * size + at[k];
 
-				if (width[k] == 4) {
+				if (prop[k]->type == T_FLOAT32) {
 					uint32_t u;
 
 					memcpy(&u, v, 4);
@@ -883,16 +883,13 @@ check_finite(const struct vertex_plan *plan, const unsigned char *p,
 		for (i = start; any && i < end; i++)
 			for (k = 0; k < count; k++) {
 				const unsigned char *v = p + i * size + at[k];
-				enum ply_type t;
+				enum ply_type t = prop[k]->type;
 
-				g = which[k][0];
-				j = which[k][1];
-				t = plan->e->props[plan->idx[g][j]].type;
 				if (stored_non_finite(v, t, swap))
 					return qr_diag_offset(&job->diag,
 					    QR_ERR_PARSE, offset + i * size +
 					    at[k], "vertex %s is not finite",
-					    plan->e->props[plan->idx[g][j]].name);
+					    prop[k]->name);
 				if (large != NULL && fabs(load(v, t, swap)) >=
 				    (t == T_FLOAT32 ? 0x1p125 : 0x1p1021))
 					*large = 1;

@@ -24,8 +24,8 @@ namespace qrg {
 
 namespace {
 
-// The geometry of a stream: a draco::Mesh when it is one (header byte 7
-// is 1), else a point cloud.
+// The geometry of a stream: a draco::Mesh when its header says mesh,
+// else a point cloud.
 std::unique_ptr<draco::PointCloud>
 decode(const unsigned char *p, size_t n, bool raw, std::string *why)
 {
@@ -51,6 +51,7 @@ decode(const unsigned char *p, size_t n, bool raw, std::string *why)
 // (Draco bitstream specification: header, metadata, connectivity).
 struct DracoCounts {
 	bool		mesh = false;		// else a point cloud
+	bool		sequential = false;	// else edgebreaker or kd-tree
 	uint64_t	faces = 0;
 	uint64_t	points = 0;		// sequential: exact; edgebreaker:
 						// encoded vertices (a lower bound)
@@ -170,6 +171,7 @@ read_counts(const unsigned char *p, size_t n, DracoCounts *out,
 	};
 	bool ok;
 	out->mesh = type == 1;
+	out->sequential = method == 0;
 	if (type == 0) {			// point cloud: int32 points
 		ok = r.fixed(4, &out->points);
 		out->points_exact = true;
@@ -219,11 +221,13 @@ const uint64_t DRACO_VALUES_FREE = (uint64_t)1 << 20;
 // The stream's own counts, read before decoding, against the stream's size
 // and the primitive's accessors: Draco 1.5.5 allocates what the header
 // claims.  The decoded mesh is compared with the accessors again after.
+// What it read is left in *dc.
 qr_status
 check_counts(Context *c, const qr_gltf_primitive_info &pi, size_t m,
-    size_t p, const qr_gltf_buffer_view_info &v, const std::string &ext)
+    size_t p, const qr_gltf_buffer_view_info &v, const std::string &ext,
+    DracoCounts *out)
 {
-	DracoCounts dc;
+	DracoCounts &dc = *out;
 	std::string why;
 	qr_gltf_accessor_info ai;
 
@@ -285,7 +289,9 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 	if (v.data == nullptr || v.byte_length < 9)
 		return fail_at(c->diag, QR_ERR_PARSE, ext + "/bufferView",
 		    "the Draco stream is missing or too short");
-	if ((st = check_counts(c, pi, m, p, v, ext)) != QR_OK)
+	DracoCounts header;
+
+	if ((st = check_counts(c, pi, m, p, v, ext, &header)) != QR_OK)
 		return st;
 	std::unique_ptr<draco::PointCloud> mesh = decode(v.data,
 	    v.byte_length, false, &why), raw;
@@ -295,11 +301,9 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 	if (mesh == nullptr || raw == nullptr)
 		return fail_at(c->diag, QR_ERR_PARSE, ext + "/bufferView",
 		    "Draco cannot decode the stream: %s", why.c_str());
-	// Header bytes 7 and 8: mesh (1) or point cloud (0); sequential (0),
-	// edgebreaker or kd-tree (1).
-	const draco::Mesh *faces = v.data[7] == 1 ?
+	// Draco decodes a mesh stream to a draco::Mesh.
+	const draco::Mesh *faces = header.mesh ?
 	    static_cast<const draco::Mesh *>(mesh.get()) : nullptr;
-	int method = v.data[8];
 	static const char *const semantics[] = { "POSITION", "NORMAL",
 	    "TANGENT" };
 	double lo[3] = { INFINITY, INFINITY, INFINITY };
@@ -356,11 +360,11 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 		}
 	}
 	if (faces != nullptr)
-		enc.SetEncodingMethod(method == 0 ?
+		enc.SetEncodingMethod(header.sequential ?
 		    draco::MESH_SEQUENTIAL_ENCODING :
 		    draco::MESH_EDGEBREAKER_ENCODING);
 	else
-		enc.SetEncodingMethod(method == 0 ?
+		enc.SetEncodingMethod(header.sequential ?
 		    draco::POINT_CLOUD_SEQUENTIAL_ENCODING :
 		    draco::POINT_CLOUD_KD_TREE_ENCODING);
 	draco::EncoderBuffer out;

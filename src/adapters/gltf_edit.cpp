@@ -1058,8 +1058,6 @@ AccessorEdits::recompress(Job *j)
 	return QR_OK;
 }
 
-// min and max of the stored values after the transform (sparse values
-// substituted), as JSON arrays.
 // The least and greatest of each of the first n (<= N) float components
 // of count (> 0) elements stride bytes apart at p, into lo and hi.  Packed
 // data goes four elements at a time through fixed-size arrays, a loop the
@@ -1103,6 +1101,8 @@ float_bounds(const unsigned char *p, size_t count, size_t stride,
 	}
 }
 
+// min and max of the stored values after the transform (sparse values
+// substituted), as JSON arrays.
 qr_status
 AccessorEdits::bounds(const Job &j, std::string *min, std::string *max)
 {

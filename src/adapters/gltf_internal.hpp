@@ -291,12 +291,11 @@ qr_status	tinygltf_build(json *root, Layout &lay,
 
 } // namespace qrg
 
-// The loaded asset (opaque to C).
-// A loaded asset: what validation found, and the bytes of the buffers
-// that are not the GLB BIN chunk (files and data: URIs, as tinygltf read
-// them through the confined callbacks).  The JSON DOM and tinygltf's model
-// are gone once loading has checked them: a scene of many small parts
-// would otherwise hold three trees of it (470 MB for 40000 parts).
+// The loaded asset (opaque to C): what validation found, and the bytes of
+// the buffers that are not the GLB BIN chunk (files and data: URIs, as
+// tinygltf read them through the confined callbacks).  The JSON DOM and
+// tinygltf's model are gone once loading has checked them: a scene of
+// many small parts would otherwise keep three trees of it.
 struct qr_gltf {
 	qrg::Layout				lay;
 	std::vector<std::vector<unsigned char>>	buffer_bytes;
