@@ -284,6 +284,21 @@ assets(const fs::path &dir)
 	return out;
 }
 
+// True when the corpus holds the folder REL; else says so and returns
+// false.  The caller then calls skip(), which leaves the test by longjmp:
+// no C++ object may be alive in the test at that point, or its destructor
+// never runs (LeakSanitizer reports it), so the path is built only here.
+bool
+corpus_has(const char *rel)
+{
+	fs::path dir = corpus() / rel;
+	if (fs::is_directory(dir))
+		return true;
+	std::printf("corpus not found at %s: skipped (set QUATROT_CORPUS)\n",
+	    dir.c_str());
+	return false;
+}
+
 void
 load_file(Loaded *r, const fs::path &p)
 {
@@ -297,12 +312,9 @@ load_file(Loaded *r, const fs::path &p)
 void
 test_corpus_valid_loads(void **)
 {
-	fs::path dir = corpus() / "gltf";
-	if (!fs::is_directory(dir)) {
-		std::printf("corpus not found at %s: skipped "
-		    "(set QUATROT_CORPUS)\n", dir.c_str());
+	if (!corpus_has("gltf"))
 		skip();
-	}
+	fs::path dir = corpus() / "gltf";
 	size_t n = 0;
 	for (const fs::path &p : assets(dir)) {
 		Loaded r;
@@ -318,12 +330,9 @@ test_corpus_valid_loads(void **)
 void
 test_corpus_bad_refused(void **)
 {
-	fs::path dir = corpus() / "bad" / "gltf";
-	if (!fs::is_directory(dir)) {
-		std::printf("corpus not found at %s: skipped "
-		    "(set QUATROT_CORPUS)\n", dir.c_str());
+	if (!corpus_has("bad/gltf"))
 		skip();
-	}
+	fs::path dir = corpus() / "bad" / "gltf";
 	size_t n = 0;
 	for (const fs::path &p : assets(dir)) {
 		Loaded r;
@@ -344,11 +353,9 @@ test_corpus_bad_refused(void **)
 void
 test_corpus_bad_intended_reasons(void **)
 {
-	fs::path dir = corpus() / "bad" / "gltf" / "gltf-validator";
-	if (!fs::is_directory(dir)) {
-		std::printf("corpus not found at %s: skipped\n", dir.c_str());
+	if (!corpus_has("bad/gltf/gltf-validator"))
 		skip();
-	}
+	fs::path dir = corpus() / "bad" / "gltf" / "gltf-validator";
 	static const char *const cases[][2] = {
 		{"accessor/alignment.gltf", "/accessors/0/byteOffset"},
 		{"accessor/invalid_sparse_count_and_stride.gltf",
@@ -1491,11 +1498,9 @@ decode_draco(const qr_gltf *g)
 void
 test_draco_and_plain_glb_in_one_process(void **)
 {
-	fs::path box = corpus() / "gltf" / "box" / "glTF-Binary";
-	if (!fs::is_directory(box)) {
-		std::printf("corpus not found at %s: skipped\n", box.c_str());
+	if (!corpus_has("gltf/box/glTF-Binary"))
 		skip();
-	}
+	fs::path box = corpus() / "gltf" / "box" / "glTF-Binary";
 	Loaded plain, draco_glb, engine;
 	load_file(&plain, box / "Box.glb");
 	assert_loads(plain);
