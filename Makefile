@@ -2,6 +2,7 @@
 #
 #	make			install missing Debian packages, build ./quatrot
 #	make check		unit and CLI tests: normal, ASan+UBSan, scalar-only
+#	make test-memcheck	CLI and corpus tests under valgrind (CI runs it)
 #	make bench		kernel throughput against memcpy
 #	make demo		run quatrot on the samples in data/
 #	make install		PREFIX (/usr/local) and DESTDIR honoured
@@ -70,7 +71,8 @@ UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 SUDO	:= $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps deps-python deps-node check test test-unit test-cli \
-	test-corpus test-gltf test-install \
+	test-corpus test-gltf test-install test-faults test-memcheck \
+	deps-valgrind \
 	lint-man bench demo install uninstall clean
 
 all: deps quatrot
@@ -170,22 +172,81 @@ $(OUT)/bench_kernel: $(OUT)/tests/bench_kernel.o $(CORE_OBJ)
 $(OUT):
 	mkdir -p $(OUT)/tests
 
-# The full suite: the release build, then the sanitizer build, then the
-# scalar-only build, each running every unit and CLI test.
+# The full suite: the release, sanitizer and scalar-only builds, each
+# running every unit and CLI test, the glTF harness on the first two, the
+# fuzz corpus replay and an install into a scratch folder.  The builds go
+# side by side on every core (JOBS), then the suites do, each suite's
+# output printed whole when it ends; a failed suite fails the check, and
+# the last line says how many suites passed and how many were skipped.
+JOBS	?= $(shell nproc 2>/dev/null || echo 2)
+VARIANTS = release asan scalar
+SUITES	 = $(VARIANTS:%=suite-%) suite-gltf-release suite-gltf-asan \
+	   suite-fuzz suite-faults suite-install
+PARALLEL = $(MAKE) --no-print-directory -j$(JOBS) --output-sync=target
+
 check: deps deps-python deps-node lint-man
 	@echo "== corpus checker self-test"
 	@python3 tests/corpus/check.py --self-test
 	@echo "== glTF harness self-test"
 	@cd tests/gltf && python3 -B -m unittest -q test_harness
-	$(MAKE) --no-print-directory VARIANT=release test
-	@$(MAKE) --no-print-directory VARIANT=release test-gltf
-	$(MAKE) --no-print-directory VARIANT=asan test
-	@$(MAKE) --no-print-directory VARIANT=asan test-gltf
-	$(MAKE) --no-print-directory VARIANT=scalar test
+	@echo "== building $(VARIANTS) on $(JOBS) jobs"
+	@$(PARALLEL) $(VARIANTS:%=build-%)
+	@rm -rf build/suites && mkdir -p build/suites
+	@$(PARALLEL) -k $(SUITES); status=$$?; \
+	passed=$$(ls build/suites | grep -c '\.passed$$'); \
+	failed=$$(ls build/suites | grep -c '\.failed$$'); \
+	echo "suites: $$passed passed, $$failed failed"; \
+	[ -d "$(CORPUS)" ] || echo "make check: 5 corpus suites skipped" \
+	    "(corpus check x3, glTF corpus x2): $(CORPUS) absent"; \
+	[ $$status = 0 ] && [ $$failed = 0 ]
+
+.PHONY: $(VARIANTS:%=build-%) $(SUITES)
+
+# Everything a variant's suites run, built before any suite starts.
+$(VARIANTS:%=build-%): build-%: deps
+	@$(MAKE) --no-print-directory VARIANT=$* build/$*/quatrot \
+	    $(UNIT_TESTS:%=build/$*/%)
+
+# Each suite leaves build/suites/NAME.passed or NAME.failed behind.
+SUITE_RESULT = && touch build/suites/$@.passed || \
+	{ touch build/suites/$@.failed; exit 1; }
+$(VARIANTS:%=suite-%): suite-%:
+	@$(MAKE) --no-print-directory VARIANT=$* test $(SUITE_RESULT)
+suite-gltf-release suite-gltf-asan: suite-gltf-%:
+	@$(MAKE) --no-print-directory VARIANT=$* test-gltf $(SUITE_RESULT)
+suite-fuzz:
 	@echo "== fuzz corpus replay (gcc, ASan+UBSan)"
-	@$(MAKE) --no-print-directory -s -f tests/fuzz/Makefile.fuzz replay-gcc
-	@$(MAKE) --no-print-directory test-install
-	@echo "make check: all suites passed"
+	@$(MAKE) --no-print-directory -s -f tests/fuzz/Makefile.fuzz \
+	    replay-gcc $(SUITE_RESULT)
+suite-install:
+	@$(MAKE) --no-print-directory test-install $(SUITE_RESULT)
+suite-faults:
+	@$(MAKE) --no-print-directory VARIANT=release test-faults $(SUITE_RESULT)
+
+# A disk that fills in the middle of a write (a small tmpfs, mounted when
+# run as root) and SIGKILL in the middle of one.
+test-faults: $(OUT)/quatrot
+	@echo "== fault tests ($(VARIANT))"
+	@QUATROT=$(OUT)/quatrot sh tests/faults/run.sh
+
+# The CLI cases and the corpus check once more, each run of quatrot under
+# valgrind's memcheck: no memory error and no definite leak.  It takes
+# ten minutes of CPU with the corpus, so .ci/run runs it after make check
+# rather than make check itself.
+test-memcheck: $(OUT)/quatrot deps-valgrind
+	@echo "== CLI tests and corpus check under memcheck ($(VARIANT))"
+	@QUATROT_UNDER_MEMCHECK=$$(pwd)/$(OUT)/quatrot \
+	    QUATROT=tests/faults/memcheck.sh CLI_MEMCHECK=1 sh tests/cli/run.sh
+	@QUATROT_UNDER_MEMCHECK=$$(pwd)/$(OUT)/quatrot python3 \
+	    tests/corpus/check.py tests/faults/memcheck.sh --corpus $(CORPUS) \
+	    -j $(JOBS)
+
+deps-valgrind:
+	@command -v valgrind >/dev/null || { \
+		echo "make: installing Debian packages: valgrind"; \
+		$(SUDO) apt-get update -qq && \
+		DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq \
+		    --no-install-recommends valgrind >/dev/null || exit 1; }
 
 # install and uninstall into a scratch DESTDIR, checking what lands where.
 test-install: all

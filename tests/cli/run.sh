@@ -6,6 +6,11 @@
 # output.  A missing NAME.stderr means stderr must be empty.
 #
 # usage: QUATROT=path/to/quatrot sh tests/cli/run.sh [NAME...]
+#
+# With CLI_MEMCHECK=1 (make test-memcheck, QUATROT being
+# tests/faults/memcheck.sh) only the exit status is compared, and a case
+# fails where valgrind reported an error: under valgrind long double is
+# only double, so printed digits may differ.
 
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -34,6 +39,9 @@ for name in $names; do
 	problem=
 	if [ "$status" != "$want" ]; then
 		problem="exit status $status, expected $want"
+	elif [ "${CLI_MEMCHECK:-}" = 1 ]; then
+		! grep -q '^==[0-9]*==' "$err" ||
+		    problem="memcheck: $(grep '^==[0-9]*==' "$err" | head -8)"
 	elif [ -f "$cases/$name.stdout" ] &&
 	    ! cmp -s "$out" "$cases/$name.stdout"; then
 		problem="stdout differs: $(diff "$cases/$name.stdout" "$out" | head -5)"
