@@ -117,3 +117,77 @@ def write_gltf():
 
 
 write_gltf()
+
+
+def write_tower():
+    # A Z-up scene as CAD tools and Blender's raw data have it: a 1 x 1 x 3
+    # tower standing on the XY plane, with flat normals (24 vertices, 12
+    # triangles), turning a half-turn about its own Z axis over two
+    # seconds.  The buffer is an external file, so that -t glb has
+    # something to embed.
+    import json
+    faces = [  # (normal, the axis along u, the axis along v), all outward
+        ((1, 0, 0), (0, 1, 0), (0, 0, 1)), ((-1, 0, 0), (0, 0, 1), (0, 1, 0)),
+        ((0, 1, 0), (0, 0, 1), (1, 0, 0)), ((0, -1, 0), (1, 0, 0), (0, 0, 1)),
+        ((0, 0, 1), (1, 0, 0), (0, 1, 0)), ((0, 0, -1), (0, 1, 0), (1, 0, 0))]
+    half = (0.5, 0.5, 1.5)
+    positions, normals, indices = [], [], []
+    for n, u, v in faces:
+        base = len(positions)
+        for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+            positions.append(tuple(
+                half[k] * (n[k] + su * u[k] + sv * v[k]) + (1.5 if k == 2
+                                                            else 0)
+                for k in range(3)))
+            normals.append(n)
+        indices += [base, base + 1, base + 2, base, base + 2, base + 3]
+    times = [0.0, 1.0, 2.0]
+    s = 0.5 ** 0.5
+    spins = [(0, 0, 0, 1), (0, 0, s, s), (0, 0, 1, 0)]
+    parts = [
+        b"".join(struct.pack("<3f", *p) for p in positions),
+        b"".join(struct.pack("<3f", *n) for n in normals),
+        struct.pack("<%dH" % len(indices), *indices) + b"\0\0" *
+        (len(indices) % 2),
+        struct.pack("<3f", *times),
+        b"".join(struct.pack("<4f", *q) for q in spins)]
+    views, offset = [], 0
+    for i, part in enumerate(parts):
+        view = {"buffer": 0, "byteOffset": offset, "byteLength": len(part)}
+        if i < 3:
+            view["target"] = 34963 if i == 2 else 34962
+        views.append(view)
+        offset += len(part)
+    views[2]["byteLength"] = 2 * len(indices)
+    doc = {
+        "asset": {"version": "2.0", "generator": "quatrot make_samples.py"},
+        "scene": 0,
+        "scenes": [{"name": "Z-up", "nodes": [0]}],
+        "nodes": [{"name": "tower", "mesh": 0, "translation": [2, 0, 0]}],
+        "meshes": [{"name": "tower", "primitives": [{
+            "attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
+        "animations": [{"name": "turn", "channels": [
+            {"sampler": 0, "target": {"node": 0, "path": "rotation"}}],
+            "samplers": [{"input": 3, "output": 4,
+                          "interpolation": "LINEAR"}]}],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 24,
+             "type": "VEC3", "min": [-0.5, -0.5, 0], "max": [0.5, 0.5, 3]},
+            {"bufferView": 1, "componentType": 5126, "count": 24,
+             "type": "VEC3"},
+            {"bufferView": 2, "componentType": 5123, "count": len(indices),
+             "type": "SCALAR"},
+            {"bufferView": 3, "componentType": 5126, "count": 3,
+             "type": "SCALAR", "min": [0], "max": [2]},
+            {"bufferView": 4, "componentType": 5126, "count": 3,
+             "type": "VEC4"}],
+        "bufferViews": views,
+        "buffers": [{"uri": "tower_zup.bin", "byteLength": offset}],
+    }
+    with open("tower_zup.bin", "wb") as f:
+        f.write(b"".join(parts))
+    with open("tower_zup.gltf", "w", newline="\n") as f:
+        f.write(json.dumps(doc, indent=2) + "\n")
+
+
+write_tower()

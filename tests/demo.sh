@@ -30,3 +30,32 @@ for f in cube.obj cube_le.ply; do
 	"$q" -r y:90 -r y:90 -r y:90 -r y:90 "$f" | cmp - "$f" &&
 	    echo "$f: identical"
 done
+echo
+echo "# glTF: a Z-up tower (data/tower_zup.gltf, 3 units tall along Z, with"
+echo "# normals and a turning animation) stood up in Y-up, baked into the data:"
+bounds() {
+	python3 -c '
+import json, sys
+doc = json.load(open(sys.argv[1]))
+pos = doc["accessors"][doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"]]
+print("  %s: POSITION min %s max %s, %d nodes" % (sys.argv[1].split("/")[-1],
+    pos["min"], pos["max"], len(doc["nodes"])))' "$1"
+}
+bounds tower_zup.gltf
+run -v --align z:y -o "$out/tower_yup.gltf" tower_zup.gltf 2>&1 |
+    sed 's/, [0-9.]* s$//'
+bounds "$out/tower_yup.gltf"
+echo
+echo "# --mode root leaves the data alone and adds one root node instead:"
+run -m root --align z:y -o "$out/tower_root.gltf" tower_zup.gltf
+bounds "$out/tower_root.gltf"
+python3 -c '
+import json, sys
+doc = json.load(open(sys.argv[1]))
+print("  new root:", json.dumps(doc["nodes"][doc["scenes"][0]["nodes"][0]]))' \
+    "$out/tower_root.gltf"
+echo
+echo "# -t glb packs the JSON and the external buffer into one GLB:"
+run --align z:y -t glb -o "$out/tower_yup.glb" tower_zup.gltf
+ls "$out" | grep tower | sed "s/^/  /"
+head -c 4 "$out/tower_yup.glb"; echo " ($(wc -c < "$out/tower_yup.glb") bytes)"
