@@ -151,6 +151,92 @@ option_word(const char *arg, int letter)
 	return word;
 }
 
+/*
+ * The number of edits (a byte inserted, deleted or replaced, or two
+ * neighbours swapped) that turn a[0, n) into b[0, m); n and m are below 64.
+ */
+static size_t
+edit_distance(const char *a, size_t n, const char *b, size_t m)
+{
+	size_t d[64][64], i, j, best;
+
+	for (i = 0; i <= n; i++)
+		d[i][0] = i;
+	for (j = 0; j <= m; j++)
+		d[0][j] = j;
+	for (i = 1; i <= n; i++)
+		for (j = 1; j <= m; j++) {
+			best = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+			if (d[i - 1][j] + 1 < best)
+				best = d[i - 1][j] + 1;
+			if (d[i][j - 1] + 1 < best)
+				best = d[i][j - 1] + 1;
+			if (i > 1 && j > 1 && a[i - 1] == b[j - 2] &&
+			    a[i - 2] == b[j - 1] && d[i - 2][j - 2] + 1 < best)
+				best = d[i - 2][j - 2] + 1;
+			d[i][j] = best;
+		}
+	return d[n][m];
+}
+
+/*
+ * The long option nearest to word (an unknown long option as typed, with
+ * its dashes), for a hint, or NULL if none is near: the fewest edits among
+ * the options within half their length in edits of it, or sharing their
+ * first four letters with it.  Ties go to the option listed first.
+ */
+static const char *
+nearest_option(const char *word)
+{
+	const struct option *o, *best = NULL;
+	size_t n, m, d, best_d = SIZE_MAX;
+
+	word += strspn(word, "-");
+	n = strlen(word);
+	if (n >= 64)
+		return NULL;
+	for (o = long_options; o->name != NULL; o++) {
+		m = strlen(o->name);
+		d = edit_distance(word, n, o->name, m);
+		if ((2 * d <= m || (m >= 4 && n >= 4 &&
+		    strncmp(word, o->name, 4) == 0)) && d < best_d) {
+			best = o;
+			best_d = d;
+		}
+	}
+	return best != NULL ? best->name : NULL;
+}
+
+/*
+ * Reports a long option that getopt_long did not take: one it does not
+ * know (with the nearest one as a hint), an abbreviation of several, or
+ * an argument given to an option that takes none.
+ */
+static void
+bad_long_option(const char *arg, int known)
+{
+	const char *word = option_word(arg, 0), *hint;
+	const struct option *o;
+	char list[256] = "";
+	size_t n = strlen(word + 2), matches = 0;
+
+	if (known)
+		usage_error("option %s takes no argument", word);
+	for (o = long_options; o->name != NULL; o++)
+		if (strncmp(o->name, word + 2, n) == 0 && n > 0) {
+			snprintf(list + strlen(list), sizeof(list) -
+			    strlen(list), "%s--%s", matches > 0 ? ", " : "",
+			    o->name);
+			matches++;
+		}
+	if (matches > 1)
+		usage_error("option %s is ambiguous: %s", word, list);
+	if ((hint = nearest_option(word)) != NULL)
+		usage_error("unknown option %s; did you mean --%s?", word,
+		    hint);
+	usage_error("unknown option %s", word);
+}
+
 /* Prints x with %.17g, and -0 as 0. */
 static void
 print_number(double x, const char *sep)
@@ -965,6 +1051,8 @@ main(int argc, char *argv[])
 			usage_error("option %s needs an argument",
 			    option_word(argv[optind - 1], optopt));
 		default:
+			if (strncmp(argv[optind - 1], "--", 2) == 0)
+				bad_long_option(argv[optind - 1], optopt != 0);
 			usage_error("unknown option %s",
 			    option_word(argv[optind - 1], optopt));
 		}

@@ -1,0 +1,1 @@
+"$QUATROT" --rotation z:90 ../../../data/cube.obj

@@ -1,0 +1,1 @@
+"$QUATROT" --print=yes -r z:90
