@@ -962,7 +962,8 @@ main(int argc, char *argv[])
 	struct qr_rotation rot;
 	struct request req;
 	const char *kernel_name = NULL, *env;
-	char why[512], option[3] = "-?";
+	char why[512], note[512], option[3] = "-?";
+	struct qr_buf notes = { NULL, 0, 0, 0 };
 	int c, print = 0, rotations = 0;
 
 	memset(&req, 0, sizeof(req));
@@ -1057,14 +1058,25 @@ main(int argc, char *argv[])
 			    option_word(argv[optind - 1], optopt));
 		}
 		option[1] = (char)c;
-		if (qr_rotspec_parse(kind, optarg, &step, why,
-		    sizeof(why)) != QR_OK)
+		if (qr_rotspec_parse_noting(kind, optarg, &step, why,
+		    sizeof(why), note, sizeof(note)) != QR_OK)
 			usage_error("option %s: %s", name, why);
+		/* Warnings wait until --quiet can have been seen. */
+		if (note[0] != '\0') {
+			snprintf(why, sizeof(why), "%s: warning: option %s: ",
+			    progname, name);
+			qr_buf_put(&notes, why, strlen(why));
+			qr_buf_put(&notes, note, strlen(note));
+			qr_buf_put(&notes, "\n", 1);
+		}
 		/* The first rotation given is applied first: q = qn ... q1. */
 		total = qr_quat_mul(step, total);
 		rotations++;
 	}
 
+	if (!req.quiet && notes.len > 0)
+		fwrite(notes.data, 1, notes.len, stderr);
+	qr_buf_free(&notes);
 	if ((env = getenv("QUATROT_KERNEL")) != NULL && *env != '\0' &&
 	    kernel_name == NULL)
 		select_kernel(env, "QUATROT_KERNEL");

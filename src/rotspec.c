@@ -1,4 +1,5 @@
 /* The rotation options of the command line; see rotspec.h. */
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -109,10 +110,13 @@ split_colon(const char *arg, const char *shape, char *left, char *right,
 	return QR_OK;
 }
 
-/* Parses an angle with an optional unit: "90", "90deg", "1.5rad", "0.25turn". */
+/*
+ * Parses an angle with an optional unit: "90", "90deg", "1.5rad",
+ * "0.25turn".  *bare is set if no unit was written.
+ */
 static qr_status
-angle(const char *s, double *value, enum qr_angle_unit *unit, char *why,
-    size_t whylen)
+angle(const char *s, double *value, enum qr_angle_unit *unit, int *bare,
+    char *why, size_t whylen)
 {
 	const char *end;
 	qr_status st;
@@ -122,6 +126,7 @@ angle(const char *s, double *value, enum qr_angle_unit *unit, char *why,
 		return fail(st, why, whylen, "angle '%s' is out of range", s);
 	if (st != QR_OK)
 		return fail(st, why, whylen, "'%s' is not an angle", s);
+	*bare = *end == '\0';
 	if (*end == '\0' || strcmp(end, "deg") == 0)
 		*unit = QR_DEGREES;
 	else if (strcmp(end, "rad") == 0)
@@ -135,23 +140,52 @@ angle(const char *s, double *value, enum qr_angle_unit *unit, char *why,
 	return QR_OK;
 }
 
+/* Whether a unit-less angle looks like radians meant: a fraction within 2 pi. */
+static int
+looks_like_radians(double a)
+{
+	return a != nearbyint(a) && fabs(a) <= 2 * 3.14159265358979323846;
+}
+
+/*
+ * Writes the note for the unit-less angles list (n of them, separated by
+ * commas, none with a unit) that were read as degrees.
+ */
+static void
+note_radians(const char *list, size_t n, char *note, size_t notelen)
+{
+	char text[256], fixed[1024] = "";
+	size_t i;
+
+	for (i = 0; i < n; i++)
+		snprintf(fixed + strlen(fixed), sizeof(fixed) - strlen(fixed),
+		    "%s%srad", i > 0 ? "," : "", field(list, i, text,
+		    sizeof(text)));
+	fail(QR_OK, note, notelen, "%s read as degrees; write %s for radians",
+	    list, fixed);
+}
+
 static qr_status
-parse_rotate(const char *arg, struct qr_quat *out, char *why, size_t whylen)
+parse_rotate(const char *arg, struct qr_quat *out, char *why, size_t whylen,
+    char *note, size_t notelen)
 {
 	char axis_text[256], angle_text[256];
 	struct qr_vec3 axis;
 	enum qr_angle_unit unit;
 	double a;
+	int bare;
 	qr_status st;
 
 	if ((st = split_colon(arg, "AXIS:ANGLE", axis_text, angle_text,
 	    sizeof(axis_text), why, whylen)) != QR_OK ||
 	    (st = qr_rotspec_vector(axis_text, &axis, why, whylen)) != QR_OK ||
-	    (st = angle(angle_text, &a, &unit, why, whylen)) != QR_OK)
+	    (st = angle(angle_text, &a, &unit, &bare, why, whylen)) != QR_OK)
 		return st;
 	if (qr_quat_from_axis_angle_units(axis, a, unit, out) != QR_OK)
 		return fail(QR_ERR_DEGENERATE, why, whylen,
 		    "the axis '%s' is zero", axis_text);
+	if (bare && looks_like_radians(a))
+		note_radians(angle_text, 1, note, notelen);
 	return QR_OK;
 }
 
@@ -175,12 +209,14 @@ parse_quat(const char *arg, int scalar_last, struct qr_quat *out, char *why,
 }
 
 static qr_status
-parse_euler(const char *arg, struct qr_quat *out, char *why, size_t whylen)
+parse_euler(const char *arg, struct qr_quat *out, char *why, size_t whylen,
+    char *note, size_t notelen)
 {
 	char seq[256], list[256], text[256];
 	double a[3];
 	enum qr_angle_unit unit[3];
 	size_t i;
+	int bare[3], radians = 0;
 	qr_status st;
 
 	if ((st = split_colon(arg, "SEQ:A,B,C", seq, list, sizeof(seq), why,
@@ -201,7 +237,7 @@ parse_euler(const char *arg, struct qr_quat *out, char *why, size_t whylen)
 		    i, list);
 	for (i = 0; i < 3; i++) {
 		if ((st = angle(field(list, i, text, sizeof(text)), &a[i],
-		    &unit[i], why, whylen)) != QR_OK)
+		    &unit[i], &bare[i], why, whylen)) != QR_OK)
 			return st;
 		if (unit[i] != unit[0])
 			return fail(QR_ERR_USAGE, why, whylen,
@@ -210,6 +246,14 @@ parse_euler(const char *arg, struct qr_quat *out, char *why, size_t whylen)
 	if (qr_quat_from_euler(seq, a, unit[0], out) != QR_OK)
 		return fail(QR_ERR_DEGENERATE, why, whylen,
 		    "the angles '%s' are not finite", list);
+	/* Radians meant: no unit, none beyond 2 pi, some not whole. */
+	for (i = 0; i < 3; i++) {
+		if (!bare[i] || fabs(a[i]) > 2 * 3.14159265358979323846)
+			break;
+		radians |= looks_like_radians(a[i]);
+	}
+	if (i == 3 && radians)
+		note_radians(list, 3, note, notelen);
 	return QR_OK;
 }
 
@@ -257,15 +301,24 @@ qr_status
 qr_rotspec_parse(enum qr_rotspec kind, const char *arg, struct qr_quat *out,
     char *why, size_t whylen)
 {
+	return qr_rotspec_parse_noting(kind, arg, out, why, whylen, NULL, 0);
+}
+
+qr_status
+qr_rotspec_parse_noting(enum qr_rotspec kind, const char *arg,
+    struct qr_quat *out, char *why, size_t whylen, char *note, size_t notelen)
+{
+	if (notelen > 0)
+		note[0] = '\0';
 	switch (kind) {
 	case QR_SPEC_ROTATE:
-		return parse_rotate(arg, out, why, whylen);
+		return parse_rotate(arg, out, why, whylen, note, notelen);
 	case QR_SPEC_QUAT:
 		return parse_quat(arg, 0, out, why, whylen);
 	case QR_SPEC_QUAT_XYZW:
 		return parse_quat(arg, 1, out, why, whylen);
 	case QR_SPEC_EULER:
-		return parse_euler(arg, out, why, whylen);
+		return parse_euler(arg, out, why, whylen, note, notelen);
 	case QR_SPEC_ALIGN:
 		return parse_align(arg, out, why, whylen);
 	case QR_SPEC_MATRIX:

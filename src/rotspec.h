@@ -29,6 +29,15 @@ enum qr_rotspec {
 
 qr_status	qr_rotspec_parse(enum qr_rotspec kind, const char *arg,
 		    struct qr_quat *out, char *why, size_t whylen);
+/*
+ * The same, and for a rotation that parsed but was likely meant otherwise
+ * writes a note into note (notelen bytes; empty if none) for a warning,
+ * fit to follow "option -r: ": angles written without a unit, none beyond
+ * 2 pi and some not whole, were read as degrees where radians look meant.
+ */
+qr_status	qr_rotspec_parse_noting(enum qr_rotspec kind, const char *arg,
+		    struct qr_quat *out, char *why, size_t whylen, char *note,
+		    size_t notelen);
 
 /*
  * Parses a direction: "x", "y", "z", "-x", "-y", "-z" or "X,Y,Z".  Its
