@@ -141,27 +141,36 @@ spool(struct qr_reader *r)
 }
 
 qr_status
-qr_reader_rewind(struct qr_reader *r)
+qr_reader_spool(struct qr_reader *r)
 {
 	qr_status st;
 
+	if (lseek(r->fd, 0, SEEK_CUR) >= 0)
+		return QR_OK;
+	if (errno != ESPIPE) {
+		r->error = errno;
+		return QR_ERR_IO;
+	}
+	/* What was read must all be still in the buffer. */
+	if (r->offset != 0) {
+		r->error = ESPIPE;
+		return QR_ERR_IO;
+	}
+	r->start = 0;
+	if ((st = spool(r)) != QR_OK)
+		return st;
+	return qr_reader_rewind(r);
+}
+
+qr_status
+qr_reader_rewind(struct qr_reader *r)
+{
 	if (lseek(r->fd, 0, SEEK_SET) < 0) {
 		if (errno != ESPIPE) {
 			r->error = errno;
 			return QR_ERR_IO;
 		}
-		/* Only the first bytes are still buffered: keep them all. */
-		if (r->offset != 0) {
-			r->error = ESPIPE;
-			return QR_ERR_IO;
-		}
-		r->start = 0;
-		if ((st = spool(r)) != QR_OK)
-			return st;
-		if (lseek(r->fd, 0, SEEK_SET) < 0) {
-			r->error = errno;
-			return QR_ERR_IO;
-		}
+		return qr_reader_spool(r);
 	}
 	r->start = r->end = 0;
 	r->offset = 0;

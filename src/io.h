@@ -46,8 +46,17 @@ qr_status	qr_reader_open(const char *path, size_t cap, struct qr_reader *r,
 size_t		qr_reader_fill(struct qr_reader *r, size_t want,
 		    qr_status *status);
 /*
+ * Makes a second pass possible: input that cannot seek (a pipe) is copied
+ * to a temporary file (in TMPDIR), read from then on, starting again at
+ * its first byte.  It must be called before any byte was consumed beyond
+ * the first buffer, so before the first pass; a file that can seek is
+ * left as it is.
+ */
+qr_status	qr_reader_spool(struct qr_reader *r);
+/*
  * Starts the input again from its first byte, for a second pass.  A pipe
- * is first copied to a temporary file (in TMPDIR), read from then on.
+ * is first spooled as above, which works only while its first buffer
+ * holds everything read.
  */
 qr_status	qr_reader_rewind(struct qr_reader *r);
 void		qr_reader_close(struct qr_reader *r);

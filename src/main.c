@@ -372,10 +372,17 @@ find_pivot(struct request *req, enum qr_format f, struct qr_reader *in)
 
 	memset(&job, 0, sizeof(job));
 	qr_bounds_init(b);
-	st = process(f, in, NULL, &job);
-	if (st != QR_OK)
-		return report(req, st, &job, in);
-	if ((st = qr_reader_rewind(in)) != QR_OK) {
+	/*
+	 * A pipe is spooled before the first pass, which may move on from
+	 * the bytes first read, whatever the format reads at a time.
+	 */
+	if ((st = qr_reader_spool(in)) == QR_OK) {
+		st = process(f, in, NULL, &job);
+		if (st != QR_OK)
+			return report(req, st, &job, in);
+		st = qr_reader_rewind(in);
+	}
+	if (st != QR_OK) {
 		fprintf(stderr, "%s: %s: cannot read it twice: %s\n", progname,
 		    input_name(req), strerror(in->error));
 		return EXIT_INPUT;
