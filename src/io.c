@@ -229,9 +229,63 @@ qr_remove_temporaries(void)
 }
 
 /*
+ * Whether the existing regular file path, of status st, may be replaced:
+ * 0, or the errno that refuses it.  A file is read-only, as for cp(1),
+ * when access(2) says this user may not write it, and for the superuser,
+ * whom permissions do not stop, when no one has a write permission bit.
+ */
+static int
+replaceable(const char *path, const struct stat *st)
+{
+	if (faccessat(AT_FDCWD, path, W_OK, AT_EACCESS) != 0)
+		return errno;
+	if (geteuid() == 0 && (st->st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) ==
+	    0)
+		return EACCES;
+	return 0;
+}
+
+qr_status
+qr_output_check(const char *path, int *err)
+{
+	const char *slash = strrchr(path, '/');
+	struct stat st;
+	char *folder;
+	int e = 0;
+
+	if (stat(path, &st) == 0) {
+		if (S_ISDIR(st.st_mode))
+			e = EISDIR;
+		else if (S_ISREG(st.st_mode))
+			e = replaceable(path, &st);
+	} else if (errno != ENOENT) {
+		e = errno;
+	} else if (slash != NULL) {
+		/* A missing file: its folder must exist, and be one. */
+		if ((folder = strdup(path)) == NULL) {
+			*err = ENOMEM;
+			return QR_ERR_NOMEM;
+		}
+		folder[slash == path ? 1 : slash - path] = '\0';
+		if (stat(folder, &st) != 0)
+			e = errno;
+		else if (!S_ISDIR(st.st_mode))
+			e = ENOTDIR;
+		free(folder);
+	}
+	if (e != 0) {
+		*err = e;
+		return QR_ERR_IO;
+	}
+	return QR_OK;
+}
+
+/*
  * Creates the temporary file beside path: ".NAME.quatrot-XXXXXX" in the
  * same folder, so that rename(2) replaces the target atomically.  It takes
- * the mode of the file it will replace, else 0666 less the umask.
+ * the mode of the file it will replace, and its owner and group when
+ * quatrot runs as the superuser (else the group if it can), or it gets
+ * 0666 less the umask.  A read-only file is refused (EACCES).
  */
 static qr_status
 open_temporary(struct qr_writer *w, const char *path, int *err)
@@ -242,6 +296,7 @@ open_temporary(struct qr_writer *w, const char *path, int *err)
 	mode_t mode, mask;
 	sigset_t saved;
 	char *real;
+	int replacing = 0;
 
 	/* Writing through a symbolic link replaces what it points to. */
 	real = realpath(path, NULL);
@@ -265,7 +320,10 @@ open_temporary(struct qr_writer *w, const char *path, int *err)
 			*err = EISDIR;
 			return QR_ERR_IO;
 		}
+		if ((*err = replaceable(w->final_path, &st)) != 0)
+			return QR_ERR_IO;
 		mode = st.st_mode & 07777;
+		replacing = 1;
 	} else {
 		mask = umask(0);
 		umask(mask);
@@ -282,6 +340,12 @@ open_temporary(struct qr_writer *w, const char *path, int *err)
 		*err = errno;
 		free(w->tmp_path);
 		w->tmp_path = NULL;
+		return QR_ERR_IO;
+	}
+	/* The owner first: chown(2) may clear the set-ID bits of the mode. */
+	if (replacing && fchown(w->fd, geteuid() == 0 ? st.st_uid : (uid_t)-1,
+	    st.st_gid) != 0 && geteuid() == 0) {
+		*err = errno;
 		return QR_ERR_IO;
 	}
 	if (fchmod(w->fd, mode) != 0) {

@@ -77,8 +77,19 @@ struct qr_writer {
 };
 
 /*
+ * Checks, before any input is read, that a writer to path could be
+ * opened: the file is not a folder or read-only (see qr_writer_open), and
+ * when it does not exist, its folder exists and is a folder.  QR_ERR_IO
+ * with *err set (EISDIR, EACCES, ENOENT, ENOTDIR, ...) if not.
+ */
+qr_status	qr_output_check(const char *path, int *err);
+/*
  * Opens a writer to path, or to standard output when path is NULL.
- * QR_ERR_IO with *err set if the temporary file cannot be created.
+ * QR_ERR_IO with *err set if the temporary file cannot be created, or if
+ * path is a read-only file (EACCES): one that this user may not write,
+ * or, for the superuser, one with no write permission bit.  A file that
+ * is replaced keeps its mode, and its owner and group when the superuser
+ * replaces it; a hard link to it becomes a file of its own.
  */
 qr_status	qr_writer_open(const char *path, struct qr_writer *w, int *err);
 /* Opens a writer that accepts everything and writes nothing. */

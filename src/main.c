@@ -767,6 +767,14 @@ rotate_asset(struct request *req, struct qr_quat total)
 	int err = 0, status;
 	qr_status st;
 
+	/* An output that cannot be written fails before the input is read. */
+	target = req->in_place ? req->input : req->output;
+	if (target != NULL && !req->dry_run &&
+	    qr_output_check(target, &err) != QR_OK) {
+		fprintf(stderr, "%s: %s: cannot write: %s\n", progname, target,
+		    strerror(err));
+		return EXIT_INPUT;
+	}
 	if (qr_reader_open(req->input, 1u << 20, &in, &err) != QR_OK) {
 		fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
 		    strerror(err));
@@ -812,7 +820,6 @@ rotate_asset(struct request *req, struct qr_quat total)
 	    &req->pivot_point, &rot) != QR_OK)
 		usage_error("the composed rotation is degenerate");
 
-	target = req->in_place ? req->input : req->output;
 	/* A dry run reads and rotates everything and discards the output. */
 	st = req->dry_run ? qr_writer_open_discard(&out) :
 	    qr_writer_open(target, &out, &err);
