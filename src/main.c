@@ -97,7 +97,8 @@ usage(FILE *f)
 	    "  -i, --in-place            rewrite the input file\n"
 	    "  -f, --from FORMAT         obj, ply, gltf or glb (default: from"
 	    " the name, then the content)\n"
-	    "  -t, --to FORMAT           output format (default: the input's)\n"
+	    "  -t, --to FORMAT           output format (default: from the -o"
+	    " name, else the input's)\n"
 	    "  -p, --pivot PIVOT         origin (default), center, centroid or"
 	    " X,Y,Z\n"
 	    "  -m, --mode MODE           glTF: bake (default), root or local\n"
@@ -975,6 +976,7 @@ main(int argc, char *argv[])
 	struct qr_quat total = qr_quat_identity(), step;
 	struct qr_rotation rot;
 	struct request req;
+	enum qr_format named;
 	const char *kernel_name = NULL, *env;
 	char why[512], note[512], option[3] = "-?";
 	struct qr_buf notes = { NULL, 0, 0, 0 };
@@ -1120,5 +1122,13 @@ main(int argc, char *argv[])
 		usage_error("-i needs an input file, not standard input");
 	if (req.in_place && req.output != NULL)
 		usage_error("-i and -o cannot be used together");
+	/* Without -t, the output's extension names its format. */
+	if (req.output != NULL &&
+	    (named = qr_format_of_path(req.output)) != QR_FORMAT_UNKNOWN) {
+		if (req.to != QR_FORMAT_UNKNOWN && req.to != named)
+			usage_error("-t %s contradicts the output name '%s'",
+			    qr_format_name(req.to), req.output);
+		req.to = named;
+	}
 	return rotate_asset(&req, total);
 }
