@@ -329,29 +329,40 @@ input_name(const struct request *req)
 }
 
 /*
- * Reports a failed format pass: the message, at its line or byte offset,
- * and the exit status it maps to.
+ * Reports a diagnostic: the message, at its line or byte offset, and the
+ * exit status it maps to.
+ */
+static int
+report_diag(const struct request *req, qr_status st, const struct qr_diag *d)
+{
+	const char *name = input_name(req);
+
+	if (d->line > 0)
+		fprintf(stderr, "%s: %s: line %llu: %s\n", progname, name,
+		    (unsigned long long)d->line, d->msg);
+	else if (d->has_offset)
+		fprintf(stderr, "%s: %s: byte %llu: %s\n", progname, name,
+		    (unsigned long long)d->offset, d->msg);
+	else
+		fprintf(stderr, "%s: %s: %s\n", progname, name,
+		    d->msg[0] != '\0' ? d->msg : qr_strerror(st));
+	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
+}
+
+/*
+ * Reports a failed format pass: an input error, or the diagnostic, and
+ * the exit status it maps to.
  */
 static int
 report(const struct request *req, qr_status st, const struct qr_job *job,
     const struct qr_reader *in)
 {
-	const char *name = input_name(req);
-
-	if (st == QR_ERR_IO && in->error != 0)
-		fprintf(stderr, "%s: %s: %s\n", progname, name,
+	if (st == QR_ERR_IO && in->error != 0) {
+		fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
 		    strerror(in->error));
-	else if (job->diag.line > 0)
-		fprintf(stderr, "%s: %s: line %llu: %s\n", progname, name,
-		    (unsigned long long)job->diag.line, job->diag.msg);
-	else if (job->diag.has_offset)
-		fprintf(stderr, "%s: %s: byte %llu: %s\n", progname, name,
-		    (unsigned long long)job->diag.offset, job->diag.msg);
-	else
-		fprintf(stderr, "%s: %s: %s\n", progname, name,
-		    job->diag.msg[0] != '\0' ? job->diag.msg :
-		    qr_strerror(st));
-	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
+		return EXIT_INPUT;
+	}
+	return report_diag(req, st, &job->diag);
 }
 
 static qr_status
@@ -753,6 +764,22 @@ done:
 	return status;
 }
 
+/*
+ * The size of the input in bytes, for telling its format: known once it
+ * was all read, or for a regular file.
+ */
+static uint64_t
+input_size(const struct qr_reader *in)
+{
+	struct stat st;
+
+	if (in->eof && in->offset == 0)
+		return in->end;
+	if (fstat(in->fd, &st) == 0 && S_ISREG(st.st_mode))
+		return (uint64_t)st.st_size;
+	return QR_SIZE_UNKNOWN;
+}
+
 /* Rotates one asset file as the request says; returns the exit status. */
 static int
 rotate_asset(struct request *req, struct qr_quat total)
@@ -788,11 +815,12 @@ rotate_asset(struct request *req, struct qr_quat total)
 		qr_reader_close(&in);
 		return EXIT_INPUT;
 	}
-	from = req->from;
-	if (from == QR_FORMAT_UNKNOWN && req->input != NULL)
-		from = qr_format_of_path(req->input);
-	if (from == QR_FORMAT_UNKNOWN)
-		from = qr_format_of_content(in.buf + in.start, have);
+	memset(&job, 0, sizeof(job));
+	if ((st = qr_detect(req->input, req->from, in.buf + in.start, have,
+	    input_size(&in), &from, &job.diag)) != QR_OK) {
+		qr_reader_close(&in);
+		return report_diag(req, st, &job.diag);
+	}
 	if (from == QR_FORMAT_GLTF || from == QR_FORMAT_GLB)
 		return rotate_gltf(req, total, from, &in);
 	if (req->to != QR_FORMAT_UNKNOWN && req->to != from) {
@@ -864,6 +892,9 @@ rotate_asset(struct request *req, struct qr_quat total)
 		    target != NULL ? target : "stdout", strerror(out.error));
 		return EXIT_INPUT;
 	}
+	if (job.points + job.directions == 0 && !req->quiet)
+		fprintf(stderr, "%s: %s: warning: no vertices: nothing was "
+		    "rotated\n", progname, input_name(req));
 	if (req->verbose)
 		fprintf(stderr, "%s: %s: %s, %llu points, %llu normals, "
 		    "%llu numbers moved exactly, kernel %s, %.3f s%s\n",
@@ -1123,6 +1154,12 @@ main(int argc, char *argv[])
 	if (req.in_place && req.output != NULL)
 		usage_error("-i and -o cannot be used together");
 	/* Without -t, the output's extension names its format. */
+	if (req.output != NULL && qr_packing_of_path(req.output) != NULL) {
+		fprintf(stderr, "%s: %s: writing %s is not supported by this "
+		    "version; nothing was written\n", progname, req.output,
+		    qr_packing_of_path(req.output));
+		return EXIT_LOSSY;
+	}
 	if (req.output != NULL &&
 	    (named = qr_format_of_path(req.output)) != QR_FORMAT_UNKNOWN) {
 		if (req.to != QR_FORMAT_UNKNOWN && req.to != named)

@@ -401,6 +401,21 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 	return st;
 }
 
+/*
+ * Refuses a NUL byte in [p, end), which starts at input offset offset:
+ * OBJ is text, and binary data must not pass for it.
+ */
+static qr_status
+check_text(const char *p, const char *end, uint64_t offset, struct qr_job *job)
+{
+	const char *nul = memchr(p, '\0', (size_t)(end - p));
+
+	if (nul == NULL)
+		return QR_OK;
+	return qr_diag_offset(&job->diag, QR_ERR_PARSE, offset +
+	    (uint64_t)(nul - p), "a NUL byte: binary data is not OBJ text");
+}
+
 static qr_status obj_stream(struct qr_reader *, struct qr_writer *,
     struct qr_job *, struct qr_buf[2]);
 
@@ -427,9 +442,17 @@ obj_stream(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 	int copying = 0;	/* inside a long statement being copied */
 	qr_status st;
 
+	/* A UTF-8 byte order mark is kept, and is not part of a statement. */
+	if (qr_reader_fill(in, 3, &st) >= 3 && in->offset + in->start == 0 &&
+	    memcmp(in->buf + in->start, "\xef\xbb\xbf", 3) == 0) {
+		if (job->rot != NULL)
+			qr_writer_put(out, in->buf + in->start, 3);
+		in->start += 3;
+	}
 	for (;;) {
 		size_t have = qr_reader_fill(in, BLOCK, &st);
 		const char *p = in->buf + in->start, *end = p + have, *stop;
+		uint64_t offset = in->offset + in->start;
 
 		if (st != QR_OK)
 			return qr_diag_set(&job->diag, st, 0, "read failed");
@@ -447,6 +470,8 @@ obj_stream(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 				stop = have > 2 ? end - 2 : p;
 			else
 				copying = 0;
+			if ((st = check_text(p, stop, offset, job)) != QR_OK)
+				return st;
 			if (job->rot != NULL)
 				qr_writer_put(out, p, (size_t)(stop - p));
 			line_no += count_lines(p, stop);
@@ -470,7 +495,8 @@ obj_stream(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 				    "read failed");
 			continue;
 		}
-		if ((st = process_block(p, stop, &line_no, out, job, bufs)) !=
+		if ((st = check_text(p, stop, offset, job)) != QR_OK ||
+		    (st = process_block(p, stop, &line_no, out, job, bufs)) !=
 		    QR_OK)
 			return st;
 		in->start += (size_t)(stop - p);
