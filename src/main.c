@@ -329,23 +329,95 @@ input_name(const struct request *req)
 }
 
 /*
+ * The length of the well-formed UTF-8 sequence of two bytes or more at p
+ * (which is NUL-terminated), or 0 if there is none there or it encodes a
+ * C1 control character.
+ */
+static size_t
+utf8_length(const unsigned char *p)
+{
+	unsigned char lo = 0x80, hi = 0xbf;
+	size_t n, i;
+
+	if (p[0] >= 0xc2 && p[0] <= 0xdf)
+		n = 2;
+	else if (p[0] >= 0xe0 && p[0] <= 0xef)
+		n = 3;
+	else if (p[0] >= 0xf0 && p[0] <= 0xf4)
+		n = 4;
+	else
+		return 0;
+	if (p[0] == 0xc2)
+		lo = 0xa0;
+	else if (p[0] == 0xe0)
+		lo = 0xa0;
+	else if (p[0] == 0xed)
+		hi = 0x9f;
+	else if (p[0] == 0xf0)
+		lo = 0x90;
+	else if (p[0] == 0xf4)
+		hi = 0x8f;
+	for (i = 1; i < n; i++, lo = 0x80, hi = 0xbf)
+		if (p[i] < lo || p[i] > hi)
+			return 0;
+	return n;
+}
+
+/*
+ * Writes text[0, n) to stderr with every byte that is neither printable
+ * ASCII nor part of well-formed UTF-8 written as \xNN, so that the bytes
+ * of a binary input quoted in a message never reach a terminal raw.
+ */
+static void
+put_escaped(const char *text, size_t n)
+{
+	const unsigned char *p = (const unsigned char *)text;
+	size_t i, k;
+
+	for (i = 0; i < n && p[i] != '\0'; i += k) {
+		k = utf8_length(p + i);
+		if (k > 0 && i + k <= n) {
+			fwrite(p + i, 1, k, stderr);
+			continue;
+		}
+		k = 1;
+		if (p[i] >= 0x20 && p[i] < 0x7f)
+			fputc(p[i], stderr);
+		else
+			fprintf(stderr, "\\x%02x", p[i]);
+	}
+}
+
+/*
+ * Prints the message "quatrot: NAME: WHERE" and text[0, n) (escaped) on
+ * stderr: a message about the input, quoting its bytes.
+ */
+static void
+input_message(const struct request *req, const char *where,
+    const char *text, size_t n)
+{
+	fprintf(stderr, "%s: %s: %s", progname, input_name(req), where);
+	put_escaped(text, n);
+	fputc('\n', stderr);
+}
+
+/*
  * Reports a diagnostic: the message, at its line or byte offset, and the
  * exit status it maps to.
  */
 static int
 report_diag(const struct request *req, qr_status st, const struct qr_diag *d)
 {
-	const char *name = input_name(req);
+	const char *msg = d->msg[0] != '\0' ? d->msg : qr_strerror(st);
+	char where[64] = "";
 
 	if (d->line > 0)
-		fprintf(stderr, "%s: %s: line %llu: %s\n", progname, name,
-		    (unsigned long long)d->line, d->msg);
+		snprintf(where, sizeof(where), "line %llu: ",
+		    (unsigned long long)d->line);
 	else if (d->has_offset)
-		fprintf(stderr, "%s: %s: byte %llu: %s\n", progname, name,
-		    (unsigned long long)d->offset, d->msg);
-	else
-		fprintf(stderr, "%s: %s: %s\n", progname, name,
-		    d->msg[0] != '\0' ? d->msg : qr_strerror(st));
+		snprintf(where, sizeof(where), "byte %llu: ",
+		    (unsigned long long)d->offset);
+	input_message(req, where, msg, strlen(msg));
 	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
 }
 
@@ -428,8 +500,9 @@ static int
 report_gltf(const struct request *req, qr_status st,
     const struct qr_gltf_diag *diag)
 {
-	fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
-	    diag->msg[0] != '\0' ? diag->msg : qr_strerror(st));
+	const char *msg = diag->msg[0] != '\0' ? diag->msg : qr_strerror(st);
+
+	input_message(req, "", msg, strlen(msg));
 	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
 }
 
@@ -700,11 +773,13 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		status = report_gltf(req, st, &diag);
 		goto done;
 	}
-	if (qr_gltf_unknown_required(g, &index) != NULL && !req->allow_unknown) {
+	if ((w = qr_gltf_unknown_required(g, &index)) != NULL &&
+	    !req->allow_unknown) {
 		fprintf(stderr, "%s: %s: /extensionsRequired/%zu: requires the "
-		    "unknown extension %s (--allow-unknown rotates anyway); "
-		    "nothing was written\n", progname, input_name(req), index,
-		    qr_gltf_unknown_required(g, &index));
+		    "unknown extension ", progname, input_name(req), index);
+		put_escaped(w, strlen(w));
+		fprintf(stderr, " (--allow-unknown rotates anyway); nothing "
+		    "was written\n");
 		status = EXIT_LOSSY;
 		goto done;
 	}
@@ -736,8 +811,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		const char *end = strchr(w, '\n');
 		int n = end != NULL ? (int)(end - w) : (int)strlen(w);
 
-		fprintf(stderr, "%s: %s: warning: %.*s\n", progname,
-		    input_name(req), n, w);
+		input_message(req, "warning: ", w, (size_t)n);
 		w += n + (end != NULL);
 	}
 	if (req->dry_run)

@@ -271,6 +271,9 @@ parse_header(struct qr_reader *in, struct ply_header *h, struct qr_diag *d)
 			    : "header has no end_header line", HEADER_MAX);
 		len = (size_t)(eol - p);
 		line++;
+		if (memchr(p, '\0', len) != NULL)
+			return qr_diag_set(d, QR_ERR_PARSE, line,
+			    "a NUL byte in the header");
 		n = words(p, len, w, wl, 7);
 		if (line == 1) {
 			if (!(n == 1 && word_is(w[0], wl[0], "ply")) ||
