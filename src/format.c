@@ -2,6 +2,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "format.h"
 
@@ -38,6 +39,23 @@ qr_diag_offset(struct qr_diag *d, qr_status status, uint64_t offset,
 	status = diag_vset(d, status, 0, offset, 1, fmt, ap);
 	va_end(ap);
 	return status;
+}
+
+void
+qr_job_warn(struct qr_job *job, uint64_t line, const char *fmt, ...)
+{
+	char text[512];
+	int n = 0;
+	va_list ap;
+
+	if (line > 0)
+		n = snprintf(text, sizeof(text), "line %llu: ",
+		    (unsigned long long)line);
+	va_start(ap, fmt);
+	vsnprintf(text + n, sizeof(text) - (size_t)n, fmt, ap);
+	va_end(ap);
+	qr_buf_put(&job->warnings, text, strlen(text));
+	qr_buf_put(&job->warnings, "\n", 1);
 }
 
 void

@@ -38,6 +38,7 @@ struct qr_job {
 	uint64_t	 directions;	/* normals rotated */
 	uint64_t	 exact;		/* numbers moved exactly as text */
 	struct qr_diag	 diag;
+	struct qr_buf	 warnings;	/* lines for main.c, which frees them */
 };
 
 /* Sets the diagnostic and returns status; fmt is printf-like. */
@@ -46,6 +47,13 @@ qr_status	qr_diag_set(struct qr_diag *d, qr_status status, uint64_t line,
 qr_status	qr_diag_offset(struct qr_diag *d, qr_status status,
 		    uint64_t offset, const char *fmt, ...)
 		    __attribute__((format(printf, 4, 5)));
+
+/*
+ * Adds a warning to job->warnings: "line N: " (unless line is 0), the
+ * printf-like message, and a newline.
+ */
+void		qr_job_warn(struct qr_job *job, uint64_t line, const char *fmt,
+		    ...) __attribute__((format(printf, 3, 4)));
 
 /* Starts empty bounds, adds one finite position, or adds other bounds. */
 void		qr_bounds_init(struct qr_bounds *b);

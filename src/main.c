@@ -437,6 +437,19 @@ report(const struct request *req, qr_status st, const struct qr_job *job,
 	return report_diag(req, st, &job->diag);
 }
 
+/* Prints the warnings of a format pass, unless --quiet, and frees them. */
+static void
+print_warnings(const struct request *req, struct qr_job *job)
+{
+	const char *w = job->warnings.data, *end, *stop;
+
+	for (end = w + job->warnings.len; w < end && !req->quiet; w = stop + 1) {
+		stop = memchr(w, '\n', (size_t)(end - w));
+		input_message(req, "warning: ", w, (size_t)(stop - w));
+	}
+	qr_buf_free(&job->warnings);
+}
+
 static qr_status
 process(enum qr_format f, struct qr_reader *in, struct qr_writer *out,
     struct qr_job *job)
@@ -462,8 +475,12 @@ find_pivot(struct request *req, enum qr_format f, struct qr_reader *in)
 	 */
 	if ((st = qr_reader_spool(in)) == QR_OK) {
 		st = process(f, in, NULL, &job);
-		if (st != QR_OK)
+		if (st != QR_OK) {
+			/* The rotating pass, which would warn, is not run. */
+			print_warnings(req, &job);
 			return report(req, st, &job, in);
+		}
+		qr_buf_free(&job.warnings);
 		st = qr_reader_rewind(in);
 	}
 	if (st != QR_OK) {
@@ -937,6 +954,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 	job.rot = &rot;
 	job.digits = req->digits;
 	st = process(from, &in, &out, &job);
+	print_warnings(req, &job);
 	if (st == QR_ERR_UNSUPPORTED && qr_reader_rewind(&in) == QR_OK) {
 		/*
 		 * Status 3 is for valid input only: if the rest of the file
@@ -948,9 +966,11 @@ rotate_asset(struct request *req, struct qr_quat total)
 		qr_bounds_init(&check.bounds);
 		if ((st = process(from, &in, NULL, &check)) != QR_OK &&
 		    st != QR_ERR_UNSUPPORTED)
-			job = check;
+			job.diag = check.diag;
 		else
 			st = QR_ERR_UNSUPPORTED;
+		/* Its warnings were the first pass's. */
+		qr_buf_free(&check.warnings);
 	}
 	if (st != QR_OK) {
 		qr_writer_abort(&out);

@@ -239,11 +239,14 @@ layout(struct ply_element *e, struct qr_diag *d, uint64_t line)
 
 /*
  * Reads and checks the header, which must end with "end_header" within
- * HEADER_MAX bytes.  Lines end with LF, CR LF or a lone CR.
+ * HEADER_MAX bytes.  Lines end with LF, CR LF or a lone CR.  A line whose
+ * keyword quatrot does not know (some exporters write "Created by ...")
+ * is kept, as the whole header is, with a warning in job.
  */
 static qr_status
-parse_header(struct qr_reader *in, struct ply_header *h, struct qr_diag *d)
+parse_header(struct qr_reader *in, struct ply_header *h, struct qr_job *job)
 {
+	struct qr_diag *d = &job->diag;
 	const char *buf, *p, *end, *w[8];
 	size_t have, wl[8], n;
 	uint64_t line = 0;
@@ -364,7 +367,10 @@ parse_header(struct qr_reader *in, struct ply_header *h, struct qr_diag *d)
 			if (add_property(&h->elems[h->nelems - 1], &prop) !=
 			    QR_OK)
 				return QR_ERR_NOMEM;
-		} else if (n == 1 && word_is(w[0], wl[0], "end_header")) {
+		} else if (word_is(w[0], wl[0], "end_header")) {
+			if (n != 1)
+				return qr_diag_set(d, QR_ERR_PARSE, line,
+				    "expected 'end_header' alone");
 			/*
 			 * The body starts after this line's end: LF, CR LF or
 			 * a lone CR.  Only a header whose lines all end in a
@@ -383,8 +389,8 @@ parse_header(struct qr_reader *in, struct ply_header *h, struct qr_diag *d)
 			h->lines = line;
 			break;
 		} else {
-			return qr_diag_set(d, QR_ERR_PARSE, line,
-			    "unknown header line '%.*s'", (int)wl[0], w[0]);
+			qr_job_warn(job, line, "unknown header keyword '%.*s', "
+			    "line kept as it is", (int)wl[0], w[0]);
 		}
 		/* The next line starts after LF, CR LF or a lone CR. */
 		if (eol < end && *eol == '\r')
@@ -1499,7 +1505,7 @@ qr_ply_process(struct qr_reader *in, struct qr_writer *out,
 	struct vertex_plan plan;
 	qr_status st;
 
-	if ((st = parse_header(in, &h, &job->diag)) != QR_OK)
+	if ((st = parse_header(in, &h, job)) != QR_OK)
 		goto done;
 	if ((st = plan_vertices(&h, job->rot, &plan, &job->diag)) != QR_OK) {
 		/*
