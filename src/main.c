@@ -437,16 +437,24 @@ report(const struct request *req, qr_status st, const struct qr_job *job,
 	return report_diag(req, st, &job->diag);
 }
 
+/* Prints each line of w[0, len) as a warning, unless --quiet. */
+static void
+print_warning_lines(const struct request *req, const char *w, size_t len)
+{
+	const char *end = w + len, *stop;
+
+	for (; w < end && !req->quiet; w = stop + 1) {
+		if ((stop = memchr(w, '\n', (size_t)(end - w))) == NULL)
+			stop = end;
+		input_message(req, "warning: ", w, (size_t)(stop - w));
+	}
+}
+
 /* Prints the warnings of a format pass, unless --quiet, and frees them. */
 static void
 print_warnings(const struct request *req, struct qr_job *job)
 {
-	const char *w = job->warnings.data, *end, *stop;
-
-	for (end = w + job->warnings.len; w < end && !req->quiet; w = stop + 1) {
-		stop = memchr(w, '\n', (size_t)(end - w));
-		input_message(req, "warning: ", w, (size_t)(stop - w));
-	}
+	print_warning_lines(req, job->warnings.data, job->warnings.len);
 	qr_buf_free(&job->warnings);
 }
 
@@ -824,13 +832,9 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		status = report_gltf(req, st, &diag);
 		goto done;
 	}
-	for (w = result.warnings; w != NULL && *w != '\0' && !req->quiet;) {
-		const char *end = strchr(w, '\n');
-		int n = end != NULL ? (int)(end - w) : (int)strlen(w);
-
-		input_message(req, "warning: ", w, (size_t)n);
-		w += n + (end != NULL);
-	}
+	if (result.warnings != NULL)
+		print_warning_lines(req, result.warnings,
+		    strlen(result.warnings));
 	if (req->dry_run)
 		goto done;
 	if (target == NULL && isatty(STDOUT_FILENO) &&
