@@ -45,6 +45,7 @@ void
 qr_job_warn(struct qr_job *job, uint64_t line, const char *fmt, ...)
 {
 	char text[512];
+	size_t used = strlen(job->warnings);
 	int n = 0;
 	va_list ap;
 
@@ -54,8 +55,11 @@ qr_job_warn(struct qr_job *job, uint64_t line, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(text + n, sizeof(text) - (size_t)n, fmt, ap);
 	va_end(ap);
-	qr_buf_put(&job->warnings, text, strlen(text));
-	qr_buf_put(&job->warnings, "\n", 1);
+	if (used + strlen(text) + 1 < sizeof(job->warnings))
+		snprintf(job->warnings + used, sizeof(job->warnings) - used,
+		    "%s\n", text);
+	else
+		job->warnings_dropped++;
 }
 
 void

@@ -38,7 +38,9 @@ struct qr_job {
 	uint64_t	 directions;	/* normals rotated */
 	uint64_t	 exact;		/* numbers moved exactly as text */
 	struct qr_diag	 diag;
-	struct qr_buf	 warnings;	/* lines for main.c, which frees them */
+	/* Warnings for main.c, one a line, as many as fit; the rest counted. */
+	char		 warnings[1024];
+	unsigned	 warnings_dropped;
 };
 
 /* Sets the diagnostic and returns status; fmt is printf-like. */
@@ -49,8 +51,8 @@ qr_status	qr_diag_offset(struct qr_diag *d, qr_status status,
 		    __attribute__((format(printf, 4, 5)));
 
 /*
- * Adds a warning to job->warnings: "line N: " (unless line is 0), the
- * printf-like message, and a newline.
+ * Adds a warning to job->warnings, if it fits: "line N: " (unless line is
+ * 0), the printf-like message, and a newline.
  */
 void		qr_job_warn(struct qr_job *job, uint64_t line, const char *fmt,
 		    ...) __attribute__((format(printf, 3, 4)));

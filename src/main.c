@@ -450,12 +450,14 @@ print_warning_lines(const struct request *req, const char *w, size_t len)
 	}
 }
 
-/* Prints the warnings of a format pass, unless --quiet, and frees them. */
+/* Prints the warnings of a format pass, unless --quiet. */
 static void
-print_warnings(const struct request *req, struct qr_job *job)
+print_warnings(const struct request *req, const struct qr_job *job)
 {
-	print_warning_lines(req, job->warnings.data, job->warnings.len);
-	qr_buf_free(&job->warnings);
+	print_warning_lines(req, job->warnings, strlen(job->warnings));
+	if (job->warnings_dropped > 0 && !req->quiet)
+		fprintf(stderr, "%s: %s: warning: and %u more\n", progname,
+		    input_name(req), job->warnings_dropped);
 }
 
 static qr_status
@@ -488,7 +490,6 @@ find_pivot(struct request *req, enum qr_format f, struct qr_reader *in)
 			print_warnings(req, &job);
 			return report(req, st, &job, in);
 		}
-		qr_buf_free(&job.warnings);
 		st = qr_reader_rewind(in);
 	}
 	if (st != QR_OK) {
@@ -973,8 +974,6 @@ rotate_asset(struct request *req, struct qr_quat total)
 			job.diag = check.diag;
 		else
 			st = QR_ERR_UNSUPPORTED;
-		/* Its warnings were the first pass's. */
-		qr_buf_free(&check.warnings);
 	}
 	if (st != QR_OK) {
 		qr_writer_abort(&out);

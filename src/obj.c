@@ -353,8 +353,6 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 		runs[i].p = i == 0 ? p : mid;
 		runs[i].end = n == 2 && i == 0 ? mid : end;
 		runs[i].job = *job;
-		/* A run has no warnings of its own to share the job's buffer. */
-		memset(&runs[i].job.warnings, 0, sizeof(runs[i].job.warnings));
 		runs[i].job.points = runs[i].job.directions = 0;
 		runs[i].job.exact = 0;
 		qr_bounds_init(&runs[i].job.bounds);
