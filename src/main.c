@@ -1105,7 +1105,7 @@ main(int argc, char *argv[])
 	struct qr_rotation rot;
 	struct request req;
 	enum qr_format named;
-	const char *kernel_name = NULL, *env;
+	const char *kernel_name = NULL, *env, *out_name;
 	char why[512], note[512], option[3] = "-?";
 	struct qr_buf notes = { NULL, 0, 0, 0 };
 	int c, print = 0, rotations = 0;
@@ -1250,18 +1250,22 @@ main(int argc, char *argv[])
 		usage_error("-i needs an input file, not standard input");
 	if (req.in_place && req.output != NULL)
 		usage_error("-i and -o cannot be used together");
-	/* Without -t, the output's extension names its format. */
+	/*
+	 * Without -t, the output's extension names its format; with -i the
+	 * output's name is the input's.
+	 */
 	if (req.output != NULL && qr_packing_of_path(req.output) != NULL) {
 		fprintf(stderr, "%s: %s: writing %s is not supported by this "
 		    "version; nothing was written\n", progname, req.output,
 		    qr_packing_of_path(req.output));
 		return EXIT_LOSSY;
 	}
-	if (req.output != NULL &&
-	    (named = qr_format_of_path(req.output)) != QR_FORMAT_UNKNOWN) {
+	out_name = req.in_place ? req.input : req.output;
+	if (out_name != NULL &&
+	    (named = qr_format_of_path(out_name)) != QR_FORMAT_UNKNOWN) {
 		if (req.to != QR_FORMAT_UNKNOWN && req.to != named)
 			usage_error("-t %s contradicts the output name '%s'",
-			    qr_format_name(req.to), req.output);
+			    qr_format_name(req.to), out_name);
 		req.to = named;
 	}
 	return rotate_asset(&req, total);
