@@ -97,7 +97,8 @@ usage(FILE *f)
 	    "  -i, --in-place            rewrite the input file\n"
 	    "  -f, --from FORMAT         obj, ply, gltf or glb (default: from"
 	    " the name, then the content)\n"
-	    "  -t, --to FORMAT           output format (default: the input's)\n"
+	    "  -t, --to FORMAT           output format (default: from the -o"
+	    " name, else the input's)\n"
 	    "  -p, --pivot PIVOT         origin (default), center, centroid or"
 	    " X,Y,Z\n"
 	    "  -m, --mode MODE           glTF: bake (default), root or local\n"
@@ -149,6 +150,92 @@ option_word(const char *arg, int letter)
 		snprintf(word, sizeof(word), "-%c", letter);
 	}
 	return word;
+}
+
+/*
+ * The number of edits (a byte inserted, deleted or replaced, or two
+ * neighbours swapped) that turn a[0, n) into b[0, m); n and m are below 64.
+ */
+static size_t
+edit_distance(const char *a, size_t n, const char *b, size_t m)
+{
+	size_t d[64][64], i, j, best;
+
+	for (i = 0; i <= n; i++)
+		d[i][0] = i;
+	for (j = 0; j <= m; j++)
+		d[0][j] = j;
+	for (i = 1; i <= n; i++)
+		for (j = 1; j <= m; j++) {
+			best = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+			if (d[i - 1][j] + 1 < best)
+				best = d[i - 1][j] + 1;
+			if (d[i][j - 1] + 1 < best)
+				best = d[i][j - 1] + 1;
+			if (i > 1 && j > 1 && a[i - 1] == b[j - 2] &&
+			    a[i - 2] == b[j - 1] && d[i - 2][j - 2] + 1 < best)
+				best = d[i - 2][j - 2] + 1;
+			d[i][j] = best;
+		}
+	return d[n][m];
+}
+
+/*
+ * The long option nearest to word (an unknown long option as typed, with
+ * its dashes), for a hint, or NULL if none is near: the fewest edits among
+ * the options within half their length in edits of it, or sharing their
+ * first four letters with it.  Ties go to the option listed first.
+ */
+static const char *
+nearest_option(const char *word)
+{
+	const struct option *o, *best = NULL;
+	size_t n, m, d, best_d = SIZE_MAX;
+
+	word += strspn(word, "-");
+	n = strlen(word);
+	if (n >= 64)
+		return NULL;
+	for (o = long_options; o->name != NULL; o++) {
+		m = strlen(o->name);
+		d = edit_distance(word, n, o->name, m);
+		if ((2 * d <= m || (m >= 4 && n >= 4 &&
+		    strncmp(word, o->name, 4) == 0)) && d < best_d) {
+			best = o;
+			best_d = d;
+		}
+	}
+	return best != NULL ? best->name : NULL;
+}
+
+/*
+ * Reports a long option that getopt_long did not take: one it does not
+ * know (with the nearest one as a hint), an abbreviation of several, or
+ * an argument given to an option that takes none.
+ */
+static void
+bad_long_option(const char *arg, int known)
+{
+	const char *word = option_word(arg, 0), *hint;
+	const struct option *o;
+	char list[256] = "";
+	size_t n = strlen(word + 2), matches = 0;
+
+	if (known)
+		usage_error("option %s takes no argument", word);
+	for (o = long_options; o->name != NULL; o++)
+		if (strncmp(o->name, word + 2, n) == 0 && n > 0) {
+			snprintf(list + strlen(list), sizeof(list) -
+			    strlen(list), "%s--%s", matches > 0 ? ", " : "",
+			    o->name);
+			matches++;
+		}
+	if (matches > 1)
+		usage_error("option %s is ambiguous: %s", word, list);
+	if ((hint = nearest_option(word)) != NULL)
+		usage_error("unknown option %s; did you mean --%s?", word,
+		    hint);
+	usage_error("unknown option %s", word);
 }
 
 /* Prints x with %.17g, and -0 as 0. */
@@ -242,29 +329,135 @@ input_name(const struct request *req)
 }
 
 /*
- * Reports a failed format pass: the message, at its line or byte offset,
- * and the exit status it maps to.
+ * The length of the well-formed UTF-8 sequence of two bytes or more at p
+ * (which is NUL-terminated), or 0 if there is none there or it encodes a
+ * C1 control character.
+ */
+static size_t
+utf8_length(const unsigned char *p)
+{
+	unsigned char lo = 0x80, hi = 0xbf;
+	size_t n, i;
+
+	if (p[0] >= 0xc2 && p[0] <= 0xdf)
+		n = 2;
+	else if (p[0] >= 0xe0 && p[0] <= 0xef)
+		n = 3;
+	else if (p[0] >= 0xf0 && p[0] <= 0xf4)
+		n = 4;
+	else
+		return 0;
+	if (p[0] == 0xc2)
+		lo = 0xa0;
+	else if (p[0] == 0xe0)
+		lo = 0xa0;
+	else if (p[0] == 0xed)
+		hi = 0x9f;
+	else if (p[0] == 0xf0)
+		lo = 0x90;
+	else if (p[0] == 0xf4)
+		hi = 0x8f;
+	for (i = 1; i < n; i++, lo = 0x80, hi = 0xbf)
+		if (p[i] < lo || p[i] > hi)
+			return 0;
+	return n;
+}
+
+/*
+ * Writes text[0, n) to stderr with every byte that is neither printable
+ * ASCII nor part of well-formed UTF-8 written as \xNN, so that the bytes
+ * of a binary input quoted in a message never reach a terminal raw.
+ */
+static void
+put_escaped(const char *text, size_t n)
+{
+	const unsigned char *p = (const unsigned char *)text;
+	size_t i, k;
+
+	for (i = 0; i < n && p[i] != '\0'; i += k) {
+		k = utf8_length(p + i);
+		if (k > 0 && i + k <= n) {
+			fwrite(p + i, 1, k, stderr);
+			continue;
+		}
+		k = 1;
+		if (p[i] >= 0x20 && p[i] < 0x7f)
+			fputc(p[i], stderr);
+		else
+			fprintf(stderr, "\\x%02x", p[i]);
+	}
+}
+
+/*
+ * Prints the message "quatrot: NAME: WHERE" and text[0, n) (escaped) on
+ * stderr: a message about the input, quoting its bytes.
+ */
+static void
+input_message(const struct request *req, const char *where,
+    const char *text, size_t n)
+{
+	fprintf(stderr, "%s: %s: %s", progname, input_name(req), where);
+	put_escaped(text, n);
+	fputc('\n', stderr);
+}
+
+/*
+ * Reports a diagnostic: the message, at its line or byte offset, and the
+ * exit status it maps to.
+ */
+static int
+report_diag(const struct request *req, qr_status st, const struct qr_diag *d)
+{
+	const char *msg = d->msg[0] != '\0' ? d->msg : qr_strerror(st);
+	char where[64] = "";
+
+	if (d->line > 0)
+		snprintf(where, sizeof(where), "line %llu: ",
+		    (unsigned long long)d->line);
+	else if (d->has_offset)
+		snprintf(where, sizeof(where), "byte %llu: ",
+		    (unsigned long long)d->offset);
+	input_message(req, where, msg, strlen(msg));
+	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
+}
+
+/*
+ * Reports a failed format pass: an input error, or the diagnostic, and
+ * the exit status it maps to.
  */
 static int
 report(const struct request *req, qr_status st, const struct qr_job *job,
     const struct qr_reader *in)
 {
-	const char *name = input_name(req);
-
-	if (st == QR_ERR_IO && in->error != 0)
-		fprintf(stderr, "%s: %s: %s\n", progname, name,
+	if (st == QR_ERR_IO && in->error != 0) {
+		fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
 		    strerror(in->error));
-	else if (job->diag.line > 0)
-		fprintf(stderr, "%s: %s: line %llu: %s\n", progname, name,
-		    (unsigned long long)job->diag.line, job->diag.msg);
-	else if (job->diag.has_offset)
-		fprintf(stderr, "%s: %s: byte %llu: %s\n", progname, name,
-		    (unsigned long long)job->diag.offset, job->diag.msg);
-	else
-		fprintf(stderr, "%s: %s: %s\n", progname, name,
-		    job->diag.msg[0] != '\0' ? job->diag.msg :
-		    qr_strerror(st));
-	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
+		return EXIT_INPUT;
+	}
+	return report_diag(req, st, &job->diag);
+}
+
+/* Prints each line of w[0, len) as a warning, unless --quiet. */
+static void
+print_warning_lines(const struct request *req, const char *w, size_t len)
+{
+	const char *end = w + len, *stop;
+
+	for (; w < end && !req->quiet; w = stop + 1) {
+		if ((stop = memchr(w, '\n', (size_t)(end - w))) == NULL)
+			stop = end;
+		input_message(req, "warning: ", w, (size_t)(stop - w));
+	}
+}
+
+/* Prints the warnings of a format pass, unless --quiet. */
+static void
+print_warnings(const struct request *req, const struct qr_job *job)
+{
+	print_warning_lines(req, job->warnings, strlen(job->warnings));
+	if (job->warnings_dropped > 0 && !req->quiet)
+		fprintf(stderr, "%s: %s: warning: and %u more\n", progname,
+		    input_name(req), job->warnings_dropped);
 }
 
 static qr_status
@@ -286,10 +479,20 @@ find_pivot(struct request *req, enum qr_format f, struct qr_reader *in)
 
 	memset(&job, 0, sizeof(job));
 	qr_bounds_init(b);
-	st = process(f, in, NULL, &job);
-	if (st != QR_OK)
-		return report(req, st, &job, in);
-	if ((st = qr_reader_rewind(in)) != QR_OK) {
+	/*
+	 * A pipe is spooled before the first pass, which may move on from
+	 * the bytes first read, whatever the format reads at a time.
+	 */
+	if ((st = qr_reader_spool(in)) == QR_OK) {
+		st = process(f, in, NULL, &job);
+		if (st != QR_OK) {
+			/* The rotating pass, which would warn, is not run. */
+			print_warnings(req, &job);
+			return report(req, st, &job, in);
+		}
+		st = qr_reader_rewind(in);
+	}
+	if (st != QR_OK) {
 		fprintf(stderr, "%s: %s: cannot read it twice: %s\n", progname,
 		    input_name(req), strerror(in->error));
 		return EXIT_INPUT;
@@ -323,8 +526,9 @@ static int
 report_gltf(const struct request *req, qr_status st,
     const struct qr_gltf_diag *diag)
 {
-	fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
-	    diag->msg[0] != '\0' ? diag->msg : qr_strerror(st));
+	const char *msg = diag->msg[0] != '\0' ? diag->msg : qr_strerror(st);
+
+	input_message(req, "", msg, strlen(msg));
 	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
 }
 
@@ -595,11 +799,13 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		status = report_gltf(req, st, &diag);
 		goto done;
 	}
-	if (qr_gltf_unknown_required(g, &index) != NULL && !req->allow_unknown) {
+	if ((w = qr_gltf_unknown_required(g, &index)) != NULL &&
+	    !req->allow_unknown) {
 		fprintf(stderr, "%s: %s: /extensionsRequired/%zu: requires the "
-		    "unknown extension %s (--allow-unknown rotates anyway); "
-		    "nothing was written\n", progname, input_name(req), index,
-		    qr_gltf_unknown_required(g, &index));
+		    "unknown extension ", progname, input_name(req), index);
+		put_escaped(w, strlen(w));
+		fprintf(stderr, " (--allow-unknown rotates anyway); nothing "
+		    "was written\n");
 		status = EXIT_LOSSY;
 		goto done;
 	}
@@ -627,14 +833,9 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		status = report_gltf(req, st, &diag);
 		goto done;
 	}
-	for (w = result.warnings; w != NULL && *w != '\0' && !req->quiet;) {
-		const char *end = strchr(w, '\n');
-		int n = end != NULL ? (int)(end - w) : (int)strlen(w);
-
-		fprintf(stderr, "%s: %s: warning: %.*s\n", progname,
-		    input_name(req), n, w);
-		w += n + (end != NULL);
-	}
+	if (result.warnings != NULL)
+		print_warning_lines(req, result.warnings,
+		    strlen(result.warnings));
 	if (req->dry_run)
 		goto done;
 	if (target == NULL && isatty(STDOUT_FILENO) &&
@@ -659,6 +860,22 @@ done:
 	return status;
 }
 
+/*
+ * The size of the input in bytes, for telling its format: known once it
+ * was all read, or for a regular file.
+ */
+static uint64_t
+input_size(const struct qr_reader *in)
+{
+	struct stat st;
+
+	if (in->eof && in->offset == 0)
+		return in->end;
+	if (fstat(in->fd, &st) == 0 && S_ISREG(st.st_mode))
+		return (uint64_t)st.st_size;
+	return QR_SIZE_UNKNOWN;
+}
+
 /* Rotates one asset file as the request says; returns the exit status. */
 static int
 rotate_asset(struct request *req, struct qr_quat total)
@@ -674,6 +891,14 @@ rotate_asset(struct request *req, struct qr_quat total)
 	int err = 0, status;
 	qr_status st;
 
+	/* An output that cannot be written fails before the input is read. */
+	target = req->in_place ? req->input : req->output;
+	if (target != NULL && !req->dry_run &&
+	    qr_output_check(target, &err) != QR_OK) {
+		fprintf(stderr, "%s: %s: cannot write: %s\n", progname, target,
+		    strerror(err));
+		return EXIT_INPUT;
+	}
 	if (qr_reader_open(req->input, 1u << 20, &in, &err) != QR_OK) {
 		fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
 		    strerror(err));
@@ -686,11 +911,12 @@ rotate_asset(struct request *req, struct qr_quat total)
 		qr_reader_close(&in);
 		return EXIT_INPUT;
 	}
-	from = req->from;
-	if (from == QR_FORMAT_UNKNOWN && req->input != NULL)
-		from = qr_format_of_path(req->input);
-	if (from == QR_FORMAT_UNKNOWN)
-		from = qr_format_of_content(in.buf + in.start, have);
+	memset(&job, 0, sizeof(job));
+	if ((st = qr_detect(req->input, req->from, in.buf + in.start, have,
+	    input_size(&in), &from, &job.diag)) != QR_OK) {
+		qr_reader_close(&in);
+		return report_diag(req, st, &job.diag);
+	}
 	if (from == QR_FORMAT_GLTF || from == QR_FORMAT_GLB)
 		return rotate_gltf(req, total, from, &in);
 	if (req->to != QR_FORMAT_UNKNOWN && req->to != from) {
@@ -719,7 +945,6 @@ rotate_asset(struct request *req, struct qr_quat total)
 	    &req->pivot_point, &rot) != QR_OK)
 		usage_error("the composed rotation is degenerate");
 
-	target = req->in_place ? req->input : req->output;
 	/* A dry run reads and rotates everything and discards the output. */
 	st = req->dry_run ? qr_writer_open_discard(&out) :
 	    qr_writer_open(target, &out, &err);
@@ -734,6 +959,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 	job.rot = &rot;
 	job.digits = req->digits;
 	st = process(from, &in, &out, &job);
+	print_warnings(req, &job);
 	if (st == QR_ERR_UNSUPPORTED && qr_reader_rewind(&in) == QR_OK) {
 		/*
 		 * Status 3 is for valid input only: if the rest of the file
@@ -745,7 +971,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 		qr_bounds_init(&check.bounds);
 		if ((st = process(from, &in, NULL, &check)) != QR_OK &&
 		    st != QR_ERR_UNSUPPORTED)
-			job = check;
+			job.diag = check.diag;
 		else
 			st = QR_ERR_UNSUPPORTED;
 	}
@@ -763,6 +989,9 @@ rotate_asset(struct request *req, struct qr_quat total)
 		    target != NULL ? target : "stdout", strerror(out.error));
 		return EXIT_INPUT;
 	}
+	if (job.points + job.directions == 0 && !req->quiet)
+		fprintf(stderr, "%s: %s: warning: no vertices: nothing was "
+		    "rotated\n", progname, input_name(req));
 	if (req->verbose)
 		fprintf(stderr, "%s: %s: %s, %llu points, %llu normals, "
 		    "%llu numbers moved exactly, kernel %s, %.3f s%s\n",
@@ -875,8 +1104,10 @@ main(int argc, char *argv[])
 	struct qr_quat total = qr_quat_identity(), step;
 	struct qr_rotation rot;
 	struct request req;
-	const char *kernel_name = NULL, *env;
-	char why[512], option[3] = "-?";
+	enum qr_format named;
+	const char *kernel_name = NULL, *env, *out_name;
+	char why[512], note[512], option[3] = "-?";
+	struct qr_buf notes = { NULL, 0, 0, 0 };
 	int c, print = 0, rotations = 0;
 
 	memset(&req, 0, sizeof(req));
@@ -965,18 +1196,31 @@ main(int argc, char *argv[])
 			usage_error("option %s needs an argument",
 			    option_word(argv[optind - 1], optopt));
 		default:
+			if (strncmp(argv[optind - 1], "--", 2) == 0)
+				bad_long_option(argv[optind - 1], optopt != 0);
 			usage_error("unknown option %s",
 			    option_word(argv[optind - 1], optopt));
 		}
 		option[1] = (char)c;
-		if (qr_rotspec_parse(kind, optarg, &step, why,
-		    sizeof(why)) != QR_OK)
+		if (qr_rotspec_parse_noting(kind, optarg, &step, why,
+		    sizeof(why), note, sizeof(note)) != QR_OK)
 			usage_error("option %s: %s", name, why);
+		/* Warnings wait until --quiet can have been seen. */
+		if (note[0] != '\0') {
+			snprintf(why, sizeof(why), "%s: warning: option %s: ",
+			    progname, name);
+			qr_buf_put(&notes, why, strlen(why));
+			qr_buf_put(&notes, note, strlen(note));
+			qr_buf_put(&notes, "\n", 1);
+		}
 		/* The first rotation given is applied first: q = qn ... q1. */
 		total = qr_quat_mul(step, total);
 		rotations++;
 	}
 
+	if (!req.quiet && notes.len > 0)
+		fwrite(notes.data, 1, notes.len, stderr);
+	qr_buf_free(&notes);
 	if ((env = getenv("QUATROT_KERNEL")) != NULL && *env != '\0' &&
 	    kernel_name == NULL)
 		select_kernel(env, "QUATROT_KERNEL");
@@ -1006,5 +1250,23 @@ main(int argc, char *argv[])
 		usage_error("-i needs an input file, not standard input");
 	if (req.in_place && req.output != NULL)
 		usage_error("-i and -o cannot be used together");
+	/*
+	 * Without -t, the output's extension names its format; with -i the
+	 * output's name is the input's.
+	 */
+	if (req.output != NULL && qr_packing_of_path(req.output) != NULL) {
+		fprintf(stderr, "%s: %s: writing %s is not supported by this "
+		    "version; nothing was written\n", progname, req.output,
+		    qr_packing_of_path(req.output));
+		return EXIT_LOSSY;
+	}
+	out_name = req.in_place ? req.input : req.output;
+	if (out_name != NULL &&
+	    (named = qr_format_of_path(out_name)) != QR_FORMAT_UNKNOWN) {
+		if (req.to != QR_FORMAT_UNKNOWN && req.to != named)
+			usage_error("-t %s contradicts the output name '%s'",
+			    qr_format_name(req.to), out_name);
+		req.to = named;
+	}
 	return rotate_asset(&req, total);
 }
