@@ -10,6 +10,7 @@
 # usage: QUATROT=path/to/quatrot sh tests/faults/run.sh
 set -u
 : "${QUATROT:?set QUATROT to the binary under test}"
+QUATROT=$(cd "$(dirname "$QUATROT")" && pwd)/$(basename "$QUATROT")
 here=$(cd "$(dirname "$0")" && pwd)
 make_asset="python3 $here/make_asset.py"
 work=$(mktemp -d "${TMPDIR:-/tmp}/quatrot-faults.XXXXXX")
