@@ -2,7 +2,9 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <pthread.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -190,33 +192,47 @@ qr_reader_close(struct qr_reader *r)
 
 /*
  * The temporary files that exist now, for qr_remove_temporaries() to
- * find from a signal handler: a list that handler only reads, changed
- * with every signal blocked (whichever ones main.c catches).
+ * find from a signal handler.  Threads of a batch change it, so it is
+ * guarded by a spin lock that a thread takes only with every signal
+ * blocked: a handler that takes it runs on a thread that does not hold
+ * it, and waits only for another thread's few instructions.  The handler
+ * keeps it, so no temporary file is made or renamed after it looked.
  */
-static struct qr_writer *volatile live_temporaries;
+static struct qr_writer *live_temporaries;
+static atomic_flag list_lock = ATOMIC_FLAG_INIT;
 
 static void
-block_signals(sigset_t *saved)
+lock_list(sigset_t *saved)
 {
 	sigset_t all;
 
 	sigfillset(&all);
-	sigprocmask(SIG_BLOCK, &all, saved);
+	pthread_sigmask(SIG_BLOCK, &all, saved);
+	while (atomic_flag_test_and_set_explicit(&list_lock,
+	    memory_order_acquire))
+		;
+}
+
+static void
+unlock_list(const sigset_t *saved)
+{
+	atomic_flag_clear_explicit(&list_lock, memory_order_release);
+	pthread_sigmask(SIG_SETMASK, saved, NULL);
 }
 
 static void
 forget_temporary(struct qr_writer *w)
 {
-	struct qr_writer *volatile *p;
+	struct qr_writer **p;
 	sigset_t saved;
 
-	block_signals(&saved);
+	lock_list(&saved);
 	for (p = &live_temporaries; *p != NULL; p = &(*p)->next_live)
 		if (*p == w) {
 			*p = w->next_live;
 			break;
 		}
-	sigprocmask(SIG_SETMASK, &saved, NULL);
+	unlock_list(&saved);
 }
 
 void
@@ -224,8 +240,32 @@ qr_remove_temporaries(void)
 {
 	struct qr_writer *w;
 
+	while (atomic_flag_test_and_set_explicit(&list_lock,
+	    memory_order_acquire))
+		;
 	for (w = live_temporaries; w != NULL; w = w->next_live)
 		unlink(w->tmp_path);
+}
+
+/*
+ * The process's file mode creation mask, read once: umask(2) can only be
+ * read by setting it, which must not happen while other threads create
+ * files.
+ */
+static pthread_once_t mask_once = PTHREAD_ONCE_INIT;
+static mode_t creation_mask;
+
+static void
+read_mask(void)
+{
+	creation_mask = umask(0);
+	umask(creation_mask);
+}
+
+void
+qr_io_prepare(void)
+{
+	pthread_once(&mask_once, read_mask);
 }
 
 /*
@@ -293,7 +333,7 @@ open_temporary(struct qr_writer *w, const char *path, int *err)
 	const char *slash = strrchr(path, '/');
 	size_t dirlen = slash == NULL ? 0 : (size_t)(slash - path) + 1;
 	struct stat st;
-	mode_t mode, mask;
+	mode_t mode;
 	sigset_t saved;
 	char *real;
 	int replacing = 0;
@@ -325,17 +365,16 @@ open_temporary(struct qr_writer *w, const char *path, int *err)
 		mode = st.st_mode & 07777;
 		replacing = 1;
 	} else {
-		mask = umask(0);
-		umask(mask);
-		mode = 0666 & ~mask;
+		qr_io_prepare();
+		mode = 0666 & ~creation_mask;
 	}
-	block_signals(&saved);
+	lock_list(&saved);
 	w->fd = mkstemp(w->tmp_path);
 	if (w->fd >= 0) {
 		w->next_live = live_temporaries;
 		live_temporaries = w;
 	}
-	sigprocmask(SIG_SETMASK, &saved, NULL);
+	unlock_list(&saved);
 	if (w->fd < 0) {
 		*err = errno;
 		free(w->tmp_path);

@@ -105,11 +105,18 @@ qr_status	qr_writer_commit(struct qr_writer *w);
 void		qr_writer_abort(struct qr_writer *w);
 /*
  * Removes every temporary file of a writer not yet committed or aborted.
- * Async-signal-safe: for a handler of a signal that ends the process.
- * A writer's memory must stay where it is while its file exists (the
- * list of them is kept in the writers).
+ * Async-signal-safe: for a handler of a signal that ends the process,
+ * after which no writer opens or commits (they wait for the process to
+ * end).  A writer's memory must stay where it is while its file exists
+ * (the list of them is kept in the writers).  Writers may be used on
+ * several threads at once, one writer per thread.
  */
 void		qr_remove_temporaries(void);
+/*
+ * Reads what writers need of the process once (the umask, which reading
+ * sets for a moment): call it before starting threads that open writers.
+ */
+void		qr_io_prepare(void);
 
 /*
  * Copies the file src to dst atomically (a temporary file beside dst,
