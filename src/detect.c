@@ -5,6 +5,8 @@
 
 #include "detect.h"
 
+#define NELEM(a)	(sizeof(a) / sizeof((a)[0]))
+
 static const char *const names[] = { "unknown", "obj", "ply", "gltf", "glb",
     "off", "stl", "drc" };
 
@@ -43,14 +45,12 @@ static const struct {
 	{ "\xfe\xff", 2, "UTF-16BE text" }
 };
 
-#define NELEM(a)	(sizeof(a) / sizeof((a)[0]))
-
 enum qr_format
 qr_format_named(const char *name)
 {
 	size_t i;
 
-	for (i = 1; i <= QR_FORMAT_GLB; i++)
+	for (i = 1; i < NELEM(names); i++)
 		if (strcmp(name, names[i]) == 0)
 			return (enum qr_format)i;
 	return QR_FORMAT_UNKNOWN;

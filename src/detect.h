@@ -27,7 +27,10 @@ enum qr_format {
 /* The size to give qr_detect() when the input's is not known (a pipe). */
 #define QR_SIZE_UNKNOWN	UINT64_MAX
 
-/* The format named by -f or -t ("obj", "ply", "gltf", "glb"), or UNKNOWN. */
+/*
+ * The format named by -f or -t ("obj", "ply", "gltf", "glb", and "off",
+ * "stl", "drc", which this version names but does not handle), or UNKNOWN.
+ */
 enum qr_format	 qr_format_named(const char *name);
 /*
  * The format of a file name's extension, case-insensitive, or UNKNOWN:

@@ -1,1 +1,1 @@
-"$QUATROT" -f stl -r z:90 ../../../data/cube.obj
+"$QUATROT" -f fbx -r z:90 ../../../data/cube.obj
