@@ -16,7 +16,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <pthread.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -47,7 +49,9 @@ enum long_only {
 	OPT_KERNEL,
 	OPT_ALLOW_UNKNOWN,
 	OPT_DIGITS,
-	OPT_QUIET
+	OPT_QUIET,
+	OPT_FAIL_FAST,
+	OPT_KEEP_GOING
 };
 
 static const struct option long_options[] = {
@@ -66,6 +70,10 @@ static const struct option long_options[] = {
 	{ "to",		required_argument,	NULL, 't' },
 	{ "output",	required_argument,	NULL, 'o' },
 	{ "in-place",	no_argument,		NULL, 'i' },
+	{ "output-dir",	required_argument,	NULL, 'O' },
+	{ "jobs",	required_argument,	NULL, 'j' },
+	{ "fail-fast",	no_argument,		NULL, OPT_FAIL_FAST },
+	{ "keep-going",	no_argument,		NULL, OPT_KEEP_GOING },
 	{ "digits",	required_argument,	NULL, OPT_DIGITS },
 	{ "dry-run",	no_argument,		NULL, 'n' },
 	{ "verbose",	no_argument,		NULL, 'v' },
@@ -79,9 +87,13 @@ static void
 usage(FILE *f)
 {
 	fprintf(f,
-	    "usage: quatrot [-hinVv] [-f format] [-m mode] [-o output] [-p pivot]\n"
+	    "usage: quatrot [-hnVv] [-f format] [-m mode] [-o output] [-p pivot]\n"
 	    "               [-t format] [--allow-unknown] [--digits n]\n"
 	    "               [--kernel name] [--quiet] rotation ... [input]\n"
+	    "       quatrot -i [options] [-j n] [--fail-fast] rotation ..."
+	    " input ...\n"
+	    "       quatrot -O dir [options] [-j n] [--fail-fast] rotation ..."
+	    " input ...\n"
 	    "       quatrot --print rotation ...\n"
 	    "rotations, applied in the order given:\n"
 	    "  -r, --rotate AXIS:ANGLE   AXIS x, y, z, -x, -y, -z or X,Y,Z;"
@@ -94,7 +106,14 @@ usage(FILE *f)
 	    "      --matrix R00,...,R22  3x3 rotation matrix, row-major\n"
 	    "input and output (input - or none: standard input):\n"
 	    "  -o, --output FILE         write FILE (default: standard output)\n"
-	    "  -i, --in-place            rewrite the input file\n"
+	    "  -i, --in-place            rewrite each input file\n"
+	    "  -O, --output-dir DIR      write each input into DIR under its"
+	    " own name\n"
+	    "  -j, --jobs N              rotate N files at a time (default:"
+	    " the cores)\n"
+	    "      --fail-fast           start no file after one failed\n"
+	    "      --keep-going          rotate every file whatever fails"
+	    " (default)\n"
 	    "  -f, --from FORMAT         obj, ply, gltf or glb (default: from"
 	    " the name, then the content)\n"
 	    "  -t, --to FORMAT           output format (default: from the -o"
@@ -117,20 +136,119 @@ usage(FILE *f)
 	    "  -V, --version             show the version\n");
 }
 
+/*
+ * A message being built, written to stderr with one write(2) when it is
+ * whole, so that the messages of files rotated side by side never mix
+ * within a line.  What does not fit is cut.
+ */
+struct line {
+	char	text[4096];
+	size_t	len;
+};
+
+static void
+line_vadd(struct line *l, const char *fmt, va_list ap)
+{
+	size_t room = sizeof(l->text) - 1 - l->len;
+	int n = vsnprintf(l->text + l->len, room + 1, fmt, ap);
+
+	if (n > 0)
+		l->len += (size_t)n < room ? (size_t)n : room;
+}
+
+static void line_add(struct line *l, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
+static void
+line_add(struct line *l, const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	line_vadd(l, fmt, ap);
+	va_end(ap);
+}
+
+/* Writes the message, ending it with a newline, and empties it. */
+static void
+line_send(struct line *l)
+{
+	const char *p = l->text;
+	size_t n;
+
+	if (l->len == 0 || l->text[l->len - 1] != '\n')
+		l->text[l->len++] = '\n';
+	for (n = l->len; n > 0;) {
+		ssize_t w = write(STDERR_FILENO, p, n);
+
+		if (w < 0 && errno == EINTR)
+			continue;
+		if (w <= 0)
+			break;
+		p += w;
+		n -= (size_t)w;
+	}
+	l->len = 0;
+}
+
+static void say(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Prints a message of one or more whole lines on stderr. */
+static void
+say(const char *fmt, ...)
+{
+	struct line l;
+	va_list ap;
+
+	l.len = 0;
+	va_start(ap, fmt);
+	line_vadd(&l, fmt, ap);
+	va_end(ap);
+	line_send(&l);
+}
+
+/* Prints a usage error on stderr; returns exit status 2. */
+static int
+usage_message(const char *fmt, va_list ap)
+{
+	struct line l;
+
+	l.len = 0;
+	line_add(&l, "%s: ", progname);
+	line_vadd(&l, fmt, ap);
+	line_add(&l, "\nTry 'quatrot --help' for more information.\n");
+	line_send(&l);
+	return EXIT_USAGE;
+}
+
+static int usage_status(const char *fmt, ...)
+    __attribute__((format(printf, 1, 2)));
+
+/* A usage error found while one file of several is being rotated. */
+static int
+usage_status(const char *fmt, ...)
+{
+	va_list ap;
+	int status;
+
+	va_start(ap, fmt);
+	status = usage_message(fmt, ap);
+	va_end(ap);
+	return status;
+}
+
 static void usage_error(const char *fmt, ...)
     __attribute__((format(printf, 1, 2), noreturn));
 
-/* Reports a usage error on stderr and exits with status 2. */
+/* Reports a usage error and exits with status 2, before any work. */
 static void
 usage_error(const char *fmt, ...)
 {
 	va_list ap;
 
-	fprintf(stderr, "%s: ", progname);
 	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
+	usage_message(fmt, ap);
 	va_end(ap);
-	fprintf(stderr, "\nTry 'quatrot --help' for more information.\n");
 	exit(EXIT_USAGE);
 }
 
@@ -302,7 +420,7 @@ static void
 close_stdout(void)
 {
 	if (fflush(stdout) != 0 || ferror(stdout) || fclose(stdout) != 0) {
-		fprintf(stderr, "%s: stdout: %s\n", progname,
+		say("%s: stdout: %s\n", progname,
 		    strerror(errno != 0 ? errno : EIO));
 		exit(EXIT_INPUT);
 	}
@@ -364,12 +482,12 @@ utf8_length(const unsigned char *p)
 }
 
 /*
- * Writes text[0, n) to stderr with every byte that is neither printable
+ * Adds text[0, n) to a message with every byte that is neither printable
  * ASCII nor part of well-formed UTF-8 written as \xNN, so that the bytes
  * of a binary input quoted in a message never reach a terminal raw.
  */
 static void
-put_escaped(const char *text, size_t n)
+line_escaped(struct line *l, const char *text, size_t n)
 {
 	const unsigned char *p = (const unsigned char *)text;
 	size_t i, k;
@@ -377,14 +495,14 @@ put_escaped(const char *text, size_t n)
 	for (i = 0; i < n && p[i] != '\0'; i += k) {
 		k = utf8_length(p + i);
 		if (k > 0 && i + k <= n) {
-			fwrite(p + i, 1, k, stderr);
+			line_add(l, "%.*s", (int)k, (const char *)p + i);
 			continue;
 		}
 		k = 1;
 		if (p[i] >= 0x20 && p[i] < 0x7f)
-			fputc(p[i], stderr);
+			line_add(l, "%c", p[i]);
 		else
-			fprintf(stderr, "\\x%02x", p[i]);
+			line_add(l, "\\x%02x", p[i]);
 	}
 }
 
@@ -396,9 +514,12 @@ static void
 input_message(const struct request *req, const char *where,
     const char *text, size_t n)
 {
-	fprintf(stderr, "%s: %s: %s", progname, input_name(req), where);
-	put_escaped(text, n);
-	fputc('\n', stderr);
+	struct line l;
+
+	l.len = 0;
+	line_add(&l, "%s: %s: %s", progname, input_name(req), where);
+	line_escaped(&l, text, n);
+	line_send(&l);
 }
 
 /*
@@ -430,7 +551,7 @@ report(const struct request *req, qr_status st, const struct qr_job *job,
     const struct qr_reader *in)
 {
 	if (st == QR_ERR_IO && in->error != 0) {
-		fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
+		say("%s: %s: %s\n", progname, input_name(req),
 		    strerror(in->error));
 		return EXIT_INPUT;
 	}
@@ -456,7 +577,7 @@ print_warnings(const struct request *req, const struct qr_job *job)
 {
 	print_warning_lines(req, job->warnings, strlen(job->warnings));
 	if (job->warnings_dropped > 0 && !req->quiet)
-		fprintf(stderr, "%s: %s: warning: and %u more\n", progname,
+		say("%s: %s: warning: and %u more\n", progname,
 		    input_name(req), job->warnings_dropped);
 }
 
@@ -493,7 +614,7 @@ find_pivot(struct request *req, enum qr_format f, struct qr_reader *in)
 		st = qr_reader_rewind(in);
 	}
 	if (st != QR_OK) {
-		fprintf(stderr, "%s: %s: cannot read it twice: %s\n", progname,
+		say("%s: %s: cannot read it twice: %s\n", progname,
 		    input_name(req), strerror(in->error));
 		return EXIT_INPUT;
 	}
@@ -631,7 +752,7 @@ copy_resources(const struct request *req, const struct qr_gltf *g,
 			if ((dst = path_in(out_dir, path + base + 1)) == NULL)
 				return EXIT_INPUT;
 			if (qr_copy_file(path, dst, &err) != QR_OK) {
-				fprintf(stderr, "%s: %s: cannot copy to %s: %s\n",
+				say("%s: %s: cannot copy to %s: %s\n",
 				    progname, input_name(req), dst,
 				    strerror(err));
 				status = EXIT_INPUT;
@@ -659,7 +780,7 @@ write_gltf(const struct request *req, const struct qr_gltf *g,
 	int err = 0, status = 0;
 
 	if (n > 1 && out_dir == NULL) {
-		fprintf(stderr, "%s: %s: buffer %" PRId64 " changes and has "
+		say("%s: %s: buffer %" PRId64 " changes and has "
 		    "nowhere to go next to stdout (use -o, or -t glb); nothing "
 		    "was written\n", progname, input_name(req),
 		    result->files[1].buffer);
@@ -670,7 +791,7 @@ write_gltf(const struct request *req, const struct qr_gltf *g,
 	if (out == NULL || names == NULL) {
 		free(out);
 		free(names);
-		fprintf(stderr, "%s: %s\n", progname, strerror(ENOMEM));
+		say("%s: %s\n", progname, strerror(ENOMEM));
 		return EXIT_INPUT;
 	}
 	/* files[0], the asset, goes last: out[f] writes files[(f + 1) % n]. */
@@ -686,11 +807,11 @@ write_gltf(const struct request *req, const struct qr_gltf *g,
 		if (qr_writer_open(is_buffer ? names[f] : target, &out[f],
 		    &err) != QR_OK) {
 			if (is_buffer)
-				fprintf(stderr, "%s: %s: cannot write %s next to "
+				say("%s: %s: cannot write %s next to "
 				    "the output: %s\n", progname,
 				    input_name(req), file->path, strerror(err));
 			else
-				fprintf(stderr, "%s: %s: cannot write: %s\n",
+				say("%s: %s: cannot write: %s\n",
 				    progname, target != NULL ? target :
 				    "stdout", strerror(err));
 			status = EXIT_INPUT;
@@ -708,7 +829,7 @@ write_gltf(const struct request *req, const struct qr_gltf *g,
 		qr_writer_abort(&out[f]);
 	for (f = 0; f < n && status == 0; f++)
 		if (qr_writer_commit(&out[f]) != QR_OK) {
-			fprintf(stderr, "%s: %s: %s\n", progname,
+			say("%s: %s: %s\n", progname,
 			    names[f] != NULL ? names[f] : target != NULL ?
 			    target : "stdout", strerror(out[f].error));
 			status = EXIT_INPUT;
@@ -766,7 +887,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	    from == QR_FORMAT_GLB ? QR_GLTF_TO_GLTF : QR_GLTF_KEEP;
 	if (req->to != QR_FORMAT_UNKNOWN && req->to != from &&
 	    how.container == QR_GLTF_KEEP) {
-		fprintf(stderr, "%s: %s: converting %s to %s is not supported "
+		say("%s: %s: converting %s to %s is not supported "
 		    "by this version; nothing was written\n", progname,
 		    input_name(req), qr_format_name(from),
 		    qr_format_name(req->to));
@@ -779,7 +900,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		    &st);
 	} while (st == QR_OK && !in->eof);
 	if (st != QR_OK) {
-		fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
+		say("%s: %s: %s\n", progname, input_name(req),
 		    strerror(in->error != 0 ? in->error : ENOMEM));
 		qr_reader_close(in);
 		return EXIT_INPUT;
@@ -801,11 +922,15 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	}
 	if ((w = qr_gltf_unknown_required(g, &index)) != NULL &&
 	    !req->allow_unknown) {
-		fprintf(stderr, "%s: %s: /extensionsRequired/%zu: requires the "
+		struct line l;
+
+		l.len = 0;
+		line_add(&l, "%s: %s: /extensionsRequired/%zu: requires the "
 		    "unknown extension ", progname, input_name(req), index);
-		put_escaped(w, strlen(w));
-		fprintf(stderr, " (--allow-unknown rotates anyway); nothing "
-		    "was written\n");
+		line_escaped(&l, w, strlen(w));
+		line_add(&l, " (--allow-unknown rotates anyway); nothing "
+		    "was written");
+		line_send(&l);
 		status = EXIT_LOSSY;
 		goto done;
 	}
@@ -826,8 +951,10 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		    centroid;
 	}
 	if (qr_rotation_init(total, req->pivot == PIVOT_ORIGIN ? NULL :
-	    &req->pivot_point, &rot) != QR_OK)
-		usage_error("the composed rotation is degenerate");
+	    &req->pivot_point, &rot) != QR_OK) {
+		status = usage_status("the composed rotation is degenerate");
+		goto done;
+	}
 	if ((st = qr_gltf_rotate(g, in->buf + in->start, have, &rot, &how,
 	    &result, &diag)) != QR_OK) {
 		status = report_gltf(req, st, &diag);
@@ -847,7 +974,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	    how.container != QR_GLTF_TO_GLB && from == QR_FORMAT_GLTF)) != 0)
 		goto done;
 	if (req->verbose)
-		fprintf(stderr, "%s: %s: %s, mode %s, %zu scenes\n",
+		say("%s: %s: %s, mode %s, %zu scenes\n",
 		    progname, input_name(req), qr_format_name(from), mode,
 		    qr_gltf_count(g, QR_GLTF_SCENES));
 done:
@@ -891,22 +1018,28 @@ rotate_asset(struct request *req, struct qr_quat total)
 	int err = 0, status;
 	qr_status st;
 
+	if (req->output != NULL && qr_packing_of_path(req->output) != NULL) {
+		say("%s: %s: writing %s is not supported by this version; "
+		    "nothing was written\n", progname, req->output,
+		    qr_packing_of_path(req->output));
+		return EXIT_LOSSY;
+	}
 	/* An output that cannot be written fails before the input is read. */
 	target = req->in_place ? req->input : req->output;
 	if (target != NULL && !req->dry_run &&
 	    qr_output_check(target, &err) != QR_OK) {
-		fprintf(stderr, "%s: %s: cannot write: %s\n", progname, target,
+		say("%s: %s: cannot write: %s\n", progname, target,
 		    strerror(err));
 		return EXIT_INPUT;
 	}
 	if (qr_reader_open(req->input, 1u << 20, &in, &err) != QR_OK) {
-		fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
+		say("%s: %s: %s\n", progname, input_name(req),
 		    strerror(err));
 		return EXIT_INPUT;
 	}
 	have = qr_reader_fill(&in, 4096, &st);
 	if (st != QR_OK) {
-		fprintf(stderr, "%s: %s: %s\n", progname, input_name(req),
+		say("%s: %s: %s\n", progname, input_name(req),
 		    strerror(in.error));
 		qr_reader_close(&in);
 		return EXIT_INPUT;
@@ -920,16 +1053,18 @@ rotate_asset(struct request *req, struct qr_quat total)
 	if (from == QR_FORMAT_GLTF || from == QR_FORMAT_GLB)
 		return rotate_gltf(req, total, from, &in);
 	if (req->to != QR_FORMAT_UNKNOWN && req->to != from) {
-		fprintf(stderr, "%s: %s: converting %s to %s is not supported "
+		say("%s: %s: converting %s to %s is not supported "
 		    "by this version; nothing was written\n", progname,
 		    input_name(req), qr_format_name(from),
 		    qr_format_name(req->to));
 		qr_reader_close(&in);
 		return EXIT_LOSSY;
 	}
-	if (req->mode != NULL && strcmp(req->mode, "bake") != 0)
-		usage_error("option --mode %s is for glTF; '%s' is %s",
+	if (req->mode != NULL && strcmp(req->mode, "bake") != 0) {
+		qr_reader_close(&in);
+		return usage_status("option --mode %s is for glTF; '%s' is %s",
 		    req->mode, input_name(req), qr_format_name(from));
+	}
 	if (req->output == NULL && !req->dry_run && isatty(STDOUT_FILENO) &&
 	    from == QR_FORMAT_PLY &&
 	    qr_ply_head_is_binary(in.buf + in.start, have))
@@ -942,14 +1077,16 @@ rotate_asset(struct request *req, struct qr_quat total)
 			return status;
 		}
 	if (qr_rotation_init(total, req->pivot == PIVOT_ORIGIN ? NULL :
-	    &req->pivot_point, &rot) != QR_OK)
-		usage_error("the composed rotation is degenerate");
+	    &req->pivot_point, &rot) != QR_OK) {
+		qr_reader_close(&in);
+		return usage_status("the composed rotation is degenerate");
+	}
 
 	/* A dry run reads and rotates everything and discards the output. */
 	st = req->dry_run ? qr_writer_open_discard(&out) :
 	    qr_writer_open(target, &out, &err);
 	if (st != QR_OK) {
-		fprintf(stderr, "%s: %s: cannot write: %s\n", progname, target,
+		say("%s: %s: cannot write: %s\n", progname, target,
 		    strerror(err));
 		qr_reader_close(&in);
 		return EXIT_INPUT;
@@ -985,15 +1122,15 @@ rotate_asset(struct request *req, struct qr_quat total)
 	if (req->dry_run) {
 		qr_writer_abort(&out);
 	} else if (qr_writer_commit(&out) != QR_OK) {
-		fprintf(stderr, "%s: %s: %s\n", progname,
+		say("%s: %s: %s\n", progname,
 		    target != NULL ? target : "stdout", strerror(out.error));
 		return EXIT_INPUT;
 	}
 	if (job.points + job.directions == 0 && !req->quiet)
-		fprintf(stderr, "%s: %s: warning: no vertices: nothing was "
+		say("%s: %s: warning: no vertices: nothing was "
 		    "rotated\n", progname, input_name(req));
 	if (req->verbose)
-		fprintf(stderr, "%s: %s: %s, %llu points, %llu normals, "
+		say("%s: %s: %s, %llu points, %llu normals, "
 		    "%llu numbers moved exactly, kernel %s, %.3f s%s\n",
 		    progname, input_name(req), qr_format_name(from),
 		    (unsigned long long)job.points,
@@ -1048,16 +1185,17 @@ parse_format(const char *arg, const char *option)
 	return f;
 }
 
+/* The argument of option: a whole number from lo to hi. */
 static int
-parse_digits(const char *arg)
+parse_whole(const char *arg, const char *option, int lo, int hi)
 {
 	const char *end;
 	double v;
 
 	if (qr_parse_number(arg, &end, &v) != QR_OK || *end != '\0' ||
-	    v < 1 || v > 17 || v != (int)v)
-		usage_error("option --digits: '%s' is not a whole number from "
-		    "1 to 17", arg);
+	    v < lo || v > hi || v != (int)v)
+		usage_error("option %s: '%s' is not a whole number from %d to "
+		    "%d", option, arg, lo, hi);
 	return (int)v;
 }
 
@@ -1098,22 +1236,273 @@ handle_signals(void)
 	signal(SIGPIPE, SIG_IGN);
 }
 
+/*
+ * Settles the output format of one file from its output's name (-o, -O,
+ * or with -i the input's), which names it without -t; a -t that
+ * contradicts the name is a usage error.
+ */
+static void
+plan_output(struct request *req)
+{
+	const char *name = req->in_place ? req->input : req->output;
+	enum qr_format named;
+
+	if (name == NULL ||
+	    (named = qr_format_of_path(name)) == QR_FORMAT_UNKNOWN)
+		return;
+	if (req->to != QR_FORMAT_UNKNOWN && req->to != named)
+		usage_error("-t %s contradicts the output name '%s'",
+		    qr_format_name(req->to), name);
+	req->to = named;
+}
+
+/* A batch: several inputs, rewritten in place (-i) or written into -O DIR. */
+struct batch {
+	const char	*dir;		/* -O, or NULL */
+	int		 jobs;		/* -j, or 0 for the online cores */
+	int		 fail_fast;
+	struct qr_quat	 total;
+	struct request	*files;		/* one request per input */
+	char		**outputs;	/* the -O paths they write, malloc'd */
+	int		*status;	/* each file's exit status, -1: not run */
+	size_t		 count;
+	atomic_size_t	 next;		/* the next file to start */
+	atomic_int	 stop;		/* --fail-fast saw a failure */
+};
+
+/* The file name of path: what follows its last slash. */
+static const char *
+base_name(const char *path)
+{
+	const char *slash = strrchr(path, '/');
+
+	return slash != NULL ? slash + 1 : path;
+}
+
+/*
+ * The path of input's output in dir, malloc'd: its file name, with its
+ * extension (or none) replaced by that of format to, unless to is UNKNOWN.
+ */
+static char *
+batch_output(const char *dir, const char *input, enum qr_format to)
+{
+	const char *base = base_name(input), *dot = strrchr(base, '.');
+	const char *ext = to != QR_FORMAT_UNKNOWN ? qr_format_name(to) : "";
+	size_t n = strlen(base), d = strlen(dir);
+	char *path;
+
+	if (to != QR_FORMAT_UNKNOWN && dot != NULL && dot != base)
+		n = (size_t)(dot - base);
+	while (d > 1 && dir[d - 1] == '/')
+		d--;
+	if ((path = malloc(d + n + strlen(ext) + 3)) == NULL)
+		return NULL;
+	sprintf(path, "%.*s/%.*s%s%s", (int)d, dir, (int)n, base,
+	    *ext != '\0' ? "." : "", ext);
+	return path;
+}
+
+/* Orders file indexes by the name in keys[] they index, for qsort. */
+static char **sort_keys;
+
+static int
+by_key(const void *a, const void *b)
+{
+	return strcmp(sort_keys[*(const size_t *)a],
+	    sort_keys[*(const size_t *)b]);
+}
+
+/*
+ * Refuses, before any work, two inputs that would write one file: the
+ * same output name in -O DIR, or with -i the same file.
+ */
+static void
+check_distinct(const struct batch *b)
+{
+	char **keys = calloc(b->count, sizeof(*keys));
+	size_t *order = calloc(b->count, sizeof(*order)), i;
+
+	if (keys == NULL || order == NULL) {
+		say("%s: %s\n", progname, strerror(ENOMEM));
+		exit(EXIT_INPUT);
+	}
+	for (i = 0; i < b->count; i++) {
+		const struct request *f = &b->files[i];
+
+		order[i] = i;
+		keys[i] = f->in_place ? realpath(f->input, NULL) : NULL;
+		if (keys[i] == NULL)
+			keys[i] = strdup(f->in_place ? f->input : f->output);
+		if (keys[i] == NULL) {
+			say("%s: %s\n", progname, strerror(ENOMEM));
+			exit(EXIT_INPUT);
+		}
+	}
+	sort_keys = keys;
+	qsort(order, b->count, sizeof(*order), by_key);
+	for (i = 1; i < b->count; i++) {
+		const struct request *x = &b->files[order[i - 1]];
+		const struct request *y = &b->files[order[i]];
+
+		if (strcmp(keys[order[i - 1]], keys[order[i]]) != 0)
+			continue;
+		if (x->in_place)
+			usage_error("'%s' and '%s' are the same file", x->input,
+			    y->input);
+		usage_error("'%s' and '%s' would both be written to '%s'",
+		    x->input, y->input, x->output);
+	}
+	for (i = 0; i < b->count; i++)
+		free(keys[i]);
+	free(keys);
+	free(order);
+}
+
+/* Rotates the files of a batch until none is left (or one failed). */
+static void *
+batch_worker(void *arg)
+{
+	struct batch *b = arg;
+	size_t i;
+
+	while (!atomic_load(&b->stop) &&
+	    (i = atomic_fetch_add(&b->next, 1)) < b->count) {
+		/* Each file has its own copy: its pivot is its own. */
+		struct request req = b->files[i];
+
+		b->status[i] = rotate_asset(&req, b->total);
+		if (b->status[i] != 0 && b->fail_fast)
+			atomic_store(&b->stop, 1);
+	}
+	return NULL;
+}
+
+/*
+ * Rotates inputs[0, n) as a batch: each file on its own, atomically, on
+ * up to -j threads.  Usage errors come before any file is read; a file
+ * that fails is reported by name and the others go on (unless
+ * --fail-fast).  Returns 0 if every file was rotated, else the exit
+ * status the failed ones share, or 1 if they differ.
+ */
+static int
+run_batch(struct batch *b, const struct request *req, struct qr_quat total,
+    char **inputs, size_t n)
+{
+	pthread_t *threads;
+	sigset_t all, saved;
+	size_t i, started = 0, rotated = 0, failed = 0;
+	double begun = seconds_now();
+	long cores;
+	int status = 0, workers;
+	struct stat st;
+
+	for (i = 0; i <= n; i++)
+		if (i == n ? n == 0 : strcmp(inputs[i], "-") == 0)
+			usage_error("%s", b->dir != NULL ? "-O needs input "
+			    "files, not standard input" : "-i needs an input "
+			    "file, not standard input");
+	if (b->dir != NULL && (stat(b->dir, &st) != 0 ||
+	    !S_ISDIR(st.st_mode))) {
+		say("%s: %s: %s\n", progname, b->dir,
+		    strerror(access(b->dir, F_OK) != 0 ? errno : ENOTDIR));
+		return EXIT_INPUT;
+	}
+	b->total = total;
+	b->count = n;
+	b->files = calloc(n, sizeof(*b->files));
+	b->status = calloc(n, sizeof(*b->status));
+	b->outputs = calloc(n, sizeof(*b->outputs));
+	if (b->files == NULL || b->status == NULL || b->outputs == NULL) {
+		say("%s: %s\n", progname, strerror(ENOMEM));
+		return EXIT_INPUT;
+	}
+	for (i = 0; i < n; i++) {
+		struct request *f = &b->files[i];
+
+		*f = *req;
+		f->input = inputs[i];
+		b->status[i] = -1;
+		if (b->dir != NULL && (f->output = b->outputs[i] =
+		    batch_output(b->dir, inputs[i], req->to)) == NULL) {
+			say("%s: %s\n", progname, strerror(ENOMEM));
+			return EXIT_INPUT;
+		}
+		plan_output(f);
+	}
+	check_distinct(b);
+
+	/* What threads share is settled before they start. */
+	(void)qr_kernel_active();
+	qr_io_prepare();
+	cores = sysconf(_SC_NPROCESSORS_ONLN);
+	workers = b->jobs > 0 ? b->jobs : cores > 0 ? (int)cores : 1;
+	if ((size_t)workers > n)
+		workers = (int)n;
+	atomic_init(&b->next, 0);
+	atomic_init(&b->stop, 0);
+	threads = workers > 1 ? calloc((size_t)workers, sizeof(*threads)) :
+	    NULL;
+	if (threads != NULL) {
+		/* Signals are taken on this thread, which only waits (io.c). */
+		sigfillset(&all);
+		pthread_sigmask(SIG_BLOCK, &all, &saved);
+		for (i = 0; i < (size_t)workers; i++)
+			if (pthread_create(&threads[started], NULL,
+			    batch_worker, b) == 0)
+				started++;
+		pthread_sigmask(SIG_SETMASK, &saved, NULL);
+		for (i = 0; i < started; i++)
+			pthread_join(threads[i], NULL);
+		free(threads);
+	}
+	/* One worker, or none could start: this thread does the rest. */
+	batch_worker(b);
+
+	for (i = 0; i < n; i++) {
+		if (b->status[i] == 0)
+			rotated++;
+		else if (b->status[i] > 0) {
+			failed++;
+			status = status == 0 || status == b->status[i] ?
+			    b->status[i] : EXIT_INPUT;
+		}
+	}
+	if (req->verbose && n > 1) {
+		struct line l;
+
+		l.len = 0;
+		line_add(&l, "%s: %zu file%s rotated, %zu failed", progname,
+		    rotated, rotated == 1 ? "" : "s", failed);
+		if (rotated + failed < n)
+			line_add(&l, ", %zu not started", n - rotated - failed);
+		line_add(&l, ", %.3f s", seconds_now() - begun);
+		line_send(&l);
+	}
+	for (i = 0; i < n; i++)
+		free(b->outputs[i]);
+	free(b->outputs);
+	free(b->files);
+	free(b->status);
+	return status;
+}
+
 int
 main(int argc, char *argv[])
 {
 	struct qr_quat total = qr_quat_identity(), step;
 	struct qr_rotation rot;
 	struct request req;
-	enum qr_format named;
-	const char *kernel_name = NULL, *env, *out_name;
+	struct batch batch;
+	const char *kernel_name = NULL, *env;
 	char why[512], note[512], option[3] = "-?";
 	struct qr_buf notes = { NULL, 0, 0, 0 };
 	int c, print = 0, rotations = 0;
 
 	memset(&req, 0, sizeof(req));
+	memset(&batch, 0, sizeof(batch));
 	handle_signals();
 	opterr = 0;
-	while ((c = getopt_long(argc, argv, ":r:q:e:p:m:f:t:o:inhVv",
+	while ((c = getopt_long(argc, argv, ":r:q:e:p:m:f:t:o:O:j:inhVv",
 	    long_options, NULL)) != -1) {
 		enum qr_rotspec kind;
 		const char *name = option;
@@ -1172,8 +1561,20 @@ main(int argc, char *argv[])
 		case 'i':
 			req.in_place = 1;
 			continue;
+		case 'O':
+			batch.dir = optarg;
+			continue;
+		case 'j':
+			batch.jobs = parse_whole(optarg, "-j", 1, 1024);
+			continue;
+		case OPT_FAIL_FAST:
+			batch.fail_fast = 1;
+			continue;
+		case OPT_KEEP_GOING:
+			batch.fail_fast = 0;
+			continue;
 		case OPT_DIGITS:
-			req.digits = parse_digits(optarg);
+			req.digits = parse_whole(optarg, "--digits", 1, 17);
 			continue;
 		case 'n':
 			req.dry_run = 1;
@@ -1241,32 +1642,21 @@ main(int argc, char *argv[])
 	if (rotations == 0)
 		usage_error("no rotation given (use -r, -q, --quat-xyzw, -e, "
 		    "--align or --matrix)");
-	if (optind + 1 < argc)
-		usage_error("more than one input given: '%s' and '%s'",
-		    argv[optind], argv[optind + 1]);
-	if (optind < argc && strcmp(argv[optind], "-") != 0)
-		req.input = argv[optind];
-	if (req.in_place && req.input == NULL)
-		usage_error("-i needs an input file, not standard input");
+	if (req.output != NULL && batch.dir != NULL)
+		usage_error("-O and -o cannot be used together");
+	if (req.in_place && batch.dir != NULL)
+		usage_error("-O and -i cannot be used together");
 	if (req.in_place && req.output != NULL)
 		usage_error("-i and -o cannot be used together");
-	/*
-	 * Without -t, the output's extension names its format; with -i the
-	 * output's name is the input's.
-	 */
-	if (req.output != NULL && qr_packing_of_path(req.output) != NULL) {
-		fprintf(stderr, "%s: %s: writing %s is not supported by this "
-		    "version; nothing was written\n", progname, req.output,
-		    qr_packing_of_path(req.output));
-		return EXIT_LOSSY;
-	}
-	out_name = req.in_place ? req.input : req.output;
-	if (out_name != NULL &&
-	    (named = qr_format_of_path(out_name)) != QR_FORMAT_UNKNOWN) {
-		if (req.to != QR_FORMAT_UNKNOWN && req.to != named)
-			usage_error("-t %s contradicts the output name '%s'",
-			    qr_format_name(req.to), out_name);
-		req.to = named;
-	}
+	if (req.in_place || batch.dir != NULL)
+		return run_batch(&batch, &req, total, argv + optind,
+		    (size_t)(argc - optind));
+	if (optind + 1 < argc)
+		usage_error("more than one input given: '%s' and '%s' (use -i "
+		    "to rewrite each in place, or -O DIR to write them into "
+		    "DIR)", argv[optind], argv[optind + 1]);
+	if (optind < argc && strcmp(argv[optind], "-") != 0)
+		req.input = argv[optind];
+	plan_output(&req);
 	return rotate_asset(&req, total);
 }
