@@ -1169,6 +1169,26 @@ next_token(const char **at, const char *end, int at_eof,
 	return 1;
 }
 
+/*
+ * The token t quoted for a message in buf: 'TOKEN', or, since a message
+ * is text that ends at a NUL byte, "'BEFORE' and a NUL byte" for a token
+ * holding one.
+ */
+static const char *
+quote_token(const struct ascii_token *t, char *buf, size_t size)
+{
+	const char *nul = memchr(t->p, '\0', t->len);
+
+	if (nul == NULL)
+		snprintf(buf, size, "'%.*s'", (int)t->len, t->p);
+	else if (nul == t->p)
+		snprintf(buf, size, "a NUL byte");
+	else
+		snprintf(buf, size, "'%.*s' and a NUL byte",
+		    (int)(nul - t->p), t->p);
+	return buf;
+}
+
 /* Whether exact rotations of this kind move tokens without computing. */
 static int
 rot_is_textual(const struct qr_rotation *rot, enum qr_vector_kind kind)
@@ -1209,6 +1229,7 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 	const char *start = *at, *p = *at;
 	struct ascii_token toks[64];
 	struct qr_num nums[64];
+	char quoted[160];
 	size_t i, k, ntok = 0;
 	uint64_t lines = *line;
 	int g, j, got, exact, rotate = plan != NULL && plan->e == e;
@@ -1238,9 +1259,9 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 			if (!ascii_value(&t, q->count_type, &num) ||
 			    num.value < 0) {
 				*status = qr_diag_set(&job->diag,
-				    QR_ERR_PARSE, lines, "bad list count "
-				    "'%.*s' in element '%s'", (int)t.len, t.p,
-				    e->name);
+				    QR_ERR_PARSE, lines, "bad list count %s "
+				    "in element '%s'", quote_token(&t, quoted,
+				    sizeof(quoted)), e->name);
 				return -1;
 			}
 			count = num.value;
@@ -1256,8 +1277,9 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 				}
 				if (!ascii_value(&t, q->type, &num)) {
 					*status = qr_diag_set(&job->diag,
-					    QR_ERR_PARSE, lines, "'%.*s' is "
-					    "not a %s", (int)t.len, t.p,
+					    QR_ERR_PARSE, lines, "%s is not a "
+					    "%s", quote_token(&t, quoted,
+					    sizeof(quoted)),
 					    types[q->type].name);
 					return -1;
 				}
@@ -1267,8 +1289,8 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 		}
 		if (!ascii_value(&t, q->type, &num)) {
 			*status = qr_diag_set(&job->diag, QR_ERR_PARSE, lines,
-			    "'%.*s' is not a %s", (int)t.len, t.p,
-			    types[q->type].name);
+			    "%s is not a %s", quote_token(&t, quoted,
+			    sizeof(quoted)), types[q->type].name);
 			return -1;
 		}
 		if (rotate && i < 64) {
