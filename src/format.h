@@ -37,6 +37,8 @@ struct qr_job {
 	uint64_t	 points;	/* positions rotated */
 	uint64_t	 directions;	/* normals rotated */
 	uint64_t	 exact;		/* numbers moved exactly as text */
+	/* OBJ, rotating pass: the names given to mtllib, each ending in NUL. */
+	struct qr_buf	 libs;
 	struct qr_diag	 diag;
 	/* Warnings for main.c, one a line, as many as fit; the rest counted. */
 	char		 warnings[1024];

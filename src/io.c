@@ -646,3 +646,35 @@ qr_copy_file(const char *src, const char *dst, int *err)
 		*err = out.error;
 	return st;
 }
+
+int
+qr_same_content(const char *a, const char *b)
+{
+	struct qr_reader x, y;
+	size_t nx, ny;
+	qr_status sx, sy;
+	int err, same = 0;
+
+	if (qr_reader_open(a, 1u << 16, &x, &err) != QR_OK)
+		return 0;
+	if (qr_reader_open(b, 1u << 16, &y, &err) != QR_OK) {
+		qr_reader_close(&x);
+		return 0;
+	}
+	for (;;) {
+		nx = qr_reader_fill(&x, 1u << 16, &sx);
+		ny = qr_reader_fill(&y, 1u << 16, &sy);
+		if (sx != QR_OK || sy != QR_OK || nx != ny ||
+		    memcmp(x.buf + x.start, y.buf + y.start, nx) != 0)
+			break;
+		if (nx == 0) {
+			same = 1;
+			break;
+		}
+		x.start += nx;
+		y.start += ny;
+	}
+	qr_reader_close(&x);
+	qr_reader_close(&y);
+	return same;
+}

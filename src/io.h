@@ -124,6 +124,8 @@ void		qr_io_prepare(void);
  * on failure, in which case dst is untouched.
  */
 qr_status	qr_copy_file(const char *src, const char *dst, int *err);
+/* Whether the files a and b can be read and hold the same bytes. */
+int		qr_same_content(const char *a, const char *b);
 
 /*
  * A growable block of output in memory, for work split across threads

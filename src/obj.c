@@ -26,7 +26,8 @@
 enum statement {
 	OTHER,
 	VERTEX,		/* v */
-	NORMAL		/* vn */
+	NORMAL,		/* vn */
+	LIBRARY		/* mtllib */
 };
 
 /* What each byte is to the tokenizer. */
@@ -112,6 +113,9 @@ classify(const char *line, const char *end)
 		if (p < end && (is_blank(*p) || *p == '\\'))
 			return VERTEX;
 	}
+	if (end - p > 6 && memcmp(p, "mtllib", 6) == 0 &&
+	    (is_blank(p[6]) || p[6] == '\\'))
+		return LIBRARY;
 	return OTHER;
 }
 
@@ -237,6 +241,27 @@ vector_statement(const char *line, const char *end, enum statement kind,
 	return QR_OK;
 }
 
+/*
+ * Adds the file names of the mtllib statement [p, end) to libs, each
+ * ending in a NUL byte.
+ */
+static void
+library_statement(const char *p, const char *end, struct qr_buf *libs)
+{
+	uint64_t lines = 0;
+	const char *stop;
+
+	p = skip_space(p, end, &lines) + 6;
+	for (;;) {
+		p = skip_space(p, end, &lines);
+		if ((stop = token_end(p, end)) == p)
+			return;
+		qr_buf_put(libs, p, (size_t)(stop - p));
+		qr_buf_put(libs, "", 1);
+		p = stop;
+	}
+}
+
 /* Counts the newlines in [p, end). */
 static uint64_t
 count_lines(const char *p, const char *end)
@@ -289,6 +314,15 @@ process_run(void *arg)
 			if (r->job.rot != NULL)
 				qr_buf_put(&r->out, p, (size_t)(q - p));
 			p = q;
+			continue;
+		}
+		if (kind == LIBRARY) {
+			if (r->job.rot != NULL) {
+				library_statement(p, next, &r->job.libs);
+				qr_buf_put(&r->out, p, (size_t)(next - p));
+			}
+			r->lines += lines;
+			p = next;
 			continue;
 		}
 		r->status = vector_statement(p, next, kind, r->lines + 1,
@@ -355,6 +389,7 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 		runs[i].job = *job;
 		runs[i].job.points = runs[i].job.directions = 0;
 		runs[i].job.exact = 0;
+		memset(&runs[i].job.libs, 0, sizeof(runs[i].job.libs));
 		qr_bounds_init(&runs[i].job.bounds);
 		/* The buffers are kept from block to block. */
 		runs[i].out = bufs[i];
@@ -394,8 +429,11 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 			job->directions += runs[i].job.directions;
 			job->exact += runs[i].job.exact;
 			qr_bounds_merge(&job->bounds, &runs[i].job.bounds);
+			qr_buf_put(&job->libs, runs[i].job.libs.data,
+			    runs[i].job.libs.len);
 			*line_no += runs[i].lines;
 		}
+		qr_buf_free(&runs[i].job.libs);
 		bufs[i] = runs[i].out;
 	}
 	return st;

@@ -1,7 +1,7 @@
 # -j 1 and -j 4 write the same bytes, file for file.
 D=$(pwd)/../../../data
 cd "$SCRATCH" && mkdir bj bj/j1 bj/j4 && cd bj || exit 9
-i=0
+cp $D/cube.mtl . || exit 9
 for f in cube.obj cube_le.ply cube_be.ply cube_f64.ply cube_ascii.ply triangle.glb triangle.gltf; do
 	for k in 1 2; do cp $D/$f "$k-$f"; done
 done
