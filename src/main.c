@@ -717,6 +717,94 @@ written_by_rotation(const struct qr_gltf_output *result, size_t i)
 }
 
 /*
+ * The files a batch into -O DIR writes besides its outputs (buffers,
+ * copied images and materials), each with what it holds: the resolved
+ * file copied there, or, for a rotated buffer, the output it belongs to.
+ * An input that would put other content under a name already claimed
+ * fails (or warns) instead of overwriting another input's file.
+ */
+static struct {
+	pthread_mutex_t	 lock;
+	int		 on;
+	char		**names, **sources;
+	size_t		 count, cap;
+} claims = { PTHREAD_MUTEX_INITIALIZER, 0, NULL, NULL, 0, 0 };
+
+/*
+ * Claims the file path for source, a file copied there, or with copied
+ * 0 the output whose buffer is written there; 0, or EEXIST if another
+ * source has it, unless both are files with the same bytes (or ENOMEM).
+ * Outside a batch every claim is granted.
+ */
+static int
+claim(const char *path, const char *source, int copied)
+{
+	size_t i;
+	int err = 0;
+
+	if (!claims.on)
+		return 0;
+	pthread_mutex_lock(&claims.lock);
+	for (i = 0; i < claims.count; i++)
+		if (strcmp(claims.names[i], path) == 0)
+			break;
+	if (i < claims.count) {
+		const char *had = claims.sources[i];
+
+		if ((*had == 'f') != copied || (strcmp(had + 1, source) != 0 &&
+		    !(copied && qr_same_content(had + 1, source))))
+			err = EEXIST;
+	} else {
+		if (claims.count == claims.cap) {
+			size_t cap = claims.cap * 2 + 16;
+			char **names = realloc(claims.names,
+			    cap * sizeof(*names)), **sources = NULL;
+
+			if (names != NULL) {
+				claims.names = names;
+				sources = realloc(claims.sources,
+				    cap * sizeof(*sources));
+			}
+			if (sources != NULL) {
+				claims.sources = sources;
+				claims.cap = cap;
+			} else {
+				err = ENOMEM;
+			}
+		}
+		if (err == 0 && (claims.names[i] = strdup(path)) != NULL &&
+		    (claims.sources[i] = malloc(strlen(source) + 2)) != NULL) {
+			claims.sources[i][0] = copied ? 'f' : 'o';
+			strcpy(claims.sources[i] + 1, source);
+			claims.count++;
+		}
+		else if (err == 0) {
+			free(claims.names[i]);
+			err = ENOMEM;
+		}
+	}
+	pthread_mutex_unlock(&claims.lock);
+	return err;
+}
+
+/* Forgets every claim (after a batch). */
+static void
+drop_claims(void)
+{
+	size_t i;
+
+	for (i = 0; i < claims.count; i++) {
+		free(claims.names[i]);
+		free(claims.sources[i]);
+	}
+	free(claims.names);
+	free(claims.sources);
+	claims.names = claims.sources = NULL;
+	claims.count = claims.cap = 0;
+	claims.on = 0;
+}
+
+/*
  * Copies the file src to out_dir/rel (*dst, malloc'd, or NULL), making
  * its folders, atomically, unless a file with the same bytes is there
  * already.  A different file there is replaced, or kept when keep is set.
@@ -731,6 +819,8 @@ copy_beside(const char *src, const char *out_dir, const char *rel, int keep,
 
 	if ((*dst = path_in(out_dir, rel)) == NULL)
 		return ENOMEM;
+	if ((err = claim(*dst, src, 1)) != 0)
+		return err;
 	if (stat(*dst, &st) == 0 && qr_same_content(src, *dst))
 		return 0;
 	if (keep && lstat(*dst, &st) == 0)
@@ -1065,6 +1155,15 @@ write_gltf(const struct request *req, const struct qr_gltf *g,
 
 		if (is_buffer && (names[f] = path_in(out_dir, file->path)) ==
 		    NULL) {
+			status = EXIT_INPUT;
+			break;
+		}
+		if (is_buffer && (err = claim(names[f], target, 0)) != 0) {
+			say("%s: %s: cannot write %s next to the output: %s\n",
+			    progname, input_name(req), file->path, err ==
+			    EEXIST ? "another input of the batch writes a file "
+			    "of that name there; nothing was written" :
+			    strerror(err));
 			status = EXIT_INPUT;
 			break;
 		}
@@ -1704,6 +1803,7 @@ run_batch(struct batch *b, const struct request *req, struct qr_quat total,
 		plan_output(f);
 	}
 	check_distinct(b);
+	claims.on = b->dir != NULL;
 
 	/* What threads share is settled before they start. */
 	(void)qr_kernel_active();
@@ -1752,6 +1852,7 @@ run_batch(struct batch *b, const struct request *req, struct qr_quat total,
 		line_add(&l, ", %.3f s", seconds_now() - begun);
 		line_send(&l);
 	}
+	drop_claims();
 	for (i = 0; i < n; i++)
 		free(b->outputs[i]);
 	free(b->outputs);
