@@ -1428,7 +1428,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 		return usage_status("option --mode %s is for glTF; '%s' is %s",
 		    req->mode, input_name(req), qr_format_name(from));
 	}
-	if (req->output == NULL && !req->dry_run && isatty(STDOUT_FILENO) &&
+	if (target == NULL && !req->dry_run && isatty(STDOUT_FILENO) &&
 	    from == QR_FORMAT_PLY &&
 	    qr_ply_head_is_binary(in.buf + in.start, have))
 		usage_error("refusing to write binary PLY to a terminal; "
