@@ -147,6 +147,9 @@ struct line {
 	size_t	len;
 };
 
+static void line_vadd(struct line *l, const char *fmt, va_list ap)
+    __attribute__((format(printf, 2, 0)));
+
 static void
 line_vadd(struct line *l, const char *fmt, va_list ap)
 {
@@ -207,6 +210,9 @@ say(const char *fmt, ...)
 	va_end(ap);
 	line_send(&l);
 }
+
+static int usage_message(const char *fmt, va_list ap)
+    __attribute__((format(printf, 1, 0)));
 
 /* Prints a usage error on stderr; returns exit status 2. */
 static int
