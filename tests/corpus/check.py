@@ -372,6 +372,21 @@ class Run:
         return lines[0] if lines else "(no message)"
 
 
+def _copied_along(folder: str, name: str, path: str) -> bool:
+    """Whether folder/name is a copy of the file or tree of that name
+    beside the input (an OBJ's materials and textures, DESIGN.md 1)."""
+    here = os.path.join(folder, name)
+    there = os.path.join(os.path.dirname(os.path.abspath(path)), name)
+    if os.path.isdir(here) and not os.path.islink(here):
+        return os.path.isdir(there) and all(
+            _copied_along(here, n, os.path.join(there, "x"))
+            for n in os.listdir(here))
+    if not os.path.isfile(there):
+        return False
+    with open(here, "rb") as a, open(there, "rb") as b:
+        return a.read() == b.read()
+
+
 class Runner:
     def __init__(self, binary: str, scratch: str, timeout: float):
         self.binary, self.scratch, self.timeout = binary, scratch, timeout
@@ -394,7 +409,8 @@ class Runner:
         if os.path.exists(out):
             with open(out, "rb") as fh:
                 output = fh.read()
-        leftovers = sorted(n for n in os.listdir(folder) if n != "out" + ext)
+        leftovers = sorted(n for n in os.listdir(folder) if n != "out" + ext
+                           and not _copied_along(folder, n, path))
         shutil.rmtree(folder, ignore_errors=True)
         return Run(rc, so, se, output, leftovers)
 

@@ -19,8 +19,11 @@ What is read (DESIGN.md section 2):
         comment.
   PLY   ascii, binary_little_endian and binary_big_endian; the eight scalar
         types and their aliases; list properties; header lines ending in LF,
-        CRLF or a lone CR; blank header lines and leading/trailing blanks.
-        From every element named `vertex`: x y z (a point) and nx ny nz or
+        CRLF or a lone CR; blank header lines and leading/trailing blanks;
+        header lines of unknown keywords (an exporter's "Created by ..."),
+        kept and listed in PlyHeader.warnings, as quatrot keeps them with a
+        warning.  `format`, `element`, `property` and `end_header` lines
+        stay strict.  From every element named `vertex`: x y z (a point) and nx ny nz or
         normal_x normal_y normal_z (a direction), when all three of a group
         are scalar properties.
 
@@ -315,6 +318,9 @@ class PlyHeader:
     fmt: str
     elements: list[Element]
     body: int                   # offset of the first body byte
+    # Header lines of unknown keywords, kept as they are, as quatrot does
+    # (with a warning each): "header line N: unknown keyword 'WORD'".
+    warnings: list[str] = field(default_factory=list)
 
 
 def _header_lines(data: bytes):
@@ -333,6 +339,10 @@ def _header_lines(data: bytes):
         line_no += 1
 
 
+# The header keywords a reader needs, which stay strict.
+_NEEDED_KEYWORDS = (b"format", b"element", b"property", b"end_header")
+
+
 def read_ply_header(data: bytes) -> PlyHeader:
     lines = _header_lines(data)
     try:
@@ -343,6 +353,7 @@ def read_ply_header(data: bytes) -> PlyHeader:
         raise ReadError("line 1: not a PLY file (no `ply` line)")
     fmt = None
     elements: list[Element] = []
+    warnings: list[str] = []
     for line_no, s, e, term in lines:
         words = data[s:e].split()
         where = f"header line {line_no}"
@@ -352,6 +363,10 @@ def read_ply_header(data: bytes) -> PlyHeader:
             words = [w.decode("ascii") for w in words]
         except UnicodeDecodeError:
             if words[0] in (b"comment", b"obj_info"):
+                continue
+            if words[0] not in _NEEDED_KEYWORDS:
+                warnings.append(f"{where}: unknown keyword "
+                                f"{words[0].decode('latin-1')!r}")
                 continue
             raise ReadError(f"{where}: non-ASCII bytes") from None
         key = words[0]
@@ -405,9 +420,11 @@ def read_ply_header(data: bytes) -> PlyHeader:
             # binary body starting with 0x0A must not lose that byte.
             if term == b"\r\n" and magic_term == b"\r":
                 body -= 1
-            return PlyHeader(fmt, elements, body)
+            return PlyHeader(fmt, elements, body, warnings)
         else:
-            raise ReadError(f"{where}: unknown header line {key!r}")
+            # Not a line the reader needs: kept (an exporter's "Created
+            # by ..." line), as quatrot keeps it with a warning.
+            warnings.append(f"{where}: unknown keyword {key!r}")
     raise ReadError("no end_header line")
 
 

@@ -294,7 +294,6 @@ class TestPlyReader(unittest.TestCase):
             "bytes after": good + b"\0",
             "short of the declared": good[:-3],
             "duplicate property": good.replace(b"extra_int8", b"extra_char"),
-            "unknown header line": good.replace(b"comment", b"remark"),
             "bad property": good.replace(b"property float x", b"property flt x"),
             "`element` before `format`": good.replace(
                 b"format binary_little_endian 1.0\n", b"").replace(
@@ -311,6 +310,13 @@ class TestPlyReader(unittest.TestCase):
                 with self.assertRaises(ReadError) as cm:
                     objply.read_ply(data)
                 self.assertIn(what, str(cm.exception))
+
+    def test_unknown_header_keyword(self):
+        # Kept with a warning, as quatrot does; the needed lines stay strict.
+        good = make_ply("binary_little_endian")
+        head = objply.read_ply_header(good.replace(b"comment", b"remark"))
+        self.assertEqual(len(head.warnings), 1)
+        self.assertIn("unknown keyword 'remark'", head.warnings[0])
 
     def test_partial_group(self):
         data = b"ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\n" \
