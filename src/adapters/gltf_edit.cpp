@@ -89,6 +89,7 @@ Context::open(const qr_gltf *asset, unsigned char *bytes, size_t len,
 		// declared length: what is appended goes after it.
 		buffers[b].size = info.data != nullptr ?
 		    (size_t)info.data_size : (size_t)info.byte_length;
+		buffers[b].no_data = info.data == nullptr;
 	}
 	return QR_OK;
 }
@@ -849,6 +850,24 @@ AccessorEdits::check_fit(Job *j)
 
 // Copies the job's elements to new storage at the end of their buffer
 // (as floats when widened); the job then transforms the copy.
+namespace {
+
+// Where in a buffer without data (a meshopt fallback, never read) the
+// view replacing v puts its n bytes: v's own range when they fit in it,
+// else the buffer's start, the buffer's byteLength grown only when it
+// is shorter than n.
+size_t
+fallback_range(Buffer *buf, const qr_gltf_buffer_view_info &v, size_t n)
+{
+	if (n <= v.byte_length)
+		return (size_t)v.byte_offset;
+	if (n > buf->size)
+		buf->need = std::max(buf->need, n);
+	return 0;
+}
+
+} // namespace
+
 qr_status
 AccessorEdits::relocate(Job *j)
 {
@@ -901,8 +920,10 @@ AccessorEdits::relocate(Job *j)
 			p.buffer = v.buffer;
 		Buffer &buf = c_->buffers[p.buffer];
 		size_t at = buf.append(bytes.data(), bytes.size());
+		size_t view_at = buf.no_data ? fallback_range(&buf, v,
+		    bytes.size()) : at;
 		std::string view = "{\"buffer\":" + std::to_string(p.buffer) +
-		    ",\"byteOffset\":" + std::to_string(at) +
+		    ",\"byteOffset\":" + std::to_string(view_at) +
 		    ",\"byteLength\":" + std::to_string(bytes.size());
 
 		if (which == 0 && (stride != elem || v.byte_stride != 0))

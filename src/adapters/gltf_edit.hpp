@@ -98,6 +98,12 @@ struct Buffer {
 	size_t		 size = 0;
 	std::string	 tail;
 	bool		 changed = false;
+	// A buffer without data (an EXT_meshopt_compression fallback): its
+	// tail is scratch space that is never written, views on it reuse
+	// ranges within its declared size, and need is the byteLength they
+	// need when that is more than size.
+	bool		 no_data = false;
+	size_t		 need = 0;
 
 	size_t	tail_at() const { return (size + 3) & ~(size_t)3; }
 	// Appends bytes, 4-aligned; returns their offset in the buffer.

@@ -95,6 +95,8 @@ Writer::done()
 size_t
 buffer_length(const Buffer &b, uint64_t declared)
 {
+	if (b.no_data)
+		return std::max((size_t)declared, b.need);
 	return b.tail.empty() ? (size_t)declared : b.tail_at() + b.tail.size();
 }
 
@@ -108,6 +110,26 @@ set_member(qrj::Document *d, const qrj::Value &obj, const char *key,
 		d->replace(*m, text);
 	else
 		d->add_member(obj, key, text);
+}
+
+// Members of one buffer's JSON to set, kept until the buffers array is
+// known: -t glb rebuilds that array from the buffers' texts.
+using MemberEdits = std::vector<std::pair<std::string, std::string>>;
+
+// The text of obj with edits applied.
+std::string
+edited_text(const qrj::Document &doc, const qrj::Value &obj,
+    const MemberEdits &edits)
+{
+	std::string copy(doc.text(obj)), error;
+	qrj::Document d;
+	size_t offset;
+
+	if (edits.empty() || !d.scan(copy, 64, &error, &offset))
+		return copy;
+	for (const auto &e : edits)
+		set_member(&d, d.root(), e.first.c_str(), e.second);
+	return d.apply();
 }
 
 // Renumbers the buffer and shifts the byteOffset of views added as text.
@@ -158,6 +180,7 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 	std::string images;	// image bytes embedded, after the buffers
 	size_t bin_size = 0;
 	int64_t bin_buffer = -1;	// the buffer stored in the BIN chunk
+	std::vector<MemberEdits> buffer_edits(nbuf);
 
 	// Buffers the edit added hold little (zeros it had to write out):
 	// data: URIs, in GLB and .gltf alike.
@@ -181,7 +204,7 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 		if (info.source == QR_GLTF_SOURCE_GLB) {
 			bin_buffer = (int64_t)b;
 			if (!buf.tail.empty())
-				set_member(&doc, *bv, "byteLength",
+				buffer_edits[b].emplace_back("byteLength",
 				    std::to_string(buffer_length(buf,
 				    info.byte_length)));
 			if (!glb_out) {
@@ -201,7 +224,8 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 					    "base64," + base64((const unsigned
 					    char *)all.data(), all.size());
 				}
-				doc.add_member(*bv, "uri", qrj::quote(uri));
+				buffer_edits[b].emplace_back("uri",
+				    qrj::quote(uri));
 			}
 			continue;
 		}
@@ -211,8 +235,8 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 		}
 		if (!buf.changed)
 			continue;
-		if (!buf.tail.empty())
-			set_member(&doc, *bv, "byteLength",
+		if (buffer_length(buf, info.byte_length) != info.byte_length)
+			buffer_edits[b].emplace_back("byteLength",
 			    std::to_string(buffer_length(buf, info.byte_length)));
 		if (info.source == QR_GLTF_SOURCE_DATA) {
 			UriRef ref;
@@ -224,7 +248,7 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			std::string uri = std::string(info.uri, ref.payload) +
 			    base64((const unsigned char *)all.data(), all.size());
 
-			set_member(&doc, *bv, "uri", qrj::quote(uri));
+			buffer_edits[b].emplace_back("uri", qrj::quote(uri));
 		} else if (info.source == QR_GLTF_SOURCE_FILE) {
 			changed_files.push_back(b);
 		}
@@ -331,7 +355,7 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			    std::to_string(b));
 
 			text += (text.size() > 1 ? "," : "") +
-			    std::string(doc.text(*bv));
+			    edited_text(doc, *bv, buffer_edits[b]);
 		}
 		for (const std::string &t : added)
 			text += (text.size() > 1 ? "," : "") + t;
@@ -359,8 +383,7 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			path = std::string(req->bin_stem) +
 			    (changed_files.size() > 1 ? "-" + std::to_string(b) :
 			    "") + ".bin";
-			set_member(&doc, *doc.at("/buffers/" + std::to_string(b)),
-			    "uri", qrj::quote(path));
+			buffer_edits[b].emplace_back("uri", qrj::quote(path));
 		} else {
 			if (!uri_parse(info.uri, &ref, &why))
 				return QR_ERR_INTERNAL;
@@ -368,6 +391,10 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 		}
 		file_paths.push_back(path);
 	}
+	for (size_t b = 0; b < nbuf && !listed; b++)
+		for (const auto &e : buffer_edits[b])
+			set_member(&doc, *doc.at("/buffers/" + std::to_string(b)),
+			    e.first.c_str(), e.second);
 	for (size_t i = 0; i < added.size() && !listed; i++)
 		c->new_buffers.add(added[i]);
 	c->new_buffers.flush(&doc);

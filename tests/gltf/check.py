@@ -156,7 +156,8 @@ ROTATIONS = [
 MODES = ("bake", "root", "local")
 # (asset path under DIR/gltf, mode, rotation index): .gltf -> .glb with -t glb
 CONVERSIONS = [("box-textured-specgloss/BoxTextured.gltf", "bake", 0),
-               ("box/glTF/Box.gltf", "root", 1)]
+               ("box/glTF/Box.gltf", "root", 1),
+               ("meshopt-fallback/meshopt-fallback.gltf", "bake", 1)]  # synthetic
 
 # --------------------------------------------------------------------------
 # What each mode may change in the JSON (jsondiff patterns)
@@ -386,6 +387,16 @@ def check_json(oc, src, out, ia, oa, case):
         oc.problems.append(f"json: not allowed in {case.mode} mode: {c}")
     if case.mode == "root":
         check_root_structure(oc, a, b)
+    if fallback_buffers(a) != fallback_buffers(b):
+        oc.problems.append("json: a meshopt fallback buffer without uri changed: "
+                           f"{fallback_buffers(a)} -> {fallback_buffers(b)}")
+
+
+def fallback_buffers(doc):
+    """The EXT_meshopt_compression fallback buffers without uri, which are
+    never read and stay as they are."""
+    return [bf for bf in doc.get("buffers", []) if "uri" not in bf and
+            bf.get("extensions", {}).get("EXT_meshopt_compression", {}).get("fallback")]
 
 
 def check_root_structure(oc, a, b):

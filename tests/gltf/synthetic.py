@@ -3,7 +3,8 @@
 
 usage: synthetic.py DIR
 
-Writes DIR/gltf/*.glb, each built here from numpy arrays (with
+Writes DIR/gltf/*.glb (and a few .gltf with their files in a folder of
+their own), each built here from numpy arrays (with
 test_harness.py's builder), each aimed at one rule of DESIGN.md section 3
 that no corpus asset exercises: fallback roots for non-uniform scale,
 meshes instanced inside and outside a fallback subtree, cameras and lights
@@ -324,7 +325,68 @@ def draco_asset(stream: bytes, faces: int) -> bytes:
     return b.glb()
 
 
+def meshopt_encode(raw: bytes, stride: int) -> bytes:
+    """An EXT_meshopt_compression ATTRIBUTES stream (bitstream version 0)
+    of raw, count elements of stride bytes: every group of 16 byte deltas
+    stored whole (header bits 3), which any decoder reads; the baseline
+    element in the tail is zeros."""
+    data = np.frombuffer(raw, dtype=np.uint8).reshape(-1, stride)
+    out = bytearray([0xA0])
+    block = min((8192 // stride) & ~15, 256)
+    last = np.zeros(stride, dtype=np.int32)
+    for start in range(0, len(data), block):
+        part = data[start:start + block].astype(np.int32)
+        groups = (len(part) + 15) // 16
+        for k in range(stride):
+            out += bytes([0xFF]) * ((groups + 3) // 4)
+            d = (np.diff(np.concatenate([[last[k]], part[:, k]])) & 0xFF).astype(np.int32)
+            z = np.where(d & 0x80, ~(d << 1), d << 1) & 0xFF
+            z = np.concatenate([z, np.zeros(groups * 16 - len(z), dtype=np.int32)])
+            out += z.astype(np.uint8).tobytes()
+            last[k] = part[-1, k]
+    return bytes(out) + bytes(max(stride, 32))
+
+
+def meshopt_fallback():
+    """A .gltf whose POSITION and NORMAL views are EXT_meshopt_compression
+    streams in meshopt-fallback.bin, over a fallback buffer that has no
+    uri (what gltfpack writes): such a buffer is never read, is valid,
+    and must stay as it is; check.py also converts it with -t glb."""
+    pos, nrm = tri()
+    b = th.Builder()
+    j = b.j
+    j["extensionsUsed"] = ["EXT_meshopt_compression"]
+    streams = bytearray()
+    views = []
+    for arr in (pos, nrm):
+        raw = arr.astype("<f4").tobytes()
+        enc = meshopt_encode(raw, 12)
+        while len(streams) % 4:
+            streams.append(0)
+        views.append({"buffer": 1, "byteOffset": 12 * 3 * len(views), "byteLength": len(raw),
+                      "byteStride": 12, "target": 34962, "extensions": {
+                          "EXT_meshopt_compression": {
+                              "buffer": 0, "byteOffset": len(streams), "byteLength": len(enc),
+                              "byteStride": 12, "count": 3, "mode": "ATTRIBUTES"}}})
+        streams += enc
+    j["accessors"] = [
+        {"bufferView": 0, "componentType": th.FLOAT, "count": 3, "type": "VEC3",
+         "min": [float(x) for x in pos.min(0)], "max": [float(x) for x in pos.max(0)]},
+        {"bufferView": 1, "componentType": th.FLOAT, "count": 3, "type": "VEC3"}]
+    j["bufferViews"] = views
+    j["buffers"] = [
+        {"uri": "meshopt-fallback.bin", "byteLength": len(streams)},
+        {"byteLength": 72, "extensions": {"EXT_meshopt_compression": {"fallback": True}}}]
+    j["scene"] = 0
+    j["scenes"] = [{"nodes": [0]}]
+    j["nodes"] = [{"mesh": 0, "translation": [0, 1, 0]}]
+    j["meshes"] = [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}}]}]
+    return {"meshopt-fallback/meshopt-fallback.gltf": json.dumps(j, indent=1).encode(),
+            "meshopt-fallback/meshopt-fallback.bin": bytes(streams)}
+
+
 ASSETS = {
+    "meshopt-fallback": meshopt_fallback,
     "draco-metadata.glb": draco_metadata,
     "draco-points.glb": draco_points,
     "image-overlap.glb": image_overlap,
@@ -351,10 +413,15 @@ def main(argv):
     os.makedirs(out, exist_ok=True)
     for name, make in ASSETS.items():
         data = make()
-        if isinstance(data, dict):
-            data = th.build(data)
-        with open(os.path.join(out, name), "wb") as f:
-            f.write(data)
+        files = data if isinstance(data, dict) and all(
+            isinstance(v, bytes) for v in data.values()) else {name: data}
+        for rel, blob in files.items():
+            if isinstance(blob, dict):
+                blob = th.build(blob)
+            path = os.path.join(out, rel)
+            os.makedirs(os.path.dirname(path), exist_ok=True)
+            with open(path, "wb") as f:
+                f.write(blob)
     return 0
 
 
