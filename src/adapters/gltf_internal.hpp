@@ -85,7 +85,8 @@ qr_status	json_prescan(const unsigned char *p, size_t n, uint64_t base,
 // ---- gltf_json.cpp
 
 // Parses JSON text (already prescanned) into out; duplicate keys are
-// refused outside extras.  Offsets in messages count from base.
+// refused outside extras; a number beyond double range becomes a binary
+// value holding its text.  Offsets in messages count from base.
 qr_status	json_parse(const unsigned char *p, size_t n, uint64_t base,
 		    uint32_t max_depth, json *out, qr_gltf_diag *d);
 

@@ -6,9 +6,17 @@
 //    last value as nlohmann does;
 //  - members are appended in O(1) (ordered_map's own insertion searches
 //    the object linearly, quadratic on a hostile object);
-//  - nesting is bounded again, whatever the prescan saw.
+//  - nesting is bounded again, whatever the prescan saw;
+//  - a number beyond the range of a double (1e309), which nlohmann
+//    refuses, is kept as a binary value holding its text: what quatrot
+//    does not read passes through (the output is the original text, see
+//    json_splice.hpp), and what it reads is refused where it is read.
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 #include <unordered_set>
+#include <vector>
 
 #include "gltf_internal.hpp"
 
@@ -32,16 +40,87 @@ walked_member(const std::string &key)
 	return false;
 }
 
+// The null literals of a JSON text in order, each with the text of the
+// number it stands for ("" for a null of the input).
+using NullMarks = std::vector<std::string>;
+
+// A JSON number token that no double holds: strtod (what nlohmann uses)
+// overflows.  Without an exponent that takes more than 308 digits.
+bool
+number_overflows(const unsigned char *p, size_t n)
+{
+	if (n <= 308 && std::memchr(p, 'e', n) == nullptr &&
+	    std::memchr(p, 'E', n) == nullptr)
+		return false;
+	std::string t((const char *)p, n);
+	return std::isinf(std::strtod(t.c_str(), nullptr));
+}
+
+// If text p[0, n) holds numbers beyond double range, *copy is the text
+// with each replaced by null and spaces (offsets kept) and *marks says
+// which nulls those are; otherwise both stay empty.
+void
+mark_huge_numbers(const unsigned char *p, size_t n, std::string *copy,
+    NullMarks *marks)
+{
+	NullMarks seen;
+	std::vector<std::pair<size_t, size_t>> huge;
+
+	for (size_t i = 0; i < n;) {
+		unsigned char c = p[i];
+
+		if (c == '"') {
+			for (i++; i < n && p[i] != '"'; i++)
+				if (p[i] == '\\')
+					i++;
+			i++;
+		} else if (c == 'n') {
+			seen.emplace_back();
+			i += 4;
+		} else if (c == '-' || (c >= '0' && c <= '9')) {
+			size_t j = i;
+
+			while (j < n && (std::strchr("+-.eE", p[j]) != nullptr ||
+			    (p[j] >= '0' && p[j] <= '9')))
+				j++;
+			if (j - i >= 4 && number_overflows(p + i, j - i)) {
+				huge.emplace_back(i, j - i);
+				seen.emplace_back((const char *)p + i, j - i);
+			}
+			i = j;
+		} else {
+			i++;
+		}
+	}
+	if (huge.empty())
+		return;
+	copy->assign((const char *)p, n);
+	for (const auto &h : huge)
+		copy->replace(h.first, h.second, "null" +
+		    std::string(h.second - 4, ' '));
+	*marks = std::move(seen);
+}
+
 class DomBuilder {
 public:
 	DomBuilder(json *root, uint32_t max_depth, uint64_t base,
-	    qr_gltf_diag *d) : root_(root), max_depth_(max_depth),
-	    base_(base), diag_(d) {}
+	    const NullMarks *marks, qr_gltf_diag *d) : root_(root),
+	    max_depth_(max_depth), base_(base), marks_(marks), diag_(d) {}
 
 	qr_status status() const { return status_; }
 
 	// SAX interface (nlohmann::json_sax)
-	bool null() { return add(json(nullptr)); }
+	bool null()
+	{
+		size_t k = nulls_++;
+
+		if (k < marks_->size() && !(*marks_)[k].empty()) {
+			const std::string &t = (*marks_)[k];
+			return add(json::binary(std::vector<std::uint8_t>(
+			    t.begin(), t.end())));
+		}
+		return add(json(nullptr));
+	}
 	bool boolean(bool v) { return add(json(v)); }
 	bool number_integer(json::number_integer_t v) { return add(json(v)); }
 	bool number_unsigned(json::number_unsigned_t v)
@@ -196,6 +275,8 @@ private:
 	json			*root_;
 	uint32_t		 max_depth_;
 	uint64_t		 base_;
+	const NullMarks		*marks_;
+	size_t			 nulls_ = 0;
 	qr_gltf_diag		*diag_;
 	std::vector<Frame>	 stack_;
 	qr_status		 status_ = QR_OK;
@@ -207,7 +288,13 @@ qr_status
 json_parse(const unsigned char *p, size_t n, uint64_t base,
     uint32_t max_depth, json *out, qr_gltf_diag *d)
 {
-	DomBuilder b(out, max_depth, base, d);
+	std::string copy;
+	NullMarks marks;
+
+	mark_huge_numbers(p, n, &copy, &marks);
+	if (!copy.empty())
+		p = (const unsigned char *)copy.data();
+	DomBuilder b(out, max_depth, base, &marks, d);
 	bool ok = json::sax_parse(p, p + n, &b, json::input_format_t::json,
 	    true, false);
 

@@ -52,6 +52,19 @@ extension_known(const std::string &name)
 
 namespace {
 
+// The message for a number beyond double range that quatrot must read
+// (json_parse keeps its text as a binary value).
+std::string
+huge_number(const json &v)
+{
+	const auto &b = v.get_binary();
+	std::string t(b.begin(), b.end());
+
+	if (t.size() > 40)
+		t = t.substr(0, 37) + "...";
+	return t + " is beyond the range of a double";
+}
+
 uint32_t
 component_size(uint32_t ctype)
 {
@@ -554,7 +567,8 @@ Structure::get_uint(const json &o, const std::string &ptr, const char *key,
 		return err(p, "must not be negative (%lld)",
 		    (long long)v->get<int64_t>());
 	} else {
-		return err(p, "must be an integer");
+		return err(p, "%s", v->is_binary() ? huge_number(*v).c_str() :
+		    "must be an integer");
 	}
 	if (x < min || x > max)
 		return err(p, "%llu is out of range (%llu to %llu)",
@@ -571,7 +585,8 @@ Structure::index_value(const json &v, const std::string &ptr, size_t size,
 	if (v.is_number_integer() && !v.is_number_unsigned())
 		return err(ptr, "must not be negative");
 	if (!v.is_number_unsigned())
-		return err(ptr, "must be an integer index");
+		return err(ptr, "%s", v.is_binary() ? huge_number(v).c_str() :
+		    "must be an integer index");
 	uint64_t x = v.get<uint64_t>();
 	if (x >= (uint64_t)size)
 		return err(ptr, "%s %llu does not exist (the asset has %zu)",
@@ -683,7 +698,8 @@ Structure::get_numbers(const json &o, const std::string &ptr,
 	for (size_t i = 0; i < v->size(); i++) {
 		const json &e = (*v)[i];
 		if (!e.is_number())
-			return err(ptr_idx(p, i), "must be a number");
+			return err(ptr_idx(p, i), "%s", e.is_binary() ?
+			    huge_number(e).c_str() : "must be a number");
 		double x = e.get<double>();
 		if (!std::isfinite(x))
 			return err(ptr_idx(p, i), "not a finite number");

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import json
 import os
+import struct
 import sys
 
 import numpy as np
@@ -46,6 +47,43 @@ def patch(glb: bytes, edit) -> bytes:
     doc = js if isinstance(js, dict) else json.loads(js)
     edit(doc)
     return th.glb_with_json(glb, doc)
+
+
+def glb_json_text(glb: bytes, text: bytes) -> bytes:
+    """The GLB with JSON chunk text (BIN chunk kept), for JSON that
+    Python's json module cannot write."""
+    _, binc, _, _ = ws.parse_container(glb)
+    text += b" " * (-len(text) % 4)
+    out = struct.pack("<4sII", b"glTF", 2, 12 + 8 + len(text) + 8 + len(binc))
+    out += struct.pack("<II", len(text), ws.CHUNK_JSON) + text
+    return out + struct.pack("<II", len(binc), ws.CHUNK_BIN) + binc
+
+
+def huge_numbers():
+    """Numbers beyond double range where quatrot reads nothing: a camera's
+    zfar, a node's extras.  The JSON is edited as text, so they pass
+    through as written (no parser of doubles holds them)."""
+    pos, nrm = tri()
+    model = {"scenes": [[0]],
+             "nodes": [{"translation": [0, 0, 1], "children": [1], "mesh": 0},
+                       {"translation": [0, 2, 0]}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}]}
+
+    def edit(doc):
+        doc["cameras"] = [{"type": "perspective",
+                           "perspective": {"yfov": 0.8, "znear": 0.1, "zfar": 1.25e300}}]
+        doc["nodes"][1]["camera"] = 0
+        doc["nodes"][0]["extras"] = {"big": [-3.5e300, 4.5e300]}
+    glb = patch(th.build(model), edit)
+    js, _, _, _ = ws.parse_container(glb)
+    text = json.dumps(js if isinstance(js, dict) else json.loads(js),
+                      separators=(",", ":")).encode()
+    for old, new in ((b"1.25e+300", b"1e309"), (b"-3.5e+300", b"-2.5E+400"),
+                     (b"4.5e+300", b"1" + b"0" * 400)):
+        assert text.count(old) == 1
+        text = text.replace(old, new)
+    return glb_json_text(glb, text)
 
 
 def fallback():
@@ -387,6 +425,7 @@ def meshopt_fallback():
 
 ASSETS = {
     "meshopt-fallback": meshopt_fallback,
+    "huge-numbers.glb": huge_numbers,
     "draco-metadata.glb": draco_metadata,
     "draco-points.glb": draco_points,
     "image-overlap.glb": image_overlap,
