@@ -328,6 +328,36 @@ report_gltf(const struct request *req, qr_status st,
 	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
 }
 
+/* Each line of text (NULL or lines ending in newlines) on stderr. */
+static void
+print_gltf_lines(const struct request *req, const char *prefix,
+    const char *text)
+{
+	const char *w;
+
+	for (w = text; w != NULL && *w != '\0';) {
+		const char *end = strchr(w, '\n');
+		int n = end != NULL ? (int)(end - w) : (int)strlen(w);
+
+		fprintf(stderr, "%s: %s: %s%.*s\n", progname, input_name(req),
+		    prefix, n, w);
+		w += n + (end != NULL);
+	}
+}
+
+/* With -v: what the glTF rotation did, its notes first. */
+static void
+verbose_gltf(const struct request *req, enum qr_format from, const char *mode,
+    const struct qr_gltf *g, const struct qr_gltf_output *result)
+{
+	if (!req->verbose)
+		return;
+	print_gltf_lines(req, "", result->notes);
+	fprintf(stderr, "%s: %s: %s, mode %s, %zu scenes\n", progname,
+	    input_name(req), qr_format_name(from), mode,
+	    qr_gltf_count(g, QR_GLTF_SCENES));
+}
+
 /* The folder of path (which must exist), resolved, or NULL. */
 static char *
 folder_of(const char *path)
@@ -547,7 +577,6 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	const char *target = req->in_place ? req->input : req->output;
 	const char *mode = req->mode != NULL ? req->mode : "bake";
 	char *in_dir = NULL, *out_dir = NULL, *stem = NULL;
-	const char *w;
 	size_t have, index;
 	int status = 0, local = strcmp(mode, "local") == 0;
 	qr_status st;
@@ -627,16 +656,12 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		status = report_gltf(req, st, &diag);
 		goto done;
 	}
-	for (w = result.warnings; w != NULL && *w != '\0' && !req->quiet;) {
-		const char *end = strchr(w, '\n');
-		int n = end != NULL ? (int)(end - w) : (int)strlen(w);
-
-		fprintf(stderr, "%s: %s: warning: %.*s\n", progname,
-		    input_name(req), n, w);
-		w += n + (end != NULL);
-	}
-	if (req->dry_run)
+	if (!req->quiet)
+		print_gltf_lines(req, "warning: ", result.warnings);
+	if (req->dry_run) {
+		verbose_gltf(req, from, mode, g, &result);
 		goto done;
+	}
 	if (target == NULL && isatty(STDOUT_FILENO) &&
 	    (from == QR_FORMAT_GLB ? how.container != QR_GLTF_TO_GLTF :
 	    how.container == QR_GLTF_TO_GLB))
@@ -645,10 +670,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	if ((status = write_gltf(req, g, &result, target, in_dir, out_dir,
 	    how.container != QR_GLTF_TO_GLB && from == QR_FORMAT_GLTF)) != 0)
 		goto done;
-	if (req->verbose)
-		fprintf(stderr, "%s: %s: %s, mode %s, %zu scenes\n",
-		    progname, input_name(req), qr_format_name(from), mode,
-		    qr_gltf_count(g, QR_GLTF_SCENES));
+	verbose_gltf(req, from, mode, g, &result);
 done:
 	qr_gltf_output_free(&result);
 	qr_gltf_free(g);

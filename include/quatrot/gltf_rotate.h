@@ -74,13 +74,16 @@ struct qr_gltf_file {
  * The result of a rotation: files[0] is the .gltf or .glb itself, the
  * others are the buffers of a .gltf that changed (to be written next to
  * it; unchanged buffers and images are not listed).  warnings holds
- * lines ("PLACE: what", each ending in a newline) or is empty.  Pieces
+ * lines ("PLACE: what", each ending in a newline) or is empty; notes
+ * likewise holds lines saying what was done.  Pieces
  * may point into the caller's bytes.  Free with qr_gltf_output_free().
  */
 struct qr_gltf_output {
 	const struct qr_gltf_file *files;
 	size_t			 file_count;
 	const char		*warnings;
+	const char		*notes;		/* lines like warnings, for -v
+						   only: what was done */
 	void			*owner;		/* what the pieces point into */
 };
 
@@ -95,7 +98,8 @@ struct qr_gltf_output {
  * --mode root: each scene gets one new root node, appended to "nodes",
  * carrying the rotation (and, for a pivot, the translation pivot - R
  * pivot), whose children are the scene's old roots.  No vertex byte
- * changes.  --mode bake and local: DESIGN.md section 3.
+ * changes.  A scene without nodes has nothing to parent and stays as it
+ * is; when no scene has nodes nothing changes and a note says so.  --mode bake and local: DESIGN.md section 3.
  */
 qr_status	qr_gltf_rotate(const struct qr_gltf *g, void *bytes, size_t len,
 		    const struct qr_rotation *rot,

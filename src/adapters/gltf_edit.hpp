@@ -121,6 +121,7 @@ struct Context {
 	NewItems		 accessors{"accessors", 0};
 	NewItems		 new_buffers{"buffers", 0};
 	std::string		 warnings;	// lines, each ending in '\n'
+	std::string		 notes;		// the same, for -v
 	// EXT_meshopt_compression views decoded so far, by view.
 	std::map<size_t, std::vector<unsigned char>> decoded;
 	qr_gltf_diag		*diag = nullptr;
@@ -131,6 +132,7 @@ struct Context {
 			    size_t len, const qr_rotation *rotation,
 			    qr_gltf_diag *d);
 	void		warn(const std::string &line) { warnings += line + "\n"; }
+	void		note(const std::string &line) { notes += line + "\n"; }
 	// A new, empty buffer (written as a data: URI); its index.
 	size_t		add_buffer();
 };
@@ -209,7 +211,7 @@ struct Output {
 	std::vector<std::vector<qr_gltf_piece>> pieces;
 	std::vector<std::string> paths;
 	std::vector<qr_gltf_file> files;
-	std::string		 warning_text;
+	std::string		 warning_text, note_text;
 };
 
 qr_status	finish(Context *c, const unsigned char *bytes, size_t len,

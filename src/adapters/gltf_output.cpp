@@ -90,6 +90,8 @@ Writer::done()
 	o_->out.file_count = o_->files.size();
 	o_->warning_text = c_->warnings;
 	o_->out.warnings = o_->warning_text.c_str();
+	o_->note_text = c_->notes;
+	o_->out.notes = o_->note_text.c_str();
 }
 
 size_t

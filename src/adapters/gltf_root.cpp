@@ -144,6 +144,7 @@ edit_root(Context *c)
 	size_t scenes = qr_gltf_count(c->g, QR_GLTF_SCENES);
 	size_t nodes = qr_gltf_count(c->g, QR_GLTF_NODES);
 	std::vector<bool> animated(nodes, false), inserted(nodes, false);
+	size_t parented = 0;
 
 	for (size_t a = 0; a < qr_gltf_count(c->g, QR_GLTF_ANIMATIONS); a++)
 		for (size_t k = 0; k < qr_gltf_channel_count(c->g, a); k++) {
@@ -165,6 +166,9 @@ edit_root(Context *c)
 			    "scene not found again");
 		std::vector<uint32_t> moved, kept;
 
+		if (count == 0)
+			continue;	// nothing to parent
+		parented++;
 		for (size_t i = 0; i < count; i++)
 			(keeps_root(c->g, roots[i], animated) ? kept : moved)
 			    .push_back(roots[i]);
@@ -198,6 +202,10 @@ edit_root(Context *c)
 		else
 			c->doc.add_member(*scene, "nodes", list);
 	}
+	if (parented == 0)
+		c->note(scenes == 0 ? "mode root: the asset has no scene, so "
+		    "nothing to parent; nothing changed" : "mode root: no scene "
+		    "has nodes, so nothing to parent; nothing changed");
 	return QR_OK;
 }
 

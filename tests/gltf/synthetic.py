@@ -86,6 +86,19 @@ def huge_numbers():
     return glb_json_text(glb, text)
 
 
+def empty_scene():
+    """A second scene without nodes: in root mode it has nothing to
+    parent, so no node is added for it."""
+    pos, nrm = tri()
+    model = {"scenes": [[0], [0]], "nodes": [{"mesh": 0, "translation": [1, 0, 0]}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}]}
+
+    def edit(doc):
+        doc["scenes"][1] = {"name": "empty"}
+    return patch(th.build(model), edit)
+
+
 def fallback():
     """A non-uniform scale under a rotated root, its mesh also instanced at
     a conjugated leaf and at a conjugated node with children (rule 7), a
@@ -426,6 +439,7 @@ def meshopt_fallback():
 ASSETS = {
     "meshopt-fallback": meshopt_fallback,
     "huge-numbers.glb": huge_numbers,
+    "empty-scene.glb": empty_scene,
     "draco-metadata.glb": draco_metadata,
     "draco-points.glb": draco_points,
     "image-overlap.glb": image_overlap,

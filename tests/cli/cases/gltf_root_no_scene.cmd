@@ -1,0 +1,1 @@
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); del d["scene"], d["scenes"]; json.dump(d, sys.stdout)' ../../../data/triangle.gltf > "$SCRATCH/none.gltf" && cd "$SCRATCH" && "$QUATROT" -v -m root -r z:90 -o none-out.gltf none.gltf && cmp none.gltf none-out.gltf && echo identical
