@@ -416,8 +416,11 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 		if (glb_in && glb_split(bytes, len, &parts, c->diag) != QR_OK)
 			return QR_ERR_INTERNAL;
 		if (glb_in) {
-			rest_at = parts.bin != nullptr ? parts.bin_offset +
-			    parts.bin_len : 20 + parts.json_len;
+			// A BIN chunk that no buffer uses is copied with the
+			// chunks after it.
+			rest_at = parts.bin == nullptr ? 20 + parts.json_len :
+			    bin_buffer < 0 ? parts.bin_offset - 8 :
+			    parts.bin_offset + parts.bin_len;
 			rest = len - rest_at;
 		}
 		while (text.size() % 4 != 0)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Synthetic glTF assets for the cases the real corpus lacks.
 
-usage: synthetic.py DIR
+usage: synthetic.py DIR [NAME...]
 
 Writes DIR/gltf/*.glb (and a few .gltf with their files in a folder of
 their own), each built here from numpy arrays (with
@@ -13,8 +13,9 @@ animation output shared by consumers that need different transforms,
 EXT_mesh_gpu_instancing, quantized normals and positions that must be
 re-encoded or widened, a mesh no node uses.  check.py then judges
 quatrot's output on them (`check.py QUATROT --corpus DIR`) exactly as it
-judges the corpus: validator, world space, JSON diff.  Nothing of quatrot
-is used here.
+judges the corpus: validator, world space, JSON diff.  NAMEs (keys of
+ASSETS) write only those, for the CLI cases.  Nothing of quatrot is used
+here.
 """
 
 from __future__ import annotations
@@ -97,6 +98,25 @@ def empty_scene():
     def edit(doc):
         doc["scenes"][1] = {"name": "empty"}
     return patch(th.build(model), edit)
+
+
+def unreferenced_bin():
+    """A GLB whose BIN chunk no buffer uses (its one buffer is a data:
+    URI of the same bytes): the chunk is copied, so an identity rotation
+    gives back the file byte for byte."""
+    import base64
+
+    pos, nrm = tri()
+    model = {"scenes": [[0]], "nodes": [{"mesh": 0}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}]}
+    glb = th.build(model)
+    _, binc, _, _ = ws.parse_container(glb)
+
+    def edit(doc):
+        doc["buffers"][0]["uri"] = ("data:application/octet-stream;base64," +
+                                    base64.b64encode(binc).decode())
+    return patch(glb, edit)
 
 
 def fallback():
@@ -440,6 +460,7 @@ ASSETS = {
     "meshopt-fallback": meshopt_fallback,
     "huge-numbers.glb": huge_numbers,
     "empty-scene.glb": empty_scene,
+    "unreferenced-bin.glb": unreferenced_bin,
     "draco-metadata.glb": draco_metadata,
     "draco-points.glb": draco_points,
     "image-overlap.glb": image_overlap,
@@ -459,12 +480,14 @@ ASSETS = {
 
 
 def main(argv):
-    if len(argv) != 1:
+    if len(argv) < 1 or any(a not in ASSETS for a in argv[1:]):
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
         return 2
     out = os.path.join(argv[0], "gltf")
     os.makedirs(out, exist_ok=True)
     for name, make in ASSETS.items():
+        if argv[1:] and name not in argv[1:]:
+            continue
         data = make()
         files = data if isinstance(data, dict) and all(
             isinstance(v, bytes) for v in data.values()) else {name: data}

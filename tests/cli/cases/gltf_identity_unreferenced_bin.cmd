@@ -1,0 +1,1 @@
+python3 ../../gltf/synthetic.py "$SCRATCH/u" unreferenced-bin.glb && cd "$SCRATCH/u/gltf" && "$QUATROT" -r x:90 -r x:-90 -o same.glb unreferenced-bin.glb && cmp same.glb unreferenced-bin.glb && "$QUATROT" -m root -q 2,0,0,0 unreferenced-bin.glb > same2.glb && cmp same2.glb unreferenced-bin.glb && echo identical
