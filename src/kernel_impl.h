@@ -94,8 +94,9 @@ void	qr_affine_scalar(const struct qr_affine *a, enum qr_scalar scalar,
 /*
  * Applies a signed axis permutation: out[i] = sign[i] in[perm[i]] + t[i],
  * with t the rotation's translation for points and 0 for directions.  No
- * multiplication happens, so with t = 0 every value is moved exactly (only
- * -0 becomes +0); a nonzero t is added in double and rounded once.
+ * multiplication happens, so with t = 0 every value is moved exactly, as
+ * bits (a zero keeps its sign, negated or not); a nonzero t is added in
+ * double and rounded once.
  */
 void	qr_permute_scalar(const struct qr_rotation *rot,
 	    enum qr_vector_kind kind, enum qr_scalar scalar, void *data,

@@ -178,51 +178,28 @@ put64(int swapped, unsigned char *p, uint64_t u)
 	memcpy(p, &u, sizeof(u));
 }
 
-/* A float or double with the given bits, and the bits of one. */
-static inline float
-bits32(uint32_t u)
-{
-	float f;
-
-	memcpy(&f, &u, sizeof(f));
-	return f;
-}
-
+/*
+ * A signed permutation with t = 0, as bits: each component is moved, and
+ * negated by flipping its sign bit unless it is zero.  A zero keeps its
+ * sign, as a zero token does in text (textrot.c): no -0 appears that the
+ * input did not store, a stored -0 moves with its coordinate, and four
+ * quarter-turns give back the input's bits.  There is no arithmetic, so
+ * infinities stay infinite and NaNs keep their payloads.  Every kernel
+ * uses this one routine.
+ */
 static inline uint32_t
-float32(float f)
+negate32(uint32_t u, uint32_t flip)
 {
-	uint32_t u;
-
-	memcpy(&u, &f, sizeof(u));
-	return u;
-}
-
-static inline double
-bits64(uint64_t u)
-{
-	double d;
-
-	memcpy(&d, &u, sizeof(d));
-	return d;
+	return u ^ (flip & (uint32_t)-(uint32_t)((u & UINT32_C(0x7fffffff)) != 0));
 }
 
 static inline uint64_t
-float64(double d)
+negate64(uint64_t u, uint64_t flip)
 {
-	uint64_t u;
-
-	memcpy(&u, &d, sizeof(u));
-	return u;
+	return u ^ (flip &
+	    (uint64_t)-(uint64_t)((u & UINT64_C(0x7fffffffffffffff)) != 0));
 }
 
-/*
- * A signed permutation with t = 0, as bits: the sign is flipped with an
- * exclusive or, and the + 0 that turns -0 into +0 is the only arithmetic,
- * so infinities stay infinite and quiet NaNs keep their payloads.  (The
- * same values through permute_loop below, by way of double, would give
- * the same bits; this is just several times faster.)  Every kernel uses
- * this one routine.
- */
 static inline void
 permute32(const int perm[3], const uint32_t flip[3], int swapped,
     unsigned char *p, size_t count, size_t stride)
@@ -235,16 +212,16 @@ permute32(const int perm[3], const uint32_t flip[3], int swapped,
 
 	for (i = 0; i < count; i++) {
 		unsigned char *v = p + i * stride;
-		float x, y, z;
+		uint32_t x, y, z;
 
 		qr_prefetch_ahead(v);
-		x = bits32(get32(swapped, v + o0) ^ f0) + 0.0f;
-		y = bits32(get32(swapped, v + o1) ^ f1) + 0.0f;
-		z = bits32(get32(swapped, v + o2) ^ f2) + 0.0f;
+		x = negate32(get32(swapped, v + o0), f0);
+		y = negate32(get32(swapped, v + o1), f1);
+		z = negate32(get32(swapped, v + o2), f2);
 
-		put32(swapped, v, float32(x));
-		put32(swapped, v + 4, float32(y));
-		put32(swapped, v + 8, float32(z));
+		put32(swapped, v, x);
+		put32(swapped, v + 4, y);
+		put32(swapped, v + 8, z);
 	}
 }
 
@@ -259,16 +236,16 @@ permute64(const int perm[3], const uint64_t flip[3], int swapped,
 
 	for (i = 0; i < count; i++) {
 		unsigned char *v = p + i * stride;
-		double x, y, z;
+		uint64_t x, y, z;
 
 		qr_prefetch_ahead(v);
-		x = bits64(get64(swapped, v + o0) ^ f0) + 0.0;
-		y = bits64(get64(swapped, v + o1) ^ f1) + 0.0;
-		z = bits64(get64(swapped, v + o2) ^ f2) + 0.0;
+		x = negate64(get64(swapped, v + o0), f0);
+		y = negate64(get64(swapped, v + o1), f1);
+		z = negate64(get64(swapped, v + o2), f2);
 
-		put64(swapped, v, float64(x));
-		put64(swapped, v + 8, float64(y));
-		put64(swapped, v + 16, float64(z));
+		put64(swapped, v, x);
+		put64(swapped, v + 8, y);
+		put64(swapped, v + 16, z);
 	}
 }
 

@@ -782,7 +782,9 @@ test_accuracy(void **state)
 /*
  * Exact rotations.  Each is a signed permutation: out[i] = sign[i] *
  * in[perm[i]], written out by hand from the rotation's geometry.  Every
- * output component must be exactly that, with -0 turned into +0.
+ * output component must be exactly that: moved, a nonzero value negated,
+ * a zero with its sign kept (+0 stays +0, -0 stays -0).  About a pivot
+ * the result is computed, and -0 is turned into +0.
  */
 struct exact_case {
 	const char	*name;
@@ -807,13 +809,13 @@ static const struct exact_case exact_cases[] = {
 	{ "(1,1,1) 240", { -0.5, 0.5, 0.5, 0.5 }, { 1, 2, 0 }, { 1, 1, 1 } },
 };
 
-/* The bits of v as stored in the given type, -0 made +0. */
+/* The bits of v as stored in the given type, -0 made +0 if computed. */
 static void
-expect_bits(enum qr_scalar s, double v, unsigned char out[8])
+expect_bits_of(enum qr_scalar s, double v, int computed, unsigned char out[8])
 {
 	float f;
 
-	if (v == 0)
+	if (v == 0 && computed)
 		v = 0;
 	f = (float)v;
 	if (is_f32(s))
@@ -822,6 +824,12 @@ expect_bits(enum qr_scalar s, double v, unsigned char out[8])
 		memcpy(out, &v, sizeof(v));
 	if (is_swapped(s))
 		swap_bytes(out, width(s));
+}
+
+static void
+expect_bits(enum qr_scalar s, double v, unsigned char out[8])
+{
+	expect_bits_of(s, v, 1, out);
 }
 
 /*
@@ -857,11 +865,13 @@ check_exact(const struct exact_case *e, const struct qr_rotation *rot,
 			int from = e->perm[k];
 			double v = run_get(&in, i, from);
 
-			if (pivot != NULL && kind == QR_POINTS)
+			int computed = pivot != NULL && kind == QR_POINTS;
+
+			if (computed)
 				v = pc[k] + e->sign[k] * (v - pc[from]);
-			else if (e->sign[k] < 0)
+			else if (e->sign[k] < 0 && v != 0)
 				v = -v;
-			expect_bits(s, v, want);
+			expect_bits_of(s, v, computed, want);
 			if (memcmp(comp_at(&out, i, k), want, width(s)) != 0)
 				fail_msg("%s, %s %s: vector %zu component %d "
 				    "is %.17g, not %.17g", e->name,
@@ -875,10 +885,10 @@ check_exact(const struct exact_case *e, const struct qr_rotation *rot,
 }
 
 /*
- * Non-finite values and -0 go through an exact rotation as moved bits:
- * infinities stay infinite (no 0 * inf = NaN leaks into the other
- * components), quiet NaNs keep their payloads, and only the sign bit
- * changes, except that -0 becomes +0.
+ * Non-finite values and signed zeros go through an exact rotation as
+ * moved bits: infinities stay infinite (no 0 * inf = NaN leaks into the
+ * other components), quiet NaNs keep their payloads, and only the sign
+ * bit changes, except that a zero keeps its sign.
  */
 static void
 check_exact_special(const struct exact_case *e, const struct qr_rotation *rot,
@@ -917,10 +927,8 @@ check_exact_special(const struct exact_case *e, const struct qr_rotation *rot,
 	for (i = 0; i < in.count; i++) {
 		for (k = 0; k < 3; k++) {
 			memcpy(want, comp_at(&in, i, e->perm[k]), w);
-			if (e->sign[k] < 0)
+			if (e->sign[k] < 0 && run_get(&in, i, e->perm[k]) != 0)
 				want[is_swapped(s) ? 0 : w - 1] ^= 0x80;
-			if (run_get(&in, i, e->perm[k]) == 0)
-				expect_bits(s, 0, want);
 			if (memcmp(comp_at(&out, i, k), want, w) != 0)
 				fail_msg("%s, %s %s: vector %zu component %d "
 				    "is not the moved bits", e->name,

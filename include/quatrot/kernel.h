@@ -11,14 +11,17 @@
  *
  * where t = pivot - M pivot for points and t = 0 for directions.  Adding
  * t turns every -0 into +0, and float results get + 0.0f after rounding,
- * so -0 is never written.  For finite input every kernel gives the same
+ * so a computed -0 is never written.  For finite input every kernel gives the same
  * bits.  Float results are within 1 ulp of |p| of the exact rotation;
  * double results within 3 ulp (plain double arithmetic on a rounded matrix
  * loses up to about 1 ulp each to the matrix, the products and the sums;
  * the tests see at most 2.2).  A rotation whose matrix is a signed axis
  * permutation (quarter-turns, 120 degrees about (1, 1, 1), ...) moves and
- * negates components instead of multiplying them, and the identity leaves
- * the data untouched, bit for bit.
+ * negates components instead of multiplying them (for directions, and for
+ * points when t = 0): the stored bits move, a sign bit flips, and a zero
+ * keeps its sign, so a stored -0 moves with its coordinate and four
+ * quarter-turns give back the input.  The identity leaves the data
+ * untouched, bit for bit.
  */
 #ifndef QUATROT_KERNEL_H
 #define QUATROT_KERNEL_H

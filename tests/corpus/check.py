@@ -337,13 +337,11 @@ def compare_quarter(a: Mesh, b: Mesh, rot: Rotation) -> list[str]:
                 good = fb.token in ok
                 want = " or ".join(t.decode("latin-1") for t in ok)
             else:
-                good = fb.value == sign * fa.value
-                if good and fb.value == 0 and np.signbit(fb.value) and (
-                        sign < 0 or not np.signbit(fa.value)):
-                    good = False                   # -0 written
-                expected = sign * fa.value
-                if fa.stype.startswith("float"):
-                    expected += 0.0                # show -0 as 0
+                # Binary values move as bits: a nonzero one is negated, a
+                # zero keeps its sign (as a zero token keeps its text).
+                expected = fa.value if fa.value == 0 else sign * fa.value
+                good = fb.value == expected and (
+                    fb.value != 0 or np.signbit(fb.value) == np.signbit(expected))
                 want = repr(expected)
             if not good:
                 problems.append(f"{name} = {_describe(fb)}, expected exactly "

@@ -59,8 +59,8 @@ def write_reference(data: bytes, mesh: objply.Mesh, rot: check.Rotation) -> byte
                     tok = s.token if sign > 0 else check.negate_token(s.token)
                     replace.append((f.start, f.end, tok))
                 else:
-                    value = sign * s.value + (0.0 if s.stype.startswith("f")
-                                              else 0)
+                    # A zero keeps its sign bit; other values are negated.
+                    value = s.value if s.value == 0 else sign * s.value
                     replace.append((f.start, f.end, struct.pack(
                         order + codes[f.stype], value)))
             continue

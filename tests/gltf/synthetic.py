@@ -119,6 +119,26 @@ def unreferenced_bin():
     return patch(glb, edit)
 
 
+def signed_zeros():
+    """Positions and normals that store -0.0 and +0.0 (float32) on a node
+    without a transform, min/max written as quatrot writes numbers: under
+    quarter-turns a zero keeps its sign bit wherever it moves, so four of
+    them give back the file byte for byte (tests/cli: gltf_four_turns)."""
+    pos = np.array([[1, 2, 3], [-1, -2, -3], [-0.0, 0.5, -0.0], [0.0, -0.0, 0.25]])
+    nrm = np.array([[-0.0, 0.0, 1], [0.0, -0.0, -1], [1, -0.0, 0.0], [-0.0, 1, -0.0]])
+    model = {"scenes": [[0]], "nodes": [{"mesh": 0}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos), "NORMAL": Data(nrm)}}]}]}
+    stored = Data(pos).stored()
+    assert (np.signbit(stored) & (stored == 0)).sum() == 3
+
+    def edit(doc):
+        acc = doc["accessors"][doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"]]
+        acc["min"], acc["max"] = [-1, -2, -3], [1, 2, 3]
+        doc["meshes"][0]["primitives"][0]["mode"] = 0
+    return patch(th.build(model), edit)
+
+
 def fallback():
     """A non-uniform scale under a rotated root, its mesh also instanced at
     a conjugated leaf and at a conjugated node with children (rule 7), a
@@ -461,6 +481,7 @@ ASSETS = {
     "huge-numbers.glb": huge_numbers,
     "empty-scene.glb": empty_scene,
     "unreferenced-bin.glb": unreferenced_bin,
+    "signed-zeros.glb": signed_zeros,
     "draco-metadata.glb": draco_metadata,
     "draco-points.glb": draco_points,
     "image-overlap.glb": image_overlap,
