@@ -447,9 +447,17 @@ copy_resources(const struct request *req, const struct qr_gltf *g,
 			} else {
 				struct qr_gltf_image_info im;
 
-				if (qr_gltf_image(g, i, &im) == QR_OK &&
-				    im.source == QR_GLTF_IMAGE_FILE)
+				if (qr_gltf_image(g, i, &im) != QR_OK)
+					continue;
+				if (im.source == QR_GLTF_IMAGE_FILE)
 					path = im.path;
+				else if ((im.source == QR_GLTF_IMAGE_MISSING ||
+				    im.source == QR_GLTF_IMAGE_REFUSED) &&
+				    !req->quiet)
+					fprintf(stderr, "%s: %s: warning: "
+					    "/images/%zu/uri: %s not copied: "
+					    "%s\n", progname, input_name(req),
+					    i, im.uri, im.why);
 			}
 			if (path == NULL || strncmp(path, in_dir, base) != 0 ||
 			    path[base] != '/')

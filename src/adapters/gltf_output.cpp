@@ -309,6 +309,10 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 
 			if (qr_gltf_image(c->g, i, &im) != QR_OK || iv == nullptr)
 				return QR_ERR_INTERNAL;
+			if (im.source == QR_GLTF_IMAGE_MISSING ||
+			    im.source == QR_GLTF_IMAGE_REFUSED)
+				c->warn(p + "/uri: " + im.uri + " not embedded: " +
+				    im.why);
 			if (im.source != QR_GLTF_IMAGE_FILE)
 				continue;
 			std::ifstream f(im.path, std::ios::binary);
