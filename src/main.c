@@ -676,7 +676,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		usage_error("refusing to write GLB to a terminal; redirect it "
 		    "or use -o");
 	if ((status = write_gltf(req, g, &result, target, in_dir, out_dir,
-	    how.container != QR_GLTF_TO_GLB && from == QR_FORMAT_GLTF)) != 0)
+	    how.container != QR_GLTF_TO_GLB)) != 0)
 		goto done;
 	verbose_gltf(req, from, mode, g, &result);
 done:

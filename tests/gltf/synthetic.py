@@ -139,6 +139,42 @@ def signed_zeros():
     return patch(th.build(model), edit)
 
 
+def png_1x1() -> bytes:
+    """A valid 1x1 RGB PNG."""
+    import zlib
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data +
+                struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1, 1, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(b"\0\xff\x80\x00")) + chunk(b"IEND", b""))
+
+
+def glb_external():
+    """A GLB whose texture coordinates live in an external buffer
+    (extra.bin) and whose image is a file (tex.png): written to another
+    folder, the output must find both there."""
+    pos, nrm = tri()
+    uv = np.array([[0, 0], [1, 0], [0, 1]], dtype="<f4")
+    model = {"scenes": [[0]], "nodes": [{"mesh": 0}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}]}
+
+    def edit(doc):
+        doc["buffers"].append({"uri": "extra.bin", "byteLength": uv.nbytes})
+        doc["bufferViews"].append({"buffer": 1, "byteLength": uv.nbytes, "target": 34962})
+        doc["accessors"].append({"bufferView": len(doc["bufferViews"]) - 1,
+                                 "componentType": th.FLOAT, "count": 3, "type": "VEC2"})
+        doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = len(doc["accessors"]) - 1
+        doc["images"] = [{"uri": "tex.png"}]
+        doc["textures"] = [{"source": 0}]
+        doc["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+        doc["meshes"][0]["primitives"][0]["material"] = 0
+    return {"glb-external/glb-external.glb": patch(th.build(model), edit),
+            "glb-external/extra.bin": uv.tobytes(),
+            "glb-external/tex.png": png_1x1()}
+
+
 def fallback():
     """A non-uniform scale under a rotated root, its mesh also instanced at
     a conjugated leaf and at a conjugated node with children (rule 7), a
@@ -482,6 +518,7 @@ ASSETS = {
     "empty-scene.glb": empty_scene,
     "unreferenced-bin.glb": unreferenced_bin,
     "signed-zeros.glb": signed_zeros,
+    "glb-external": glb_external,
     "draco-metadata.glb": draco_metadata,
     "draco-points.glb": draco_points,
     "image-overlap.glb": image_overlap,
