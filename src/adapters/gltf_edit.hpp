@@ -251,10 +251,12 @@ struct Pivots {
 	uint64_t	count = 0;
 };
 
-// Adds the POSITION values of mesh m's primitives, placed by world;
+// Adds the POSITION values of mesh m's primitives, placed by world, with
+// morph targets at weights (the node's; NULL: the mesh's defaults);
 // QR_ERR_UNSUPPORTED for compressed positions.
 qr_status	add_mesh_positions(const qr_gltf *g, size_t m,
-		    const double world[16], Pivots *pv, qr_gltf_diag *diag);
+		    const double world[16], const std::vector<double> *weights,
+		    Pivots *pv, qr_gltf_diag *diag);
 
 // Shared pieces of arithmetic and text.
 std::string	number(double v);		// shortest round trip; -0 -> 0

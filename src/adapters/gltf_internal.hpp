@@ -207,6 +207,7 @@ struct LMesh {
 	std::vector<LPrimitive> primitives;
 	size_t		weights = 0;
 	bool		has_weights = false;
+	std::vector<double> weight_values;	// default morph weights
 };
 
 struct LNode {
@@ -219,6 +220,7 @@ struct LNode {
 	double		t[3] = {0, 0, 0}, r[4] = {0, 0, 0, 1}, s[3] = {1, 1, 1};
 	bool		has_weights = false;
 	size_t		weights = 0;
+	std::vector<double> weight_values;	// its mesh's weights, if given
 };
 
 struct LSkin {

@@ -26,8 +26,8 @@ edit_local(Context *c, const qr_gltf_request *req)
 			Pivots pv;
 			double p[3], rp[3];
 
-			if ((st = add_mesh_positions(c->g, m, identity, &pv,
-			    c->diag)) != QR_OK)
+			if ((st = add_mesh_positions(c->g, m, identity,
+			    nullptr, &pv, c->diag)) != QR_OK)
 				return st;
 			for (int k = 0; k < 3 && pv.count > 0; k++)
 				p[k] = req->local_pivot == 1 ?

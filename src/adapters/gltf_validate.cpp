@@ -1410,6 +1410,7 @@ Structure::meshes()
 		    &m.has_weights))
 			return false;
 		m.weights = weights.size();
+		m.weight_values = std::move(weights);
 		const json *jp = member(o, "primitives");
 		std::string pptr = ptr_key(ptr, "primitives");
 		if (jp == nullptr)
@@ -1478,6 +1479,7 @@ Structure::nodes()
 		    !get_numbers(o, ptr, "weights", 0, &w, &n.has_weights))
 			return false;
 		n.weights = w.size();
+		n.weight_values = std::move(w);
 		if (n.has_matrix && (n.has_t || n.has_r || n.has_s))
 			return err(ptr_key(ptr, "matrix"), "given together with "
 			    "translation, rotation or scale");

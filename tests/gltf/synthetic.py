@@ -175,6 +175,22 @@ def glb_external():
             "glb-external/tex.png": png_1x1()}
 
 
+def morph_pivot():
+    """A morph target whose default weights move the mesh: the mesh's
+    weights (0.5) on one node, the node's own (1.0) on another.  At rest
+    the positions are z = 1 and z = 2 (x 0..1 and 3..4, y 0..1), so by
+    hand the center pivot is (2, 0.5, 1.5) and the centroid (11/6, 1/3,
+    1.5) (tests/cli: gltf_pivot_morph_weights)."""
+    pos = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype=float)
+    nrm = np.tile([0, 0, 1.0], (3, 1))
+    model = {"scenes": [[0, 1]],
+             "nodes": [{"mesh": 0}, {"mesh": 0, "translation": [3, 0, 0], "weights": [1.0]}],
+             "meshes": [{"weights": [0.5], "primitives": [{
+                 "attributes": {"POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)},
+                 "targets": [{"POSITION": Data(np.tile([0, 0, 2.0], (3, 1)), minmax=True)}]}]}]}
+    return th.build(model)
+
+
 def fallback():
     """A non-uniform scale under a rotated root, its mesh also instanced at
     a conjugated leaf and at a conjugated node with children (rule 7), a
@@ -519,6 +535,7 @@ ASSETS = {
     "unreferenced-bin.glb": unreferenced_bin,
     "signed-zeros.glb": signed_zeros,
     "glb-external": glb_external,
+    "morph-pivot.glb": morph_pivot,
     "draco-metadata.glb": draco_metadata,
     "draco-points.glb": draco_points,
     "image-overlap.glb": image_overlap,
