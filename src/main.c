@@ -345,17 +345,38 @@ print_gltf_lines(const struct request *req, const char *prefix,
 	}
 }
 
+/* "s" unless n is 1. */
+static const char *
+plural(size_t n)
+{
+	return n == 1 ? "" : "s";
+}
+
 /* With -v: what the glTF rotation did, its notes first. */
 static void
 verbose_gltf(const struct request *req, enum qr_format from, const char *mode,
-    const struct qr_gltf *g, const struct qr_gltf_output *result)
+    const struct qr_gltf *g, const struct qr_gltf_output *result,
+    double started)
 {
+	const struct qr_gltf_report *r = &result->report;
+	size_t scenes = qr_gltf_count(g, QR_GLTF_SCENES);
+
 	if (!req->verbose)
 		return;
 	print_gltf_lines(req, "", result->notes);
-	fprintf(stderr, "%s: %s: %s, mode %s, %zu scenes\n", progname,
-	    input_name(req), qr_format_name(from), mode,
-	    qr_gltf_count(g, QR_GLTF_SCENES));
+	fprintf(stderr, "%s: %s: %s, mode %s, %zu scene%s: %zu accessor%s "
+	    "(%zu elements) transformed, %zu node%s changed and %zu added, "
+	    "%zu animation sampler%s changed, %zu Draco stream%s and %zu "
+	    "meshopt view%s encoded again, %zu accessor%s widened to float, "
+	    "%zu warning%s, kernel %s, %.3f s%s\n", progname, input_name(req),
+	    qr_format_name(from), mode, scenes, plural(scenes), r->accessors,
+	    plural(r->accessors), r->elements, r->nodes_changed,
+	    plural(r->nodes_changed), r->nodes_added, r->samplers,
+	    plural(r->samplers), r->draco, plural(r->draco), r->meshopt,
+	    plural(r->meshopt), r->widened, plural(r->widened), r->warnings,
+	    plural(r->warnings), qr_kernel_name(qr_kernel_active()),
+	    seconds_now() - started, req->dry_run ?
+	    " (dry run, nothing written)" : "");
 }
 
 /* The folder of path (which must exist), resolved, or NULL. */
@@ -587,6 +608,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	char *in_dir = NULL, *out_dir = NULL, *stem = NULL;
 	size_t have, index;
 	int status = 0, local = strcmp(mode, "local") == 0;
+	double started = seconds_now();
 	qr_status st;
 
 	memset(&diag, 0, sizeof(diag));
@@ -667,7 +689,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	if (!req->quiet)
 		print_gltf_lines(req, "warning: ", result.warnings);
 	if (req->dry_run) {
-		verbose_gltf(req, from, mode, g, &result);
+		verbose_gltf(req, from, mode, g, &result, started);
 		goto done;
 	}
 	if (target == NULL && isatty(STDOUT_FILENO) &&
@@ -678,7 +700,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	if ((status = write_gltf(req, g, &result, target, in_dir, out_dir,
 	    how.container != QR_GLTF_TO_GLB)) != 0)
 		goto done;
-	verbose_gltf(req, from, mode, g, &result);
+	verbose_gltf(req, from, mode, g, &result, started);
 done:
 	qr_gltf_output_free(&result);
 	qr_gltf_free(g);

@@ -70,6 +70,19 @@ struct qr_gltf_file {
 	size_t			 piece_count;
 };
 
+/* What a rotation did, for -v. */
+struct qr_gltf_report {
+	size_t	accessors;	/* accessors whose data was transformed */
+	size_t	elements;	/* their elements (vertices, keys, ...) */
+	size_t	nodes_changed;	/* existing nodes edited */
+	size_t	nodes_added;	/* new roots and carriers */
+	size_t	samplers;	/* animation samplers whose output changed */
+	size_t	draco;		/* Draco streams decoded and encoded again */
+	size_t	meshopt;	/* meshopt views decoded and encoded again */
+	size_t	widened;	/* quantized accessors widened to float */
+	size_t	warnings;	/* lines in warnings */
+};
+
 /*
  * The result of a rotation: files[0] is the .gltf or .glb itself, the
  * others are the buffers of a .gltf that changed (to be written next to
@@ -84,6 +97,7 @@ struct qr_gltf_output {
 	const char		*warnings;
 	const char		*notes;		/* lines like warnings, for -v
 						   only: what was done */
+	struct qr_gltf_report	 report;
 	void			*owner;		/* what the pieces point into */
 };
 

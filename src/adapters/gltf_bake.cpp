@@ -422,6 +422,8 @@ Bake::carriers()
 		}
 		size_t index = c_->nodes.add(carrier + "}");
 		std::string list = "[" + std::to_string(index);
+
+		c_->touch_node(n);
 		const qrj::Value *children = c_->doc.member(*node, "children");
 
 		carrier_[n] = (int64_t)index;
@@ -576,6 +578,7 @@ Bake::want_animations()
 			if (seen)
 				continue;
 			list.emplace_back(ch.sampler, x);
+			c_->report.samplers += x.op != Op::None;
 			qr_status st = edits_.want(ch.output, x, sp + "/output");
 
 			if (st != QR_OK)
@@ -599,6 +602,7 @@ Bake::want_animations()
 		copy.replace(*copy.member(copy.root(), "output"),
 		    std::to_string(use));
 		added[ch.anim].push_back(copy.apply());
+		c_->report.samplers++;
 		c_->doc.append(*samplers, added[ch.anim].back());
 		c_->doc.replace(*c_->doc.at(cp + "/sampler"),
 		    std::to_string(index));
@@ -661,6 +665,7 @@ Bake::edit_nodes()
 				same = same && v[e] == old[e];
 			if (same)
 				return;
+			c_->touch_node(n);
 			const qrj::Value *m = c_->doc.member(*node, key);
 
 			if (present && m != nullptr)

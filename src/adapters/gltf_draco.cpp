@@ -433,6 +433,7 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 	if (bv == nullptr)
 		return QR_ERR_INTERNAL;
 	c->doc.replace(*bv, std::to_string(view));
+	c->report.draco++;
 	return QR_OK;
 }
 

@@ -77,6 +77,7 @@ Context::open(const qr_gltf *asset, unsigned char *bytes, size_t len,
 	accessors = NewItems("accessors", qr_gltf_count(g, QR_GLTF_ACCESSORS));
 	new_buffers = NewItems("buffers", qr_gltf_count(g, QR_GLTF_BUFFERS));
 	buffers.resize(qr_gltf_count(g, QR_GLTF_BUFFERS));
+	node_changed.assign(qr_gltf_count(g, QR_GLTF_NODES), false);
 	for (size_t b = 0; b < buffers.size(); b++) {
 		qr_gltf_buffer_info info;
 
@@ -978,12 +979,19 @@ AccessorEdits::transform(Job *j)
 	uint32_t off[16];
 
 	stored_offsets(j->widen, info, off);
+	bool counted = false;	// in the report
 	for (int which = 0; which < 2; which++) {
 		Part p = located(*j, info, which == 0 ? base : values, which);
 
 		if (p.data == nullptr || p.count == 0)
 			continue;
 		c_->buffers[p.buffer].changed = true;
+		if (!counted) {
+			counted = true;
+			c_->report.accessors++;
+			c_->report.elements += info.count;
+			c_->report.widened += j->widen;
+		}
 		bool vec = info.components >= 3 && (info.components <= 4);
 
 		if (ctype == GL_FLOAT && vec && (j->x.op == Op::Linear ||
@@ -1075,6 +1083,7 @@ AccessorEdits::recompress(Job *j)
 		c_->views.set(view, c_->views.get(view) +
 		    ",\"extensions\":{\"EXT_meshopt_compression\":" + ext +
 		    "}}");
+		c_->report.meshopt++;
 	}
 	return QR_OK;
 }

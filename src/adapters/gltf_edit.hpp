@@ -122,6 +122,8 @@ struct Context {
 	NewItems		 new_buffers{"buffers", 0};
 	std::string		 warnings;	// lines, each ending in '\n'
 	std::string		 notes;		// the same, for -v
+	qr_gltf_report		 report{};	// counts, for -v
+	std::vector<bool>	 node_changed;	// by node, for the report
 	// EXT_meshopt_compression views decoded so far, by view.
 	std::map<size_t, std::vector<unsigned char>> decoded;
 	qr_gltf_diag		*diag = nullptr;
@@ -133,6 +135,8 @@ struct Context {
 			    qr_gltf_diag *d);
 	void		warn(const std::string &line) { warnings += line + "\n"; }
 	void		note(const std::string &line) { notes += line + "\n"; }
+	// Node n's JSON is being edited.
+	void		touch_node(size_t n) { node_changed.at(n) = true; }
 	// A new, empty buffer (written as a data: URI); its index.
 	size_t		add_buffer();
 };

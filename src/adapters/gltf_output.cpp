@@ -92,6 +92,13 @@ Writer::done()
 	o_->out.warnings = o_->warning_text.c_str();
 	o_->note_text = c_->notes;
 	o_->out.notes = o_->note_text.c_str();
+	o_->out.report = c_->report;
+	o_->out.report.nodes_added = c_->nodes.next() -
+	    qr_gltf_count(c_->g, QR_GLTF_NODES);
+	o_->out.report.nodes_changed = (size_t)std::count(
+	    c_->node_changed.begin(), c_->node_changed.end(), true);
+	o_->out.report.warnings = (size_t)std::count(c_->warnings.begin(),
+	    c_->warnings.end(), '\n');
 }
 
 size_t

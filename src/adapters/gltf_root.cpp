@@ -260,6 +260,7 @@ edit_root(Context *c)
 
 			c->doc.replace(*c->doc.member(*node, "children"),
 			    "[" + std::to_string(q) + "]");
+			c->touch_node(n);
 		}
 		list += "]";
 		const qrj::Value *old = c->doc.member(*scene, "nodes");

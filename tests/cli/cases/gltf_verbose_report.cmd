@@ -1,0 +1,1 @@
+python3 ../../gltf/synthetic.py "$SCRATCH/v" animated.glb && cd "$SCRATCH/v/gltf" && { "$QUATROT" -n -v --kernel scalar -r 1,2,3:37 animated.glb && "$QUATROT" -v --kernel scalar -m root -r z:90 -o root.glb animated.glb; } 2>&1 | sed "s/scalar, [0-9.]* s/scalar, T s/"
