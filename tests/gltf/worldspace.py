@@ -1281,8 +1281,13 @@ def _draco_points(asset: Asset, prim: dict):
     except Exception:   # DracoPy raises its own types for bad streams
         return "undecodable"
     faces = getattr(mesh, "faces", None)
-    return (np.asarray(mesh.points, dtype=np.float64).reshape(-1, 3),
-            0 if faces is None else len(np.asarray(faces).reshape(-1, 3)))
+    pts = np.asarray(mesh.points, dtype=np.float64).reshape(-1, 3)
+    # DracoPy gives integer attributes as their codes; the POSITION
+    # accessor says what they mean (KHR_mesh_quantization).
+    a, ct, _ = asset.accessor_info(prim["attributes"]["POSITION"])
+    if ct != 5126 and a.get("normalized"):
+        pts = np.maximum(pts / NORM_DIV[ct], -1)
+    return pts, 0 if faces is None else len(np.asarray(faces).reshape(-1, 3))
 
 
 def _farthest_miss(a, b):
