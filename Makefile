@@ -96,14 +96,17 @@ deps:
 	fi
 
 # The glTF harness runs the Khronos glTF-Validator, pinned in
-# tests/gltf/package-lock.json, under Node.
+# tests/gltf/package-lock.json, under Node; glTF-Transform with its Draco
+# encoder (pinned there too) writes one of the synthetic assets.
 deps-node: deps
 	@command -v node >/dev/null && command -v npm >/dev/null || { \
 		echo "make: installing Debian packages: nodejs npm"; \
 		$(SUDO) apt-get update -qq && \
 		DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq \
 		    --no-install-recommends nodejs npm >/dev/null || exit 1; }
-	@[ -d tests/gltf/node_modules/gltf-validator ] || \
+	@[ -d tests/gltf/node_modules/gltf-validator ] && \
+	    [ -d tests/gltf/node_modules/draco3dgltf ] && \
+	    [ -d tests/gltf/node_modules/@gltf-transform/extensions ] || \
 		(cd tests/gltf && npm ci --no-audit --no-fund --loglevel=error)
 
 # The corpus checker's one dependency, numpy, from PyPI when missing.

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <draco/attributes/attribute_octahedron_transform.h>
 #include <draco/attributes/attribute_quantization_transform.h>
@@ -211,6 +212,99 @@ bits_of(const draco::PointAttribute &att)
 	return -1;
 }
 
+// Whether Draco attribute att holds data of the accessor's componentType.
+bool
+draco_type_fits(const draco::PointAttribute &att,
+    const qr_gltf_accessor_info &ai)
+{
+	switch (ai.component_type) {
+	case GL_BYTE: return att.data_type() == draco::DT_INT8;
+	case GL_UNSIGNED_BYTE: return att.data_type() == draco::DT_UINT8;
+	case GL_SHORT: return att.data_type() == draco::DT_INT16;
+	case GL_UNSIGNED_SHORT: return att.data_type() == draco::DT_UINT16;
+	case GL_FLOAT: return att.data_type() == draco::DT_FLOAT32;
+	default: return false;
+	}
+}
+
+// Rotates the xyz of every value of attribute id of pc (points also moved
+// by t unless NULL), a 4th component kept.  The values are what accessor
+// ai says (integer codes normalized or not); integer results are rounded
+// to the nearest code.  When a code would leave its type, the attribute
+// becomes float32 data holding the rotated values, and *widened is set.
+// false if a value cannot be converted.
+bool
+rotate_values(const qr_rotation *rot, draco::PointCloud *pc, int id,
+    const qr_gltf_accessor_info &ai, const double *t, bool *widened)
+{
+	draco::PointAttribute *att = pc->attribute(id);
+	const int n = att->num_components();
+	const bool integer = ai.component_type != GL_FLOAT;
+	const double scale = integer && ai.normalized ?
+	    norm_scale(ai.component_type) : 1;
+	const size_t size = att->size();
+	std::vector<double> v(size * (size_t)n);
+	bool fits = true;
+
+	for (draco::AttributeValueIndex i(0); i < (uint32_t)size; i++) {
+		double in[4] = { 0, 0, 0, 0 };
+		double *o = &v[i.value() * (size_t)n];
+
+		if (!att->ConvertValue<double>(i, (int8_t)n, in))
+			return false;
+		// The values glTF means: normalized codes c / scale, at
+		// least -1.
+		for (int k = 0; k < n; k++)
+			in[k] = scale == 1 ? in[k] : std::fmax(in[k] / scale, -1);
+		for (int r = 0; r < 3; r++)
+			o[r] = rot->r.m[r * 3] * in[0] + rot->r.m[r * 3 + 1] *
+			    in[1] + rot->r.m[r * 3 + 2] * in[2] +
+			    (t != nullptr ? t[r] : 0);
+		for (int k = 3; k < n; k++)
+			o[k] = in[k];
+		for (int k = 0; k < n && integer; k++) {
+			double code = std::nearbyint(o[k] * scale);
+
+			fits = fits && code >= type_min(ai.component_type) &&
+			    code <= type_max(ai.component_type);
+		}
+	}
+	if (!fits) {
+		// Float data under the same point-to-value mapping.
+		std::vector<draco::AttributeValueIndex> map;
+
+		if (!att->is_mapping_identity())
+			for (draco::PointIndex p(0); p < pc->num_points(); p++)
+				map.push_back(att->mapped_index(p));
+		att->Init(att->attribute_type(), (int8_t)n, draco::DT_FLOAT32,
+		    false, size);
+		if (!map.empty()) {
+			att->SetExplicitMapping(map.size());
+			for (draco::PointIndex p(0); p < pc->num_points(); p++)
+				att->SetPointMapEntry(p, map[p.value()]);
+		}
+		*widened = true;
+	}
+	for (draco::AttributeValueIndex i(0); i < (uint32_t)size; i++) {
+		const double *o = &v[i.value() * (size_t)n];
+		float f[4];
+
+		if (integer && fits) {
+			unsigned char bytes[16];
+
+			for (int k = 0; k < n; k++)
+				store_value(ai.component_type, std::nearbyint(o[k] *
+				    scale), bytes + k * ai.component_size);
+			att->SetAttributeValue(i, bytes);
+			continue;
+		}
+		for (int k = 0; k < n; k++)
+			f[k] = (float)o[k];
+		att->SetAttributeValue(i, f);
+	}
+	return true;
+}
+
 // Values a Draco stream may decode to per byte of it.  A regular grid of
 // a million vertices, the best case for Draco's predictors, measured 134
 // (Draco 1.5.5, 11-bit positions, compression level 10); a stream that
@@ -338,25 +432,29 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 			    "/attributes", s), "the Draco attribute does not "
 			    "match its accessor (id, count or components)");
 		bool position = std::strcmp(s, "POSITION") == 0;
+		bool widened = false;
 
-		for (draco::AttributeValueIndex i(0); i < (uint32_t)att->size();
-		    i++) {
-			float f[4];
-			double in[3], out[3];
+		if (!draco_type_fits(*att, ai))
+			return fail_at(c->diag, QR_ERR_PARSE, ptr_key(ext +
+			    "/attributes", s), "the Draco attribute's data type "
+			    "does not match its accessor's componentType");
+		if (!rotate_values(c->rot, mesh.get(), id, ai,
+		    position ? t : nullptr, &widened))
+			return fail_at(c->diag, QR_ERR_INTERNAL, ptr_key(ext +
+			    "/attributes", s), "the Draco attribute's values "
+			    "cannot be rotated");
+		if (widened) {
+			// Now float data: the accessor says so.
+			const qrj::Value *a = c->doc.at("/accessors/" +
+			    std::to_string(acc));
+			const qrj::Value *ct = a != nullptr ?
+			    c->doc.member(*a, "componentType") : nullptr;
 
-			att->GetValue(i, f);
-			for (int k = 0; k < 3; k++)
-				in[k] = f[k];
-			for (int r = 0; r < 3; r++) {
-				out[r] = c->rot->r.m[r * 3] * in[0] +
-				    c->rot->r.m[r * 3 + 1] * in[1] +
-				    c->rot->r.m[r * 3 + 2] * in[2];
-				if (position && t != nullptr)
-					out[r] += t[r];
-			}
-			for (int k = 0; k < 3; k++)
-				f[k] = (float)out[k];
-			att->SetAttributeValue(i, f);
+			if (ct == nullptr)
+				return QR_ERR_INTERNAL;
+			c->doc.replace(*ct, std::to_string(GL_FLOAT));
+			c->doc.remove_member(*a, "normalized");
+			c->report.widened++;
 		}
 	}
 	if (faces != nullptr)
@@ -396,11 +494,15 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 	const draco::PointAttribute *pos = uid >= 0 ?
 	    back->GetAttributeByUniqueId((uint32_t)uid) : nullptr;
 
+	// Bounds in the accessor's own terms: codes for integer data (as
+	// for any quantized accessor), values for float data.
 	for (draco::AttributeValueIndex i(0); pos != nullptr &&
 	    i < (uint32_t)pos->size(); i++) {
-		float f[4];
+		double f[4];
 
-		pos->GetValue(i, f);
+		if (!pos->ConvertValue<double>(i, 3, f))
+			return fail_at(c->diag, QR_ERR_INTERNAL, ext,
+			    "the re-encoded Draco positions cannot be read");
 		for (int k = 0; k < 3; k++) {
 			lo[k] = std::fmin(lo[k], f[k]);
 			hi[k] = std::fmax(hi[k], f[k]);

@@ -193,9 +193,6 @@ identity_node(const qr_gltf_node_info &n)
 	return std::memcmp(m, id, sizeof(m)) == 0;
 }
 
-namespace {
-
-// The largest code of a normalized integer type (5120 ... 5123).
 double
 norm_scale(uint32_t type)
 {
@@ -240,6 +237,8 @@ store_value(uint32_t type, double v, unsigned char *p)
 	default: { float x = (float)v; std::memcpy(p, &x, 4); break; }
 	}
 }
+
+namespace {
 
 // The rotation matrix applied to xyz of v.
 void

@@ -279,6 +279,14 @@ bool		identity_node(const qr_gltf_node_info &n);
 // or [-1, 1].
 double		component(const unsigned char *p, uint32_t type, int normalized);
 std::string	base64(const unsigned char *p, size_t n);
+// The largest code of a normalized integer type (5120 ... 5123), and the
+// range of an integer type's codes (5120 ... 5125).
+double		norm_scale(uint32_t type);
+double		type_min(uint32_t type);
+double		type_max(uint32_t type);
+// Stores v (a code that fits, for integer types) as one component of
+// type at p.
+void		store_value(uint32_t type, double v, unsigned char *p);
 
 } // namespace qrg
 

@@ -440,6 +440,23 @@ def draco_points():
     return draco_asset(stream, 0)
 
 
+def draco_quantized():
+    """KHR_draco_mesh_compression over KHR_mesh_quantization (normalized
+    SHORT positions, BYTE normals, the node's scale undoing the
+    quantization), written by glTF-Transform's own Draco writer
+    (draco_quantized.mjs; npm ci here installs it): a quarter-turn keeps
+    the codes, a general rotation takes corners out of the SHORT range."""
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "dq.glb")
+        subprocess.run(["node", os.path.join(HERE, "draco_quantized.mjs"), out],
+                       check=True, cwd=HERE)
+        with open(out, "rb") as f:
+            return f.read()
+
+
 def draco_asset(stream: bytes, faces: int) -> bytes:
     """A GLB of one Draco primitive on a node: triangles with indices when
     the stream has faces, else points."""
@@ -538,6 +555,7 @@ ASSETS = {
     "morph-pivot.glb": morph_pivot,
     "draco-metadata.glb": draco_metadata,
     "draco-points.glb": draco_points,
+    "draco-quantized.glb": draco_quantized,
     "image-overlap.glb": image_overlap,
     "aliased.glb": aliased,
     "fallback.glb": fallback,
