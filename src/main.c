@@ -565,17 +565,26 @@ report(const struct request *req, qr_status st, const struct qr_job *job,
 	return report_diag(req, st, &job->diag);
 }
 
+/* Prints each line of w[0, len) on stderr after prefix, escaped. */
+static void
+print_lines(const struct request *req, const char *prefix, const char *w,
+    size_t len)
+{
+	const char *end = w + len, *stop;
+
+	for (; w < end; w = stop + 1) {
+		if ((stop = memchr(w, '\n', (size_t)(end - w))) == NULL)
+			stop = end;
+		input_message(req, prefix, w, (size_t)(stop - w));
+	}
+}
+
 /* Prints each line of w[0, len) as a warning, unless --quiet. */
 static void
 print_warning_lines(const struct request *req, const char *w, size_t len)
 {
-	const char *end = w + len, *stop;
-
-	for (; w < end && !req->quiet; w = stop + 1) {
-		if ((stop = memchr(w, '\n', (size_t)(end - w))) == NULL)
-			stop = end;
-		input_message(req, "warning: ", w, (size_t)(stop - w));
-	}
+	if (!req->quiet)
+		print_lines(req, "warning: ", w, len);
 }
 
 /* Prints the warnings of a format pass, unless --quiet. */
@@ -658,6 +667,41 @@ report_gltf(const struct request *req, qr_status st,
 
 	input_message(req, "", msg, strlen(msg));
 	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
+}
+
+/* "s" unless n is 1. */
+static const char *
+plural(size_t n)
+{
+	return n == 1 ? "" : "s";
+}
+
+/* With -v: what the glTF rotation did, its notes first. */
+static void
+verbose_gltf(const struct request *req, enum qr_format from, const char *mode,
+    const struct qr_gltf *g, const struct qr_gltf_output *result,
+    double started)
+{
+	const struct qr_gltf_report *r = &result->report;
+	size_t scenes = qr_gltf_count(g, QR_GLTF_SCENES);
+
+	if (!req->verbose)
+		return;
+	if (result->notes != NULL)
+		print_lines(req, "", result->notes, strlen(result->notes));
+	say("%s: %s: %s, mode %s, %zu scene%s: %zu accessor%s "
+	    "(%zu elements) transformed, %zu node%s changed and %zu added, "
+	    "%zu animation sampler%s changed, %zu Draco stream%s and %zu "
+	    "meshopt view%s encoded again, %zu accessor%s widened to float, "
+	    "%zu warning%s, kernel %s, %.3f s%s\n", progname, input_name(req),
+	    qr_format_name(from), mode, scenes, plural(scenes), r->accessors,
+	    plural(r->accessors), r->elements, r->nodes_changed,
+	    plural(r->nodes_changed), r->nodes_added, r->samplers,
+	    plural(r->samplers), r->draco, plural(r->draco), r->meshopt,
+	    plural(r->meshopt), r->widened, plural(r->widened), r->warnings,
+	    plural(r->warnings), qr_kernel_name(qr_kernel_active()),
+	    seconds_now() - started, req->dry_run ?
+	    " (dry run, nothing written)" : "");
 }
 
 /* The folder of path (which must exist), resolved, or NULL. */
@@ -870,9 +914,16 @@ copy_resources(const struct request *req, const struct qr_gltf *g,
 			} else {
 				struct qr_gltf_image_info im;
 
-				if (qr_gltf_image(g, i, &im) == QR_OK &&
-				    im.source == QR_GLTF_IMAGE_FILE)
+				if (qr_gltf_image(g, i, &im) != QR_OK)
+					continue;
+				if (im.source == QR_GLTF_IMAGE_FILE)
 					path = im.path;
+				else if ((im.source == QR_GLTF_IMAGE_MISSING ||
+				    im.source == QR_GLTF_IMAGE_REFUSED) &&
+				    !req->quiet)
+					say("%s: %s: warning: /images/%zu/uri: "
+					    "%s not copied: %s\n", progname,
+					    input_name(req), i, im.uri, im.why);
 			}
 			if (path == NULL || strncmp(path, in_dir, base) != 0 ||
 			    path[base] != '/')
@@ -1244,6 +1295,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	const char *w;
 	size_t have, index;
 	int status = 0, local = strcmp(mode, "local") == 0;
+	double started = seconds_now();
 	qr_status st;
 
 	memset(&diag, 0, sizeof(diag));
@@ -1332,20 +1384,19 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	if (result.warnings != NULL)
 		print_warning_lines(req, result.warnings,
 		    strlen(result.warnings));
-	if (req->dry_run)
+	if (req->dry_run) {
+		verbose_gltf(req, from, mode, g, &result, started);
 		goto done;
+	}
 	if (target == NULL && isatty(STDOUT_FILENO) &&
 	    (from == QR_FORMAT_GLB ? how.container != QR_GLTF_TO_GLTF :
 	    how.container == QR_GLTF_TO_GLB))
 		usage_error("refusing to write GLB to a terminal; redirect it "
 		    "or use -o");
 	if ((status = write_gltf(req, g, &result, target, in_dir, out_dir,
-	    how.container != QR_GLTF_TO_GLB && from == QR_FORMAT_GLTF)) != 0)
+	    how.container != QR_GLTF_TO_GLB)) != 0)
 		goto done;
-	if (req->verbose)
-		say("%s: %s: %s, mode %s, %zu scenes\n",
-		    progname, input_name(req), qr_format_name(from), mode,
-		    qr_gltf_count(g, QR_GLTF_SCENES));
+	verbose_gltf(req, from, mode, g, &result, started);
 done:
 	qr_gltf_output_free(&result);
 	qr_gltf_free(g);

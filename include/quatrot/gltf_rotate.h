@@ -70,17 +70,34 @@ struct qr_gltf_file {
 	size_t			 piece_count;
 };
 
+/* What a rotation did, for -v. */
+struct qr_gltf_report {
+	size_t	accessors;	/* accessors whose data was transformed */
+	size_t	elements;	/* their elements (vertices, keys, ...) */
+	size_t	nodes_changed;	/* existing nodes edited */
+	size_t	nodes_added;	/* new roots and carriers */
+	size_t	samplers;	/* animation samplers whose output changed */
+	size_t	draco;		/* Draco streams decoded and encoded again */
+	size_t	meshopt;	/* meshopt views decoded and encoded again */
+	size_t	widened;	/* quantized accessors widened to float */
+	size_t	warnings;	/* lines in warnings */
+};
+
 /*
  * The result of a rotation: files[0] is the .gltf or .glb itself, the
  * others are the buffers of a .gltf that changed (to be written next to
  * it; unchanged buffers and images are not listed).  warnings holds
- * lines ("PLACE: what", each ending in a newline) or is empty.  Pieces
+ * lines ("PLACE: what", each ending in a newline) or is empty; notes
+ * likewise holds lines saying what was done.  Pieces
  * may point into the caller's bytes.  Free with qr_gltf_output_free().
  */
 struct qr_gltf_output {
 	const struct qr_gltf_file *files;
 	size_t			 file_count;
 	const char		*warnings;
+	const char		*notes;		/* lines like warnings, for -v
+						   only: what was done */
+	struct qr_gltf_report	 report;
 	void			*owner;		/* what the pieces point into */
 };
 
@@ -95,7 +112,8 @@ struct qr_gltf_output {
  * --mode root: each scene gets one new root node, appended to "nodes",
  * carrying the rotation (and, for a pivot, the translation pivot - R
  * pivot), whose children are the scene's old roots.  No vertex byte
- * changes.  --mode bake and local: DESIGN.md section 3.
+ * changes.  A scene without nodes has nothing to parent and stays as it
+ * is; when no scene has nodes nothing changes and a note says so.  --mode bake and local: DESIGN.md section 3.
  */
 qr_status	qr_gltf_rotate(const struct qr_gltf *g, void *bytes, size_t len,
 		    const struct qr_rotation *rot,

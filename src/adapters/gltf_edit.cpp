@@ -77,6 +77,7 @@ Context::open(const qr_gltf *asset, unsigned char *bytes, size_t len,
 	accessors = NewItems("accessors", qr_gltf_count(g, QR_GLTF_ACCESSORS));
 	new_buffers = NewItems("buffers", qr_gltf_count(g, QR_GLTF_BUFFERS));
 	buffers.resize(qr_gltf_count(g, QR_GLTF_BUFFERS));
+	node_changed.assign(qr_gltf_count(g, QR_GLTF_NODES), false);
 	for (size_t b = 0; b < buffers.size(); b++) {
 		qr_gltf_buffer_info info;
 
@@ -89,6 +90,7 @@ Context::open(const qr_gltf *asset, unsigned char *bytes, size_t len,
 		// declared length: what is appended goes after it.
 		buffers[b].size = info.data != nullptr ?
 		    (size_t)info.data_size : (size_t)info.byte_length;
+		buffers[b].no_data = info.data == nullptr;
 	}
 	return QR_OK;
 }
@@ -191,9 +193,6 @@ identity_node(const qr_gltf_node_info &n)
 	return std::memcmp(m, id, sizeof(m)) == 0;
 }
 
-namespace {
-
-// The largest code of a normalized integer type (5120 ... 5123).
 double
 norm_scale(uint32_t type)
 {
@@ -238,6 +237,8 @@ store_value(uint32_t type, double v, unsigned char *p)
 	default: { float x = (float)v; std::memcpy(p, &x, 4); break; }
 	}
 }
+
+namespace {
 
 // The rotation matrix applied to xyz of v.
 void
@@ -849,6 +850,24 @@ AccessorEdits::check_fit(Job *j)
 
 // Copies the job's elements to new storage at the end of their buffer
 // (as floats when widened); the job then transforms the copy.
+namespace {
+
+// Where in a buffer without data (a meshopt fallback, never read) the
+// view replacing v puts its n bytes: v's own range when they fit in it,
+// else the buffer's start, the buffer's byteLength grown only when it
+// is shorter than n.
+size_t
+fallback_range(Buffer *buf, const qr_gltf_buffer_view_info &v, size_t n)
+{
+	if (n <= v.byte_length)
+		return (size_t)v.byte_offset;
+	if (n > buf->size)
+		buf->need = std::max(buf->need, n);
+	return 0;
+}
+
+} // namespace
+
 qr_status
 AccessorEdits::relocate(Job *j)
 {
@@ -901,8 +920,10 @@ AccessorEdits::relocate(Job *j)
 			p.buffer = v.buffer;
 		Buffer &buf = c_->buffers[p.buffer];
 		size_t at = buf.append(bytes.data(), bytes.size());
+		size_t view_at = buf.no_data ? fallback_range(&buf, v,
+		    bytes.size()) : at;
 		std::string view = "{\"buffer\":" + std::to_string(p.buffer) +
-		    ",\"byteOffset\":" + std::to_string(at) +
+		    ",\"byteOffset\":" + std::to_string(view_at) +
 		    ",\"byteLength\":" + std::to_string(bytes.size());
 
 		if (which == 0 && (stride != elem || v.byte_stride != 0))
@@ -957,12 +978,19 @@ AccessorEdits::transform(Job *j)
 	uint32_t off[16];
 
 	stored_offsets(j->widen, info, off);
+	bool counted = false;	// in the report
 	for (int which = 0; which < 2; which++) {
 		Part p = located(*j, info, which == 0 ? base : values, which);
 
 		if (p.data == nullptr || p.count == 0)
 			continue;
 		c_->buffers[p.buffer].changed = true;
+		if (!counted) {
+			counted = true;
+			c_->report.accessors++;
+			c_->report.elements += info.count;
+			c_->report.widened += j->widen;
+		}
 		bool vec = info.components >= 3 && (info.components <= 4);
 
 		if (ctype == GL_FLOAT && vec && (j->x.op == Op::Linear ||
@@ -1054,6 +1082,7 @@ AccessorEdits::recompress(Job *j)
 		c_->views.set(view, c_->views.get(view) +
 		    ",\"extensions\":{\"EXT_meshopt_compression\":" + ext +
 		    "}}");
+		c_->report.meshopt++;
 	}
 	return QR_OK;
 }

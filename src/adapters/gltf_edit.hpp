@@ -98,6 +98,12 @@ struct Buffer {
 	size_t		 size = 0;
 	std::string	 tail;
 	bool		 changed = false;
+	// A buffer without data (an EXT_meshopt_compression fallback): its
+	// tail is scratch space that is never written, views on it reuse
+	// ranges within its declared size, and need is the byteLength they
+	// need when that is more than size.
+	bool		 no_data = false;
+	size_t		 need = 0;
 
 	size_t	tail_at() const { return (size + 3) & ~(size_t)3; }
 	// Appends bytes, 4-aligned; returns their offset in the buffer.
@@ -115,6 +121,9 @@ struct Context {
 	NewItems		 accessors{"accessors", 0};
 	NewItems		 new_buffers{"buffers", 0};
 	std::string		 warnings;	// lines, each ending in '\n'
+	std::string		 notes;		// the same, for -v
+	qr_gltf_report		 report{};	// counts, for -v
+	std::vector<bool>	 node_changed;	// by node, for the report
 	// EXT_meshopt_compression views decoded so far, by view.
 	std::map<size_t, std::vector<unsigned char>> decoded;
 	qr_gltf_diag		*diag = nullptr;
@@ -125,6 +134,9 @@ struct Context {
 			    size_t len, const qr_rotation *rotation,
 			    qr_gltf_diag *d);
 	void		warn(const std::string &line) { warnings += line + "\n"; }
+	void		note(const std::string &line) { notes += line + "\n"; }
+	// Node n's JSON is being edited.
+	void		touch_node(size_t n) { node_changed.at(n) = true; }
 	// A new, empty buffer (written as a data: URI); its index.
 	size_t		add_buffer();
 };
@@ -203,7 +215,7 @@ struct Output {
 	std::vector<std::vector<qr_gltf_piece>> pieces;
 	std::vector<std::string> paths;
 	std::vector<qr_gltf_file> files;
-	std::string		 warning_text;
+	std::string		 warning_text, note_text;
 };
 
 qr_status	finish(Context *c, const unsigned char *bytes, size_t len,
@@ -243,10 +255,12 @@ struct Pivots {
 	uint64_t	count = 0;
 };
 
-// Adds the POSITION values of mesh m's primitives, placed by world;
+// Adds the POSITION values of mesh m's primitives, placed by world, with
+// morph targets at weights (the node's; NULL: the mesh's defaults);
 // QR_ERR_UNSUPPORTED for compressed positions.
 qr_status	add_mesh_positions(const qr_gltf *g, size_t m,
-		    const double world[16], Pivots *pv, qr_gltf_diag *diag);
+		    const double world[16], const std::vector<double> *weights,
+		    Pivots *pv, qr_gltf_diag *diag);
 
 // Shared pieces of arithmetic and text.
 std::string	number(double v);		// shortest round trip; -0 -> 0
@@ -265,6 +279,14 @@ bool		identity_node(const qr_gltf_node_info &n);
 // or [-1, 1].
 double		component(const unsigned char *p, uint32_t type, int normalized);
 std::string	base64(const unsigned char *p, size_t n);
+// The largest code of a normalized integer type (5120 ... 5123), and the
+// range of an integer type's codes (5120 ... 5125).
+double		norm_scale(uint32_t type);
+double		type_min(uint32_t type);
+double		type_max(uint32_t type);
+// Stores v (a code that fits, for integer types) as one component of
+// type at p.
+void		store_value(uint32_t type, double v, unsigned char *p);
 
 } // namespace qrg
 

@@ -85,7 +85,8 @@ qr_status	json_prescan(const unsigned char *p, size_t n, uint64_t base,
 // ---- gltf_json.cpp
 
 // Parses JSON text (already prescanned) into out; duplicate keys are
-// refused outside extras.  Offsets in messages count from base.
+// refused outside extras; a number beyond double range becomes a binary
+// value holding its text.  Offsets in messages count from base.
 qr_status	json_parse(const unsigned char *p, size_t n, uint64_t base,
 		    uint32_t max_depth, json *out, qr_gltf_diag *d);
 
@@ -206,6 +207,7 @@ struct LMesh {
 	std::vector<LPrimitive> primitives;
 	size_t		weights = 0;
 	bool		has_weights = false;
+	std::vector<double> weight_values;	// default morph weights
 };
 
 struct LNode {
@@ -218,6 +220,7 @@ struct LNode {
 	double		t[3] = {0, 0, 0}, r[4] = {0, 0, 0, 1}, s[3] = {1, 1, 1};
 	bool		has_weights = false;
 	size_t		weights = 0;
+	std::vector<double> weight_values;	// its mesh's weights, if given
 };
 
 struct LSkin {

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Synthetic glTF assets for the cases the real corpus lacks.
 
-usage: synthetic.py DIR
+usage: synthetic.py DIR [NAME...]
 
-Writes DIR/gltf/*.glb, each built here from numpy arrays (with
+Writes DIR/gltf/*.glb (and a few .gltf with their files in a folder of
+their own), each built here from numpy arrays (with
 test_harness.py's builder), each aimed at one rule of DESIGN.md section 3
 that no corpus asset exercises: fallback roots for non-uniform scale,
 meshes instanced inside and outside a fallback subtree, cameras and lights
@@ -12,14 +13,16 @@ animation output shared by consumers that need different transforms,
 EXT_mesh_gpu_instancing, quantized normals and positions that must be
 re-encoded or widened, a mesh no node uses.  check.py then judges
 quatrot's output on them (`check.py QUATROT --corpus DIR`) exactly as it
-judges the corpus: validator, world space, JSON diff.  Nothing of quatrot
-is used here.
+judges the corpus: validator, world space, JSON diff.  NAMEs (keys of
+ASSETS) write only those, for the CLI cases.  Nothing of quatrot is used
+here.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import struct
 import sys
 
 import numpy as np
@@ -45,6 +48,147 @@ def patch(glb: bytes, edit) -> bytes:
     doc = js if isinstance(js, dict) else json.loads(js)
     edit(doc)
     return th.glb_with_json(glb, doc)
+
+
+def glb_json_text(glb: bytes, text: bytes) -> bytes:
+    """The GLB with JSON chunk text (BIN chunk kept), for JSON that
+    Python's json module cannot write."""
+    _, binc, _, _ = ws.parse_container(glb)
+    text += b" " * (-len(text) % 4)
+    out = struct.pack("<4sII", b"glTF", 2, 12 + 8 + len(text) + 8 + len(binc))
+    out += struct.pack("<II", len(text), ws.CHUNK_JSON) + text
+    return out + struct.pack("<II", len(binc), ws.CHUNK_BIN) + binc
+
+
+def huge_numbers():
+    """Numbers beyond double range where quatrot reads nothing: a camera's
+    zfar, a node's extras.  The JSON is edited as text, so they pass
+    through as written (no parser of doubles holds them)."""
+    pos, nrm = tri()
+    model = {"scenes": [[0]],
+             "nodes": [{"translation": [0, 0, 1], "children": [1], "mesh": 0},
+                       {"translation": [0, 2, 0]}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}]}
+
+    def edit(doc):
+        doc["cameras"] = [{"type": "perspective",
+                           "perspective": {"yfov": 0.8, "znear": 0.1, "zfar": 1.25e300}}]
+        doc["nodes"][1]["camera"] = 0
+        doc["nodes"][0]["extras"] = {"big": [-3.5e300, 4.5e300]}
+    glb = patch(th.build(model), edit)
+    js, _, _, _ = ws.parse_container(glb)
+    text = json.dumps(js if isinstance(js, dict) else json.loads(js),
+                      separators=(",", ":")).encode()
+    for old, new in ((b"1.25e+300", b"1e309"), (b"-3.5e+300", b"-2.5E+400"),
+                     (b"4.5e+300", b"1" + b"0" * 400)):
+        assert text.count(old) == 1
+        text = text.replace(old, new)
+    return glb_json_text(glb, text)
+
+
+def empty_scene():
+    """A second scene without nodes: in root mode it has nothing to
+    parent, so no node is added for it."""
+    pos, nrm = tri()
+    model = {"scenes": [[0], [0]], "nodes": [{"mesh": 0, "translation": [1, 0, 0]}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}]}
+
+    def edit(doc):
+        doc["scenes"][1] = {"name": "empty"}
+    return patch(th.build(model), edit)
+
+
+def unreferenced_bin():
+    """A GLB whose BIN chunk no buffer uses (its one buffer is a data:
+    URI of the same bytes): the chunk is copied, so an identity rotation
+    gives back the file byte for byte."""
+    import base64
+
+    pos, nrm = tri()
+    model = {"scenes": [[0]], "nodes": [{"mesh": 0}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}]}
+    glb = th.build(model)
+    _, binc, _, _ = ws.parse_container(glb)
+
+    def edit(doc):
+        doc["buffers"][0]["uri"] = ("data:application/octet-stream;base64," +
+                                    base64.b64encode(binc).decode())
+    return patch(glb, edit)
+
+
+def signed_zeros():
+    """Positions and normals that store -0.0 and +0.0 (float32) on a node
+    without a transform, min/max written as quatrot writes numbers: under
+    quarter-turns a zero keeps its sign bit wherever it moves, so four of
+    them give back the file byte for byte (tests/cli: gltf_four_turns)."""
+    pos = np.array([[1, 2, 3], [-1, -2, -3], [-0.0, 0.5, -0.0], [0.0, -0.0, 0.25]])
+    nrm = np.array([[-0.0, 0.0, 1], [0.0, -0.0, -1], [1, -0.0, 0.0], [-0.0, 1, -0.0]])
+    model = {"scenes": [[0]], "nodes": [{"mesh": 0}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos), "NORMAL": Data(nrm)}}]}]}
+    stored = Data(pos).stored()
+    assert (np.signbit(stored) & (stored == 0)).sum() == 3
+
+    def edit(doc):
+        acc = doc["accessors"][doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"]]
+        acc["min"], acc["max"] = [-1, -2, -3], [1, 2, 3]
+        doc["meshes"][0]["primitives"][0]["mode"] = 0
+    return patch(th.build(model), edit)
+
+
+def png_1x1() -> bytes:
+    """A valid 1x1 RGB PNG."""
+    import zlib
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data +
+                struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1, 1, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(b"\0\xff\x80\x00")) + chunk(b"IEND", b""))
+
+
+def glb_external():
+    """A GLB whose texture coordinates live in an external buffer
+    (extra.bin) and whose image is a file (tex.png): written to another
+    folder, the output must find both there."""
+    pos, nrm = tri()
+    uv = np.array([[0, 0], [1, 0], [0, 1]], dtype="<f4")
+    model = {"scenes": [[0]], "nodes": [{"mesh": 0}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}]}
+
+    def edit(doc):
+        doc["buffers"].append({"uri": "extra.bin", "byteLength": uv.nbytes})
+        doc["bufferViews"].append({"buffer": 1, "byteLength": uv.nbytes, "target": 34962})
+        doc["accessors"].append({"bufferView": len(doc["bufferViews"]) - 1,
+                                 "componentType": th.FLOAT, "count": 3, "type": "VEC2"})
+        doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = len(doc["accessors"]) - 1
+        doc["images"] = [{"uri": "tex.png"}]
+        doc["textures"] = [{"source": 0}]
+        doc["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+        doc["meshes"][0]["primitives"][0]["material"] = 0
+    return {"glb-external/glb-external.glb": patch(th.build(model), edit),
+            "glb-external/extra.bin": uv.tobytes(),
+            "glb-external/tex.png": png_1x1()}
+
+
+def morph_pivot():
+    """A morph target whose default weights move the mesh: the mesh's
+    weights (0.5) on one node, the node's own (1.0) on another.  At rest
+    the positions are z = 1 and z = 2 (x 0..1 and 3..4, y 0..1), so by
+    hand the center pivot is (2, 0.5, 1.5) and the centroid (11/6, 1/3,
+    1.5) (tests/cli: gltf_pivot_morph_weights)."""
+    pos = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype=float)
+    nrm = np.tile([0, 0, 1.0], (3, 1))
+    model = {"scenes": [[0, 1]],
+             "nodes": [{"mesh": 0}, {"mesh": 0, "translation": [3, 0, 0], "weights": [1.0]}],
+             "meshes": [{"weights": [0.5], "primitives": [{
+                 "attributes": {"POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)},
+                 "targets": [{"POSITION": Data(np.tile([0, 0, 2.0], (3, 1)), minmax=True)}]}]}]}
+    return th.build(model)
 
 
 def fallback():
@@ -296,6 +440,23 @@ def draco_points():
     return draco_asset(stream, 0)
 
 
+def draco_quantized():
+    """KHR_draco_mesh_compression over KHR_mesh_quantization (normalized
+    SHORT positions, BYTE normals, the node's scale undoing the
+    quantization), written by glTF-Transform's own Draco writer
+    (draco_quantized.mjs; npm ci here installs it): a quarter-turn keeps
+    the codes, a general rotation takes corners out of the SHORT range."""
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "dq.glb")
+        subprocess.run(["node", os.path.join(HERE, "draco_quantized.mjs"), out],
+                       check=True, cwd=HERE)
+        with open(out, "rb") as f:
+            return f.read()
+
+
 def draco_asset(stream: bytes, faces: int) -> bytes:
     """A GLB of one Draco primitive on a node: triangles with indices when
     the stream has faces, else points."""
@@ -324,9 +485,77 @@ def draco_asset(stream: bytes, faces: int) -> bytes:
     return b.glb()
 
 
+def meshopt_encode(raw: bytes, stride: int) -> bytes:
+    """An EXT_meshopt_compression ATTRIBUTES stream (bitstream version 0)
+    of raw, count elements of stride bytes: every group of 16 byte deltas
+    stored whole (header bits 3), which any decoder reads; the baseline
+    element in the tail is zeros."""
+    data = np.frombuffer(raw, dtype=np.uint8).reshape(-1, stride)
+    out = bytearray([0xA0])
+    block = min((8192 // stride) & ~15, 256)
+    last = np.zeros(stride, dtype=np.int32)
+    for start in range(0, len(data), block):
+        part = data[start:start + block].astype(np.int32)
+        groups = (len(part) + 15) // 16
+        for k in range(stride):
+            out += bytes([0xFF]) * ((groups + 3) // 4)
+            d = (np.diff(np.concatenate([[last[k]], part[:, k]])) & 0xFF).astype(np.int32)
+            z = np.where(d & 0x80, ~(d << 1), d << 1) & 0xFF
+            z = np.concatenate([z, np.zeros(groups * 16 - len(z), dtype=np.int32)])
+            out += z.astype(np.uint8).tobytes()
+            last[k] = part[-1, k]
+    return bytes(out) + bytes(max(stride, 32))
+
+
+def meshopt_fallback():
+    """A .gltf whose POSITION and NORMAL views are EXT_meshopt_compression
+    streams in meshopt-fallback.bin, over a fallback buffer that has no
+    uri (what gltfpack writes): such a buffer is never read, is valid,
+    and must stay as it is; check.py also converts it with -t glb."""
+    pos, nrm = tri()
+    b = th.Builder()
+    j = b.j
+    j["extensionsUsed"] = ["EXT_meshopt_compression"]
+    streams = bytearray()
+    views = []
+    for arr in (pos, nrm):
+        raw = arr.astype("<f4").tobytes()
+        enc = meshopt_encode(raw, 12)
+        while len(streams) % 4:
+            streams.append(0)
+        views.append({"buffer": 1, "byteOffset": 12 * 3 * len(views), "byteLength": len(raw),
+                      "byteStride": 12, "target": 34962, "extensions": {
+                          "EXT_meshopt_compression": {
+                              "buffer": 0, "byteOffset": len(streams), "byteLength": len(enc),
+                              "byteStride": 12, "count": 3, "mode": "ATTRIBUTES"}}})
+        streams += enc
+    j["accessors"] = [
+        {"bufferView": 0, "componentType": th.FLOAT, "count": 3, "type": "VEC3",
+         "min": [float(x) for x in pos.min(0)], "max": [float(x) for x in pos.max(0)]},
+        {"bufferView": 1, "componentType": th.FLOAT, "count": 3, "type": "VEC3"}]
+    j["bufferViews"] = views
+    j["buffers"] = [
+        {"uri": "meshopt-fallback.bin", "byteLength": len(streams)},
+        {"byteLength": 72, "extensions": {"EXT_meshopt_compression": {"fallback": True}}}]
+    j["scene"] = 0
+    j["scenes"] = [{"nodes": [0]}]
+    j["nodes"] = [{"mesh": 0, "translation": [0, 1, 0]}]
+    j["meshes"] = [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}}]}]
+    return {"meshopt-fallback/meshopt-fallback.gltf": json.dumps(j, indent=1).encode(),
+            "meshopt-fallback/meshopt-fallback.bin": bytes(streams)}
+
+
 ASSETS = {
+    "meshopt-fallback": meshopt_fallback,
+    "huge-numbers.glb": huge_numbers,
+    "empty-scene.glb": empty_scene,
+    "unreferenced-bin.glb": unreferenced_bin,
+    "signed-zeros.glb": signed_zeros,
+    "glb-external": glb_external,
+    "morph-pivot.glb": morph_pivot,
     "draco-metadata.glb": draco_metadata,
     "draco-points.glb": draco_points,
+    "draco-quantized.glb": draco_quantized,
     "image-overlap.glb": image_overlap,
     "aliased.glb": aliased,
     "fallback.glb": fallback,
@@ -344,17 +573,24 @@ ASSETS = {
 
 
 def main(argv):
-    if len(argv) != 1:
+    if len(argv) < 1 or any(a not in ASSETS for a in argv[1:]):
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
         return 2
     out = os.path.join(argv[0], "gltf")
     os.makedirs(out, exist_ok=True)
     for name, make in ASSETS.items():
+        if argv[1:] and name not in argv[1:]:
+            continue
         data = make()
-        if isinstance(data, dict):
-            data = th.build(data)
-        with open(os.path.join(out, name), "wb") as f:
-            f.write(data)
+        files = data if isinstance(data, dict) and all(
+            isinstance(v, bytes) for v in data.values()) else {name: data}
+        for rel, blob in files.items():
+            if isinstance(blob, dict):
+                blob = th.build(blob)
+            path = os.path.join(out, rel)
+            os.makedirs(os.path.dirname(path), exist_ok=True)
+            with open(path, "wb") as f:
+                f.write(blob)
     return 0
 
 

@@ -1,0 +1,1 @@
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); del d["scene"], d["scenes"]; json.dump(d, sys.stdout)' ../../../data/triangle.gltf > "$SCRATCH/none.gltf" && cd "$SCRATCH" && "$QUATROT" -v --kernel scalar -m root -r z:90 -o none-out.gltf none.gltf 2>&1 | sed "s/scalar, [0-9.]* s/scalar, T s/" && cmp none.gltf none-out.gltf && echo identical
