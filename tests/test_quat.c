@@ -322,6 +322,127 @@ test_composition_order(void **state)
 	}
 }
 
+/*
+ * The rotation matrix of a unit quaternion, written out here from the
+ * sandwich q [0, e_k] q* on each basis vector (Vince, ch. 7), so that it
+ * does not come from the module under test.
+ */
+static void
+matrix_of(struct qr_quat q, double m[9])
+{
+	double n = sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+	double w = q.w / n, x = q.x / n, y = q.y / n, z = q.z / n;
+
+	m[0] = 1 - 2 * (y * y + z * z);
+	m[1] = 2 * (x * y - w * z);
+	m[2] = 2 * (x * z + w * y);
+	m[3] = 2 * (x * y + w * z);
+	m[4] = 1 - 2 * (x * x + z * z);
+	m[5] = 2 * (y * z - w * x);
+	m[6] = 2 * (x * z - w * y);
+	m[7] = 2 * (y * z + w * x);
+	m[8] = 1 - 2 * (x * x + y * y);
+}
+
+/* The largest entry of |a - b| for 3x3 matrices. */
+static double
+matrix_distance(const double a[9], const double b[9])
+{
+	double d = 0;
+	int i;
+
+	for (i = 0; i < 9; i++)
+		if (fabs(a[i] - b[i]) > d)
+			d = fabs(a[i] - b[i]);
+	return d;
+}
+
+static void
+matrix_product(const double a[9], const double b[9], double out[9])
+{
+	int r, c;
+
+	for (r = 0; r < 3; r++)
+		for (c = 0; c < 3; c++)
+			out[3 * r + c] = a[3 * r] * b[c] +
+			    a[3 * r + 1] * b[3 + c] + a[3 * r + 2] * b[6 + c];
+}
+
+/*
+ * The product order, on random pairs that do not commute: the matrix of
+ * a b is the matrix product M(a) M(b), and it is far from M(b) M(a); a b
+ * itself equals the product written out component by component from the
+ * lecture's table (ij = k, jk = i, ki = j, ji = -k, kj = -i, ik = -j).
+ * |ab| = |a||b| and the composition loop above hold for b a as well;
+ * these do not.
+ */
+static void
+test_product_order(void **state)
+{
+	int n, distinct = 0;
+
+	(void)state;
+	for (n = 0; n < 500; n++) {
+		struct qr_quat a = random_unit(), b = random_unit();
+		struct qr_quat ab = qr_quat_mul(a, b);
+		double ma[9], mb[9], mab[9], mamb[9], mbma[9];
+		/* Expanded by hand from the table, term by term. */
+		double w = a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z;
+		double x = a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y;
+		double y = a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x;
+		double z = a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w;
+
+		assert_quat_near(ab, w, x, y, z, 1e-15);
+		matrix_of(a, ma);
+		matrix_of(b, mb);
+		matrix_of(ab, mab);
+		matrix_product(ma, mb, mamb);
+		matrix_product(mb, ma, mbma);
+		if (matrix_distance(mamb, mbma) < 1e-3)
+			continue;
+		distinct++;
+		if (matrix_distance(mab, mamb) > 1e-14)
+			fail_msg("pair %d: M(ab) differs from M(a) M(b) by %g",
+			    n, matrix_distance(mab, mamb));
+	}
+	/* Random rotations almost never commute. */
+	assert_true(distinct > 450);
+}
+
+/*
+ * The sandwich against Rodrigues' formula, computed here from the axis
+ * and angle: v cos t + (u x v) sin t + u (u . v)(1 - cos t).  A sandwich
+ * taken the wrong way round (q^-1 p q) rotates by -t and fails.
+ */
+static void
+test_rotate_rodrigues(void **state)
+{
+	int n;
+
+	(void)state;
+	for (n = 0; n < 500; n++) {
+		struct qr_vec3 axis = random_vec(), v = random_vec(), r;
+		double t = uniform(-PI, PI), len, ux, uy, uz, d, c, s;
+		struct qr_quat q;
+
+		len = sqrt(axis.x * axis.x + axis.y * axis.y + axis.z *
+		    axis.z);
+		ux = axis.x / len;
+		uy = axis.y / len;
+		uz = axis.z / len;
+		d = ux * v.x + uy * v.y + uz * v.z;
+		c = cos(t);
+		s = sin(t);
+		assert_int_equal(qr_quat_from_axis_angle(axis, t, &q), QR_OK);
+		assert_int_equal(qr_quat_rotate(q, v, &r), QR_OK);
+		assert_vec_near(r,
+		    v.x * c + (uy * v.z - uz * v.y) * s + ux * d * (1 - c),
+		    v.y * c + (uz * v.x - ux * v.z) * s + uy * d * (1 - c),
+		    v.z * c + (ux * v.y - uy * v.x) * s + uz * d * (1 - c),
+		    1e-14);
+	}
+}
+
 /* --- Axis-angle, against scipy and exact values. --- */
 
 /*
@@ -850,11 +971,39 @@ test_rotation_permutations(void **state)
 	assert_true(rot.q.w > 0);
 }
 
-/* All 24 signed permutations of determinant +1 are found. */
+/*
+ * The permutation of a product of quarter-turns, from matrix_of (written
+ * in this file): row i has its one entry near +-1 in column perm[i].
+ */
+static void
+expected_permutation(struct qr_quat q, double m[9], int perm[3],
+    double sign[3])
+{
+	int i, j;
+
+	matrix_of(q, m);
+	for (i = 0; i < 3; i++)
+		for (j = 0; j < 3; j++) {
+			double e = m[3 * i + j];
+
+			m[3 * i + j] = e > 0.5 ? 1 : e < -0.5 ? -1 : 0;
+			if (m[3 * i + j] != 0) {
+				perm[i] = j;
+				sign[i] = m[3 * i + j];
+			}
+		}
+}
+
+/*
+ * All 24 signed permutations of determinant +1 are found, each as the
+ * permutation it is: the matrix, perm and sign agree with one computed
+ * independently, and all 24 occur.
+ */
 static void
 test_rotation_all_permutations(void **state)
 {
-	int a, b, c, found = 0;
+	int a, b, c, i, k, found = 0, kinds = 0;
+	double seen[64][9];
 	struct qr_quat q;
 	struct qr_rotation rot;
 
@@ -862,15 +1011,30 @@ test_rotation_all_permutations(void **state)
 	for (a = 0; a < 4; a++)
 		for (b = 0; b < 4; b++)
 			for (c = 0; c < 4; c++) {
+				double m[9], sign[3];
+				int perm[3];
+
 				q = qr_quat_mul(rotor_deg(ez, 90 * c),
 				    qr_quat_mul(rotor_deg(ey, 90 * b),
 				    rotor_deg(ex, 90 * a)));
 				assert_int_equal(qr_rotation_init(q, NULL,
 				    &rot), QR_OK);
 				assert_true(rot.is_permutation);
+				expected_permutation(q, m, perm, sign);
+				assert_matrix_exact(&rot, m);
+				for (i = 0; i < 3; i++) {
+					assert_int_equal(rot.perm[i], perm[i]);
+					assert_true(rot.sign[i] == sign[i]);
+				}
+				for (k = 0; k < kinds; k++)
+					if (memcmp(seen[k], m, sizeof(m)) == 0)
+						break;
+				if (k == kinds)
+					memcpy(seen[kinds++], m, sizeof(m));
 				found++;
 			}
 	assert_int_equal(found, 64);
+	assert_int_equal(kinds, 24);
 }
 
 int
@@ -887,6 +1051,8 @@ main(void)
 		cmocka_unit_test(test_arithmetic),
 		cmocka_unit_test(test_sign_and_scale_invariance),
 		cmocka_unit_test(test_composition_order),
+		cmocka_unit_test(test_product_order),
+		cmocka_unit_test(test_rotate_rodrigues),
 		cmocka_unit_test(test_axis_angle_scipy),
 		cmocka_unit_test(test_axis_angle_exact_degrees),
 		cmocka_unit_test(test_to_axis_angle),
