@@ -151,6 +151,38 @@ expect_error(enum fmt f, const char *input, size_t len, struct qr_quat q,
 		fail_msg("message '%s' lacks '%s'", r.job.diag.msg, phrase);
 }
 
+/*
+ * Checks one rotated number token: its value is within limit of the exact
+ * value, and the token is the shortest decimal that reads back as that
+ * value in its storage type (float or double), found here by trying
+ * 1, 2, ... significant digits.
+ */
+static void
+assert_rotated_token(const char *tok, size_t len, int is_float,
+    long double exact, long double limit)
+{
+	char text[64], shortest[64];
+	double v;
+	int digits;
+
+	assert_true(len < sizeof(text));
+	memcpy(text, tok, len);
+	text[len] = '\0';
+	v = is_float ? (double)strtof(text, NULL) : strtod(text, NULL);
+	if (fabsl((long double)v - exact) > limit)
+		fail_msg("%s is %.3Lg from the exact %.21Lg (bound %.3Lg)", text,
+		    fabsl((long double)v - exact), exact, limit);
+	for (digits = 1; digits <= 17; digits++) {
+		snprintf(shortest, sizeof(shortest), "%.*g", digits, v);
+		if (is_float ? strtof(shortest, NULL) == (float)v :
+		    strtod(shortest, NULL) == v)
+			break;
+	}
+	if (strcmp(text, shortest) != 0)
+		fail_msg("%s is not the shortest form of its value (%s)", text,
+		    shortest);
+}
+
 /* --- OBJ. --- */
 
 /* z:90 takes (x, y, z) to (-y, x, z); every other byte stays. */
@@ -209,13 +241,24 @@ test_obj_general_rotation(void **state)
 	{
 		struct result r = run(OBJ, "v 1.00000000000 0 0\n", 20,
 		    deg(0, 0, 1, 30), NULL, 0);
-		double x, y;
+		const char *x, *y, *z;
 
+		/*
+		 * Double: within 3 ulp of |p| = 1 of (sqrt(3) / 2, 1/2),
+		 * in the shortest form that reads back as that double, and
+		 * not a float's value.
+		 */
 		assert_int_equal(r.status, QR_OK);
-		assert_int_equal(sscanf(r.out, "v %lf %lf", &x, &y), 2);
-		assert_true(fabs(x - sqrt(3) / 2) <= 2.3e-16);
-		assert_true(fabs(y - 0.5) <= 2.3e-16);
-		assert_true(strlen(r.out) > 25);
+		assert_true(strncmp(r.out, "v ", 2) == 0);
+		x = r.out + 2;
+		y = strchr(x, ' ') + 1;
+		z = strchr(y, ' ') + 1;
+		assert_rotated_token(x, (size_t)(y - 1 - x), 0,
+		    0.86602540378443864676372317075294L, 3 * 0x1p-52L);
+		assert_rotated_token(y, (size_t)(z - 1 - y), 0, 0.5L,
+		    3 * 0x1p-52L);
+		assert_true((double)strtof(x, NULL) != strtod(x, NULL));
+		assert_string_equal(z, "0\n");
 		free(r.out);
 	}
 }
@@ -373,25 +416,70 @@ test_ply_ascii_quarter_turn(void **state)
 	expect_text(PLY, in, deg(1, 0, 0, 90), NULL, 0, expected);
 }
 
-/* Float properties stay float, double ones are written in double. */
+/*
+ * Float properties stay float, double ones are written in double.  z:30
+ * takes (x, y) to (x cos 30 - y sin 30, x sin 30 + y cos 30), with cos 30 =
+ * sqrt(3) / 2 and sin 30 = 1/2 exactly; each rotated component must be
+ * within 1 ulp of |p| for float storage and 3 ulp of |p| for double
+ * storage (DESIGN.md 4), written in its shortest form; the uchar and the
+ * zero z are copied as written.
+ */
 static void
 test_ply_ascii_precision(void **state)
 {
-	char in[1024], expected[1024];
+	static const long double c = 0.86602540378443864676372317075294L;
+	/* Per row: x, y (float, |p| = 1 and 2) and nx, ny (double, |n| = 1). */
+	const long double want[2][4] = { { c, 0.5L, c, 0.5L },
+	    { 2 * c, 1, -0.5L, c } };
+	const long double bound[2][4] = {
+	    { 0x1p-23L, 0x1p-23L, 3 * 0x1p-52L, 3 * 0x1p-52L },
+	    { 0x1p-22L, 0x1p-22L, 3 * 0x1p-52L, 3 * 0x1p-52L } };
+	static const char *const kept[2] = { "7", "8" };
+	char in[1024];
+	struct result r;
+	const char *line;
+	int row;
 
 	(void)state;
 	snprintf(in, sizeof(in), "%s3 0 1 1\n1 7 0 0 1 0 0\n2 8 0 0 0 1 0\n",
 	    ply_ascii_header);
-	/*
-	 * z:30: x (1, 0) -> (cos 30, sin 30) = 0.8660254 (float) and
-	 * 0.8660254037844387 (double, rounded from long double matrix
-	 * entries: within 1 ulp of 0.86602540378443864676).
-	 */
-	snprintf(expected, sizeof(expected), "%s3 0 1 1\n"
-	    "0.8660254 7 0.5 0 0.8660254037844387 0.49999999999999994 0\n"
-	    "1.7320508 8 1 0 -0.49999999999999994 0.8660254037844387 0\n",
-	    ply_ascii_header);
-	expect_text(PLY, in, deg(0, 0, 1, 30), NULL, 0, expected);
+	r = run(PLY, in, strlen(in), deg(0, 0, 1, 30), NULL, 0);
+	assert_int_equal(r.status, QR_OK);
+	/* The header and the face are copied. */
+	assert_memory_equal(r.out, in, strlen(ply_ascii_header) + 8);
+	line = r.out + strlen(ply_ascii_header) + 8;
+	for (row = 0; row < 2; row++) {
+		const char *tok[7];
+		size_t len[7];
+		int k = 0;
+		const char *p = line;
+
+		while (k < 7 && *p != '\n' && *p != '\0') {
+			tok[k] = p;
+			while (*p != ' ' && *p != '\n' && *p != '\0')
+				p++;
+			len[k] = (size_t)(p - tok[k]);
+			k++;
+			if (*p == ' ')
+				p++;
+		}
+		assert_int_equal(k, 7);
+		assert_int_equal(*p, '\n');
+		assert_rotated_token(tok[0], len[0], 1, want[row][0],
+		    bound[row][0]);
+		assert_true(len[1] == 1 && tok[1][0] == kept[row][0]);
+		assert_rotated_token(tok[2], len[2], 1, want[row][1],
+		    bound[row][1]);
+		assert_true(len[3] == 1 && tok[3][0] == '0');
+		assert_rotated_token(tok[4], len[4], 0, want[row][2],
+		    bound[row][2]);
+		assert_rotated_token(tok[5], len[5], 0, want[row][3],
+		    bound[row][3]);
+		assert_true(len[6] == 1 && tok[6][0] == '0');
+		line = p + 1;
+	}
+	assert_int_equal(*line, '\0');
+	free(r.out);
 }
 
 /* A binary record: x at 0, y at 5 and z at 9 (not packed), then normals. */
