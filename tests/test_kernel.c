@@ -478,17 +478,29 @@ test_count_zero(void **state)
 	enum qr_kernel k;
 	size_t i, j;
 
+	unsigned char buf[64], before[64];
+
 	(void)state;
+	for (i = 0; i < sizeof(buf); i++)
+		buf[i] = (unsigned char)(0x3f + 7 * i);
+	memcpy(before, buf, sizeof(buf));
 	general_cases(c, rotor(1, 2, 3, 37));
 	for (k = QR_KERNEL_SCALAR; k < QR_KERNEL_COUNT; k++) {
 		if (!qr_kernel_available(k))
 			continue;
 		select_kernel(k);
 		for (i = 0; i < NELEM(all_scalars); i++) {
+			/* No vector: NULL is never touched ... */
 			for (j = 0; j < 3; j++)
 				qr_rotate(&c[j].rot, c[j].kind, all_scalars[i],
 				    NULL, 0, 3 * width(all_scalars[i]));
 			qr_rotate(&id, QR_POINTS, all_scalars[i], NULL, 0, 40);
+			/* ... and real data stays as it was, byte for byte. */
+			for (j = 0; j < 3; j++)
+				qr_rotate(&c[j].rot, c[j].kind, all_scalars[i],
+				    buf, 0, 3 * width(all_scalars[i]));
+			qr_rotate(&id, QR_POINTS, all_scalars[i], buf, 0, 40);
+			assert_memory_equal(buf, before, sizeof(buf));
 		}
 	}
 }
