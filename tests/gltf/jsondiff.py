@@ -298,6 +298,119 @@ def compare_accessors(inp, out, indices) -> list[str]:
     return problems
 
 
+def _primitive_attributes(asset, name: str):
+    """(mesh, primitive, accessor) of every primitive's attribute NAME."""
+    for mi, m in enumerate(asset.json.get("meshes", [])):
+        for pi, p in enumerate(m.get("primitives", [])):
+            acc = p.get("attributes", {}).get(name)
+            if isinstance(acc, int):
+                yield mi, pi, acc
+
+
+def compare_tangent_w(inp, out) -> list[str]:
+    """TANGENT w (the handedness) is never rotated: in every mode each
+    primitive's stored w is the input's, byte for byte where the storage
+    type stayed the same, and equal in value where it was widened."""
+    import numpy as np
+    problems = []
+    mo = out.json.get("meshes", [])
+    for mi, pi, acc in _primitive_attributes(inp, "TANGENT"):
+        try:
+            oacc = mo[mi]["primitives"][pi]["attributes"]["TANGENT"]
+        except (IndexError, KeyError, TypeError):
+            problems.append(f"/meshes/{mi}/primitives/{pi}: TANGENT missing in the output")
+            continue
+        if not inp.has_data(acc) or not out.has_data(oacc):
+            continue                        # Draco without fallback data
+        try:
+            a, b = inp.raw(acc), out.raw(oacc)
+        except worldspace.Skip:
+            continue
+        except (worldspace.ReadError, IndexError) as e:
+            problems.append(f"/accessors/{oacc}: output cannot be read: {e}")
+            continue
+        if a.shape[1] < 4 or b.shape != a.shape:
+            if b.shape[0] != a.shape[0] or b.shape[1] < 4:
+                problems.append(f"/accessors/{oacc}: TANGENT shape {list(b.shape)}, "
+                                f"input {list(a.shape)}")
+            continue
+        if a.dtype == b.dtype:
+            same = a[:, 3].tobytes() == b[:, 3].tobytes()
+        else:
+            same = np.array_equal(inp.floats(acc)[:, 3], out.floats(oacc)[:, 3])
+        if not same:
+            fa, fb = inp.floats(acc)[:, 3], out.floats(oacc)[:, 3]
+            rows = np.nonzero(fa != fb)[0]
+            r = int(rows[0]) if len(rows) else 0
+            problems.append(f"/accessors/{oacc}: TANGENT w changed ({len(rows)} of {len(fa)}; "
+                            f"element {r}: {fa[r]:.6g} -> {fb[r]:.6g})")
+    return problems
+
+
+def _stored_units(v, dtype):
+    """A JSON min/max number as the accessor stores it (float32 read back
+    as float32; integers as they are)."""
+    import numpy as np
+    return np.float32(v) if dtype.kind == "f" else v
+
+
+def compare_position_bounds(inp, out, changed_only: bool = True) -> list[str]:
+    """POSITION min/max of the output recomputed from its stored values
+    (DESIGN.md 3, bake rule 9): equal to the smallest and largest stored
+    value of each component (float32: read back as float32; integers: in
+    their stored units), also where sparse values overlay the base.
+    Accessors whose values are the input's and whose input bounds were
+    already stale are left out when changed_only is set (quirk inputs that
+    quatrot did not touch); Draco primitives without data are checked with
+    their decoded points elsewhere."""
+    import numpy as np
+    problems = []
+    accs = sorted({acc for _, _, acc in _primitive_attributes(out, "POSITION")})
+    in_of = {}
+    mi_in = inp.json.get("meshes", [])
+    for mi, pi, oacc in _primitive_attributes(out, "POSITION"):
+        try:
+            in_of[oacc] = mi_in[mi]["primitives"][pi]["attributes"]["POSITION"]
+        except (IndexError, KeyError, TypeError):
+            pass
+    for oacc in accs:
+        a = out.json["accessors"][oacc]
+        if not out.has_data(oacc):
+            continue
+        try:
+            vals = out.raw(oacc)[:, :3]
+        except worldspace.Skip:
+            continue
+        except (worldspace.ReadError, IndexError) as e:
+            problems.append(f"/accessors/{oacc}: cannot be read: {e}")
+            continue
+        if not len(vals):
+            continue
+        lo, hi = vals.min(axis=0), vals.max(axis=0)
+        if "min" not in a or "max" not in a:
+            iacc = in_of.get(oacc)
+            if iacc is not None and all(k in inp.json["accessors"][iacc] for k in ("min", "max")):
+                problems.append(f"/accessors/{oacc}: POSITION min/max dropped")
+            continue
+        got_lo = np.array([_stored_units(v, vals.dtype) for v in a["min"][:3]])
+        got_hi = np.array([_stored_units(v, vals.dtype) for v in a["max"][:3]])
+        if np.array_equal(got_lo, lo) and np.array_equal(got_hi, hi):
+            continue
+        iacc = in_of.get(oacc)
+        if changed_only and iacc is not None and inp.has_data(iacc):
+            try:
+                ivals = inp.raw(iacc)
+                ia = inp.json["accessors"][iacc]
+                if ivals.dtype == out.raw(oacc).dtype and np.array_equal(ivals[:, :3], vals) and \
+                        (ia.get("min"), ia.get("max")) == (a.get("min"), a.get("max")):
+                    continue                # untouched, stale in the input already
+            except (worldspace.Skip, worldspace.ReadError):
+                pass
+        problems.append(f"/accessors/{oacc}: POSITION min {a['min'][:3]} max {a['max'][:3]}, "
+                        f"but the stored values span {lo.tolist()} .. {hi.tolist()}")
+    return problems
+
+
 def geometry_accessors(asset, mode: str) -> set[int]:
     """Accessors a rotation may legitimately change in MODE (bake/local)."""
     j = asset.json

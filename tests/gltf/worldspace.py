@@ -36,15 +36,21 @@ must have their data rotated as well (R v, or R (v - p) + p); --unused same
 own frame: POSITION' = R (POSITION - p) + p, NORMAL' = R NORMAL, TANGENT'
 xyz = R TANGENT xyz, morph deltas' = R deltas; nothing else is evaluated.
 
-Tolerance for positions: 1e-5 of the scene's extent plus float32 noise;
-quantized output data (integer accessors) adds half a quantization step of
-the output type, carried into world space.  Normals and tangents: 1e-5 for
-float data, two quantization steps (normalized units) for integer data.
+Tolerances are DESIGN.md section 4's promises, derived, not guessed (see
+"Error bounds" below): rotated float32 data within 1 ulp of each vector's
+norm per component; signed permutations exact (stored values moved and
+negated, checked bit for bit in bake and local mode); quantized data within
+half a step of the output type (normals and tangents: the nearest valid
+direction); and in world space the rounding of every node transform quatrot
+wrote (JSON doubles, float32 animation, instancing and inverse bind matrix
+accessors) carried through the hierarchy as a bound per vertex.  Tangent w
+(the handedness) must be the input's.
 
 KHR_draco_mesh_compression primitives are checked through their fallback
-accessors where these have data; otherwise skipped with a visible note (and,
-with --draco-bounds in bake mode and always in local mode, their POSITION
-min/max are checked against the rotated input bounds).
+accessors where these have data, and always by decoding both streams with
+DracoPy (a required dependency): the point sets must match the rotated input
+within the output grid's step, in every mode; without fallback data their
+POSITION min/max are checked too.
 
 --read: read each file, decode every accessor, and evaluate it against
 itself with the identity (static pose, animations, unused meshes), to show
@@ -472,6 +478,67 @@ def _meshopt_filter(raw, count, stride, filt):
 
 
 # --------------------------------------------------------------------------
+# Error bounds
+#
+# The checks hold quatrot to DESIGN.md section 4: each rotated float32
+# component is within 1 ulp (float32) of the vector's norm of the exact
+# rotation, signed axis permutations move stored values exactly, and
+# quantized data is within half a step.  In world space the output is also
+# shaped by node transforms that quatrot wrote (JSON numbers in shortest
+# double form, float32 animation, instancing and inverse-bind-matrix
+# accessors); their rounding is carried through the node hierarchy here as
+# an absolute bound on each world matrix (linear part, spectral norm, and
+# translation), so the tolerance is derived, not guessed.
+
+EPS64 = 2.0 ** -53      # unit roundoff of double
+EPS32 = 2.0 ** -24      # unit roundoff of float32
+# Rounding of one double product or sum, generously counted, per level of
+# the node hierarchy and per matrix-vector product of the evaluator.
+ARITH = 16 * EPS64
+
+
+def ulp32(x) -> np.ndarray:
+    """The float32 ulp at |x| (elementwise): 2^(e - 23) for 2^e <= |x|."""
+    return np.spacing(np.abs(np.asarray(x, dtype=np.float64)).astype(np.float32)).astype(np.float64)
+
+
+def row_norms(v: np.ndarray) -> np.ndarray:
+    return np.linalg.norm(v, axis=1) if len(v) else np.zeros(0)
+
+
+def stored_error(asset: "Asset", acc: int, vals: np.ndarray) -> np.ndarray:
+    """Per row, a bound on the 2-norm of the storage error of accessor acc:
+    float32 rows are within 1 ulp of their norm per component (DESIGN.md
+    4), integer rows within half a quantization step per component."""
+    n = vals.shape[1] if vals.ndim == 2 else 1
+    step = asset.step(acc)
+    if step == 0.0:
+        return math.sqrt(n) * ulp32(row_norms(vals.reshape(len(vals), -1)))
+    return np.full(len(vals), math.sqrt(n) * 0.5 * step)
+
+
+def is_signed_permutation(R: np.ndarray) -> bool:
+    return bool(np.all(np.isclose(np.abs(R), 0, atol=1e-12) | np.isclose(np.abs(R), 1, atol=1e-12)))
+
+
+def exact_permutation(R: np.ndarray) -> tuple[list[int], list[float]]:
+    """out[i] = sign[i] * in[perm[i]] of a signed permutation matrix."""
+    perm = [int(np.argmax(np.abs(R[i]))) for i in range(3)]
+    sign = [float(np.sign(R[i, perm[i]])) for i in range(3)]
+    return perm, sign
+
+
+def permute_stored(x: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """The stored xyz values x (any dtype) moved and negated by R, exactly."""
+    perm, sign = exact_permutation(R)
+    out = x.copy()
+    for i in range(3):
+        col = x[:, perm[i]]
+        out[:, i] = col if sign[i] > 0 else -col
+    return out
+
+
+# --------------------------------------------------------------------------
 # Transforms
 
 def quat_matrix(q_xyzw) -> np.ndarray:
@@ -517,17 +584,102 @@ def trs(t, r, s) -> np.ndarray:
     return m
 
 
+TRS = ("translation", "rotation", "scale")
+
+
 def node_local(node: dict, over: dict | None) -> np.ndarray:
+    over = {k: v for k, v in (over or {}).items() if k in TRS}
     if "matrix" in node and not over:
         m = np.array(node["matrix"], dtype=np.float64)
         if m.shape != (16,):
             raise ReadError("node matrix is not 16 numbers")
         return m.reshape(4, 4).T
-    over = over or {}
     t = over.get("translation", node.get("translation", [0, 0, 0]))
     r = over.get("rotation", node.get("rotation", [0, 0, 0, 1]))
     s = over.get("scale", node.get("scale", [1, 1, 1]))
     return trs(t, r, s)
+
+
+def fro(m: np.ndarray) -> float:
+    """The Frobenius norm, an upper bound of the spectral norm."""
+    return float(np.sqrt(np.sum(np.square(m))))
+
+
+def trs_error(t, r, s, dt: float, dq: float, ds: float) -> tuple[float, float]:
+    """Bounds (linear part, translation) on the error of trs(t, r, s) when
+    t, r and s carry absolute 2-norm errors dt, dq and ds.  The rotation
+    matrix of a quaternion moves by at most 4 |dq| / |q| (R is quadratic in
+    q / |q|); the evaluator's own rounding adds ARITH."""
+    qn = float(np.linalg.norm(np.asarray(r, dtype=np.float64)))
+    dr = 4 * dq / max(qn, 1e-300) + ARITH
+    smax = float(np.abs(np.asarray(s, dtype=np.float64)).max())
+    tn = float(np.linalg.norm(np.asarray(t, dtype=np.float64)))
+    return smax * dr + ds + ARITH * smax, dt + ARITH * tn
+
+
+def node_local_error(node: dict, over: dict | None, over_err: dict | None,
+                     json_rounded: bool) -> tuple[float, float]:
+    """Bounds (linear part, translation) on the error of node_local: its
+    JSON numbers count as doubles rounded once (json_rounded, the output)
+    or as exact (the input); animated values carry the bounds of over_err
+    (a path to the 2-norm error of the sampled value)."""
+    over = {k: v for k, v in (over or {}).items() if k in TRS}
+    over_err = over_err or {}
+    j = EPS64 if json_rounded else 0.0
+    if "matrix" in node and not over:
+        m = np.array(node["matrix"], dtype=np.float64).reshape(4, 4).T
+        return j * fro(m[:3, :3]) + ARITH * fro(m[:3, :3]), (j + ARITH) * fro(m[:3, 3])
+    t = over.get("translation", node.get("translation", [0, 0, 0]))
+    r = over.get("rotation", node.get("rotation", [0, 0, 0, 1]))
+    sc = over.get("scale", node.get("scale", [1, 1, 1]))
+
+    def err(path, v):
+        if path in over_err:
+            return over_err[path]
+        return j * float(np.linalg.norm(np.asarray(v, dtype=np.float64)))
+    return trs_error(t, r, sc, err("translation", t), err("rotation", r), err("scale", sc))
+
+
+def compose_error(pw: np.ndarray, pe: tuple, loc: np.ndarray, le: tuple) -> tuple[float, float]:
+    """Bounds on the error of pw @ loc from those of pw (pe) and loc (le):
+    d(PL) = dP L + P dL, plus one rounding of the product."""
+    pl, pt = fro(pw[:3, :3]), fro(pw[:3, 3])
+    ll, lt = fro(loc[:3, :3]), fro(loc[:3, 3])
+    eL = pe[0] * ll + pl * le[0] + ARITH * pl * ll
+    et = pe[0] * lt + pl * le[1] + pe[1] + ARITH * (pl * lt + pt)
+    return eL, et
+
+
+def sample_error(times, errs, interp, t, rot):
+    """A bound on the error of sample_sampler's value when each stored
+    output row k carries error errs[k]: linear interpolation is a convex
+    combination (slerp's weights sum to at most sqrt 2 within 90 degrees),
+    a cubic Hermite segment weighs its values by |h00|, |h01| <= 1 and its
+    tangents by |h10|, |h11| <= 4/27 times the interval."""
+    n = len(times)
+    if interp == "CUBICSPLINE":
+        e3 = np.asarray(errs, dtype=np.float64).reshape(n, 3)
+        ein, ev, eout = e3[:, 0], e3[:, 1], e3[:, 2]
+    else:
+        ev = np.asarray(errs, dtype=np.float64).reshape(n)
+    if t <= times[0]:
+        return float(ev[0])
+    if t >= times[-1]:
+        return float(ev[-1])
+    k = int(np.searchsorted(times, t, side="right")) - 1
+    k = min(max(k, 0), n - 2)
+    t0, t1 = float(times[k]), float(times[k + 1])
+    if t1 <= t0:
+        return float(ev[k + 1])
+    if interp == "STEP":
+        return float(ev[k])
+    if interp == "CUBICSPLINE":
+        s = (t - t0) / (t1 - t0)
+        td = t1 - t0
+        s2, s3 = s * s, s * s * s
+        return float(abs(2 * s3 - 3 * s2 + 1) * ev[k] + abs(s3 - 2 * s2 + s) * td * eout[k]
+                     + abs(-2 * s3 + 3 * s2) * ev[k + 1] + abs(s3 - s2) * td * ein[k + 1])
+    return float(max(ev[k], ev[k + 1]) * (math.sqrt(2) if rot else 1.0))
 
 
 def slerp(a, b, s):
@@ -591,11 +743,15 @@ class Item:
     pos: np.ndarray | None = None       # (N, 3) world positions
     nrm: np.ndarray | None = None       # (N, 3) world normals (unnormalized)
     tan: np.ndarray | None = None       # (N, 3) world tangents
-    pos_tol: float = 0.0                # extra absolute position tolerance
-    dir_tol: np.ndarray | float = 0.0   # extra direction tolerance (normalized units)
+    tan_w: np.ndarray | None = None     # (N,) stored tangent w (handedness)
+    tan_w_step: float = 0.0             # quantization step of the stored w
+    pos_tol: float = 0.0                # quantization: absolute position tolerance
+    dir_tol: np.ndarray | float = 0.0   # quantization: direction tolerance (normalized units)
+    pos_err: np.ndarray | float = 0.0   # rounding: bound on |world position error| per vertex
+    dir_err: np.ndarray | float = 0.0   # rounding: bound on the direction error
     frame: np.ndarray | None = None     # 4x4 world matrix (cameras, lights)
+    frame_err: tuple = (0.0, 0.0)       # bounds on its error (linear part, translation)
     valid: np.ndarray | None = None     # vertices with a defined position
-    data_scale: float = 0.0
 
 
 def sigma_max(m3: np.ndarray) -> float:
@@ -603,8 +759,18 @@ def sigma_max(m3: np.ndarray) -> float:
 
 
 class Evaluator:
-    def __init__(self, asset: Asset):
+    """World-space evaluation of an asset.  With stored=True (an output of
+    quatrot) the rounding of what quatrot wrote is carried as error bounds:
+    JSON numbers as doubles, animation and instancing outputs and inverse
+    bind matrices as their stored type, and vertex data as rotated float32
+    values when rounded_data is set (bake mode with a rotation that is not
+    a signed permutation); otherwise stored values count as exact and only
+    the evaluator's own double rounding is bounded."""
+
+    def __init__(self, asset: Asset, stored: bool = False, rounded_data: bool = False):
         self.a = asset
+        self.stored = stored
+        self.rounded_data = rounded_data and stored
         self.j = asset.json
         self.nodes = asset.arr("nodes")
         self.meshes = asset.arr("meshes")
@@ -621,7 +787,15 @@ class Evaluator:
         sc = self.a.arr("scenes")
         return sc
 
+    def local(self, n, pose):
+        """(matrix, error bounds) of node n's local transform in a pose."""
+        over = pose.get(n)
+        m = node_local(self.nodes[n], over)
+        e = node_local_error(self.nodes[n], over, (over or {}).get("_err"), self.stored)
+        return m, e
+
     def global_world(self, n, pose, cache):
+        """(world matrix, error bounds) of node n through the parent map."""
         if n in cache:
             return cache[n]
         chain = []
@@ -633,10 +807,12 @@ class Evaluator:
             seen.add(cur)
             chain.append(cur)
             cur = self.parent.get(cur)
-        base = cache[cur] if cur is not None else np.eye(4)
+        base, be = cache[cur] if cur is not None else (np.eye(4), (0.0, 0.0))
         for c in reversed(chain):
-            base = base @ node_local(self.nodes[c], pose.get(c))
-            cache[c] = base
+            m, e = self.local(c, pose)
+            be = compose_error(base, be, m, e)
+            base = base @ m
+            cache[c] = (base, be)
         return cache[n]
 
     def evaluate(self, pose: dict | None = None) -> list[list[Item]]:
@@ -645,20 +821,25 @@ class Evaluator:
         result = []
         for si, scene in enumerate(self.scenes()):
             world: dict[int, np.ndarray] = {}
+            werr: dict[int, tuple] = {}
             order: list[tuple[int, tuple]] = []
-            stack = [(r, np.eye(4), (), f"/scenes/{si}/nodes") for r in reversed(scene.get("nodes", []))]
+            stack = [(r, np.eye(4), (0.0, 0.0), (), f"/scenes/{si}/nodes")
+                     for r in reversed(scene.get("nodes", []))]
             while stack:
-                n, pw, path, where = stack.pop()
+                n, pw, pe, path, where = stack.pop()
                 node = _get(self.nodes, n, where)
                 if n in path:
                     raise ReadError(f"/nodes/{n}: cycle in the node graph")
-                w = pw @ node_local(node, pose.get(n))
+                m, e = self.local(n, pose)
+                w = pw @ m
+                we = compose_error(pw, pe, m, e)
                 if n in world:
                     self.a.notes.append(f"scene {si}: node {n} reached twice")
                 world[n] = w
+                werr[n] = we
                 order.append((n, path + (n,)))
                 for c in reversed(node.get("children", [])):
-                    stack.append((c, w, path + (n,), f"/nodes/{n}/children"))
+                    stack.append((c, w, we, path + (n,), f"/nodes/{n}/children"))
             gcache: dict[int, np.ndarray] = {}
             items: list[Item] = []
             counts: dict[tuple, int] = {}
@@ -673,15 +854,15 @@ class Evaluator:
                 w = world[n]
                 label = f"scene {si} node {n}"
                 if "camera" in node:
-                    add(Item(("camera", node["camera"]), label, 0, frame=w))
+                    add(Item(("camera", node["camera"]), label, 0, frame=w, frame_err=werr[n]))
                 light = node.get("extensions", {}).get("KHR_lights_punctual", {}).get("light")
                 if light is not None:
-                    add(Item(("light", light), label, 0, frame=w))
+                    add(Item(("light", light), label, 0, frame=w, frame_err=werr[n]))
                 if "mesh" not in node:
                     continue
                 mi = node["mesh"]
                 mesh = _get(self.meshes, mi, f"/nodes/{n}/mesh")
-                inst = [np.eye(4)]
+                inst = [(np.eye(4), (0.0, 0.0))]
                 gi = node.get("extensions", {}).get("EXT_mesh_gpu_instancing")
                 if gi:
                     inst = self.instance_matrices(gi, n)
@@ -691,12 +872,13 @@ class Evaluator:
                 joints = None
                 if "skin" in node:
                     skin = _get(self.skins, node["skin"], f"/nodes/{n}/skin")
-                    joints = self.joint_matrices(skin, node["skin"], world, pose, gcache)
-                for k, im in enumerate(inst):
+                    joints = self.joint_matrices(skin, node["skin"], world, werr, pose, gcache)
+                for k, (im, ie) in enumerate(inst):
                     for pi, prim in enumerate(mesh.get("primitives", [])):
                         lab = f"{label} mesh {mi} prim {pi}" + (f" instance {k}" if gi else "")
                         try:
-                            it = self.primitive(prim, mi, pi, w @ im, weights, joints, lab)
+                            it = self.primitive(prim, mi, pi, w @ im, compose_error(w, werr[n], im, ie),
+                                                weights, joints, lab)
                         except Skip as e:
                             self.skipped.add(f"mesh {mi} prim {pi}: {e}")
                             continue
@@ -708,37 +890,53 @@ class Evaluator:
         attrs = gi.get("attributes", {})
         cnt = None
         cols = {}
+        errs = {}
         for name in ("TRANSLATION", "ROTATION", "SCALE"):
             if name in attrs:
                 cols[name] = self.a.floats(attrs[name])
+                errs[name] = (stored_error(self.a, attrs[name], cols[name]) if self.stored
+                              else np.zeros(len(cols[name])))
                 cnt = len(cols[name])
         if cnt is None:
-            return [np.eye(4)]
+            return [(np.eye(4), (0.0, 0.0))]
         out = []
         for k in range(cnt):
             t = cols["TRANSLATION"][k] if "TRANSLATION" in cols else [0, 0, 0]
             r = cols["ROTATION"][k] if "ROTATION" in cols else [0, 0, 0, 1]
             s = cols["SCALE"][k] if "SCALE" in cols else [1, 1, 1]
-            out.append(trs(t, r, s))
+            e = {name: float(errs[name][k]) if name in errs else 0.0
+                 for name in ("TRANSLATION", "ROTATION", "SCALE")}
+            out.append((trs(t, r, s), trs_error(t, r, s, e["TRANSLATION"], e["ROTATION"], e["SCALE"])))
         return out
 
-    def joint_matrices(self, skin, si, world, pose, gcache):
+    def joint_matrices(self, skin, si, world, werr, pose, gcache):
+        """(joint matrices, their error bounds (linear part, translation))."""
         js = skin.get("joints", [])
+        ibm_err = np.zeros(len(js))
         if "inverseBindMatrices" in skin:
-            ibm = self.a.floats(skin["inverseBindMatrices"])
+            acc = skin["inverseBindMatrices"]
+            ibm = self.a.floats(acc)
             if len(ibm) < len(js):
                 raise ReadError(f"/skins/{si}/inverseBindMatrices: too few matrices")
+            if self.stored:
+                # each stored entry within 1 ulp of the matrix's largest
+                ibm_err = 4 * ulp32(np.abs(ibm).max(axis=1, initial=0)) + \
+                    4 * 0.5 * self.a.step(acc)
             ibm = ibm[:, :16].reshape(-1, 4, 4).transpose(0, 2, 1)
         else:
             ibm = np.broadcast_to(np.eye(4), (len(js), 4, 4))
         out = np.empty((len(js), 4, 4))
+        err = np.empty((len(js), 2))
         for k, jn in enumerate(js):
             _get(self.nodes, jn, f"/skins/{si}/joints/{k}")
             wj = world.get(jn)
             if wj is None:
-                wj = self.global_world(jn, pose, gcache)
+                wj, we = self.global_world(jn, pose, gcache)
+            else:
+                we = werr[jn]
             out[k] = wj @ ibm[k]
-        return out
+            err[k] = compose_error(wj, we, ibm[k], (float(ibm_err[k]), float(ibm_err[k])))
+        return out, err
 
     def attr(self, prim, name, mi, pi):
         acc = prim.get("attributes", {}).get(name)
@@ -749,19 +947,36 @@ class Evaluator:
                 raise Skip("KHR_draco_mesh_compression without fallback data (not decoded here)")
         return acc
 
-    def primitive(self, prim, mi, pi, w, weights, joints, label) -> Item:
+    def primitive(self, prim, mi, pi, w, werr, weights, joints, label) -> Item:
+        """One primitive instance in world space, with its error bounds:
+        pos_err per vertex = |linear part| x (rounding of the stored data)
+        + (error of the world matrix) x |v| + (error of its translation);
+        dir_err the same relative to each normal or tangent, times the
+        transform's condition number (normals go by the inverse)."""
         a = self.a
         pacc = self.attr(prim, "POSITION", mi, pi)
         if pacc is None:
             raise Skip("no POSITION")
         pos = a.floats(pacc)[:, :3].copy()
         steps = 0.5 * math.sqrt(3) * a.step(pacc)
+        rounded = self.rounded_data
+
+        def data_err(acc, vals):
+            # 1 ulp of the norm per rotated float32 component (DESIGN.md 4)
+            if not rounded or a.step(acc):
+                return 0.0
+            return math.sqrt(3) * ulp32(row_norms(vals))
+        perr = data_err(pacc, pos)
         nacc = self.attr(prim, "NORMAL", mi, pi)
         tacc = self.attr(prim, "TANGENT", mi, pi)
         nrm = a.floats(nacc)[:, :3].copy() if nacc is not None else None
-        tan = a.floats(tacc)[:, :3].copy() if tacc is not None else None
+        tan4 = a.floats(tacc) if tacc is not None else None
+        tan = tan4[:, :3].copy() if tan4 is not None else None
+        tan_w = tan4[:, 3].copy() if tan4 is not None and tan4.shape[1] >= 4 else None
         nstep = a.step(nacc) if nacc is not None else 0.0
         tstep = a.step(tacc) if tacc is not None else 0.0
+        # relative rounding of rotated float32 normals and tangents
+        rel = math.sqrt(3) * 2 * EPS32 if rounded else 0.0
         targets = prim.get("targets", [])
         if targets:
             wts = list(weights) if weights is not None else [0.0] * len(targets)
@@ -770,7 +985,9 @@ class Evaluator:
                 if wt == 0.0:
                     continue
                 if "POSITION" in tg:
-                    pos += wt * a.floats(tg["POSITION"])[:, :3]
+                    d = a.floats(tg["POSITION"])[:, :3]
+                    pos += wt * d
+                    perr = perr + abs(wt) * data_err(tg["POSITION"], d)
                     steps += abs(wt) * 0.5 * math.sqrt(3) * a.step(tg["POSITION"])
                 if nrm is not None and "NORMAL" in tg:
                     nrm += wt * a.floats(tg["NORMAL"])[:, :3]
@@ -778,10 +995,13 @@ class Evaluator:
                 if tan is not None and "TANGENT" in tg:
                     tan += wt * a.floats(tg["TANGENT"])[:, :3]
                     tstep += abs(wt) * a.step(tg["TANGENT"])
-        data_scale = float(np.abs(pos).max()) if len(pos) else 0.0
+        pn = row_norms(pos)
         valid = None
         if joints is not None and "JOINTS_0" in prim.get("attributes", {}):
+            joints, jerr = joints
             blend = np.zeros((len(pos), 4, 4))
+            # per vertex: sum of |weight| x (joint error at |v|)
+            berr = np.zeros(len(pos))
             s = 0
             while f"JOINTS_{s}" in prim["attributes"] and f"WEIGHTS_{s}" in prim["attributes"]:
                 jidx = a.raw(prim["attributes"][f"JOINTS_{s}"]).astype(np.int64)
@@ -790,6 +1010,7 @@ class Evaluator:
                     raise ReadError(f"{label}: JOINTS_{s} index beyond the skin's joints")
                 for c in range(jidx.shape[1]):
                     blend += jw[:, c, None, None] * joints[jidx[:, c]]
+                    berr += np.abs(jw[:, c]) * (jerr[jidx[:, c], 0] * pn + jerr[jidx[:, c], 1])
                 s += 1
             h = np.einsum("nij,nj->ni", blend, np.concatenate([pos, np.ones((len(pos), 1))], axis=1))
             hw = h[:, 3]
@@ -803,29 +1024,43 @@ class Evaluator:
             det = np.linalg.det(lin)
             valid &= np.abs(det) > 1e-12
             lin_safe = np.where(valid[:, None, None], lin, np.eye(3))
+            lin_norm = np.linalg.norm(lin_safe, ord=2, axis=(1, 2)) if len(pos) else np.zeros(0)
+            pos_err = (lin_norm * perr + berr + ARITH * (lin_norm * pn + 1)) / np.abs(safe)
+            inv_norm = np.ones(len(pos))
+            if nrm is not None or tan is not None:
+                inv = np.linalg.inv(lin_safe)
+                inv_norm = np.sqrt(np.sum(np.square(inv), axis=(1, 2)))
             if nrm is not None:
-                inv_t = np.linalg.inv(lin_safe).transpose(0, 2, 1)
-                wn = np.einsum("nij,nj->ni", inv_t, nrm)
+                wn = np.einsum("nij,nj->ni", inv.transpose(0, 2, 1), nrm)
             if tan is not None:
                 wt_ = np.einsum("nij,nj->ni", lin_safe, tan)
+            jmax = float(jerr[:, 0].max(initial=0.0))
+            dir_err = 2 * cond * (rel + jmax * inv_norm + ARITH)
         else:
             m3 = w[:3, :3]
             wpos = pos @ m3.T + w[:3, 3]
             sig = sigma_max(m3)
             cond = float(np.linalg.cond(m3)) if np.linalg.matrix_rank(m3) == 3 else math.inf
             wn = wt_ = None
+            inv_norm = 0.0
             if nrm is not None and math.isfinite(cond):
-                wn = nrm @ np.linalg.inv(m3)
+                inv = np.linalg.inv(m3)
+                inv_norm = fro(inv)
+                wn = nrm @ inv
+            elif math.isfinite(cond):
+                inv_norm = fro(np.linalg.inv(m3))
             if tan is not None:
                 wt_ = tan @ m3.T
+            pos_err = sig * perr + werr[0] * pn + werr[1] + ARITH * (fro(m3) * pn + fro(w[:3, 3]))
+            dir_err = 2 * cond * (rel + werr[0] * inv_norm + ARITH)
         dir_tol = 0.0
         for vec, st in ((nrm, nstep), (tan, tstep)):
             if vec is not None and st:
                 ln = np.linalg.norm(vec, axis=1)
                 dir_tol = np.maximum(dir_tol, 2 * math.sqrt(3) * 2 * st * cond / np.maximum(ln, 1e-12))
-        return Item(("prim", mi, pi), label, 0, pos=wpos, nrm=wn, tan=wt_,
-                    pos_tol=steps * sig, dir_tol=dir_tol, valid=valid,
-                    data_scale=data_scale * sig)
+        return Item(("prim", mi, pi), label, 0, pos=wpos, nrm=wn, tan=wt_, tan_w=tan_w,
+                    tan_w_step=a.step(tacc) if tacc is not None else 0.0, pos_tol=steps * sig, dir_tol=dir_tol, pos_err=pos_err,
+                    dir_err=dir_err, valid=valid)
 
     # ---- animations
     def animation_times(self, ai: int, cap: int = 129) -> list[float]:
@@ -866,14 +1101,15 @@ class Evaluator:
             interp = smp.get("interpolation", "LINEAR")
             v = sample_sampler(times, vals, interp, t, path == "rotation")
             pose.setdefault(node, {})[path] = [float(x) for x in np.ravel(v)]
+            if self.stored and path in TRS:
+                errs = stored_error(self.a, smp["output"], vals)
+                e = sample_error(times, errs, interp, t, path == "rotation")
+                pose[node].setdefault("_err", {})[path] = e
         return pose
 
 
 # --------------------------------------------------------------------------
 # Comparison
-
-EPS32 = 2.0 ** -24
-
 
 @dataclass
 class Result:
@@ -983,14 +1219,17 @@ def _compare_pair(res, where, it, ot, e, R, ext, max_report):
 
     pair = it.label + (f" (output: {ot.label})" if ot.label != it.label else "")
     if it.frame is not None:
-        tol_t = 1e-5 * ext + 8 * EPS32 * float(np.abs(e[:3, 3]).max()) + 1e-12
+        # R and the pivot term add their own double rounding to e
+        tol_t = ot.frame_err[1] + it.frame_err[1] + ARITH * (float(np.linalg.norm(e[:3, 3])) + 1) + 1e-300
         lin_scale = max(sigma_max(e[:3, :3]), 1e-300)
-        dt = float(np.abs(e[:3, 3] - ot.frame[:3, 3]).max())
+        tol_l = (ot.frame_err[0] + it.frame_err[0]) / lin_scale + ARITH
+        dt = float(np.linalg.norm(e[:3, 3] - ot.frame[:3, 3]))
         dl = float(np.abs(e[:3, :3] - ot.frame[:3, :3]).max()) / lin_scale
-        res.max_err = max(res.max_err, dt / tol_t)
-        if dt > tol_t or dl > 1e-5:
+        res.max_err = max(res.max_err, dt / tol_t, dl / tol_l)
+        if dt > tol_t or dl > tol_l:
             report(f"{where} {pair}: world frame differs from R·input "
-                   f"(translation by {dt:.3g}, tol {tol_t:.3g}; rotation part by {dl:.3g})")
+                   f"(translation by {dt:.3g}, tol {tol_t:.3g}; rotation part by {dl:.3g}, "
+                   f"tol {tol_l:.3g})")
         return
     if e.shape != ot.pos.shape:
         report(f"{where} {pair}: {len(e)} vertices in the input, {len(ot.pos)} in the output")
@@ -1000,18 +1239,33 @@ def _compare_pair(res, where, it, ot, e, R, ext, max_report):
         valid &= it.valid
     if ot.valid is not None:
         valid &= ot.valid
-    noise = 8 * EPS32 * (float(np.abs(e).max(initial=0.0)) + max(it.data_scale, ot.data_scale))
-    tol = 1e-5 * ext + noise + ot.pos_tol + 1e-12
-    err = np.abs(e - ot.pos).max(axis=1)
+    # The output's own bound, the input evaluation's (R keeps lengths), the
+    # rounding of R and of the pivot term, and half a quantization step.
+    tol = (np.asarray(ot.pos_err) + np.asarray(it.pos_err) + ARITH * (row_norms(e) + 1)
+           + ot.pos_tol + 1e-300) * np.ones(len(e))
+    err = row_norms(e - ot.pos)
     err[~valid] = 0
+    ratio = err / tol
     worst = float(err.max(initial=0.0))
-    res.max_err = max(res.max_err, worst / tol)
+    res.max_err = max(res.max_err, float(ratio.max(initial=0.0)))
     bad = np.nonzero(err > tol)[0]
     if len(bad):
         v = bad[0]
         report(f"{where} {pair}: {len(bad)} of {len(e)} positions differ "
-               f"from R·(p - pivot) + pivot by up to {worst:.6g} (tol {tol:.3g}); "
-               f"vertex {v}: expected {_fmt(e[v])}, got {_fmt(ot.pos[v])}")
+               f"from R·(p - pivot) + pivot by up to {worst:.6g} "
+               f"({float(ratio.max()):.3g} times the bound); "
+               f"vertex {v}: expected {_fmt(e[v])}, got {_fmt(ot.pos[v])}, bound {float(tol[v]):.3g}")
+    if (it.tan_w is None) != (ot.tan_w is None):
+        report(f"{where} {pair}: tangent w present in only one of input and output")
+    elif it.tan_w is not None:
+        # handedness is stored, never computed: equal up to the output's step
+        dw = np.abs(it.tan_w - ot.tan_w)
+        dw[~valid] = 0
+        badw = np.nonzero(dw > ot.tan_w_step)[0]
+        if len(badw):
+            v = badw[0]
+            report(f"{where} {pair}: {len(badw)} of {len(dw)} tangent w differ; vertex {v}: "
+                   f"expected {it.tan_w[v]:.6g}, got {ot.tan_w[v]:.6g}")
     for name, a, b in (("normal", it.nrm, ot.nrm), ("tangent", it.tan, ot.tan)):
         if a is None and b is None:
             continue
@@ -1021,8 +1275,9 @@ def _compare_pair(res, where, it, ot, e, R, ext, max_report):
         ea = a @ R.T
         derr, ok = _dir_err(ea, b)
         ok &= valid
-        dtol = 1e-5 + np.broadcast_to(np.asarray(it.dir_tol, dtype=float) +
-                                      np.asarray(ot.dir_tol, dtype=float), derr.shape)
+        dtol = np.broadcast_to(np.asarray(it.dir_tol, dtype=float) + np.asarray(ot.dir_tol, dtype=float)
+                               + np.asarray(it.dir_err, dtype=float) + np.asarray(ot.dir_err, dtype=float)
+                               + 4 * ARITH, derr.shape)
         badn = np.nonzero(ok & (derr > dtol))[0]
         if len(badn):
             v = badn[0]
@@ -1054,20 +1309,70 @@ def _input_cache(asset: Asset) -> dict:
     return _CACHE[key]
 
 
+def check_exact_data(res: Result, inp: Asset, out: Asset, R, max_report=5):
+    """Bake mode under a signed permutation: every stored vertex value of
+    every mesh (POSITION, NORMAL, TANGENT with its w, morph deltas) is the
+    input's moved and negated exactly, or the input's unchanged (a fallback
+    subtree keeps its data), wherever the storage type stayed the same."""
+    mo = out.arr("meshes")
+    for mi, mesh in enumerate(inp.arr("meshes")):
+        if mi >= len(mo):
+            res.fail(f"mesh {mi}: missing in the output")
+            continue
+        for pi, (pa, pb) in enumerate(zip(mesh.get("primitives", []), mo[mi].get("primitives", []))):
+            sets = [(pa.get("attributes", {}), pb.get("attributes", {}), "")]
+            sets += [(ta, tb, f" target {ti}") for ti, (ta, tb) in
+                     enumerate(zip(pa.get("targets", []), pb.get("targets", [])))]
+            for aa, bb, ttag in sets:
+                for name in ("POSITION", "NORMAL", "TANGENT"):
+                    if name not in aa or name not in bb:
+                        continue
+                    if not inp.has_data(aa[name]) or not out.has_data(bb[name]):
+                        continue        # Draco without fallback data
+                    try:
+                        xs, ys = inp.raw(aa[name]), out.raw(bb[name])
+                    except Skip:
+                        continue
+                    if xs.dtype != ys.dtype or xs.shape != ys.shape:
+                        continue
+                    res.compared += 1
+                    moved = xs.copy()
+                    moved[:, :3] = permute_stored(xs[:, :3], R)
+                    if np.array_equal(ys, moved) or np.array_equal(ys, xs):
+                        continue
+                    rows = np.nonzero(np.any(ys != moved, axis=1) & np.any(ys != xs, axis=1))[0]
+                    v = int(rows[0]) if len(rows) else 0
+                    msg = (f"mesh {mi} prim {pi}{ttag} {name}: the stored values are neither "
+                           f"the input's moved exactly by the signed permutation nor unchanged; "
+                           f"value {v}: input {xs[v].tolist()}, expected {moved[v].tolist()}, "
+                           f"got {ys[v].tolist()}")
+                    res.fail(msg if len(res.failures) < max_report else None)
+
+
 def compare_world(inp: Asset, out: Asset, q, pivot, anim=True, unused=None,
-                  max_report=5, name=None, draco_bounds=False) -> Result:
+                  max_report=5, name=None, draco_bounds=False, rounded_data=True,
+                  draco=None) -> Result:
     """The world-space check of OUTPUT against INPUT (bake and root modes).
 
     unused: None (meshes no scene instances are not checked), "rotated"
     (bake: their data is R v or R (v - p) + p) or "same" (root: unchanged).
-    draco_bounds (bake): Draco primitives without fallback data checked by
-    their POSITION bounds (see check_draco_bounds).
+    draco: "bake" or "root" (draco_bounds=True is "bake"): Draco primitives
+    decoded on both sides and compared as point sets (R p in bake mode, p
+    in root mode), and those without fallback data also by their POSITION
+    bounds (see check_draco_points and check_draco_bounds).
+    rounded_data: the output's vertex data holds rotated, rounded values
+    (bake mode); False when it must be the input's unchanged (root mode).
+    Under a signed permutation the bake-mode data must be exact instead
+    (check_exact_data), and the world-space bound has no rounding term.
     """
     res = Result(name or f"{inp.path} -> {out.path}")
     R = rotation_matrix_wxyz(q)
     pivot = np.asarray(pivot, dtype=np.float64)
     try:
-        ei, eo = Evaluator(inp), Evaluator(out)
+        if rounded_data and is_signed_permutation(R):
+            check_exact_data(res, inp, out, R, max_report)
+            rounded_data = False
+        ei, eo = Evaluator(inp), Evaluator(out, stored=True, rounded_data=rounded_data)
         cached = _input_cache(inp)
         si = cached.get("static")
         if si is None:
@@ -1093,9 +1398,13 @@ def compare_world(inp: Asset, out: Asset, q, pivot, anim=True, unused=None,
         cached["skipped"] |= ei.skipped
         if unused:
             _compare_unused(res, inp, out, R, pivot, unused, max_report)
-        if draco_bounds:
+        draco = draco or ("bake" if draco_bounds else None)
+        if draco == "bake":
             check_draco_bounds(res, inp, out, R, pivot, False)
             check_draco_points(res, inp, out, R, pivot, False)
+        elif draco == "root":
+            check_draco_bounds(res, inp, out, np.eye(3), np.zeros(3), False)
+            check_draco_points(res, inp, out, np.eye(3), np.zeros(3), False, bounds=False)
         res.notes += _skip_notes("input", ei.skipped)
         res.notes += _skip_notes("output", eo.skipped - ei.skipped)
         res.notes += ["input: " + n for n in dict.fromkeys(inp.notes)]
@@ -1119,13 +1428,38 @@ def _skip_notes(side, skipped):
     return out
 
 
+def _vector_bound(x: np.ndarray, c: np.ndarray | None, step: float) -> np.ndarray:
+    """Per value, the bound on each component of a rotated vector x (about
+    c, or as a direction when c is None): 1 ulp (float32) of N = |x|, or of
+    |x| + 2 |c| about a pivot (N bounds both the result and c - R c), as
+    DESIGN.md 4 promises; the reference's own double rounding; half a
+    quantization step of the output (0 for float)."""
+    n = row_norms(x)
+    if c is not None and np.any(c):
+        n = n + 2 * float(np.linalg.norm(c))
+    if step:
+        return 0.5 * step + ARITH * (n + 1)
+    return ulp32(n) + ARITH * (n + 1)
+
+
 def _mesh_data_compare(res, label, inp, out, mi, R, pivot, point_pivot_ok, max_report):
-    """Local-mode style comparison of one mesh's accessor data."""
+    """Local-mode style comparison of one mesh's accessor data: POSITION' =
+    R (v - p) + p, NORMAL' = R n, TANGENT' xyz = R t with w as stored, morph
+    deltas' = R d.  Float32 output is held to DESIGN.md 4: within 1 ulp of
+    the vector's norm per component, and exactly the stored values moved
+    and negated when R is a signed permutation without a pivot term.
+    Quantized output: half a step per component for positions and deltas,
+    the nearest valid direction for normals and tangents."""
     mesh_i = inp.arr("meshes")[mi]
     mesh_o = _get(out.arr("meshes"), mi, "/meshes")
+    perm = is_signed_permutation(R)
     if len(mesh_i.get("primitives", [])) != len(mesh_o.get("primitives", [])):
         res.fail(f"{label}: primitive counts differ")
         return
+
+    def report(msg):
+        res.fail(msg if len(res.failures) < max_report else None)
+
     for pi, (pa, pb) in enumerate(zip(mesh_i["primitives"], mesh_o["primitives"])):
         tag = f"{label} prim {pi}"
         if "KHR_draco_mesh_compression" in pa.get("extensions", {}):
@@ -1138,7 +1472,6 @@ def _mesh_data_compare(res, label, inp, out, mi, R, pivot, point_pivot_ok, max_r
             sets.append((ta, tb, f" target {ti}", False))
         if len(pa.get("targets", [])) != len(pb.get("targets", [])):
             res.fail(f"{tag}: morph target counts differ")
-        ext = None
         for aa, bb, ttag, base in sets:
             for name in ("POSITION", "NORMAL", "TANGENT"):
                 if name not in aa:
@@ -1147,61 +1480,72 @@ def _mesh_data_compare(res, label, inp, out, mi, R, pivot, point_pivot_ok, max_r
                     res.fail(f"{tag}{ttag}: {name} missing in the output")
                     continue
                 try:
-                    x = inp.floats(aa[name])[:, :3]
-                    y = out.floats(bb[name])[:, :3]
+                    x4 = inp.floats(aa[name])
+                    y4 = out.floats(bb[name])
                 except Skip as e:
                     res.notes.append(f"skipped {tag}{ttag} {name}: {e}")
                     continue
                 res.compared += 1
+                x, y = x4[:, :3], y4[:, :3]
                 if x.shape != y.shape:
                     res.fail(f"{tag}{ttag} {name}: {len(x)} values in the input, {len(y)} in the output")
                     continue
-                if name == "POSITION":
-                    if ext is None:
-                        ext = float(np.linalg.norm(x.max(axis=0) - x.min(axis=0))) if len(x) else 0.0
-                    piv = pivot if base else np.zeros(3)
-                    cands = [x @ R.T + (piv - R @ piv)]
-                    if point_pivot_ok and base and np.any(pivot):
-                        cands.append(x @ R.T)
-                    step = 0.5 * math.sqrt(3) * out.step(bb[name])
-                    tol = 1e-5 * ext + 8 * EPS32 * float(np.abs(cands[0]).max(initial=0) + np.abs(x).max(initial=0)) + step + 1e-12
-                    errs = [np.abs(c - y).max(axis=1) for c in cands]
-                    best = min(range(len(errs)), key=lambda k: float(errs[k].max(initial=0)))
-                    err, exp = errs[best], cands[best]
-                    worst = float(err.max(initial=0))
-                    res.max_err = max(res.max_err, worst / tol)
-                    bad = np.nonzero(err > tol)[0]
+                if name == "TANGENT" and base and x4.shape[1] >= 4:
+                    # the handedness w is kept as stored
+                    dw = np.abs(x4[:, 3] - y4[:, 3]) if y4.shape[1] >= 4 else np.full(len(x4), np.inf)
+                    badw = np.nonzero(dw > out.step(bb[name]))[0]
+                    if len(badw):
+                        v = badw[0]
+                        report(f"{tag}{ttag} TANGENT w: {len(badw)} of {len(x4)} differ from the "
+                               f"input's; value {v}: expected {x4[v, 3]:.6g}, "
+                               f"got {y4[v, 3] if y4.shape[1] >= 4 else 'nothing'}")
+                point = name == "POSITION" and base
+                piv = pivot if point else np.zeros(3)
+                cands = [(x @ R.T + (piv - R @ piv), piv)]
+                if point and point_pivot_ok and np.any(pivot):
+                    cands.append((x @ R.T, np.zeros(3)))
+                step = out.step(bb[name])
+                xs, ys = inp.raw(aa[name])[:, :3], out.raw(bb[name])[:, :3]
+                if perm and not np.any(piv) and xs.dtype == ys.dtype:
+                    # a signed permutation moves and negates the stored values
+                    want = permute_stored(xs, R)
+                    bad = np.nonzero(np.any(want != ys, axis=1))[0]
                     if len(bad):
                         v = bad[0]
-                        msg = (f"{tag}{ttag} POSITION: {len(bad)} of {len(x)} values differ from "
-                               f"R·(v - p) + p by up to {worst:.6g} (tol {tol:.3g}); value {v}: "
-                               f"expected {_fmt(exp[v])}, got {_fmt(y[v])}")
-                        res.fail(msg if len(res.failures) < max_report else None)
-                else:
-                    ex = x @ R.T
-                    if not base:
-                        # deltas: compare as vectors (not normalized)
-                        scale = float(np.abs(x).max(initial=0))
-                        tol = 1e-5 * max(scale, 1e-30) + 8 * EPS32 * scale + out.step(bb[name]) * math.sqrt(3)
-                        err = np.abs(ex - y).max(axis=1)
-                        bad = np.nonzero(err > tol)[0]
-                        if len(bad):
-                            v = bad[0]
-                            res.fail(f"{tag}{ttag} {name}: {len(bad)} deltas are not R·d; value {v}: "
-                                     f"expected {_fmt(ex[v])}, got {_fmt(y[v])}"
-                                     if len(res.failures) < max_report else None)
-                        continue
+                        report(f"{tag}{ttag} {name}: {len(bad)} of {len(x)} values are not the "
+                               f"stored values moved exactly by the signed permutation; value {v}: "
+                               f"expected {want[v].tolist()}, got {ys[v].tolist()}")
+                    continue
+                if name != "POSITION" and base and step:
+                    # quantized normals and tangents: the nearest valid direction
+                    ex = cands[0][0]
                     derr, ok = _dir_err(ex, y)
-                    st = out.step(bb[name])
-                    ln = np.linalg.norm(x, axis=1)
-                    dtol = 1e-5 + 4 * math.sqrt(3) * st / np.maximum(ln, 1e-12)
+                    ln = row_norms(x)
+                    dtol = 4 * math.sqrt(3) * step / np.maximum(ln, 1e-12) + 4 * ARITH
                     bad = np.nonzero(ok & (derr > dtol))[0]
                     if len(bad):
                         v = bad[0]
-                        res.fail(f"{tag}{ttag} {name}: {len(bad)} of {len(x)} directions are not R·n; "
-                                 f"value {v}: expected {_fmt(ex[v] / np.linalg.norm(ex[v]))}, "
-                                 f"got {_fmt(y[v] / max(np.linalg.norm(y[v]), 1e-300))}"
-                                 if len(res.failures) < max_report else None)
+                        report(f"{tag}{ttag} {name}: {len(bad)} of {len(x)} directions are not R·n; "
+                               f"value {v}: expected {_fmt(ex[v] / np.linalg.norm(ex[v]))}, "
+                               f"got {_fmt(y[v] / max(np.linalg.norm(y[v]), 1e-300))}")
+                    continue
+                best = None
+                for exp, c in cands:
+                    tol = _vector_bound(x, c if point else None, step)
+                    err = np.abs(exp - y).max(axis=1) if len(x) else np.zeros(0)
+                    ratio = err / tol
+                    worst = float(ratio.max(initial=0.0))
+                    if best is None or worst < best[0]:
+                        best = (worst, exp, err, tol)
+                worst, exp, err, tol = best
+                res.max_err = max(res.max_err, worst)
+                bad = np.nonzero(err > tol)[0]
+                if len(bad):
+                    v = bad[0]
+                    what = "R·(v - p) + p" if point else "R·v"
+                    report(f"{tag}{ttag} {name}: {len(bad)} of {len(x)} values differ from {what} "
+                           f"by up to {worst:.3g} times the bound; value {v}: expected "
+                           f"{_fmt(exp[v])}, got {_fmt(y[v])} (bound {float(tol[v]):.3g} per component)")
 
 
 def unused_meshes(asset: Asset) -> list[int]:
@@ -1265,11 +1609,13 @@ def _bounds(asset: Asset, acc: int):
 
 def _draco_points(asset: Asset, prim: dict):
     """The decoded Draco POSITION points and face count of a primitive,
-    with DracoPy (Google's decoder, from PyPI), or None without it."""
+    with DracoPy (Google's decoder, from PyPI; the harness needs it), or
+    None when the stream's buffer has no data."""
     try:
         import DracoPy
     except ImportError:
-        return None
+        raise ReadError("DracoPy is not installed (make deps-python): "
+                        "Draco primitives cannot be checked") from None
     ext = prim["extensions"]["KHR_draco_mesh_compression"]
     v = _get(asset.arr("bufferViews"), ext["bufferView"], "/bufferViews")
     data = asset.buffer(v["buffer"])
@@ -1285,23 +1631,87 @@ def _draco_points(asset: Asset, prim: dict):
             0 if faces is None else len(np.asarray(faces).reshape(-1, 3)))
 
 
-def _farthest_miss(a, b):
-    """max over points of a of the distance to the nearest point of b."""
+def _brute_miss(a, b):
+    """max over points of a of the distance to the nearest point of b, by
+    squared distances |x|^2 + |y|^2 - 2 x.y in blocks (their cancellation,
+    ~1e-16 of |x|^2, is far below any tolerance used here)."""
     worst = 0.0
-    for i in range(0, len(a), 512):
-        d = np.linalg.norm(a[i:i + 512, None, :] - b[None, :, :], axis=2)
-        worst = max(worst, float(d.min(axis=1).max()))
+    bb = np.sum(b * b, axis=1)
+    for i in range(0, len(a), 256):
+        x = a[i:i + 256]
+        d2 = np.sum(x * x, axis=1)[:, None] + bb[None, :] - 2.0 * (x @ b.T)
+        worst = max(worst, float(np.sqrt(max(float(d2.min(axis=1).max()), 0.0))))
     return worst
 
 
-def check_draco_points(res: Result, inp: Asset, out: Asset, R, pivot, local: bool):
+def _farthest_miss(a, b, tol):
+    """max over points of a of the distance to the nearest point of b,
+    exact where it is at most tol.  Equal point sets answer 0 at once;
+    otherwise only the points of b whose projection on one direction lies
+    within tol of a point's are its candidates (a distance is at least the
+    difference of projections), and the points with none are measured
+    against all of b."""
+    if len(a) == len(b) and np.array_equal(a[np.lexsort(a.T)], b[np.lexsort(b.T)]):
+        return 0.0
+    if not len(a) or not len(b):
+        return 0.0 if not len(a) else math.inf
+    u = np.array([1.0, 0.6180339887, 0.3819660113])
+    u /= np.linalg.norm(u)
+    order = np.argsort(b @ u)
+    bs = b[order]
+    pb = bs @ u
+    pa = a @ u
+    lo = np.searchsorted(pb, pa - tol, side="left")
+    hi = np.searchsorted(pb, pa + tol, side="right")
+    width = int((hi - lo).max(initial=0))
+    if width > 512:
+        return _brute_miss(a, b)
+    near = np.full(len(a), math.inf)
+    if width:
+        for i in range(0, len(a), 4096):
+            sl = slice(i, i + 4096)
+            idx = lo[sl, None] + np.arange(width)[None, :]
+            ok = idx < hi[sl, None]
+            idx = np.minimum(idx, len(b) - 1)
+            d = np.linalg.norm(a[sl, None, :] - bs[idx], axis=2)
+            d[~ok] = math.inf
+            near[sl] = d.min(axis=1)
+    far = near > tol
+    if far.any():
+        near[far] = [_brute_miss(a[k:k + 1], b) for k in np.nonzero(far)[0][:64]] + \
+            [math.inf] * max(0, int(far.sum()) - 64)
+        finite = near[np.isfinite(near)]
+        return float(finite.max()) if len(finite) else math.inf
+    return float(near.max())
+
+
+def _grid_step(points: np.ndarray) -> float:
+    """The quantization step of decoded Draco points, read off the points:
+    the smallest positive difference between coordinate values of one axis
+    (Draco dequantizes every axis on one grid of 2^bits - 1 steps over the
+    largest range)."""
+    best = math.inf
+    for k in range(points.shape[1] if points.ndim == 2 else 0):
+        u = np.unique(points[:, k])
+        if len(u) > 1:
+            best = min(best, float(np.diff(u).min()))
+    return best
+
+
+def check_draco_points(res: Result, inp: Asset, out: Asset, R, pivot, local: bool,
+                       bounds: bool = True):
     """Draco primitives decoded on both sides (DracoPy): the output's points
     must be the input's rotated (R p in bake mode, R (p - pivot) + pivot in
-    local mode) as a set -- Draco's edgebreaker may reorder points -- to
-    within 2^-9 of the extent (two re-quantizations), with the same point
-    and face counts."""
-    if not local and _may_fall_back(inp):
-        return
+    local mode, p itself with R = I in root mode) as a set -- Draco's
+    edgebreaker may reorder points -- with the same point and face counts.
+    Each point must lie within one re-quantization of the output's grid
+    (sqrt 3 / 2 of its step, plus float32 rounding) of its counterpart, and
+    never further than 2^-9 of the extent.  Where a bake-mode fallback root
+    is possible, the unrotated input points are accepted too.  With
+    bounds (bake and local modes, where quatrot rewrites them), the
+    output's POSITION min/max, where given, are the decoded points' bounds;
+    root mode leaves the input's as they were."""
+    fallback = not local and _may_fall_back(inp)
     mi_o = out.arr("meshes")
     for mi, mesh in enumerate(inp.arr("meshes")):
         for pi, prim in enumerate(mesh.get("primitives", [])):
@@ -1313,24 +1723,46 @@ def check_draco_points(res: Result, inp: Asset, out: Asset, R, pivot, local: boo
                 res.fail(f"mesh {mi} prim {pi}: missing in the output")
                 continue
             a, b = _draco_points(inp, prim), _draco_points(out, po)
-            if a is None or b is None or a == "undecodable":
+            if a is None or a == "undecodable":
+                res.notes.append(f"mesh {mi} prim {pi}: the input's Draco stream "
+                                 f"{'has no data' if a is None else 'does not decode'}: not compared")
                 continue
-            if b == "undecodable":
-                res.fail(f"mesh {mi} prim {pi} (Draco): the output stream does not decode")
+            if b is None or b == "undecodable":
+                res.fail(f"mesh {mi} prim {pi} (Draco): the output stream "
+                         f"{'has no data' if b is None else 'does not decode'}")
                 continue
             (pa, fa), (pb, fb) = a, b
-            want = pa @ R.T + ((pivot - R @ pivot) if local else 0)
             res.compared += 1
             if len(pa) != len(pb) or fa != fb:
                 res.fail(f"mesh {mi} prim {pi} (Draco): {len(pb)} points, {fb} faces; "
                          f"the input has {len(pa)}, {fa}")
                 continue
-            ext = float(np.linalg.norm(want.max(axis=0) - want.min(axis=0))) if len(want) else 0
-            tol = 2.0 ** -9 * ext + 1e-9
-            miss = max(_farthest_miss(pb, want), _farthest_miss(want, pb)) if len(pa) else 0
+            if not len(pa):
+                continue
+            wants = [pa @ R.T + ((pivot - R @ pivot) if local else 0)]
+            if fallback:
+                wants.append(pa)
+            best = None
+            for want in wants:
+                ext = float(np.linalg.norm(want.max(axis=0) - want.min(axis=0)))
+                step = min(_grid_step(pb), 2.0 ** -9 * ext)
+                tol = math.sqrt(3) / 2 * step + 2 * math.sqrt(3) * float(ulp32(np.abs(want).max())) + 1e-12
+                miss = max(_farthest_miss(pb, want, tol), _farthest_miss(want, pb, tol))
+                if best is None or miss / tol < best[0] / best[1]:
+                    best = (miss, tol)
+            miss, tol = best
             if miss > tol:
                 res.fail(f"mesh {mi} prim {pi} (Draco, decoded): a point is {miss:.3g} away "
-                         f"from the rotated input's (tol {tol:.3g})")
+                         f"from the rotated input's (tol {tol:.3g}, the output grid's step)")
+            acc = po.get("attributes", {}).get("POSITION")
+            if bounds and acc is not None and not out.has_data(acc):
+                bo = _bounds(out, acc)
+                lo, hi = pb.min(axis=0), pb.max(axis=0)
+                btol = ulp32(np.maximum(np.abs(lo), np.abs(hi)))
+                if bo is not None and (np.any(np.abs(bo[0] - lo) > btol) or
+                                       np.any(np.abs(bo[1] - hi) > btol)):
+                    res.fail(f"mesh {mi} prim {pi} (Draco): POSITION min/max {_fmt(bo[0])}..{_fmt(bo[1])} "
+                             f"are not the decoded points' bounds {_fmt(lo)}..{_fmt(hi)}")
             res.notes.append(f"mesh {mi} prim {pi}: KHR_draco_mesh_compression decoded, "
                              f"{len(pa)} points within {miss:.3g} (tol {tol:.3g})")
 
