@@ -24,17 +24,32 @@ nothing with quatrot:
   validator  Khronos glTF-Validator (validate.js): every error or warning
              (code, JSON pointer) on the output was already on the input
   world      worldspace.py: bake and root modes, world-space positions,
-             normals, tangents, cameras and lights of every scene at the
-             static pose and at sampled animation times = R (x - p) + p;
-             meshes no scene uses: rotated in bake mode, unchanged in root
-             mode; local mode: each mesh's data = R (v - p) + p, directions R n;
-             Draco primitives without fallback data: POSITION bounds only
+             normals, tangents (and their w), cameras and lights of every
+             scene at the static pose and at sampled animation times =
+             R (x - p) + p, within DESIGN.md 4's bounds (1 ulp of each
+             vector's norm for rotated float32 data, plus the derived
+             rounding of the node transforms quatrot wrote; stored values
+             exact under a signed permutation); meshes no scene uses:
+             rotated in bake mode, unchanged in root mode; local mode: each
+             mesh's data = R (v - p) + p, directions R n, to the same bounds;
+             Draco primitives: both streams decoded (DracoPy), point sets
+             within the output grid's step, in every mode
   json       jsondiff.py: only the members the mode may change changed (key
              order included), per the allow-lists below; root mode adds
              exactly one root node per scene, parent of the old roots
   bytes      images byte-identical; accessors a mode must not touch
              (root: all; bake: all but geometry, skins and node animation
-             outputs; local: all but mesh geometry) have identical values
+             outputs; local: all but mesh geometry) have identical values;
+             TANGENT w as it was, in every mode
+  bounds     bake and local: POSITION min/max equal to the smallest and
+             largest stored values, recomputed here (not only by the
+             validator: --no-validator keeps this check)
+
+A case that compares nothing in world space or mesh data (an asset without
+meshes, cameras or lights) is a visible skip, "compared nothing", never a
+pass; the summary line counts skips by reason.  Cases listed in
+EXPECTED_FAILURES fail through a known product bug: shown as "xfail" with
+the reason, counted as skipped; one that passes fails the run.
 
 Exit 3 from quatrot on a valid asset is accepted (counted as skipped) only
 for EXT_meshopt_compression data; an asset with extensionsRequired is rerun
@@ -50,8 +65,10 @@ While quatrot answers "glTF and GLB are not supported by this version"
 skipped: exit 1, unless --allow-unsupported is given (exit 0).  The inputs
 are still validated and read, to show the harness itself works.
 
-One line per case, then "gltf: N passed, M failed[, K skipped]".  Exit status
-1 if anything failed, 0 otherwise (also when DIR does not exist).
+One line per case, then "gltf: N passed, M failed[, K skipped (N1 reason,
+...)]"; when DIR does not exist, "gltf: 0 passed, 0 failed, 1 suite skipped:
+DIR absent".  DracoPy must be installed (make deps-python).  Exit status 1 if
+anything failed, 0 otherwise (also when DIR does not exist).
 """
 
 from __future__ import annotations
@@ -154,6 +171,15 @@ ROTATIONS = [
     ("align-z:y", ["--align", "z:y"]),
 ]
 MODES = ("bake", "root", "local")
+# Cases that fail through a known product bug, each with its reason: shown
+# as "xfail" and counted in the summary line; one that passes is a failure
+# (remove it here).  (asset path under DIR, mode, rotation index)
+EXPECTED_FAILURES = {
+    ("gltf/pirate-quantized-meshopt/pirate.glb", m, r):
+        "product bug: int8 NORMAL codes of invalid length are re-chosen under a "
+        "quarter-turn instead of moved exactly (DESIGN.md 4)"
+    for m in ("bake", "local") for r in (0, 2)
+}
 # (asset path under DIR/gltf, mode, rotation index): .gltf -> .glb with -t glb
 CONVERSIONS = [("box-textured-specgloss/BoxTextured.gltf", "bake", 0),
                ("box/glTF/Box.gltf", "root", 1)]
@@ -332,7 +358,7 @@ def run_case(binary, corpus, case: Case, work: str, timeout: float) -> Outcome:
         if left:
             oc.problems.append(f"exit 3 but files were written: {left}")
         oc.status = "fail" if oc.problems else "skip"
-        oc.message = "refused (exit 3): " + (err.strip().splitlines()[0] if err.strip() else "")
+        oc.message = "meshopt refused (exit 3): " + (err.strip().splitlines()[0] if err.strip() else "")
         shutil.rmtree(outdir, ignore_errors=True)
         return oc
     if rc != 0:
@@ -368,9 +394,18 @@ def run_case(binary, corpus, case: Case, work: str, timeout: float) -> Outcome:
         oc.problems.append(f"referenced files missing next to the output: {sorted(missing - in_missing)}")
     check_json(oc, src, out, ia, oa, case)
     check_bytes(oc, ia, oa, case)
-    check_world(oc, ia, oa, case)
+    compared = check_world(oc, ia, oa, case)
     oc.output = out
-    oc.status = "fail" if oc.problems else "ok"
+    if oc.problems:
+        oc.status = "fail"
+    elif not compared:
+        # nothing was compared in world space or in the mesh data: a visible
+        # skip with its reason, never a pass
+        oc.status = "skip"
+        why = [n for n in oc.notes if "skipped" in n]
+        oc.message = "compared nothing" + (f" ({why[0]})" if why else "")
+    else:
+        oc.status = "ok"
     return oc
 
 
@@ -450,18 +485,27 @@ def check_bytes(oc, ia, oa, case):
             keep = [i for i in range(n) if i not in geo]
         for p in jsondiff.compare_accessors(ia, oa, keep)[:5]:
             oc.problems.append("bytes: untouched accessor changed: " + p)
+        for p in jsondiff.compare_tangent_w(ia, oa)[:5]:
+            oc.problems.append("bytes: " + p)
+        if case.mode != "root":
+            # root mode leaves every accessor as it was (checked above)
+            for p in jsondiff.compare_position_bounds(ia, oa)[:5]:
+                oc.problems.append("bounds: " + p)
     except (ws.ReadError, ws.Skip) as e:
         oc.problems.append(f"bytes: {e}")
 
 
-def check_world(oc, ia, oa, case):
+def check_world(oc, ia, oa, case) -> int:
+    """The world-space (bake, root) or mesh-data (local) check; returns the
+    number of comparisons made."""
     q, p = rotation_of(ROTATIONS[case.rot][1])
     if case.mode == "local":
         res = ws.compare_local(ia, oa, q, p, name=case.name)
     else:
         res = ws.compare_world(ia, oa, q, p, anim=True,
                                unused="rotated" if case.mode == "bake" else "same",
-                               name=case.name, draco_bounds=case.mode == "bake")
+                               name=case.name, draco=case.mode,
+                               rounded_data=case.mode == "bake")
     if res.error:
         oc.problems.append(f"world: {res.error}")
     shown = [f for f in res.failures if f is not None]
@@ -478,6 +522,7 @@ def check_world(oc, ia, oa, case):
             oc.notes.append("world: " + n)
     oc.notes.append(f"world: {res.compared} comparisons over {res.poses} poses, "
                     f"worst {res.max_err:.3g} of tolerance")
+    return res.compared
 
 
 # --------------------------------------------------------------------------
@@ -602,13 +647,20 @@ def main(argv=None) -> int:
     corpus = os.path.abspath(args.corpus)
     if not os.path.isdir(os.path.join(corpus, "gltf")):
         print(f"gltf: corpus not found at {corpus}/gltf: nothing to check")
-        print("gltf: 0 passed, 0 failed, 1 skipped")
+        print(f"gltf: 0 passed, 0 failed, 1 suite skipped: {args.corpus} absent")
         return 0
     if not (os.path.isfile(args.binary) and os.access(args.binary, os.X_OK)):
         print(f"gltf: {args.binary}: not an executable")
         print("gltf: 0 passed, 1 failed")
         return 1
     binary = os.path.abspath(args.binary)
+    try:
+        import DracoPy  # noqa: F401  (the Draco checks decode with it)
+    except ImportError:
+        print("gltf: DracoPy is not installed: run `make deps-python` "
+              "(python3 -m pip install DracoPy)")
+        print("gltf: 0 passed, 1 failed")
+        return 1
     use_validator = not args.no_validator
     if use_validator and not validator_ok():
         print("gltf: the Khronos validator is not installed: run `npm ci` in tests/gltf "
@@ -659,6 +711,7 @@ def main(argv=None) -> int:
             return 1
 
     passed = failed = skipped = 0
+    reasons: dict[str, int] = {}
     unsupported_seen = None
     with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, args.jobs)) as ex:
         futs = {ex.submit(asset_job, binary, corpus, a, cs, args.timeout, use_validator, args.keep): a
@@ -673,10 +726,25 @@ def main(argv=None) -> int:
             if o.status == "unsupported":
                 unsupported_seen = o.message
                 skipped += 1
+                reasons["not supported"] = reasons.get("not supported", 0) + 1
                 print(f"skip {tag}: not supported yet ({o.message})")
             elif o.status == "skip":
                 skipped += 1
+                reason = o.message.split(" (")[0]
+                reasons[reason] = reasons.get(reason, 0) + 1
                 print(f"skip {tag}: {o.message}")
+            elif (c.asset, c.mode, c.rot) in EXPECTED_FAILURES and not c.bad and not c.to_glb:
+                why = EXPECTED_FAILURES[(c.asset, c.mode, c.rot)]
+                if o.status == "fail":
+                    skipped += 1
+                    reasons["expected failure"] = reasons.get("expected failure", 0) + 1
+                    print(f"xfail {tag}: {why}")
+                    for pr in o.problems[:2]:
+                        print("  " + pr)
+                else:
+                    failed += 1
+                    print(f"FAIL {tag}: listed as an expected failure ({why}) but passed: "
+                          "remove it from EXPECTED_FAILURES")
             elif o.status == "ok":
                 passed += 1
                 print(f"ok   {tag}" + (f": {o.message}" if args.verbose and o.message else ""))
@@ -691,7 +759,10 @@ def main(argv=None) -> int:
     if unsupported_seen and not args.allow_unsupported:
         print(f"gltf: some cases answered 'not supported' ({unsupported_seen})")
         failed += 1
-    tail = f", {skipped} skipped" if skipped else ""
+    tail = ""
+    if skipped:
+        why = ", ".join(f"{n} {r}" for r, n in sorted(reasons.items()))
+        tail = f", {skipped} skipped ({why})"
     print(f"gltf: {passed} passed, {failed} failed{tail}")
     return 1 if failed else 0
 

@@ -283,6 +283,20 @@ def make_hierarchy():
     }
 
 
+def make_tangent():
+    """A triangle with normals and tangents (w of both signs) under a turned node."""
+    pos = np.array([[0, 0, 0], [1, 0, 0.25], [0, 1, 0.5]], dtype=float)
+    nrm = tri_normals(pos)
+    tan = np.array([[1, 0, 0, 1], [0, 1, 0, -1], [0.6, 0.8, 0, 1]], dtype=float)
+    return {
+        "scenes": [[0]],
+        "nodes": [{"translation": [1, -2, 0.5], "rotation": xyzw(quat_axis_angle([0, 1, 1], 50)),
+                   "mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {
+            "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm), "TANGENT": Data(tan)}}]}],
+    }
+
+
 def make_animated():
     """Two nodes: LINEAR rotation on one, CUBICSPLINE translation on the other."""
     pos = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
@@ -408,7 +422,10 @@ def ref_bake(model, q, pivot, *, wrong=None):
       animation keyframe left as it was), "tangent-pivot" (pivot term also on
       CUBICSPLINE tangents), "normals-translated" (normal data moved like
       points), "sparse-values" (sparse values left unrotated), "ibm" (inverse
-      bind matrices left as they were), "normals-unrotated".
+      bind matrices left as they were), "normals-unrotated", "tangent-w"
+      (every tangent's w negated), "tiny" (the rotation off by 0.0005
+      degrees about (1, 1, 1)), "ulp2" (every position's x moved by 2 float32
+      ulps of the vector's norm).
     """
     m = copy.deepcopy(model)
     qq = np.asarray(q, dtype=float) / np.linalg.norm(q)
@@ -416,7 +433,11 @@ def ref_bake(model, q, pivot, *, wrong=None):
         qq = qconj(qq)
     if wrong == "twice":
         qq = qmul(qq, qq)
+    if wrong == "tiny":
+        qq = qmul(qq, quat_axis_angle([1, 1, 1], 0.0005))
     R = ws.rotation_matrix_wxyz(qq)
+    if ws.is_signed_permutation(R):
+        R = np.round(R) + 0.0           # moved and negated exactly, as DESIGN.md 4 asks
     p = np.asarray(pivot, dtype=float)
     tp = np.zeros(3) if wrong == "no-pivot" else p - R @ p
     roots = {n for s in m["scenes"] for n in s}
@@ -434,7 +455,12 @@ def ref_bake(model, q, pivot, *, wrong=None):
                         rot = v[:, :3]
                     if d.sparse is not None and wrong == "sparse-values":
                         rot[d.sparse] = v[d.sparse, :3]
+                    if name == "POSITION" and wrong == "ulp2":
+                        n32 = np.linalg.norm(rot, axis=1).astype(np.float32)
+                        rot[:, 0] = rot[:, 0].astype(np.float32) + 2 * np.spacing(n32)
                     v[:, :3] = rot
+                    if name == "TANGENT" and wrong == "tangent-w":
+                        v[:, 3] = -v[:, 3]
                     at[name] = d.with_values(v)
                     if name != "POSITION" and wrong is None:
                         at[name].unit_snap()
@@ -504,7 +530,8 @@ def root_of(glb: bytes, q=Q37, pivot=PIV) -> bytes:
 
 
 MODELS = {"hierarchy": make_hierarchy, "animated": make_animated, "skinned": make_skinned,
-          "sparse": make_sparse, "quantized": make_quantized}
+          "sparse": make_sparse, "quantized": make_quantized, "tangent": make_tangent}
+Z90 = quat_axis_angle([0, 0, 1], 90)
 
 
 class WorldSpace(unittest.TestCase):
@@ -670,7 +697,6 @@ class WorldSpace(unittest.TestCase):
         self.assertTrue(ws.compare_local(asset(inp), asset(good), q, [0, 0, 0]).ok)
         self.assertFalse(ws.compare_local(asset(inp), asset(good), q, [1, 0, 0]).ok)
 
-    @unittest.skipUnless(importlib.util.find_spec("DracoPy"), "DracoPy not installed")
     def test_draco_points(self):
         # Draco streams decoded on both sides: points compared as a set
         import DracoPy
@@ -681,7 +707,9 @@ class WorldSpace(unittest.TestCase):
 
         def draco(p):
             stream = bytes(DracoPy.encode(p.astype(np.float32), faces, quantization_bits=14))
-            lo, hi = p.min(0), p.max(0)
+            # min/max of the values the stream decodes to, as a writer must give them
+            decoded = np.asarray(DracoPy.decode(stream).points, dtype=np.float32)
+            lo, hi = decoded.min(0), decoded.max(0)
             doc = {"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_draco_mesh_compression"],
                    "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
                    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "extensions": {
@@ -739,6 +767,96 @@ class WorldSpace(unittest.TestCase):
                 json.dump(doc, f)
             res = ws.compare_world(ws.Asset(os.path.join(d, "b.gltf")), a, [1, 0, 0, 0], [0, 0, 0])
             self.assertIn("outside the asset folder", res.error or "")
+
+
+class Strictness(unittest.TestCase):
+    """The checks are as strict as DESIGN.md 4 promises (issue 14)."""
+
+    def assertCaught(self, res, what):
+        self.assertIsNone(res.error, ws.format_result(res))
+        self.assertFalse(res.ok, f"{what}: a wrong output passed:\n" + ws.format_result(res))
+
+    def test_tangent_w_is_compared(self):
+        m = make_tangent()
+        g = build(m)
+        for q, p in ((Q37, PIV), (Z90, [0, 0, 0])):
+            good, flipped = build(ref_bake(m, q, p)), build(ref_bake(m, q, p, wrong="tangent-w"))
+            with self.subTest(q=q.tolist()):
+                self.assertTrue(check(g, good, q, p).ok)
+                self.assertCaught(check(g, flipped, q, p), "bake, tangent w negated")
+                self.assertEqual(jsondiff.compare_tangent_w(asset(g), asset(good)), [])
+                self.assertTrue(jsondiff.compare_tangent_w(asset(g), asset(flipped)))
+        # local mode: the mesh data itself
+        R = ws.rotation_matrix_wxyz(Q37)
+        out = copy.deepcopy(m)
+        at = out["meshes"][0]["primitives"][0]["attributes"]
+        at["POSITION"] = at["POSITION"].with_values((at["POSITION"].values - PIV) @ R.T + PIV)
+        at["NORMAL"] = at["NORMAL"].with_values(at["NORMAL"].values @ R.T)
+        t = at["TANGENT"].values.copy()
+        t[:, :3] = t[:, :3] @ R.T
+        at["TANGENT"] = at["TANGENT"].with_values(t)
+        self.assertTrue(ws.compare_local(asset(g), asset(build(out)), Q37, PIV).ok)
+        t[:, 3] = -t[:, 3]
+        at["TANGENT"] = at["TANGENT"].with_values(t)
+        self.assertCaught(ws.compare_local(asset(g), asset(build(out)), Q37, PIV), "local, w negated")
+
+    def test_rotation_off_by_a_little(self):
+        # 0.0005 degrees about (1, 1, 1): ~9e-6 of each vector's length, far
+        # below the old 1e-5 of the extent, far above 1 float32 ulp
+        for name in ("hierarchy", "animated", "skinned", "tangent"):
+            m = MODELS[name]()
+            g = build(m)
+            for q, p in ((Q37, PIV), (Z90, [0, 0, 0])):
+                with self.subTest(name, q=q.tolist()):
+                    self.assertCaught(check(g, build(ref_bake(m, q, p, wrong="tiny")), q, p),
+                                      "bake, rotation off by 0.0005 degrees")
+                    self.assertCaught(check(g, root_of(g, qmul(q, quat_axis_angle([1, 1, 1], 0.0005)), p),
+                                            q, p, rounded_data=False),
+                                      "root, rotation off by 0.0005 degrees")
+
+    def test_ulp_bound(self):
+        # bake: 2 float32 ulps of |p| is outside the promise, correct
+        # rounding inside it
+        m = make_hierarchy()
+        g = build(m)
+        self.assertTrue(check(g, build(ref_bake(m, Q37, PIV)), Q37, PIV).ok)
+        self.assertCaught(check(g, build(ref_bake(m, Q37, PIV, wrong="ulp2")), Q37, PIV), "2 ulp")
+        # local: the same on the mesh data, and exactness for a quarter-turn
+        pos = m["meshes"][0]["primitives"][0]["attributes"]["POSITION"]
+        for q, p, ulps, ok in ((Q37, PIV, 0, True), (Q37, PIV, 2, False),
+                               (Z90, [0, 0, 0], 0, True), (Z90, [0, 0, 0], 1, False)):
+            R = ws.rotation_matrix_wxyz(q)
+            want = (pos.values - p) @ R.T + p
+            if q is Z90:
+                want = np.round(want, 12)       # the exact permutation
+            # the documented N: |v| + 2 |pivot| about a pivot
+            n32 = (np.linalg.norm(pos.values, axis=1) + 2 * np.linalg.norm(p)).astype(np.float32)
+            want = want.astype(np.float32).astype(np.float64)
+            want[1, 1] = float(np.float32(want[1, 1]) + ulps * np.spacing(n32[1]))
+            out = copy.deepcopy(m)
+            out["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = pos.with_values(want)
+            out["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = \
+                m["meshes"][0]["primitives"][0]["attributes"]["NORMAL"].with_values(
+                    m["meshes"][0]["primitives"][0]["attributes"]["NORMAL"].values @ R.T)
+            with self.subTest(q=q.tolist(), ulps=ulps):
+                res = ws.compare_local(asset(g), asset(build(out)), q, p)
+                self.assertEqual(res.ok, ok, ws.format_result(res))
+
+    def test_position_bounds_recomputed(self):
+        m = make_hierarchy()
+        g = build(m)
+        good = build(ref_bake(m, Q37, PIV))
+        self.assertEqual(jsondiff.compare_position_bounds(asset(g), asset(good)), [])
+        # the input's min/max kept on rotated data
+        doc = ws.parse_container(good)[0]
+        src = ws.parse_container(g)[0]
+        acc = doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"]
+        doc["accessors"][acc]["min"] = src["accessors"][acc]["min"]
+        doc["accessors"][acc]["max"] = src["accessors"][acc]["max"]
+        self.assertTrue(jsondiff.compare_position_bounds(asset(g), asset(glb_with_json(good, doc))))
+        # min/max dropped
+        del doc["accessors"][acc]["min"]
+        self.assertTrue(jsondiff.compare_position_bounds(asset(g), asset(glb_with_json(good, doc))))
 
 
 class LocalMode(unittest.TestCase):
@@ -907,6 +1025,28 @@ class Driver(unittest.TestCase):
             p = self.run_check(fq, "--corpus", CORPUS, "--allow-unsupported", "--no-validate-inputs")
             self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
             self.assertRegex(p.stdout.splitlines()[-1], r"^gltf: 0 passed, 0 failed, \d+ skipped$")
+
+    def test_missing_corpus_is_a_counted_skip(self):
+        p = self.run_check(sys.executable, "--corpus", "/nonexistent/corpus")
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertEqual(p.stdout.splitlines()[-1],
+                         "gltf: 0 passed, 0 failed, 1 suite skipped: /nonexistent/corpus absent")
+
+    def test_nothing_compared_is_a_visible_skip(self):
+        # an asset without meshes, cameras or lights, "rotated" by a copy:
+        # nothing can be compared, so no case may count as passed
+        with tempfile.TemporaryDirectory() as d:
+            os.makedirs(os.path.join(d, "gltf"))
+            with open(os.path.join(d, "gltf", "empty.gltf"), "w") as f:
+                json.dump({"asset": {"version": "2.0"}, "scene": 0,
+                           "scenes": [{"nodes": [0]}], "nodes": [{"name": "n"}]}, f)
+            fq = self.fake(d, 'src=$1; while [ $# -gt 0 ]; do [ "$1" = -o ] && out=$2; shift; done; '
+                              'cp "$src" "$out"')
+            p = self.run_check(fq, "--corpus", d, "--modes", "bake,local", "--no-validator")
+            self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+            self.assertIn("skip gltf/empty.gltf bake z:90: compared nothing", p.stdout)
+            self.assertEqual(p.stdout.splitlines()[-1],
+                             "gltf: 0 passed, 0 failed, 6 skipped (6 compared nothing)")
 
     def test_reference_root_binary(self):
         """A stand-in 'quatrot' doing root mode right passes the root cases."""
