@@ -249,6 +249,14 @@ bench: deps $(OUT)/bench_kernel $(OUT)/bench_e2e $(OUT)/quatrot
 	$(OUT)/bench_e2e $(OUT)/quatrot "$$dir"; status=$$?; \
 	[ -n "$$BENCH_DIR" ] || rm -rf "$$dir"; exit $$status
 
+# Planted bugs (tests/mutate/bugs.txt), one at a time in a scratch copy
+# of the tree, each against the fastest suite that should catch it: a
+# table of bug -> caught by / SURVIVED.  Slow; not part of make check.
+# MUTATE=REGEX picks bugs by name.
+.PHONY: mutate
+mutate: deps deps-python deps-node
+	@sh tests/mutate/run.sh $(MUTATE)
+
 demo: all
 	sh tests/demo.sh ./quatrot
 
