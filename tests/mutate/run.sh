@@ -70,11 +70,13 @@ caught=0
 table=
 while IFS= read -r line; do
 	case $line in '#'*|'') continue ;; esac
-	name=$(echo "$line" | awk -F ' :: ' '{print $1}')
-	file=$(echo "$line" | awk -F ' :: ' '{print $2}')
-	expr=$(echo "$line" | awk -F ' :: ' '{print $3}')
-	suites=$(echo "$line" | awk -F ' :: ' '{print $4}')
-	echo "$name" | grep -Eq -- "$only" || continue
+	# printf, not echo: dash's echo would turn \n and \t into characters
+	field() { printf '%s\n' "$line" | awk -F ' :: ' -v k="$1" '{print $k}'; }
+	name=$(field 1)
+	file=$(field 2)
+	expr=$(field 3)
+	suites=$(field 4)
+	printf '%s\n' "$name" | grep -Eq -- "$only" || continue
 	total=$((total + 1))
 	cp "$root/$file" "$tree/$file"
 	sed -e "$expr" "$root/$file" >"$tree/$file"
