@@ -513,7 +513,8 @@ def stored_error(asset: "Asset", acc: int, vals: np.ndarray) -> np.ndarray:
     n = vals.shape[1] if vals.ndim == 2 else 1
     step = asset.step(acc)
     if step == 0.0:
-        return math.sqrt(n) * ulp32(row_norms(vals.reshape(len(vals), -1)))
+        # (the factor: the exact value's norm may lie just across a power of 2)
+        return math.sqrt(n) * ulp32(row_norms(vals.reshape(len(vals), -1)) * (1 + 2.0 ** -20))
     return np.full(len(vals), math.sqrt(n) * 0.5 * step)
 
 
@@ -962,10 +963,12 @@ class Evaluator:
         rounded = self.rounded_data
 
         def data_err(acc, vals):
-            # 1 ulp of the norm per rotated float32 component (DESIGN.md 4)
+            # 1 ulp of the norm per rotated float32 component (DESIGN.md 4);
+            # the input's norm, which the promise names, is the stored one's
+            # within 2 ulp: the factor keeps a power of two between them
             if not rounded or a.step(acc):
                 return 0.0
-            return math.sqrt(3) * ulp32(row_norms(vals))
+            return math.sqrt(3) * ulp32(row_norms(vals) * (1 + 2.0 ** -20))
         perr = data_err(pacc, pos)
         nacc = self.attr(prim, "NORMAL", mi, pi)
         tacc = self.attr(prim, "TANGENT", mi, pi)
