@@ -26,7 +26,8 @@ for f in orig/*.obj; do
 done
 echo "xargs: $n of 40 rotated in place"
 cd "$SCRATCH/mbx/m" && block "MODELS =" > Makefile || exit 9
-make -s -j4 || exit 7
+# Run as a make of its own, not as a part of the make that runs the tests.
+env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s -j4 || exit 7
 n=0
 for f in models/*.obj; do
 	quatrot --align z:y "$f" | cmp -s - "yup/${f#models/}" && n=$((n + 1))
