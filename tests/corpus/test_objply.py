@@ -436,14 +436,17 @@ class TestComparisons(unittest.TestCase):
                                      b"v -0 0 0\nf 1 1 1\n")[0], "-0 written")
 
     def test_double_tolerance(self):
-        # 2 ulp passes, 3 ulp fails, for double storage.
+        # 2 ulp passes, 3 ulp fails, for double storage: the tolerance is
+        # 2 ulp of |n| (tighter than DESIGN.md's 3, which the product meets),
+        # and this component, of magnitude in [0.5, 1), is itself rounded
+        # to a quarter of that ulp at most.
         data = make_ply("binary_little_endian", nxyz="double")
         mesh = objply.read_ply(data)
         out = bytearray(write_reference(data, mesh, check.GENERAL))
         f = mesh.vecs[3].fields[2]                     # a double normal
         value = struct.unpack_from("<d", out, f.start)[0]
         scale = 1.0                                    # |n| = 1
-        for ulps, ok in ((1, True), (3, False)):
+        for ulps, ok in ((2, True), (3, False)):
             damaged = bytearray(out)
             struct.pack_into("<d", damaged, f.start,
                              value + ulps * np.spacing(scale))
