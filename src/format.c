@@ -42,6 +42,12 @@ qr_diag_offset(struct qr_diag *d, qr_status status, uint64_t offset,
 }
 
 void
+qr_job_free(struct qr_job *job)
+{
+	qr_buf_free(&job->libs);
+}
+
+void
 qr_job_warn(struct qr_job *job, uint64_t line, const char *fmt, ...)
 {
 	char text[512];

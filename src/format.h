@@ -59,6 +59,14 @@ qr_status	qr_diag_offset(struct qr_diag *d, qr_status status,
 void		qr_job_warn(struct qr_job *job, uint64_t line, const char *fmt,
 		    ...) __attribute__((format(printf, 3, 4)));
 
+/*
+ * Frees what a format pass allocated in job (the OBJ pass's libs); the
+ * rest of job stays as it is.  Every caller of qr_obj_process and
+ * qr_ply_process calls it once it is done with the job, whatever the
+ * status.
+ */
+void		qr_job_free(struct qr_job *job);
+
 /* Starts empty bounds, adds one finite position, or adds other bounds. */
 void		qr_bounds_init(struct qr_bounds *b);
 void		qr_bounds_add(struct qr_bounds *b, const double p[3]);

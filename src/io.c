@@ -578,9 +578,11 @@ qr_buf_reserve(struct qr_buf *b, size_t n)
 void
 qr_buf_put(struct qr_buf *b, const void *data, size_t len)
 {
-	char *p = qr_buf_reserve(b, len);
+	char *p;
 
-	if (p != NULL) {
+	if (len == 0)	/* data may then be NULL, which memcpy forbids */
+		return;
+	if ((p = qr_buf_reserve(b, len)) != NULL) {
 		memcpy(p, data, len);
 		b->len += len;
 	}

@@ -1534,7 +1534,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 	}
 	if (st != QR_OK) {
 		qr_writer_abort(&out);
-		qr_buf_free(&job.libs);
+		qr_job_free(&job);
 		status = report(req, st, &job, &in);
 		qr_reader_close(&in);
 		return status;
@@ -1548,7 +1548,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 		free(in_dir);
 		free(out_dir);
 	}
-	qr_buf_free(&job.libs);
+	qr_job_free(&job);
 	if (req->dry_run) {
 		qr_writer_abort(&out);
 	} else if (qr_writer_commit(&out) != QR_OK) {

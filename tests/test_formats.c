@@ -92,6 +92,7 @@ run(enum fmt f, const void *input, size_t len, struct qr_quat q,
 	r.job.digits = digits;
 	r.status = f == OBJ ? qr_obj_process(&in, &out, &r.job) :
 	    qr_ply_process(&in, &out, &r.job);
+	qr_job_free(&r.job);
 	r.job.rot = NULL;
 	qr_reader_close(&in);
 	if (r.status == QR_OK) {

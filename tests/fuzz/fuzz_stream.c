@@ -267,6 +267,7 @@ run(const struct fz_format *f, const char *pass, int which, size_t cap,
 		fz_fail("qr_reader_open: %s", strerror(err));
 	if (rot == NULL) {
 		st = f->process(&in, NULL, job);
+		qr_job_free(job);
 		qr_reader_close(&in);
 		check_status(f, pass, st, job);
 		return st;
@@ -274,6 +275,7 @@ run(const struct fz_format *f, const char *pass, int which, size_t cap,
 	if (qr_writer_open_discard(&out) != QR_OK)
 		fz_fail("qr_writer_open_discard failed");
 	st = f->process(&in, &out, job);
+	qr_job_free(job);
 	qr_reader_close(&in);
 	check_status(f, pass, st, job);
 	if (capture != NULL) {
