@@ -15,7 +15,10 @@
 //    linked; the KHR_draco_mesh_compression bufferViews are decoded with
 //    draco::Decoder and the point counts checked against POSITION.  If
 //    libdraco's own tinygltf were bound in place of ours, loading would
-//    fail ("FS callback not set") or crash.
+//    fail ("FS callback not set") or crash;
+//  - and, through the adapter's C++ interface (gltf_edit.hpp), the
+//    internal checks run before an output is written: strict JSON with
+//    finite numbers, meshopt streams that decode to what was encoded.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -33,6 +36,7 @@
 #include <unistd.h>
 
 #include <draco/compression/decode.h>
+#include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 
 extern "C" {
@@ -42,6 +46,7 @@ extern "C" {
 #include <cmocka.h>
 }
 
+#include "adapters/gltf_edit.hpp"
 #include "quatrot/gltf.h"
 
 namespace fs = std::filesystem;
@@ -1524,6 +1529,58 @@ test_draco_and_plain_glb_in_one_process(void **)
 	assert_loads(r);
 }
 
+// The output JSON check: refused (QR_ERR_INTERNAL, "internal check")
+// for text that is not strict JSON, or holds more numbers beyond double
+// range than the input.
+qr_status
+json_check(const char *out, const char *in, qr_gltf_diag *d)
+{
+	qrj::Document input;
+	std::string error;
+	size_t offset;
+
+	assert_true(input.scan(in, 64, &error, &offset));
+	*d = qr_gltf_diag{};
+	qr_status st = qrg::check_output_json(out, input, d);
+	if (st != QR_OK)
+		assert_non_null(std::strstr(d->msg, "internal check"));
+	return st;
+}
+
+void
+test_internal_checks(void **)
+{
+	qr_gltf_diag d;
+
+	assert_int_equal(json_check("{\"a\":[1,2.5e-3,-0]}", "{}", &d), QR_OK);
+	assert_int_equal(json_check("{\"max\":[inf,-inf,0]}", "{}", &d),
+	    QR_ERR_INTERNAL);
+	assert_int_equal(json_check("{\"a\":NaN}", "{}", &d), QR_ERR_INTERNAL);
+	assert_int_equal(json_check("{\"a\":[1,2", "{}", &d), QR_ERR_INTERNAL);
+	assert_int_equal(json_check("{\"a\":1} x", "{}", &d), QR_ERR_INTERNAL);
+	assert_int_equal(json_check("{\"a\":1e999}", "{}", &d),
+	    QR_ERR_INTERNAL);
+	// The input's own huge numbers pass through.
+	assert_int_equal(json_check("{\"a\":1e999,\"b\":1}", "{\"a\":1e999}",
+	    &d), QR_OK);
+
+	// A meshopt stream must decode to the data it was made from.
+	std::vector<unsigned char> data(12 * 40);
+	for (size_t i = 0; i < data.size(); i++)
+		data[i] = (unsigned char)(i * 37 % 251);
+	std::vector<unsigned char> enc(meshopt_encodeVertexBufferBound(40, 12));
+	size_t n = meshopt_encodeVertexBuffer(enc.data(), enc.size(),
+	    data.data(), 40, 12);
+	assert_true(n > 0);
+	assert_true(qrg::meshopt_round_trip(enc.data(), n, data.data(), 40, 12));
+	data[100] ^= 1;
+	assert_false(qrg::meshopt_round_trip(enc.data(), n, data.data(), 40,
+	    12));
+	data[100] ^= 1;
+	assert_false(qrg::meshopt_round_trip(enc.data(), n - 1, data.data(),
+	    40, 12));
+}
+
 } // namespace
 
 int
@@ -1547,6 +1604,7 @@ main(void)
 		cmocka_unit_test(test_skins_and_animations),
 		cmocka_unit_test(test_compression_structure),
 		cmocka_unit_test(test_draco_and_plain_glb_in_one_process),
+		cmocka_unit_test(test_internal_checks),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);

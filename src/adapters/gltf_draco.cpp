@@ -6,6 +6,7 @@
 // bring a second tinygltf, deps.md); Draco 1.5.5 lacks the security fixes
 // of 1.5.6, so the stream is only decoded after the loader checked its
 // view, and the decoded counts are compared with the accessors'.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -212,6 +213,88 @@ bits_of(const draco::PointAttribute &att)
 	return -1;
 }
 
+// The xyz values of attribute att at every point of pc, one column per
+// component, sorted (for comparing as multisets: edgebreaker reorders
+// points).  Integer codes are divided by scale (normalized data, at least
+// -1) and, when rot is not NULL, the values rotated (points moved by t
+// unless NULL), in double: what a stream must decode to.
+struct Columns {
+	std::vector<double> c[3];
+	double		 range = 0;	// the largest extent of a column
+	double		 scale = 1;	// the stream's codes per unit
+};
+
+Columns
+sorted_columns(const draco::PointCloud &pc, const draco::PointAttribute &att,
+    double scale, const qr_rotation *rot, const double *t)
+{
+	Columns out;
+
+	for (int k = 0; k < 3; k++)
+		out.c[k].reserve(pc.num_points());
+	for (draco::PointIndex p(0); p < pc.num_points(); p++) {
+		double v[4] = { 0, 0, 0, 0 }, w[3];
+
+		att.ConvertValue<double>(att.mapped_index(p),
+		    (int8_t)att.num_components(), v);
+		for (int k = 0; k < 3 && scale != 1; k++)
+			v[k] = std::fmax(v[k] / scale, -1);
+		for (int r = 0; r < 3; r++)
+			w[r] = rot == nullptr ? v[r] : rot->r.m[r * 3] * v[0] +
+			    rot->r.m[r * 3 + 1] * v[1] + rot->r.m[r * 3 + 2] *
+			    v[2] + (t != nullptr ? t[r] : 0);
+		for (int k = 0; k < 3; k++)
+			out.c[k].push_back(w[k]);
+	}
+	for (int k = 0; k < 3; k++) {
+		std::sort(out.c[k].begin(), out.c[k].end());
+		if (!out.c[k].empty())
+			out.range = std::fmax(out.range, out.c[k].back() -
+			    out.c[k].front());
+	}
+	return out;
+}
+
+// How far a value may move when encoded as raw (the attribute as decoded
+// without its transform) says, over the range of want: a quantization
+// step, for octahedral unit vectors 4 / (2^bits - 1), else float
+// rounding; plus half a code of integer data (codes step apart).
+double
+draco_tolerance(const draco::PointAttribute *raw, const Columns &want,
+    double step)
+{
+	draco::AttributeQuantizationTransform q;
+	draco::AttributeOctahedronTransform o;
+	double big = 0;
+
+	for (int k = 0; k < 3; k++)
+		if (!want.c[k].empty())
+			big = std::fmax(big, std::fmax(std::fabs(want.c[k].front()),
+			    std::fabs(want.c[k].back())));
+	double slack = 4 * 1.1920929e-7 * (big + 1) + step / 2;
+
+	if (raw != nullptr && q.InitFromAttribute(*raw))
+		return want.range / (double)((1 << q.quantization_bits()) - 1) +
+		    slack;
+	if (raw != nullptr && o.InitFromAttribute(*raw))
+		return 4.0 / (double)((1 << o.quantization_bits()) - 1) + slack;
+	return slack;
+}
+
+// Whether got holds want's values within tol, column by column.
+bool
+same_columns(const Columns &want, const Columns &got, double tol)
+{
+	for (int k = 0; k < 3; k++) {
+		if (want.c[k].size() != got.c[k].size())
+			return false;
+		for (size_t i = 0; i < want.c[k].size(); i++)
+			if (!(std::fabs(want.c[k][i] - got.c[k][i]) <= tol))
+				return false;
+	}
+	return true;
+}
+
 // Whether Draco attribute att holds data of the accessor's componentType.
 bool
 draco_type_fits(const draco::PointAttribute &att,
@@ -413,6 +496,9 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 		if (bits > 0)
 			enc.SetAttributeQuantization(a, bits);
 	}
+	// What the new stream must decode to, by attribute id.
+	std::vector<std::pair<int, Columns>> want;
+
 	for (const char *s : semantics) {
 		int64_t uid = qr_gltf_draco_attribute(c->g, m, p, s);
 		int64_t acc = qr_gltf_find_attribute(c->g, m, p, -1, s);
@@ -438,11 +524,19 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 			return fail_at(c->diag, QR_ERR_PARSE, ptr_key(ext +
 			    "/attributes", s), "the Draco attribute's data type "
 			    "does not match its accessor's componentType");
+		double scale = ai.component_type != GL_FLOAT && ai.normalized ?
+		    norm_scale(ai.component_type) : 1;
+
+		// What the new stream must decode to, rotated apart from
+		// rotate_values() from the values as decoded.
+		want.emplace_back(id, sorted_columns(*mesh, *att, scale, c->rot,
+		    position ? t : nullptr));
 		if (!rotate_values(c->rot, mesh.get(), id, ai,
 		    position ? t : nullptr, &widened))
 			return fail_at(c->diag, QR_ERR_INTERNAL, ptr_key(ext +
 			    "/attributes", s), "the Draco attribute's values "
 			    "cannot be rotated");
+		want.back().second.scale = widened ? 1 : scale;
 		if (widened) {
 			// Now float data: the accessor says so.
 			const qrj::Value *a = c->doc.at("/accessors/" +
@@ -489,6 +583,25 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 			return fail_at(c->diag, QR_ERR_INTERNAL, ext,
 			    "the re-encoded Draco stream lost attribute id %u",
 			    mesh->attribute(a)->unique_id());
+	// Internal check: the rotated values come back, within the
+	// stream's quantization step.
+	for (const auto &w : want) {
+		uint32_t uid = mesh->attribute(w.first)->unique_id();
+		const draco::PointAttribute *got =
+		    back->GetAttributeByUniqueId(uid);
+		const draco::PointAttribute *r = raw->GetAttributeByUniqueId(uid);
+		double s = w.second.scale;
+		double tol = draco_tolerance(r, w.second, s == 1 &&
+		    got != nullptr && got->data_type() == draco::DT_FLOAT32 ?
+		    0 : 1 / s);
+
+		if (got == nullptr || !same_columns(w.second,
+		    sorted_columns(*back, *got, s, nullptr, nullptr), tol))
+			return fail_at(c->diag, QR_ERR_INTERNAL, ext, "internal "
+			    "check: the re-encoded Draco stream does not decode "
+			    "to the rotated values of attribute id %u (within "
+			    "%.3g); nothing was written", uid, tol);
+	}
 	// POSITION bounds, as a decoder will see them.
 	int64_t uid = qr_gltf_draco_attribute(c->g, m, p, "POSITION");
 	const draco::PointAttribute *pos = uid >= 0 ?

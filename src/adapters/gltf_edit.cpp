@@ -1076,8 +1076,11 @@ AccessorEdits::recompress(Job *j)
 		std::vector<unsigned char> copy(p.data, p.data +
 		    p.count * p.stride);
 		size_t view = (size_t)reloc_view_[ji][which];
-		std::string ext = meshopt_encoded(c_, (size_t)from, copy.data(),
-		    p.count, p.stride);
+		std::string ext;
+
+		if ((st = meshopt_encoded(c_, (size_t)from, copy.data(),
+		    p.count, p.stride, &ext)) != QR_OK)
+			return st;
 
 		c_->views.set(view, c_->views.get(view) +
 		    ",\"extensions\":{\"EXT_meshopt_compression\":" + ext +

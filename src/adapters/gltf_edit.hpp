@@ -221,6 +221,13 @@ struct Output {
 qr_status	finish(Context *c, const unsigned char *bytes, size_t len,
 		    const qr_gltf_request *req, Output *out);
 
+// The internal check of an output's JSON text, before anything is
+// written: one strict JSON value (RFC 8259: no NaN or infinity tokens)
+// holding no more numbers beyond double range than input (the input's
+// pass through as written).  QR_ERR_INTERNAL, "internal check: ...".
+qr_status	check_output_json(std::string_view text,
+		    const qrj::Document &input, qr_gltf_diag *d);
+
 // The modes: each edits c->doc and the data.
 qr_status	edit_root(Context *c);
 qr_status	edit_bake(Context *c);
@@ -237,9 +244,14 @@ qr_status	want_mesh(Context *c, AccessorEdits *e, size_t m,
 qr_status	meshopt_decoded(Context *c, size_t view,
 		    const unsigned char **out);
 // Encodes count elements of stride bytes at data as the extension of a
-// view replacing view (into the same compressed buffer); returns the
-// extension's JSON object.
-std::string	meshopt_encoded(Context *c, size_t view,
+// view replacing view (into the same compressed buffer), checked by
+// decoding it again; *ext is the extension's JSON object.
+qr_status	meshopt_encoded(Context *c, size_t view,
+		    const unsigned char *data, size_t count, size_t stride,
+		    std::string *ext);
+// Whether meshopt stream[0, n) decodes to count elements of stride bytes
+// equal to data (the internal check of a re-encoded view).
+bool		meshopt_round_trip(const unsigned char *stream, size_t n,
 		    const unsigned char *data, size_t count, size_t stride);
 
 // Rotates the Draco-compressed data of primitive (m, p) (positions also

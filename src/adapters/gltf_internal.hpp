@@ -90,6 +90,10 @@ qr_status	json_prescan(const unsigned char *p, size_t n, uint64_t base,
 qr_status	json_parse(const unsigned char *p, size_t n, uint64_t base,
 		    uint32_t max_depth, json *out, qr_gltf_diag *d);
 
+// Whether JSON number token p[0, n) is beyond double range (strtod, which
+// nlohmann uses, overflows).
+bool		number_overflows(const unsigned char *p, size_t n);
+
 // ---- gltf_uri.cpp
 
 // What a URI names, once parsed.

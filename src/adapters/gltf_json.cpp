@@ -44,18 +44,6 @@ walked_member(const std::string &key)
 // number it stands for ("" for a null of the input).
 using NullMarks = std::vector<std::string>;
 
-// A JSON number token that no double holds: strtod (what nlohmann uses)
-// overflows.  Without an exponent that takes more than 308 digits.
-bool
-number_overflows(const unsigned char *p, size_t n)
-{
-	if (n <= 308 && std::memchr(p, 'e', n) == nullptr &&
-	    std::memchr(p, 'E', n) == nullptr)
-		return false;
-	std::string t((const char *)p, n);
-	return std::isinf(std::strtod(t.c_str(), nullptr));
-}
-
 // If text p[0, n) holds numbers beyond double range, *copy is the text
 // with each replaced by null and spaces (offsets kept) and *marks says
 // which nulls those are; otherwise both stay empty.
@@ -283,6 +271,17 @@ private:
 };
 
 } // namespace
+
+bool
+number_overflows(const unsigned char *p, size_t n)
+{
+	// Without an exponent that takes more than 308 digits.
+	if (n <= 308 && std::memchr(p, 'e', n) == nullptr &&
+	    std::memchr(p, 'E', n) == nullptr)
+		return false;
+	std::string t((const char *)p, n);
+	return std::isinf(std::strtod(t.c_str(), nullptr));
+}
 
 qr_status
 json_parse(const unsigned char *p, size_t n, uint64_t base,

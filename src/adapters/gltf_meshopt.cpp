@@ -92,21 +92,40 @@ meshopt_decoded(Context *c, size_t view, const unsigned char **out)
 	return QR_OK;
 }
 
-std::string
+bool
+meshopt_round_trip(const unsigned char *stream, size_t n,
+    const unsigned char *data, size_t count, size_t stride)
+{
+	std::vector<unsigned char> back(count * stride);
+
+	return meshopt_decodeVertexBuffer(back.data(), count, stride, stream,
+	    n) == 0 && (count == 0 || std::memcmp(back.data(), data,
+	    back.size()) == 0);
+}
+
+qr_status
 meshopt_encoded(Context *c, size_t view, const unsigned char *data,
-    size_t count, size_t stride)
+    size_t count, size_t stride, std::string *ext)
 {
 	uint32_t buffer = (uint32_t)ext_uint(c, view, "buffer");
 	std::vector<unsigned char> out(meshopt_encodeVertexBufferBound(count,
 	    stride));
 	size_t n = meshopt_encodeVertexBuffer(out.data(), out.size(), data,
 	    count, stride);
+
+	// The codec is lossless: the stream must decode to data itself.
+	if (n == 0 || !meshopt_round_trip(out.data(), n, data, count, stride))
+		return fail_at(c->diag, QR_ERR_INTERNAL, "/bufferViews/" +
+		    std::to_string(view), "internal check: the compressed "
+		    "rotated data does not decode to itself; nothing was "
+		    "written");
 	size_t at = c->buffers[buffer].append(out.data(), n);
 
-	return "{\"buffer\":" + std::to_string(buffer) + ",\"byteOffset\":" +
+	*ext = "{\"buffer\":" + std::to_string(buffer) + ",\"byteOffset\":" +
 	    std::to_string(at) + ",\"byteLength\":" + std::to_string(n) +
 	    ",\"byteStride\":" + std::to_string(stride) + ",\"count\":" +
 	    std::to_string(count) + ",\"mode\":\"ATTRIBUTES\"}";
+	return QR_OK;
 }
 
 } // namespace qrg

@@ -168,7 +168,43 @@ rebase_views(NewItems *views, const std::vector<int64_t> &index,
 	return true;
 }
 
+// Number tokens of doc beyond double range.
+size_t
+huge_numbers(const qrj::Document &doc)
+{
+	size_t n = 0;
+
+	for (size_t i = 0; i < doc.size(); i++) {
+		const qrj::Value &v = doc.value(i);
+
+		if (v.kind == qrj::Kind::Number)
+			n += number_overflows((const unsigned char *)doc.text(v)
+			    .data(), v.end - v.begin);
+	}
+	return n;
+}
+
 } // namespace
+
+qr_status
+check_output_json(std::string_view text, const qrj::Document &input,
+    qr_gltf_diag *d)
+{
+	qrj::Document out;
+	std::string error;
+	size_t offset = 0;
+
+	// Edits nest a few levels below what the input had.
+	if (!out.scan(text, 1024, &error, &offset))
+		return fail_off(d, QR_ERR_INTERNAL, offset, "internal check: "
+		    "the output JSON is not valid: %s; nothing was written",
+		    error.c_str());
+	if (huge_numbers(out) > huge_numbers(input))
+		return fail_at(d, QR_ERR_INTERNAL, "", "internal check: the "
+		    "output JSON holds a number beyond double range that the "
+		    "input did not; nothing was written");
+	return QR_OK;
+}
 
 qr_status
 finish(Context *c, const unsigned char *bytes, size_t len,
@@ -415,6 +451,10 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 	c->views.flush(&doc);
 	c->accessors.flush(&doc);
 	std::string text = doc.apply();
+	qr_status st = check_output_json(text, doc, c->diag);
+
+	if (st != QR_OK)
+		return st;
 
 	w.file("", -1);
 	if (!glb_out) {

@@ -45,6 +45,8 @@ public:
 
 	const Value	&root() const { return values_[0]; }
 	const Value	&value(size_t i) const { return values_[i]; }
+	// How many values the text holds (value(0) ... value(size() - 1)).
+	size_t		 size() const { return values_.size(); }
 	std::string_view text(const Value &v) const
 	{
 		return text_.substr(v.begin, v.end - v.begin);
