@@ -31,8 +31,9 @@ enum qr_gltf_mode {
 
 enum qr_gltf_container {
 	QR_GLTF_KEEP,		/* GLB in, GLB out; .gltf in, .gltf out */
-	QR_GLTF_TO_GLB,		/* external buffers and images embedded in
-				   the BIN chunk; data: URIs stay */
+	QR_GLTF_TO_GLB,		/* every buffer with data and every image
+				   (files, data: URIs, bufferViews) in the
+				   one BIN chunk */
 	QR_GLTF_TO_GLTF		/* the BIN chunk becomes bin_stem.bin, or a
 				   data: URI when bin_stem is NULL */
 };

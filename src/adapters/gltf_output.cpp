@@ -62,10 +62,13 @@ public:
 		o_->store.push_back(std::move(bytes));
 		piece(o_->store.back().data(), o_->store.back().size());
 	}
-	// A buffer's bytes: its data, padding, its tail.
+	// A buffer's bytes: its data, then, if it has a tail, padding and
+	// the tail (buffer_length() bytes).
 	void	buffer(const Buffer &b)
 	{
 		piece(b.data, b.size);
+		if (b.tail.empty())
+			return;
 		piece(zeros, b.tail_at() - b.size);
 		piece(b.tail.data(), b.tail.size());
 	}
@@ -274,7 +277,9 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			}
 			continue;
 		}
-		if (info.source == QR_GLTF_SOURCE_FILE && glb_out && !glb_in) {
+		// -t glb: every buffer with data goes into the BIN chunk.
+		if ((info.source == QR_GLTF_SOURCE_FILE ||
+		    info.source == QR_GLTF_SOURCE_DATA) && glb_out && !glb_in) {
 			embedded.push_back(b);
 			continue;
 		}
@@ -298,9 +303,15 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			changed_files.push_back(b);
 		}
 	}
-	// .gltf -> .glb: file buffers concatenated into buffer 0, the
-	// others (data: URIs) after it, views renumbered; file images
+	// .gltf -> .glb: the buffers with data (files, data: URIs, those
+	// the edit added) concatenated into buffer 0, those without (meshopt
+	// fallbacks) after it, views renumbered; file and data: URI images
 	// embedded after the buffers as new views.
+	if (glb_out && !glb_in) {
+		for (size_t b = nbuf; b < c->buffers.size(); b++)
+			embedded.push_back(b);
+		added.clear();
+	}
 	if (!embedded.empty() || (glb_out && !glb_in)) {
 		bool file_images = false;
 
@@ -308,7 +319,8 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			qr_gltf_image_info im;
 
 			file_images |= qr_gltf_image(c->g, i, &im) == QR_OK &&
-			    im.source == QR_GLTF_IMAGE_FILE;
+			    (im.source == QR_GLTF_IMAGE_FILE ||
+			    im.source == QR_GLTF_IMAGE_DATA);
 		}
 		size_t next = embedded.empty() && !file_images ? 0 : 1;
 
@@ -356,17 +368,35 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			    im.source == QR_GLTF_IMAGE_REFUSED)
 				c->warn(p + "/uri: " + im.uri + " not embedded: " +
 				    im.why);
-			if (im.source != QR_GLTF_IMAGE_FILE)
+			if (im.source != QR_GLTF_IMAGE_FILE &&
+			    im.source != QR_GLTF_IMAGE_DATA)
 				continue;
-			std::ifstream f(im.path, std::ios::binary);
-			std::string data((std::istreambuf_iterator<char>(f)),
-			    std::istreambuf_iterator<char>());
+			std::string data, data_mime;
 
-			if (!f.good() && !f.eof())
-				return fail_at(c->diag, QR_ERR_IO, p + "/uri",
-				    "cannot read %s", im.path);
+			if (im.source == QR_GLTF_IMAGE_DATA) {
+				UriRef ref;
+				std::string why;
+				std::vector<unsigned char> raw;
+
+				// The loader checked the URI.
+				if (!uri_parse(im.uri, &ref, &why) || !ref.base64)
+					return QR_ERR_INTERNAL;
+				base64_decode(im.uri + ref.payload,
+				    std::strlen(im.uri) - ref.payload, &raw);
+				data.assign(raw.begin(), raw.end());
+				data_mime = ref.mime;
+			} else {
+				std::ifstream f(im.path, std::ios::binary);
+
+				data.assign(std::istreambuf_iterator<char>(f),
+				    std::istreambuf_iterator<char>());
+				if (!f.good() && !f.eof())
+					return fail_at(c->diag, QR_ERR_IO,
+					    p + "/uri", "cannot read %s", im.path);
+			}
 			const qrj::Value *mime = doc.member(*iv, "mimeType");
-			const char *type = image_mime(data);
+			const char *type = data_mime.rfind("image/", 0) == 0 ?
+			    data_mime.c_str() : image_mime(data);
 
 			if (mime == nullptr && type == nullptr)
 				return fail_at(c->diag, QR_ERR_UNSUPPORTED,

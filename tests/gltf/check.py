@@ -157,7 +157,8 @@ MODES = ("bake", "root", "local")
 # (asset path under DIR/gltf, mode, rotation index): .gltf -> .glb with -t glb
 CONVERSIONS = [("box-textured-specgloss/BoxTextured.gltf", "bake", 0),
                ("box/glTF/Box.gltf", "root", 1),
-               ("meshopt-fallback/meshopt-fallback.gltf", "bake", 1)]  # synthetic
+               ("meshopt-fallback/meshopt-fallback.gltf", "bake", 1),  # synthetic
+               ("data-uris/data-uris.gltf", "bake", 0)]  # synthetic
 
 # --------------------------------------------------------------------------
 # What each mode may change in the JSON (jsondiff patterns)

@@ -191,6 +191,37 @@ def morph_pivot():
     return th.build(model)
 
 
+def data_uris():
+    """A .gltf whose buffer is a data: URI holding the geometry and a PNG
+    in a bufferView, and whose second image is a data: URI: check.py also
+    converts it with -t glb, which must put every buffer and image in the
+    one BIN chunk (no DATA_URI_GLB, no GLB_EXTRA_DATA)."""
+    import base64
+
+    pos, nrm = tri()
+    model = {"scenes": [[0]], "nodes": [{"mesh": 0, "translation": [0, 0, 1]}],
+             "meshes": [{"primitives": [{"attributes": {
+                 "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}]}
+    png = png_1x1()
+    glb = th.build(model)
+    js, binc, _, _ = ws.parse_container(glb)
+    doc = js if isinstance(js, dict) else json.loads(js)
+    data = bytearray(binc)
+    while len(data) % 4:
+        data.append(0)
+    doc["bufferViews"].append({"buffer": 0, "byteOffset": len(data), "byteLength": len(png)})
+    data += png
+    doc["buffers"] = [{"byteLength": len(data), "uri": "data:application/octet-stream;base64," +
+                       base64.b64encode(bytes(data)).decode()}]
+    doc["images"] = [{"bufferView": len(doc["bufferViews"]) - 1, "mimeType": "image/png"},
+                     {"uri": "data:image/png;base64," + base64.b64encode(png).decode()}]
+    doc["textures"] = [{"source": 0}, {"source": 1}]
+    doc["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}},
+                         "emissiveTexture": {"index": 1}}]
+    doc["meshes"][0]["primitives"][0]["material"] = 0
+    return {"data-uris/data-uris.gltf": json.dumps(doc, indent=1).encode()}
+
+
 def fallback():
     """A non-uniform scale under a rotated root, its mesh also instanced at
     a conjugated leaf and at a conjugated node with children (rule 7), a
@@ -553,6 +584,7 @@ ASSETS = {
     "signed-zeros.glb": signed_zeros,
     "glb-external": glb_external,
     "morph-pivot.glb": morph_pivot,
+    "data-uris": data_uris,
     "draco-metadata.glb": draco_metadata,
     "draco-points.glb": draco_points,
     "draco-quantized.glb": draco_quantized,
