@@ -13,10 +13,10 @@ QUATROT_BINARY in each mode (bake, root, local) with each rotation
     general    -r 1,2,3:37 -p 0.5,-1,2
     align      --align z:y
 
-into a fresh folder (.gltf -> .gltf, .glb -> .glb, and two .gltf -> .glb
-runs with -t glb); quatrot must write the buffers and images a .gltf output
-refers to next to it itself.  Each output is then judged by tools that share
-nothing with quatrot:
+into a fresh folder (.gltf -> .gltf, .glb -> .glb, and, for the assets
+CONVERSIONS names, .gltf -> .glb runs with -t glb); quatrot must write the
+buffers and images a .gltf output refers to next to it itself.  Each output
+is then judged by tools that share nothing with quatrot:
 
   run        exit 0, nothing on stdout, stderr lines start with "quatrot: ",
              the output folder holds the output and the files it refers to
