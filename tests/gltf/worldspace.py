@@ -535,8 +535,20 @@ def permute_stored(x: np.ndarray, R: np.ndarray) -> np.ndarray:
     out = x.copy()
     for i in range(3):
         col = x[:, perm[i]]
-        out[:, i] = col if sign[i] > 0 else -col
+        out[:, i] = col if sign[i] > 0 else negate_stored(col)
     return out
+
+
+def negate_stored(col: np.ndarray) -> np.ndarray:
+    """-col exactly, in its own dtype.  For a signed integer type the most
+    negative code (-128, -32768) means -1.0 when normalized, like -127 and
+    -32767, so its negation is the largest code (+127, +32767), where numpy
+    would wrap it to itself.  (Non-normalized codes whose negation does
+    not fit are widened, and then not compared as stored values.)"""
+    if col.dtype.kind == "i":
+        info = np.iinfo(col.dtype)
+        return np.where(col == info.min, col.dtype.type(info.max), -col)
+    return -col
 
 
 # --------------------------------------------------------------------------
