@@ -746,6 +746,50 @@ unit_codes(uint32_t type, const double *want, double *code)
 
 namespace {
 
+// The stored integer codes of element e where x only moves them: a tangent's
+// (or a conjugated quaternion's) w is kept as stored under any rotation, and
+// a signed axis permutation moves and negates the xyz codes themselves
+// (DESIGN.md 4).  That is exact, so no code is re-chosen, not even one whose
+// length is outside the unit tolerance (section 3 rule 9 is for the other
+// rotations).  Overwrites those entries of code.
+void
+moved_codes(const qr_rotation *rot, const Xform &x, uint32_t type,
+    int normalized, const unsigned char *e, const uint32_t *off, uint32_t n,
+    double *code)
+{
+	bool moves = x.op == Op::Linear || ((x.op == Op::Affine ||
+	    x.op == Op::AffineCubic) && x.t[0] == 0 && x.t[1] == 0 &&
+	    x.t[2] == 0);
+
+	if (!moves || n < 3 || n > 4)
+		return;
+	double stored[4];
+
+	for (uint32_t i = 0; i < n; i++)
+		stored[i] = load_value(type, e + off[i]);
+	if (n == 4)
+		code[3] = stored[3];
+	if (!rot->is_permutation)
+		return;
+	for (int i = 0; i < 3; i++) {
+		double c = stored[rot->perm[i]];
+
+		// The most negative code of a signed normalized type (-128,
+		// -32768) means -1.0, just like -127 and -32767: its negation
+		// is +1.0, the largest code (+127, +32767), exactly -- not 128,
+		// which does not fit.  (Non-normalized codes whose negation
+		// does not fit were widened to float by check_fit.)
+		if (rot->sign[i] < 0)
+			c = normalized && c < -norm_scale(type) ?
+			    norm_scale(type) : -c;
+		code[i] = c;
+	}
+}
+
+} // namespace
+
+namespace {
+
 // Element size and stride of a part's relocated copy: floats when
 // widened; vertex attributes (the base) keep 4-byte alignment.
 size_t
@@ -1042,6 +1086,8 @@ AccessorEdits::transform(Job *j)
 				code[i] = encode(ctype, info.normalized, out[i]);
 			if (j->x.unit && info.normalized && vec)
 				unit_codes(ctype, out, code);
+			moved_codes(c_->rot, j->x, ctype, info.normalized, e, off,
+			    info.components, code);
 			for (uint32_t i = 0; i < info.components; i++)
 				store_value(ctype, code[i], e + off[i]);
 		}

@@ -350,6 +350,59 @@ def quantized():
     return th.build(model)
 
 
+def off_unit_codes(div: float, count: int, seed: int) -> np.ndarray:
+    """count integer xyz codes (scale div) whose length is just outside the
+    unit tolerance (0.005) on the short side, so that a +1 on one component
+    would bring it inside: an encoder that re-chooses codes changes them."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < count:
+        d = rng.normal(size=3)
+        d /= np.linalg.norm(d)
+        c = np.round(d * div * 0.9947)
+        ln = np.linalg.norm(c) / div
+        if 0.005 < 1 - ln < 0.0056:
+            out.append(c)
+    return np.array(out)
+
+
+def quantized_off_unit():
+    """KHR_mesh_quantization normals and tangents as real encoders write
+    them: int8 and int16 normalized codes whose length is outside the unit
+    tolerance, and the most negative codes (-128, -32768: -1.0, like -127
+    and -32767), in xyz and in the tangent's w.  A signed permutation must
+    move and negate every stored code exactly (DESIGN.md 4), never re-choose
+    one (section 3 rule 9 is for other rotations); -(-128) is +127."""
+    prims = []
+    for ct, div, seed in ((th.BYTE, 127.0, 5), (th.SHORT, 32767.0, 7)):
+        lo, hi = -div - 1, div
+        codes = np.concatenate([
+            [[37, 37, 115]] if ct == th.BYTE else np.zeros((0, 3)),
+            off_unit_codes(div, 20, seed),
+            [[lo, 0, 0], [0, lo, 0], [0, 0, lo], [hi, 0, 0], [0, hi, 0], [0, 0, hi],
+             [lo, 3, -2], [2, lo, 1], [-1, 4, lo]]])
+        n = -(-len(codes) // 3) * 3
+        codes = np.concatenate([codes, np.tile([[0, 0, hi]], (n - len(codes), 1))])
+        # tangents: the normals' codes turned a quarter about y (still
+        # off-unit where they were), w alternately -1 as lo and as -div, +1
+        tan = np.stack([codes[:, 2], codes[:, 1], -np.maximum(codes[:, 0], -div)], axis=1)
+        w = np.array([[lo], [-div], [hi]] * (n // 3))
+        rng = np.random.default_rng(seed + 1)
+        pos = rng.uniform(-1, 1, size=(n, 3))
+        prims.append({"attributes": {
+            "POSITION": Data(pos, minmax=True),
+            "NORMAL": Data(codes / div, ct, True, stride=4 if ct == th.BYTE else 8),
+            "TANGENT": Data(np.concatenate([tan, w], axis=1) / div, ct, True)}})
+    model = {
+        "extensionsUsed": ["KHR_mesh_quantization"],
+        "extensionsRequired": ["KHR_mesh_quantization"],
+        "scenes": [[0]],
+        "nodes": [{"translation": [0, 0, 1], "mesh": 0}],
+        "meshes": [{"primitives": prims}],
+    }
+    return th.build(model)
+
+
 def aliased():
     """Accessors over the same bytes: two meshes' POSITION accessors (one
     rotation serves both) and a custom attribute that must keep them as
@@ -564,6 +617,7 @@ ASSETS = {
     "skin-fallback.glb": skin_fallback,
     "instancing.glb": instancing,
     "quantized.glb": quantized,
+    "quantized-off-unit.glb": quantized_off_unit,
     "hierarchy.glb": th.make_hierarchy,
     "animated.glb": th.make_animated,
     "skinned.glb": th.make_skinned,
