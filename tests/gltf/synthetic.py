@@ -403,6 +403,35 @@ def quantized_off_unit():
     return th.build(model)
 
 
+def animated_scale():
+    """Animated non-uniform scales under a quarter-turn: a conjugated node's
+    scale outputs are permuted (section 3 rule 2: s' = s permuted when R
+    is a signed axis permutation), values and CUBICSPLINE tangents alike;
+    under a general rotation these nodes are fallback roots (rule 3).  A
+    LINEAR channel (1,2,3) -> (3,1,2) on a root with a mesh, a CUBICSPLINE
+    one on a root whose child has the mesh."""
+    pos, nrm = tri()
+    t = np.array([0.0, 1.0])
+    lin = np.array([[1, 2, 3], [3, 1, 2]], dtype=float)
+    vals = np.array([[1, 2, 3], [2, 0.5, 1]], dtype=float)
+    ain = np.array([[0, 0, 0], [1, -2, 0.5]], dtype=float)
+    bout = np.array([[2, 0.5, -1], [0, 0, 0]], dtype=float)
+    cubic = np.stack([ain, vals, bout], axis=1).reshape(-1, 3)
+    model = {
+        "scenes": [[0, 1]],
+        "nodes": [
+            {"translation": [1, 0, 0], "mesh": 0},
+            {"translation": [0, 0, 2], "children": [2]},
+            {"translation": [0, 1, 0], "mesh": 0},
+        ],
+        "meshes": [{"primitives": [{"attributes": {
+            "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}],
+        "animations": [{"samplers": [(t, Data(lin), "LINEAR"), (t, Data(cubic), "CUBICSPLINE")],
+                        "channels": [(0, "scale", 0), (1, "scale", 1)]}],
+    }
+    return th.build(model)
+
+
 def aliased():
     """Accessors over the same bytes: two meshes' POSITION accessors (one
     rotation serves both) and a custom attribute that must keep them as
@@ -618,6 +647,7 @@ ASSETS = {
     "instancing.glb": instancing,
     "quantized.glb": quantized,
     "quantized-off-unit.glb": quantized_off_unit,
+    "animated-scale.glb": animated_scale,
     "hierarchy.glb": th.make_hierarchy,
     "animated.glb": th.make_animated,
     "skinned.glb": th.make_skinned,
