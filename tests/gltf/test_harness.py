@@ -953,6 +953,20 @@ class MeshoptDecoder(unittest.TestCase):
         out = np.frombuffer(ws._meshopt_filter(qin.tobytes(), 1, 8, "QUATERNION"), "<i2")
         self.assertEqual(out.tolist(), [0, 0, 0, 32767])
 
+    def test_octahedral_either_way(self):
+        # (-60, -55, K 127): z is 18.523 codes, which meshoptimizer's
+        # SIMD decoder (approximate rsqrt) may round down; x, y stay
+        raw = np.array([-60, -55, 127, 0], dtype="<i1").tobytes()
+        self.assertEqual(np.frombuffer(ws._meshopt_filter(raw, 1, 4, "OCTAHEDRAL"), "<i1").tolist(),
+                         [-93, -85, 19, 0])
+        self.assertEqual(np.frombuffer(ws.octahedral_other_rounding(raw, 1, 4), "<i1").tolist(),
+                         [-93, -85, 18, 0])
+
+    def test_negate_stored(self):
+        self.assertEqual(ws.negate_stored(np.array([-128, -127, 0, 5, 127], dtype=np.int8)).tolist(),
+                         [127, 127, 0, -5, -127])
+        self.assertEqual(ws.negate_stored(np.array([-32768, 3], dtype=np.int16)).tolist(), [32767, -3])
+
 
 @unittest.skipUnless(HAVE_VALIDATOR, "gltf-validator not installed (npm ci in tests/gltf)")
 class Validator(unittest.TestCase):

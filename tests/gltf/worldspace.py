@@ -179,6 +179,7 @@ class Asset:
         self.notes: list[str] = []
         self._buffers: dict[int, bytes | None] = {}
         self._views: dict[int, tuple[bytes, int | None]] = {}
+        self._alt_views: dict[int, bytes] = {}     # OCTAHEDRAL: other roundings
         self._acc: dict[int, np.ndarray] = {}
         self.meshopt_decoded = 0
 
@@ -260,6 +261,10 @@ class Asset:
                                       mo.get("mode", "ATTRIBUTES"),
                                       mo.get("filter", "NONE"))
                 self.meshopt_decoded += 1
+                if mo.get("filter") == "OCTAHEDRAL":
+                    self._alt_views[i] = octahedral_other_rounding(
+                        meshopt_decode(blob, mo["count"], mo["byteStride"], "ATTRIBUTES", "NONE"),
+                        mo["count"], mo["byteStride"])
                 if plain is not None and plain[off:off + length] != data[:length]:
                     self.notes.append(f"{where}: EXT_meshopt_compression data differs "
                                       "from the uncompressed fallback bytes")
@@ -322,6 +327,22 @@ class Asset:
             out[idx] = vals
         self._acc[i] = out
         return out
+
+    def raw_alt(self, i: int) -> np.ndarray:
+        """raw(i) as another conformant decoder may give it: where its view
+        has the OCTAHEDRAL filter, the components that may round either
+        way (octahedral_other_rounding) rounded the other way."""
+        out = self.raw(i)
+        a = self.arr("accessors")[i]
+        if "bufferView" not in a or "sparse" in a:
+            return out
+        data, stride = self.view(a["bufferView"])
+        alt = self._alt_views.get(a["bufferView"])
+        if alt is None:
+            return out
+        _, ct, t = self.accessor_info(i)
+        return _read_elements(alt, a.get("byteOffset", 0), stride, a.get("count", 0),
+                              np.dtype(COMPONENT[ct]), t, f"/accessors/{i}")
 
     def floats(self, i: int) -> np.ndarray:
         """Values of accessor i as float64 (normalized integers mapped)."""
@@ -433,6 +454,35 @@ def meshopt_decode(blob: bytes, count: int, stride: int, mode: str, filt: str) -
     if filt in (None, "NONE"):
         return raw
     return _meshopt_filter(raw, count, stride, filt)
+
+
+# The OCTAHEDRAL filter is not bit-exact across decoders: meshoptimizer's
+# SIMD decoders scale 8-bit vectors by an approximate reciprocal square root
+# (_mm_rsqrt_ps, relative error up to 1.5 * 2^-12: 0.047 of a code; the
+# Debian library on x86-64 does this), 16-bit ones in float32 arithmetic.
+# A component whose exact value lies that close to a half rounds either way.
+OCT_EITHER_WAY = {4: 0.0625, 8: 0.01}     # byteStride -> distance from a half, in codes
+
+
+def octahedral_other_rounding(raw, count, stride):
+    """The OCTAHEDRAL-decoded bytes of raw (unfiltered) as _meshopt_filter
+    gives them, except that the components whose exact value lies within
+    OCT_EITHER_WAY of a half are rounded the other way."""
+    dt = {4: np.int8, 8: np.int16}[stride]
+    out = np.frombuffer(_meshopt_filter(raw, count, stride, "OCTAHEDRAL"),
+                        dtype=np.dtype(dt).newbyteorder("<")).reshape(count, 4).copy()
+    v = np.frombuffer(raw, dtype=np.dtype(dt).newbyteorder("<")).reshape(count, 4).astype(np.float64)
+    one = np.where(v[:, 2] == 0, 1, v[:, 2])
+    x, y = v[:, 0] / one, v[:, 1] / one
+    z = 1.0 - np.abs(x) - np.abs(y)
+    t = np.minimum(z, 0.0)
+    x, y = x - np.copysign(t, x), y - np.copysign(t, y)
+    ln = np.sqrt(x * x + y * y + z * z)
+    u = np.stack([x, y, z], axis=1) / np.where(ln == 0, 1, ln)[:, None] * (127.0 if stride == 4 else 32767.0)
+    f = np.floor(u)
+    either = np.abs(u - f - 0.5) < OCT_EITHER_WAY[stride]
+    out[:, :3] = np.where(either, np.where(out[:, :3] == f, f + 1, f), out[:, :3])
+    return out.tobytes()
 
 
 def _meshopt_filter(raw, count, stride, filt):
@@ -1353,9 +1403,12 @@ def check_exact_data(res: Result, inp: Asset, out: Asset, R, max_report=5):
                     res.compared += 1
                     moved = xs.copy()
                     moved[:, :3] = permute_stored(xs[:, :3], R)
-                    if np.array_equal(ys, moved) or np.array_equal(ys, xs):
+                    alt = inp.raw_alt(aa[name]).copy()      # the input as other decoders read it
+                    alt[:, :3] = permute_stored(alt[:, :3], R)
+                    off = np.any((ys != moved) & (ys != alt), axis=1)
+                    if not np.any(off) or np.array_equal(ys, xs):
                         continue
-                    rows = np.nonzero(np.any(ys != moved, axis=1) & np.any(ys != xs, axis=1))[0]
+                    rows = np.nonzero(off & np.any(ys != xs, axis=1))[0]
                     v = int(rows[0]) if len(rows) else 0
                     msg = (f"mesh {mi} prim {pi}{ttag} {name}: the stored values are neither "
                            f"the input's moved exactly by the signed permutation nor unchanged; "
@@ -1524,7 +1577,8 @@ def _mesh_data_compare(res, label, inp, out, mi, R, pivot, point_pivot_ok, max_r
                 if perm and not np.any(piv) and xs.dtype == ys.dtype:
                     # a signed permutation moves and negates the stored values
                     want = permute_stored(xs, R)
-                    bad = np.nonzero(np.any(want != ys, axis=1))[0]
+                    alt = permute_stored(inp.raw_alt(aa[name])[:, :3], R)   # other decoders
+                    bad = np.nonzero(np.any((want != ys) & (alt != ys), axis=1))[0]
                     if len(bad):
                         v = bad[0]
                         report(f"{tag}{ttag} {name}: {len(bad)} of {len(x)} values are not the "
