@@ -174,12 +174,7 @@ MODES = ("bake", "root", "local")
 # Cases that fail through a known product bug, each with its reason: shown
 # as "xfail" and counted in the summary line; one that passes is a failure
 # (remove it here).  (asset path under DIR, mode, rotation index)
-EXPECTED_FAILURES = {
-    ("gltf/pirate-quantized-meshopt/pirate.glb", m, r):
-        "product bug: int8 NORMAL codes of invalid length are re-chosen under a "
-        "quarter-turn instead of moved exactly (DESIGN.md 4)"
-    for m in ("bake", "local") for r in (0, 2)
-}
+EXPECTED_FAILURES: dict[tuple[str, str, int], str] = {}
 # (asset path under DIR/gltf, mode, rotation index): .gltf -> .glb with -t glb
 CONVERSIONS = [("box-textured-specgloss/BoxTextured.gltf", "bake", 0),
                ("box/glTF/Box.gltf", "root", 1),
