@@ -5,7 +5,8 @@
 # (exit 1, the file named, ENOSPC's message) with no temporary file left.
 # The full disk is a small tmpfs, mounted here; where mounting is not
 # allowed (not root, or in a container without the right), those cases
-# are skipped, saying so.
+# are skipped, saying so.  Cases: OBJ, PLY, GLB, a .gltf with its buffer,
+# -i on each of the first three, and a batch (-O) of three files.
 #
 # usage: QUATROT=path/to/quatrot sh tests/faults/run.sh
 set -u
@@ -113,11 +114,24 @@ then
 		full_disk "full disk, -i $f" "$f" "$f ballast" \
 		    -r 1,2,3:37 -i "$f"
 	done
+	# A batch into the full disk: every file fails on its own, each
+	# named with ENOSPC, and the earlier outputs stay.
+	rm -rf "$disk"/*
+	for f in a.obj a.ply a.glb; do echo "an earlier output" >"$disk/$f"; done
+	leave_free 256
+	snapshot
+	full_disk "full disk, batch -O" "a.obj" "a.obj a.ply a.glb ballast" \
+	    -r 1,2,3:37 -j 2 -O . "$work/src/a.obj" "$work/src/a.ply" \
+	    "$work/src/a.glb"
+	for f in a.ply a.glb; do
+		grep -q "$f.*No space left on device" "$work/err" ||
+		    fail "full disk, batch -O" "no message for $f"
+	done
 	umount "$disk" && mounted=
 else
 	echo "faults: cannot mount a tmpfs here (root needed): the full-disk" \
 	    "cases are skipped"
-	skipped=$((skipped + 7))
+	skipped=$((skipped + 8))
 fi
 
 # SIGKILL at several points of a large write: the earlier output is
