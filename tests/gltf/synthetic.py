@@ -570,6 +570,58 @@ def draco_quantized():
             return f.read()
 
 
+def draco_compact():
+    """A Draco mesh (positions and normals of a 24 x 24 sphere) whose
+    stream comes first in the BIN chunk, then a plain primitive's float
+    positions (stride 12) and an image: a re-encoded stream must replace
+    the old one's bytes, the views after it move down and keep their
+    alignment, and the BIN chunk holds only what the views reference
+    (issue 9 item 10; the CLI case gltf_draco_compact checks the sizes)."""
+    import DracoPy
+
+    n = 24
+    u, v = np.meshgrid(np.linspace(0, np.pi, n), np.linspace(0, 2 * np.pi, n))
+    pos = np.stack([np.sin(u) * np.cos(v), np.sin(u) * np.sin(v), np.cos(u)], -1)
+    pos = pos.reshape(-1, 3).astype(np.float32)
+    faces = []
+    for i in range(n - 1):
+        for k in range(n - 1):
+            a, b, c, d = i * n + k, i * n + k + 1, (i + 1) * n + k, (i + 1) * n + k + 1
+            faces += [[a, c, b], [b, c, d]]
+    faces = np.asarray(faces, dtype=np.uint32)
+    stream = bytes(DracoPy.encode(pos, faces, quantization_bits=14,
+                                  normals=pos.astype(np.float64)))
+    decoded = DracoPy.decode(stream)
+    p32 = np.asarray(decoded.points, dtype=np.float32)
+    # DracoPy numbers the normals first: the ids by attribute type.
+    uid = {a["attribute_type"]: a["unique_id"] for a in decoded.attributes}
+    b = th.Builder()
+    view = b.view(stream)
+    tri = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype="<f4")
+    plain = b.view(tri.tobytes(), stride=12, target=34962)
+    png = b.view(b"\x89PNG\r\n\x1a\n" + bytes(range(29)))
+    b.j["accessors"] = [
+        {"componentType": th.FLOAT, "count": len(p32), "type": "VEC3",
+         "min": [float(x) for x in p32.min(0)], "max": [float(x) for x in p32.max(0)]},
+        {"componentType": th.FLOAT, "count": len(p32), "type": "VEC3"},
+        {"componentType": 5125, "count": 3 * len(decoded.faces), "type": "SCALAR"},
+        {"bufferView": plain, "componentType": th.FLOAT, "count": 3, "type": "VEC3",
+         "min": [0, 0, 0], "max": [1, 1, 0]}]
+    prim = {"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2, "extensions": {
+        "KHR_draco_mesh_compression": {"bufferView": view, "attributes": {
+            "POSITION": uid[0], "NORMAL": uid[1]}}}}
+    b.j["extensionsUsed"] = ["KHR_draco_mesh_compression"]
+    b.j["extensionsRequired"] = ["KHR_draco_mesh_compression"]
+    b.j["scene"] = 0
+    b.j["scenes"] = [{"nodes": [0, 1]}]
+    b.j["nodes"] = [{"mesh": 0, "translation": [0, 0, 1]}, {"mesh": 1}]
+    b.j["meshes"] = [{"primitives": [prim]}, {"primitives": [{"attributes": {"POSITION": 3}}]}]
+    whole = b.glb()
+    doc = b.finish()
+    doc["images"] = [{"bufferView": png, "mimeType": "image/png"}]
+    return th.glb_with_json(whole, doc)
+
+
 def draco_asset(stream: bytes, faces: int) -> bytes:
     """A GLB of one Draco primitive on a node: triangles with indices when
     the stream has faces, else points."""
@@ -669,6 +721,7 @@ ASSETS = {
     "data-uris": data_uris,
     "draco-metadata.glb": draco_metadata,
     "draco-points.glb": draco_points,
+    "draco-compact.glb": draco_compact,
     "draco-quantized.glb": draco_quantized,
     "image-overlap.glb": image_overlap,
     "aliased.glb": aliased,
