@@ -1,9 +1,11 @@
 // KHR_draco_mesh_compression primitives: decoded with Draco's core
 // decoder, POSITION / NORMAL / TANGENT values rotated, re-encoded with the
 // original method and quantization bits, checked by decoding the result
-// again.  The new stream is appended to the buffer of the old one and the
-// extension pointed at it.  Draco's glTF readers are never used (they
-// bring a second tinygltf, deps.md); Draco 1.5.5 lacks the security fixes
+// again.  The new stream is appended to the buffer of the old one; the
+// old view is pointed at it when nothing else names that view (finish()
+// then drops the old bytes), else a new view is added and the extension
+// pointed at it.  Draco's glTF readers are never used (they bring a
+// second tinygltf, deps.md); Draco 1.5.5 lacks the security fixes
 // of 1.5.6, so the stream is only decoded after the loader checked its
 // view, and the decoded counts are compared with the accessors'.
 #include <algorithm>
@@ -640,6 +642,18 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 			c->doc.replace(*mx, number_list(hi, 3));
 	}
 	size_t at = c->buffers[v.buffer].append(out.data(), out.size());
+	size_t old = (size_t)pi.draco_buffer_view;
+
+	c->buffers[v.buffer].recoded = true;
+	// A view that only this primitive names takes the new stream, and
+	// its old bytes become unreferenced (finish() drops them).
+	if (!v.meshopt && extensions_all_known(c) &&
+	    names_of_view(c->doc, old) == 1 &&
+	    c->moved.find(old) == c->moved.end()) {
+		c->moved[old] = std::make_pair(at, out.size());
+		c->report.draco++;
+		return QR_OK;
+	}
 	size_t view = c->views.add("{\"buffer\":" + std::to_string(v.buffer) +
 	    ",\"byteOffset\":" + std::to_string(at) + ",\"byteLength\":" +
 	    std::to_string(out.size()) + "}");

@@ -15,7 +15,9 @@
 // the original text (json_splice.hpp).  Buffer bytes are rotated where
 // they are, in the input's memory, so a large GLB costs little more than
 // its own size; new data (copies, widened accessors) is appended to the
-// end of a buffer.
+// end of a buffer.  A buffer that a Draco re-encoding left holding bytes
+// no view references any more is rebuilt from the referenced ranges when
+// it is written (compact_buffers).
 #ifndef QUATROT_GLTF_EDIT_HPP
 #define QUATROT_GLTF_EDIT_HPP
 
@@ -104,6 +106,10 @@ struct Buffer {
 	// need when that is more than size.
 	bool		 no_data = false;
 	size_t		 need = 0;
+	// A Draco stream or meshopt view was re-encoded into it: the bytes
+	// it superseded may be unreferenced, so finish() rebuilds it from
+	// the ranges still referenced (compact_buffers).
+	bool		 recoded = false;
 
 	size_t	tail_at() const { return (size + 3) & ~(size_t)3; }
 	// Appends bytes, 4-aligned; returns their offset in the buffer.
@@ -124,6 +130,10 @@ struct Context {
 	std::string		 notes;		// the same, for -v
 	qr_gltf_report		 report{};	// counts, for -v
 	std::vector<bool>	 node_changed;	// by node, for the report
+	// Views whose bytes a re-encoded Draco stream replaced, by view:
+	// the stream's offset in the view's buffer and its length.  finish()
+	// writes them into the view's JSON.
+	std::map<size_t, std::pair<size_t, size_t>> moved;
 	// EXT_meshopt_compression views decoded so far, by view.
 	std::map<size_t, std::vector<unsigned char>> decoded;
 	qr_gltf_diag		*diag = nullptr;
@@ -256,8 +266,22 @@ bool		meshopt_round_trip(const unsigned char *stream, size_t n,
 
 // Rotates the Draco-compressed data of primitive (m, p) (positions also
 // moved by t when not NULL): decoded, rotated, re-encoded with the same
-// method and quantization, appended to its buffer (gltf_draco.cpp).
+// method and quantization, appended to its buffer (gltf_draco.cpp).  A
+// view that nothing else names is pointed at the new stream (c->moved),
+// else a new view is added.
 qr_status	rotate_draco(Context *c, size_t m, size_t p, const double *t);
+
+// Whether every name in extensionsUsed is an extension quatrot knows
+// (one it does not know may name byte ranges quatrot cannot see).
+bool		extensions_all_known(const Context *c);
+// How many "bufferView" members anywhere in doc name view.
+size_t		names_of_view(const qrj::Document &doc, size_t view);
+// Rebuilds each buffer that a re-encoding touched (Buffer::recoded) and
+// that out writes as plain bytes from the byte ranges that the views of
+// *text (the output JSON) still reference, each range keeping its
+// alignment; edits *text to match (gltf_output.cpp).
+qr_status	compact_buffers(Context *c, const std::vector<size_t> &which,
+		    std::string *text, Output *out);
 
 // Bounds and sum of POSITION values.
 struct Pivots {

@@ -2,11 +2,15 @@
 // a GLB's chunks rebuilt around it, changed buffers written, and the
 // conversions of -t between .gltf and .glb.  See gltf_edit.hpp.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <new>
+#include <set>
 
 #include "gltf_edit.hpp"
 #include "gltf_internal.hpp"
@@ -187,6 +191,44 @@ huge_numbers(const qrj::Document &doc)
 	return n;
 }
 
+
+// A JSON number's value as an unsigned integer, or false.
+bool
+json_uint(const qrj::Document &d, const qrj::Value *v, uint64_t *out)
+{
+	if (v == nullptr || v->kind != qrj::Kind::Number)
+		return false;
+	std::string t(d.text(*v));
+	char *end = nullptr;
+	double x = std::strtod(t.c_str(), &end);
+
+	if (end == t.c_str() || *end != '\0' || !(x >= 0) || x > 9e15 ||
+	    x != std::floor(x))
+		return false;
+	*out = (uint64_t)x;
+	return true;
+}
+
+uint64_t
+gcd64(uint64_t a, uint64_t b)
+{
+	while (b != 0) {
+		uint64_t t = a % b;
+
+		a = b;
+		b = t;
+	}
+	return a;
+}
+
+// A byte range that the output JSON references: a view's, or an
+// EXT_meshopt_compression extension's (its compressed bytes).
+struct Range {
+	uint64_t	 offset, length, align;
+	const qrj::Value *obj;		// whose byteOffset it is
+	uint64_t	 moved = 0;	// its new offset
+};
+
 } // namespace
 
 qr_status
@@ -206,6 +248,195 @@ check_output_json(std::string_view text, const qrj::Document &input,
 		return fail_at(d, QR_ERR_INTERNAL, "", "internal check: the "
 		    "output JSON holds a number beyond double range that the "
 		    "input did not; nothing was written");
+	return QR_OK;
+}
+
+bool
+extensions_all_known(const Context *c)
+{
+	const qrj::Value *used = c->doc.at("/extensionsUsed");
+
+	if (used == nullptr)
+		return true;
+	if (used->kind != qrj::Kind::Array)
+		return false;
+	for (size_t e : used->elements) {
+		const qrj::Value &v = c->doc.value(e);
+		std::string_view t = c->doc.text(v);
+
+		if (v.kind != qrj::Kind::String || t.size() < 2 ||
+		    !extension_known(std::string(t.substr(1, t.size() - 2))))
+			return false;
+	}
+	return true;
+}
+
+size_t
+names_of_view(const qrj::Document &doc, size_t view)
+{
+	size_t n = 0;
+
+	for (size_t i = 0; i < doc.size(); i++) {
+		const qrj::Value &v = doc.value(i);
+
+		if (v.kind != qrj::Kind::Object)
+			continue;
+		for (const auto &m : v.members) {
+			uint64_t x;
+
+			if (m.first == "bufferView" && (!json_uint(doc,
+			    &doc.value(m.second), &x) || x == view))
+				n++;
+		}
+	}
+	return n;
+}
+
+qr_status
+compact_buffers(Context *c, const std::vector<size_t> &which,
+    std::string *text, Output *out)
+{
+	if (which.empty() || !extensions_all_known(c))
+		return QR_OK;
+	qrj::Document d;
+	std::string error;
+	size_t offset;
+
+	if (!d.scan(*text, 1024, &error, &offset))
+		return QR_ERR_INTERNAL;
+	const qrj::Value *views = d.at("/bufferViews");
+	std::map<uint64_t, std::vector<Range>> ranges;	// by buffer
+	std::set<uint64_t> unreadable;	// buffers some range of is not clear
+
+	if (views == nullptr || views->kind != qrj::Kind::Array)
+		return QR_OK;
+	for (size_t e : views->elements) {
+		const qrj::Value &v = d.value(e);
+		uint64_t buffer, off = 0, len, stride = 0;
+
+		if (v.kind != qrj::Kind::Object)
+			return QR_OK;
+		const qrj::Value *o = d.member(v, "byteOffset");
+		const qrj::Value *st = d.member(v, "byteStride");
+
+		if (!json_uint(d, d.member(v, "buffer"), &buffer))
+			return QR_OK;
+		if (!json_uint(d, d.member(v, "byteLength"), &len) ||
+		    (o != nullptr && !json_uint(d, o, &off)) ||
+		    (st != nullptr && !json_uint(d, st, &stride)))
+			unreadable.insert(buffer);
+		else
+			ranges[buffer].push_back(Range{off, len,
+			    std::max<uint64_t>(4, stride), &v});
+		const qrj::Value *ex = d.member(v, "extensions");
+		const qrj::Value *mo = ex != nullptr &&
+		    ex->kind == qrj::Kind::Object ? d.member(*ex,
+		    "EXT_meshopt_compression") : nullptr;
+
+		if (mo == nullptr || mo->kind != qrj::Kind::Object)
+			continue;
+		if (!json_uint(d, d.member(*mo, "buffer"), &buffer))
+			return QR_OK;
+		if (!json_uint(d, d.member(*mo, "byteOffset"), &off) ||
+		    !json_uint(d, d.member(*mo, "byteLength"), &len))
+			unreadable.insert(buffer);
+		else
+			ranges[buffer].push_back(Range{off, len, 4, mo});
+	}
+	bool edited = false;
+
+	for (size_t b : which) {
+		Buffer &buf = c->buffers[b];
+		size_t have = buf.tail.empty() ? buf.size :
+		    buf.tail_at() + buf.tail.size();
+		const qrj::Value *bj = d.at("/buffers/" + std::to_string(b));
+
+		if (!buf.recoded || buf.no_data || bj == nullptr ||
+		    unreadable.count(b) != 0)
+			continue;
+		std::vector<Range> &rs = ranges[b];
+		bool fits = true;
+
+		for (const Range &r : rs)
+			fits &= r.offset <= have && r.length <= have - r.offset;
+		if (!fits)
+			continue;
+		// Ranges that overlap move together, at an offset that every
+		// one of them is aligned at (4, or its byteStride if larger).
+		std::sort(rs.begin(), rs.end(), [](const Range &x,
+		    const Range &y) { return x.offset < y.offset; });
+		std::string bytes;
+		bool ok = true;
+
+		for (size_t i = 0; i < rs.size() && ok;) {
+			uint64_t start = rs[i].offset, end = start + rs[i].length;
+			uint64_t align = rs[i].align;
+			size_t j = i + 1;
+
+			for (; j < rs.size() && rs[j].offset < end; j++) {
+				end = std::max(end, rs[j].offset + rs[j].length);
+				align = align / gcd64(align, rs[j].align) *
+				    rs[j].align;
+				ok &= align <= 65536;
+			}
+			// A single range (or ranges each aligned from the
+			// first) goes to a multiple of the alignment; other
+			// overlaps keep their offsets modulo it.
+			uint64_t at = bytes.size();
+			bool whole = true;
+
+			for (size_t k = i; k < j; k++)
+				whole &= (rs[k].offset - start) % rs[k].align == 0;
+			if (whole)
+				at = (at + align - 1) / align * align;
+			else
+				at += (start % align + align - at % align) % align;
+			bytes.resize(at, '\0');
+			for (uint64_t k = start; k < end; ) {
+				// The buffer as written: data, zeros, tail.
+				if (k < buf.size) {
+					uint64_t n = std::min<uint64_t>(end,
+					    buf.size) - k;
+
+					bytes.append((const char *)buf.data + k, n);
+					k += n;
+				} else if (k < buf.tail_at()) {
+					uint64_t n = std::min<uint64_t>(end,
+					    buf.tail_at()) - k;
+
+					bytes.append(n, '\0');
+					k += n;
+				} else {
+					bytes.append(buf.tail, k - buf.tail_at(),
+					    end - k);
+					k = end;
+				}
+			}
+			for (; i < j; i++)
+				rs[i].moved = at + (rs[i].offset - start);
+		}
+		if (!ok || bytes.size() >= have)
+			continue;
+		for (const Range &r : rs) {
+			if (r.moved != r.offset)
+				set_member(&d, *r.obj, "byteOffset",
+				    std::to_string(r.moved));
+		}
+		set_member(&d, *bj, "byteLength", std::to_string(bytes.size()));
+		c->note("/buffers/" + std::to_string(b) + ": " +
+		    std::to_string(have - bytes.size()) + " bytes no longer "
+		    "referenced dropped");
+		out->store.push_back(std::move(bytes));
+		buf.data = (unsigned char *)&out->store.back()[0];
+		buf.size = out->store.back().size();
+		buf.tail.clear();
+		edited = true;
+	}
+	if (edited) {
+		std::string t = d.apply();
+
+		*text = std::move(t);
+	}
 	return QR_OK;
 }
 
@@ -312,6 +543,8 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			embedded.push_back(b);
 		added.clear();
 	}
+	bool moved_done = false;	// c->moved written into the views
+
 	if (!embedded.empty() || (glb_out && !glb_in)) {
 		bool file_images = false;
 
@@ -344,14 +577,24 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			qr_gltf_buffer_view(c->g, v, &info);
 			if (vv == nullptr)
 				return QR_ERR_INTERNAL;
+			auto mv = c->moved.find(v);
+
 			if (new_index[info.buffer] != (int64_t)info.buffer)
 				set_member(&doc, *vv, "buffer",
 				    std::to_string(new_index[info.buffer]));
-			if (base[info.buffer] != 0)
+			if (mv != c->moved.end()) {
+				set_member(&doc, *vv, "byteOffset",
+				    std::to_string(mv->second.first +
+				    base[info.buffer]));
+				set_member(&doc, *vv, "byteLength",
+				    std::to_string(mv->second.second));
+			} else if (base[info.buffer] != 0) {
 				set_member(&doc, *vv, "byteOffset",
 				    std::to_string(info.byte_offset +
 				    base[info.buffer]));
+			}
 		}
+		moved_done = true;
 		// Views the edit added are renumbered the same way.
 		if (!rebase_views(&c->views, new_index, base))
 			return QR_ERR_INTERNAL;
@@ -446,6 +689,20 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			doc.add_member(doc.root(), "buffers", text);
 		bin_buffer = !embedded.empty() || !images.empty() ? 0 : -1;
 	}
+	// Views that took a re-encoded Draco stream.
+	for (const auto &mv : c->moved) {
+		const qrj::Value *vv = doc.at("/bufferViews/" +
+		    std::to_string(mv.first));
+
+		if (moved_done)
+			break;
+		if (vv == nullptr)
+			return QR_ERR_INTERNAL;
+		set_member(&doc, *vv, "byteOffset",
+		    std::to_string(mv.second.first));
+		set_member(&doc, *vv, "byteLength",
+		    std::to_string(mv.second.second));
+	}
 	// Changed external buffers: written under their own name, or renamed
 	// when the output shares the input's folder.
 	std::vector<std::string> file_paths;
@@ -481,7 +738,17 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 	c->views.flush(&doc);
 	c->accessors.flush(&doc);
 	std::string text = doc.apply();
-	qr_status st = check_output_json(text, doc, c->diag);
+	// Buffers written as plain bytes (a GLB's BIN chunk kept, .bin
+	// files) lose the bytes a re-encoding left unreferenced.
+	std::vector<size_t> plain(changed_files);
+
+	if (glb_in && glb_out && bin_buffer >= 0)
+		plain.push_back((size_t)bin_buffer);
+	qr_status st = compact_buffers(c, plain, &text, out);
+
+	if (st != QR_OK)
+		return st;
+	st = check_output_json(text, doc, c->diag);
 
 	if (st != QR_OK)
 		return st;
