@@ -271,7 +271,7 @@ test: test-unit test-cli test-corpus
 test-unit: $(UNIT_BIN)
 	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; $$t; done
 
-test-cli: $(OUT)/quatrot
+test-cli: $(OUT)/quatrot deps-python
 	@echo "== CLI tests ($(VARIANT))"
 	@QUATROT=$(OUT)/quatrot sh tests/cli/run.sh
 	@QUATROT=$(OUT)/quatrot sh tests/man_examples.sh man/quatrot.1
