@@ -854,6 +854,9 @@ drop_claims(void)
 	claims.on = 0;
 }
 
+/* Held while copy_beside looks at a destination and copies to it. */
+static pthread_mutex_t copy_lock = PTHREAD_MUTEX_INITIALIZER;
+
 /*
  * Copies the file src to out_dir/rel (*dst, malloc'd, or NULL), making
  * its folders, atomically, unless a file with the same bytes is there
@@ -871,13 +874,23 @@ copy_beside(const char *src, const char *out_dir, const char *rel, int keep,
 		return ENOMEM;
 	if ((err = claim(*dst, src, 1)) != 0)
 		return err;
+	/*
+	 * Two files of a batch may take the same file along (two OBJ files
+	 * naming one material library): the look at what is there and the
+	 * copy go together, one thread at a time, or the second would find
+	 * the first one's copy appearing between its two looks.
+	 */
+	pthread_mutex_lock(&copy_lock);
 	if (stat(*dst, &st) == 0 && qr_same_content(src, *dst))
-		return 0;
-	if (keep && lstat(*dst, &st) == 0)
-		return EEXIST;
-	if (qr_copy_file(src, *dst, &err) != QR_OK)
-		return err;
-	return 0;
+		err = 0;
+	else if (keep && lstat(*dst, &st) == 0)
+		err = EEXIST;
+	else if (qr_copy_file(src, *dst, &err) == QR_OK)
+		err = 0;
+	else if (err == 0)
+		err = EIO;
+	pthread_mutex_unlock(&copy_lock);
+	return err;
 }
 
 /*
