@@ -1764,6 +1764,7 @@ check_distinct(const struct batch *b)
 {
 	char **keys = calloc(b->count, sizeof(*keys));
 	size_t *order = calloc(b->count, sizeof(*order)), i;
+	const struct request *x, *y;
 
 	if (keys == NULL || order == NULL) {
 		say("%s: %s\n", progname, strerror(ENOMEM));
@@ -1783,21 +1784,25 @@ check_distinct(const struct batch *b)
 	}
 	sort_keys = keys;
 	qsort(order, b->count, sizeof(*order), by_key);
-	for (i = 1; i < b->count; i++) {
-		const struct request *x = &b->files[order[i - 1]];
-		const struct request *y = &b->files[order[i]];
-
-		if (strcmp(keys[order[i - 1]], keys[order[i]]) != 0)
-			continue;
-		if (x->in_place)
-			usage_error("'%s' and '%s' are the same file", x->input,
-			    y->input);
-		usage_error("'%s' and '%s' would both be written to '%s'",
-		    x->input, y->input, x->output);
-	}
+	for (i = 1; i < b->count; i++)
+		if (strcmp(keys[order[i - 1]], keys[order[i]]) == 0)
+			break;
+	/* Freed before a usage error exits, which would leak them. */
+	x = i < b->count ? &b->files[order[i - 1]] : NULL;
+	y = i < b->count ? &b->files[order[i]] : NULL;
 	for (i = 0; i < b->count; i++)
 		free(keys[i]);
 	free(keys);
+	if (x != NULL && x->in_place) {
+		free(order);
+		usage_error("'%s' and '%s' are the same file", x->input,
+		    y->input);
+	}
+	if (x != NULL) {
+		free(order);
+		usage_error("'%s' and '%s' would both be written to '%s'",
+		    x->input, y->input, x->output);
+	}
 	free(order);
 }
 

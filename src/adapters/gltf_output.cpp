@@ -237,14 +237,20 @@ check_output_json(std::string_view text, const qrj::Document &input,
 {
 	qrj::Document out;
 	std::string error;
-	size_t offset = 0;
+	size_t offset = 0, huge = 0;
 
-	// Edits nest a few levels below what the input had.
-	if (!out.scan(text, 1024, &error, &offset))
+	// Edits nest a few levels below what the input had.  The output is
+	// checked, not indexed: an index of it would take as much memory
+	// again as the input's (a scene of 40000 parts: 140 MB).
+	if (!out.check(text, 1024, &error, &offset,
+	    [&huge](std::string_view number) {
+		huge += number_overflows((const unsigned char *)number.data(),
+		    number.size());
+	    }))
 		return fail_off(d, QR_ERR_INTERNAL, offset, "internal check: "
 		    "the output JSON is not valid: %s; nothing was written",
 		    error.c_str());
-	if (huge_numbers(out) > huge_numbers(input))
+	if (huge > huge_numbers(input))
 		return fail_at(d, QR_ERR_INTERNAL, "", "internal check: the "
 		    "output JSON holds a number beyond double range that the "
 		    "input did not; nothing was written");

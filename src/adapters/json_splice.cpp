@@ -231,7 +231,9 @@ Document::scan_value(size_t depth)
 
 			if (!scan_value(depth + 1))
 				return false;
-			if (object) {
+			if (on_number_ != nullptr)
+				values_.resize(child);	// checked, not kept
+			else if (object) {
 				values_[index].members.emplace_back(
 				    std::move(key), child);
 				values_[index].key_begin.push_back(key_at);
@@ -258,6 +260,9 @@ Document::scan_value(size_t depth)
 		values_[index].kind = Kind::Number;
 		if (!scan_number())
 			return false;
+		if (on_number_ != nullptr)
+			(*on_number_)(text_.substr(values_[index].begin,
+			    pos_ - values_[index].begin));
 	} else {
 		static const char *const words[] = { "true", "false", "null" };
 		bool found = false;
@@ -302,6 +307,17 @@ Document::scan(std::string_view text, size_t max_depth, std::string *error,
 		return refuse("text after the JSON value");
 	}
 	return true;
+}
+
+bool
+Document::check(std::string_view text, size_t max_depth, std::string *error,
+    size_t *offset, const std::function<void(std::string_view)> &on_number)
+{
+	on_number_ = &on_number;
+	bool ok = scan(text, max_depth, error, offset);
+	on_number_ = nullptr;
+	values_.clear();
+	return ok;
 }
 
 const Value *

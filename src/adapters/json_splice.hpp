@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -42,6 +43,13 @@ public:
 	// *error saying what is wrong and *offset where.
 	bool	scan(std::string_view text, size_t max_depth, std::string *error,
 		    size_t *offset);
+	// Checks text as scan() does, without indexing it: memory stays in
+	// proportion to the nesting depth, not to the text, and the Document
+	// holds no value afterwards.  Each number token is handed to
+	// on_number as it is met.
+	bool	check(std::string_view text, size_t max_depth,
+		    std::string *error, size_t *offset,
+		    const std::function<void(std::string_view)> &on_number);
 
 	const Value	&root() const { return values_[0]; }
 	const Value	&value(size_t i) const { return values_[i]; }
@@ -93,6 +101,8 @@ private:
 	size_t			 max_depth_ = 0;
 	std::string		*error_ = nullptr;
 	std::vector<Value>	 values_;
+	// Set while check() runs: children are dropped once checked.
+	const std::function<void(std::string_view)> *on_number_ = nullptr;
 	std::vector<Edit>	 edits_;
 	// Elements and members added so far to each array or object (by
 	// its first byte), so that a second addition is preceded by a comma
