@@ -14,6 +14,7 @@ diag_vset(struct qr_diag *d, qr_status status, uint64_t line,
 	d->line = line;
 	d->offset = offset;
 	d->has_offset = has_offset;
+	d->limit = QR_LIMIT_NONE;
 	return status;
 }
 
@@ -39,6 +40,18 @@ qr_diag_offset(struct qr_diag *d, qr_status status, uint64_t offset,
 	status = diag_vset(d, status, 0, offset, 1, fmt, ap);
 	va_end(ap);
 	return status;
+}
+
+qr_status
+qr_diag_limit(struct qr_diag *d, uint64_t line, enum qr_limit id,
+    uint64_t max, const char *what)
+{
+	qr_limit_message(d->msg, sizeof(d->msg), id, max, what);
+	d->line = line;
+	d->offset = 0;
+	d->has_offset = 0;
+	d->limit = id;
+	return QR_ERR_UNSUPPORTED;
 }
 
 void

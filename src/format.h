@@ -15,6 +15,7 @@
 
 #include "io.h"
 #include "quatrot/kernel.h"
+#include "quatrot/limits.h"
 #include "quatrot/status.h"
 
 struct qr_diag {
@@ -22,6 +23,7 @@ struct qr_diag {
 	uint64_t	line;		/* 1-based line of a text input, or 0 */
 	uint64_t	offset;		/* byte offset, if line is 0 */
 	int		has_offset;
+	enum qr_limit	limit;		/* the limit gone over, or NONE */
 };
 
 struct qr_bounds {
@@ -32,6 +34,7 @@ struct qr_bounds {
 
 struct qr_job {
 	const struct qr_rotation *rot;	/* NULL: collect bounds only */
+	const struct qr_limits *limits;	/* NULL: the defaults */
 	int		 digits;	/* text output digits, 0 = shortest */
 	struct qr_bounds bounds;	/* filled by a collecting pass */
 	uint64_t	 points;	/* positions rotated */
@@ -51,6 +54,12 @@ qr_status	qr_diag_set(struct qr_diag *d, qr_status status, uint64_t line,
 qr_status	qr_diag_offset(struct qr_diag *d, qr_status status,
 		    uint64_t offset, const char *fmt, ...)
 		    __attribute__((format(printf, 4, 5)));
+/*
+ * QR_ERR_UNSUPPORTED for going over limit id of value max at line (0:
+ * none): the message is "WHAT: over the limit NAME=MAX".
+ */
+qr_status	qr_diag_limit(struct qr_diag *d, uint64_t line, enum qr_limit id,
+		    uint64_t max, const char *what);
 
 /*
  * Adds a warning to job->warnings, if it fits: "line N: " (unless line is

@@ -52,7 +52,8 @@ enum long_only {
 	OPT_DIGITS,
 	OPT_QUIET,
 	OPT_FAIL_FAST,
-	OPT_KEEP_GOING
+	OPT_KEEP_GOING,
+	OPT_LIMIT
 };
 
 static const struct option long_options[] = {
@@ -75,6 +76,7 @@ static const struct option long_options[] = {
 	{ "jobs",	required_argument,	NULL, 'j' },
 	{ "fail-fast",	no_argument,		NULL, OPT_FAIL_FAST },
 	{ "keep-going",	no_argument,		NULL, OPT_KEEP_GOING },
+	{ "limit",	required_argument,	NULL, OPT_LIMIT },
 	{ "digits",	required_argument,	NULL, OPT_DIGITS },
 	{ "dry-run",	no_argument,		NULL, 'n' },
 	{ "verbose",	no_argument,		NULL, 'v' },
@@ -90,7 +92,8 @@ usage(FILE *f)
 	fprintf(f,
 	    "usage: quatrot [-hnVv] [-f format] [-m mode] [-o output] [-p pivot]\n"
 	    "               [-t format] [--allow-unknown] [--digits n]\n"
-	    "               [--kernel name] [--quiet] rotation ... [input]\n"
+	    "               [--kernel name] [--limit name=value] [--quiet]\n"
+	    "               rotation ... [input]\n"
 	    "       quatrot -i [options] [-j n] [--fail-fast | --keep-going]\n"
 	    "               rotation ... input ...\n"
 	    "       quatrot -O dir [options] [-j n] [--fail-fast | --keep-going]\n"
@@ -126,6 +129,8 @@ usage(FILE *f)
 	    " extensions\n"
 	    "      --digits N            significant digits of rotated numbers"
 	    " in text (default: shortest)\n"
+	    "      --limit NAME=VALUE    raise or lower a limit (see the man"
+	    " page's LIMITS)\n"
 	    "  -n, --dry-run             read, rotate and check; write"
 	    " nothing\n"
 	    "  -v, --verbose             report what was done on standard"
@@ -444,6 +449,7 @@ struct request {
 	struct qr_vec3	 pivot_point;
 	const char	*mode;
 	int		 quiet;
+	struct qr_limits limits;	/* defaults, QUATROT_MAX_*, --limit */
 };
 
 /* The name of the input in messages. */
@@ -530,6 +536,26 @@ input_message(const struct request *req, const char *where,
 }
 
 /*
+ * input_message() for msg after where, saying how to raise the limit the
+ * input went over, if any.
+ */
+static void
+limit_message(const struct request *req, const char *where, const char *msg,
+    enum qr_limit id)
+{
+	const struct qr_limit_info *info = qr_limit_describe(id);
+	struct line l;
+
+	l.len = 0;
+	line_add(&l, "%s: %s: %s", progname, input_name(req), where);
+	line_escaped(&l, msg, strlen(msg));
+	if (info != NULL)
+		line_add(&l, " %s; raise it with --limit %s=N or %s",
+		    info->unit, info->name, info->env);
+	line_send(&l);
+}
+
+/*
  * Reports a diagnostic: the message, at its line or byte offset, and the
  * exit status it maps to.
  */
@@ -545,7 +571,7 @@ report_diag(const struct request *req, qr_status st, const struct qr_diag *d)
 	else if (d->has_offset)
 		snprintf(where, sizeof(where), "byte %llu: ",
 		    (unsigned long long)d->offset);
-	input_message(req, where, msg, strlen(msg));
+	limit_message(req, where, msg, d->limit);
 	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
 }
 
@@ -615,6 +641,7 @@ find_pivot(struct request *req, enum qr_format f, struct qr_reader *in)
 	int i;
 
 	memset(&job, 0, sizeof(job));
+	job.limits = &req->limits;
 	qr_bounds_init(b);
 	/*
 	 * A pipe is spooled before the first pass, which may move on from
@@ -665,7 +692,7 @@ report_gltf(const struct request *req, qr_status st,
 {
 	const char *msg = diag->msg[0] != '\0' ? diag->msg : qr_strerror(st);
 
-	input_message(req, "", msg, strlen(msg));
+	limit_message(req, "", msg, diag->limit);
 	return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
 }
 
@@ -1307,6 +1334,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	char *in_dir = NULL, *out_dir = NULL, *stem = NULL;
 	const char *w;
 	size_t have, index;
+	uint64_t max;
 	int status = 0, local = strcmp(mode, "local") == 0;
 	double started = seconds_now();
 	qr_status st;
@@ -1328,11 +1356,25 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		qr_reader_close(in);
 		return EXIT_LOSSY;
 	}
-	/* The whole asset, for the loader. */
+	/*
+	 * The whole asset, for the loader, but never more than one byte
+	 * over the limit input.
+	 */
+	max = qr_limit_get(&req->limits, QR_LIMIT_INPUT);
 	do {
-		have = qr_reader_fill(in, (in->end - in->start) * 2 + 65536,
+		uint64_t want = (in->end - in->start) * 2 + 65536;
+
+		have = qr_reader_fill(in, (size_t)(want < max ? want : max + 1),
 		    &st);
-	} while (st == QR_OK && !in->eof);
+	} while (st == QR_OK && !in->eof && have <= max);
+	if (st == QR_OK && have > max) {
+		memset(&diag, 0, sizeof(diag));
+		qr_limit_message(diag.msg, sizeof(diag.msg), QR_LIMIT_INPUT, max,
+		    "the file");
+		diag.limit = QR_LIMIT_INPUT;
+		qr_reader_close(in);
+		return report_gltf(req, QR_ERR_UNSUPPORTED, &diag);
+	}
 	if (st != QR_OK) {
 		say("%s: %s: %s\n", progname, input_name(req),
 		    strerror(in->error != 0 ? in->error : ENOMEM));
@@ -1349,7 +1391,8 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		how.rename_buffers = !req->in_place && out_dir != NULL &&
 		    in_dir != NULL && strcmp(out_dir, in_dir) == 0;
 	}
-	st = qr_gltf_load(in->buf + in->start, have, in_dir, NULL, &g, &diag);
+	st = qr_gltf_load(in->buf + in->start, have, in_dir, &req->limits, &g,
+	    &diag);
 	if (st != QR_OK) {
 		status = report_gltf(req, st, &diag);
 		goto done;
@@ -1527,6 +1570,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 
 	memset(&job, 0, sizeof(job));
 	job.rot = &rot;
+	job.limits = &req->limits;
 	job.digits = req->digits;
 	st = process(from, &in, &out, &job);
 	print_warnings(req, &job);
@@ -1538,6 +1582,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 		struct qr_job check;
 
 		memset(&check, 0, sizeof(check));
+		check.limits = &req->limits;
 		qr_bounds_init(&check.bounds);
 		if ((st = process(from, &in, NULL, &check)) != QR_OK &&
 		    st != QR_ERR_UNSUPPORTED)
@@ -1640,6 +1685,64 @@ parse_whole(const char *arg, const char *option, int lo, int hi)
 		usage_error("option %s: '%s' is not a whole number from %d to "
 		    "%d", option, arg, lo, hi);
 	return (int)v;
+}
+
+/* Sets limit id from text, or exits: source names where text came from. */
+static void
+set_limit(struct qr_limits *limits, enum qr_limit id, const char *text,
+    const char *source)
+{
+	const struct qr_limit_info *info = qr_limit_describe(id);
+
+	if (qr_limit_parse(id, text, &limits->value[id]) != QR_OK)
+		usage_error("%s: '%s' is not a whole number of %s from %llu "
+		    "to %llu (with k, M, G or T: KiB, MiB, GiB or TiB)", source,
+		    text, info->unit, (unsigned long long)info->min,
+		    (unsigned long long)info->max);
+}
+
+/* The limits: their defaults, then those the environment sets. */
+static void
+limits_from_environment(struct qr_limits *limits)
+{
+	const char *env;
+	int id;
+
+	qr_limits_default(limits);
+	for (id = QR_LIMIT_NONE + 1; id < QR_LIMIT_COUNT; id++) {
+		const struct qr_limit_info *info = qr_limit_describe(id);
+
+		if ((env = getenv(info->env)) != NULL && *env != '\0')
+			set_limit(limits, (enum qr_limit)id, env, info->env);
+	}
+}
+
+/* --limit NAME=VALUE, or exits. */
+static void
+limit_option(struct qr_limits *limits, const char *arg)
+{
+	const char *eq = strchr(arg, '=');
+	enum qr_limit id;
+	char source[64];
+	int k;
+
+	if (eq == NULL || qr_limit_find(arg, (size_t)(eq - arg), &id) !=
+	    QR_OK) {
+		char names[512];
+		size_t used = 0;
+
+		names[0] = '\0';
+		for (k = QR_LIMIT_NONE + 1; k < QR_LIMIT_COUNT &&
+		    used < sizeof(names); k++)
+			used += (size_t)snprintf(names + used, sizeof(names) -
+			    used, "%s%s", k > 1 ? ", " : "",
+			    qr_limit_describe((enum qr_limit)k)->name);
+		usage_error("option --limit: '%s' is not NAME=VALUE with NAME "
+		    "one of %s", arg, names);
+	}
+	snprintf(source, sizeof(source), "option --limit %s",
+	    qr_limit_describe(id)->name);
+	set_limit(limits, id, eq + 1, source);
 }
 
 /*
@@ -1950,6 +2053,7 @@ main(int argc, char *argv[])
 
 	memset(&req, 0, sizeof(req));
 	memset(&batch, 0, sizeof(batch));
+	limits_from_environment(&req.limits);
 	handle_signals();
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, ":r:q:e:p:m:f:t:o:O:j:inhVv",
@@ -2025,6 +2129,9 @@ main(int argc, char *argv[])
 			continue;
 		case OPT_DIGITS:
 			req.digits = parse_whole(optarg, "--digits", 1, 17);
+			continue;
+		case OPT_LIMIT:
+			limit_option(&req.limits, optarg);
 			continue;
 		case 'n':
 			req.dry_run = 1;

@@ -20,9 +20,6 @@
 
 #define BLOCK		(4u << 20)
 
-/* The longest v or vn statement quatrot holds in memory. */
-#define STATEMENT_MAX	(64u << 20)
-
 enum statement {
 	OTHER,
 	VERTEX,		/* v */
@@ -477,6 +474,9 @@ obj_stream(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
     struct qr_buf bufs[2])
 {
 	uint64_t line_no = 1;
+	/* The longest v or vn statement held in memory (others stream). */
+	uint64_t statement_max = qr_limit_get(job->limits,
+	    QR_LIMIT_OBJ_STATEMENT);
 	int copying = 0;	/* inside a long statement being copied */
 	qr_status st;
 
@@ -523,10 +523,10 @@ obj_stream(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 				copying = 1;
 				continue;
 			}
-			if (have >= STATEMENT_MAX)
-				return qr_diag_set(&job->diag, QR_ERR_PARSE,
-				    line_no, "statement longer than %u bytes",
-				    STATEMENT_MAX);
+			if (have >= statement_max)
+				return qr_diag_limit(&job->diag, line_no,
+				    QR_LIMIT_OBJ_STATEMENT, statement_max,
+				    "a longer statement");
 			qr_reader_fill(in, have * 2, &st);
 			if (st != QR_OK)
 				return qr_diag_set(&job->diag, st, 0,

@@ -23,10 +23,8 @@
 #include "numtext.h"
 #include "textrot.h"
 
-#define HEADER_MAX	(1u << 20)
 #define BLOCK		(1u << 20)
 #define NAME_MAX_LEN	64
-#define RECORD_MAX	(16u << 20)	/* longest ascii or list record */
 
 enum ply_format {
 	ASCII,
@@ -239,7 +237,7 @@ layout(struct ply_element *e, struct qr_diag *d, uint64_t line)
 
 /*
  * Reads and checks the header, which must end with "end_header" within
- * HEADER_MAX bytes.  Lines end with LF, CR LF or a lone CR.  A line whose
+ * the limit ply-header.  Lines end with LF, CR LF or a lone CR.  A line whose
  * keyword quatrot does not know (some exporters write "Created by ...")
  * is kept, as the whole header is, with a warning in job.
  */
@@ -249,16 +247,18 @@ parse_header(struct qr_reader *in, struct ply_header *h, struct qr_job *job)
 	struct qr_diag *d = &job->diag;
 	const char *buf, *p, *end, *w[8];
 	size_t have, wl[8], n;
-	uint64_t line = 0;
-	int have_format = 0;
+	uint64_t line = 0, max = qr_limit_get(job->limits, QR_LIMIT_PLY_HEADER);
+	int have_format = 0, whole;
 	qr_status st;
 
 	memset(h, 0, sizeof(*h));
-	have = qr_reader_fill(in, HEADER_MAX, &st);
+	have = qr_reader_fill(in, (size_t)max, &st);
 	if (st != QR_OK)
 		return qr_diag_set(d, st, 0, "read failed");
+	/* Only the first max bytes may hold the header. */
+	whole = in->eof && have <= max;
 	buf = in->buf + in->start;
-	end = buf + have;
+	end = buf + (have < max ? have : (size_t)max);
 	p = buf;
 	for (;;) {
 		const char *eol = p;
@@ -266,12 +266,14 @@ parse_header(struct qr_reader *in, struct ply_header *h, struct qr_job *job)
 
 		while (eol < end && *eol != '\n' && *eol != '\r')
 			eol++;
-		if (eol == end && (have >= HEADER_MAX || in->eof || p == end) &&
-		    !(eol > p && line > 0 && words(p, (size_t)(eol - p), w, wl,
-		    7) == 1 && word_is(w[0], wl[0], "end_header")))
+		if (eol == end && !whole)
+			return qr_diag_limit(d, line + 1, QR_LIMIT_PLY_HEADER,
+			    max, "the header runs longer");
+		if (eol == end && !(eol > p && line > 0 && words(p,
+		    (size_t)(eol - p), w, wl, 7) == 1 && word_is(w[0], wl[0],
+		    "end_header")))
 			return qr_diag_set(d, QR_ERR_PARSE, line + 1,
-			    have >= HEADER_MAX ? "header longer than %u bytes"
-			    : "header has no end_header line", HEADER_MAX);
+			    "header has no end_header line");
 		len = (size_t)(eol - p);
 		line++;
 		if (memchr(p, '\0', len) != NULL)
@@ -923,6 +925,23 @@ exact_components(const struct qr_rotation *rot, const struct vertex_plan *plan)
 }
 
 /*
+ * QR_ERR_UNSUPPORTED for a record of more than max bytes that starts on
+ * line (ascii), or at the reader's position (binary, line 0).
+ */
+static qr_status
+record_too_long(struct qr_job *job, const struct qr_reader *in, uint64_t line,
+    uint64_t max)
+{
+	qr_diag_limit(&job->diag, line, QR_LIMIT_PLY_RECORD, max,
+	    "a longer record");
+	if (line == 0) {
+		job->diag.offset = in->offset + in->start;
+		job->diag.has_offset = 1;
+	}
+	return QR_ERR_UNSUPPORTED;
+}
+
+/*
  * The binary vertex element.  Fixed-size records go through the kernel a
  * block at a time when a triple is three consecutive floats or doubles;
  * other layouts, and records with lists, are rotated one by one.
@@ -935,6 +954,7 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 	size_t off[2][3];
 	int g, j, packed[2] = { 0, 0 };
 	uint64_t left = e->count;
+	uint64_t record_max = qr_limit_get(job->limits, QR_LIMIT_PLY_RECORD);
 	qr_status st;
 
 	for (g = 0; g < plan->groups; g++) {
@@ -1043,10 +1063,12 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 		if (st != QR_OK)
 			return qr_diag_set(&job->diag, st, 0, "read failed");
 		size = record_size(e, p, avail, swap, &bad);
-		if (size == 0 && !bad && !in->eof && avail < RECORD_MAX) {
+		if (size == 0 && !bad && !in->eof && avail < record_max) {
 			qr_reader_fill(in, avail * 2 + 64, &st);
 			continue;
 		}
+		if (size == 0 && !bad && !in->eof)
+			return record_too_long(job, in, 0, record_max);
 		if (size == 0)
 			return qr_diag_offset(&job->diag, QR_ERR_PARSE,
 			    in->offset + in->start, bad ? "negative list "
@@ -1096,6 +1118,7 @@ copy_lists(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
     const struct ply_element *e, int swap)
 {
 	uint64_t left = e->count;
+	uint64_t record_max = qr_limit_get(job->limits, QR_LIMIT_PLY_RECORD);
 	qr_status st;
 
 	while (left > 0) {
@@ -1119,7 +1142,9 @@ copy_lists(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 			return qr_diag_offset(&job->diag, QR_ERR_PARSE,
 			    in->offset + in->start + used, "negative list "
 			    "count in element '%s'", e->name);
-		if (used == 0 && (in->eof || avail >= RECORD_MAX))
+		if (used == 0 && !in->eof && avail >= record_max)
+			return record_too_long(job, in, 0, record_max);
+		if (used == 0 && in->eof)
 			return qr_diag_offset(&job->diag, QR_ERR_PARSE,
 			    in->offset + in->start, "file ends inside "
 			    "element '%s'", e->name);
@@ -1441,6 +1466,7 @@ ascii_element(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
     uint64_t *line)
 {
 	uint64_t left = e->nprops == 0 ? 0 : e->count;
+	uint64_t record_max = qr_limit_get(job->limits, QR_LIMIT_PLY_RECORD);
 	qr_status st = QR_OK;
 
 	/* An element without properties has empty records: nothing to read. */
@@ -1458,10 +1484,9 @@ ascii_element(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 			return st;
 		if (r == 0 && p == in->buf + in->start) {
 			/* One record fills the buffer: read more of it. */
-			if (have >= RECORD_MAX)
-				return qr_diag_set(&job->diag, QR_ERR_PARSE,
-				    *line, "record longer than %u bytes",
-				    RECORD_MAX);
+			if (have >= record_max)
+				return record_too_long(job, in, *line,
+				    record_max);
 			qr_reader_fill(in, have * 2, &st);
 			continue;
 		}

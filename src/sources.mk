@@ -3,7 +3,7 @@
 
 # The C core; the SIMD kernels exist for x86-64, each compiled with its
 # own ISA flags and chosen at run time.
-QR_CORE_C	 = status.c quat.c rotation.c kernel.c kernel_scalar.c \
+QR_CORE_C	 = status.c limits.c quat.c rotation.c kernel.c kernel_scalar.c \
 		   parse.c rotspec.c io.c detect.c format.c textrot.c obj.c \
 		   ply.c
 QR_KERNEL_ISA_C	 = kernel_sse2.c kernel_avx2.c kernel_avx512.c

@@ -28,6 +28,8 @@ enum fmt { OBJ, PLY };
 
 /* The reader's first buffer size; buffers grow by doubling from it. */
 static size_t reader_cap = 4096;
+/* The limits run() gives the format module (NULL: the defaults). */
+static const struct qr_limits *run_limits;
 
 struct result {
 	qr_status	 status;
@@ -89,6 +91,7 @@ run(enum fmt f, const void *input, size_t len, struct qr_quat q,
 	assert_int_equal(qr_reader_open(src, reader_cap, &in, &err), QR_OK);
 	assert_int_equal(qr_writer_open(dst, &out, &err), QR_OK);
 	r.job.rot = &rot;
+	r.job.limits = run_limits;
 	r.job.digits = digits;
 	r.status = f == OBJ ? qr_obj_process(&in, &out, &r.job) :
 	    qr_ply_process(&in, &out, &r.job);
@@ -808,9 +811,106 @@ test_ply_header_too_long(void **state)
 	memcpy(in, "ply\nformat ascii 1.0\ncomment ", 30);
 	/* 3000 doubles past the 1 MiB header limit, not onto it. */
 	reader_cap = 3000;
-	expect_error(PLY, in, n, deg(0, 0, 1, 90), QR_ERR_PARSE, 0,
-	    "header longer than");
+	expect_error(PLY, in, n, deg(0, 0, 1, 90), QR_ERR_UNSUPPORTED, 0,
+	    "over the limit ply-header=1048576");
 	reader_cap = 4096;
+	free(in);
+}
+
+/*
+ * Runs input under the default limits, expecting QR_ERR_UNSUPPORTED for
+ * limit id, then with that limit set to raised, expecting success; a
+ * tiny limit applied to the defaults' run is checked by the first.
+ */
+static void
+expect_limit(enum fmt f, const char *input, size_t len, enum qr_limit id,
+    uint64_t lowered, uint64_t raised)
+{
+	struct qr_limits limits;
+	struct result r;
+	char name[64];
+
+	qr_limits_default(&limits);
+	limits.value[id] = lowered;
+	run_limits = &limits;
+	r = run(f, input, len, deg(0, 0, 1, 90), NULL, 0);
+	snprintf(name, sizeof(name), "over the limit %s=%llu",
+	    qr_limit_describe(id)->name, (unsigned long long)lowered);
+	if (r.status != QR_ERR_UNSUPPORTED || r.job.diag.limit != id ||
+	    strstr(r.job.diag.msg, name) == NULL)
+		fail_msg("lowered %s: status %d, limit %d: %s", name, r.status,
+		    r.job.diag.limit, r.job.diag.msg);
+	limits.value[id] = raised;
+	r = run(f, input, len, deg(0, 0, 1, 90), NULL, 0);
+	run_limits = NULL;
+	if (r.status != QR_OK)
+		fail_msg("raised %s: status %d: %s", qr_limit_describe(id)->name,
+		    r.status, r.job.diag.msg);
+	if (r.len == 0)
+		fail_msg("raised %s: empty output", qr_limit_describe(id)->name);
+	free(r.out);
+}
+
+/*
+ * Each PLY and OBJ limit refuses a legitimate input just over it and
+ * lets it through when raised, whatever the module's block size.
+ */
+static void
+test_limits(void **state)
+{
+	size_t n = 6u << 20, h, i;
+	char *in = malloc(n + 64), *p;
+	static const char face_ascii[] = "ply\nformat ascii 1.0\n"
+	    "element vertex 1\nproperty float x\nproperty float y\n"
+	    "property float z\nelement face 1\n"
+	    "property list uint int vertex_indices\nend_header\n1 2 3\n";
+	static const char face_binary[] = "ply\nformat binary_little_endian "
+	    "1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+	    "property float z\nelement face 1\n"
+	    "property list uint int vertex_indices\nend_header\n";
+	uint32_t count = 600000, zero = 0;
+	float xyz[3] = { 1, 2, 3 };
+
+	(void)state;
+	/* A 2 MiB header of comments: over 1 MiB, under 4 MiB. */
+	p = in;
+	p += sprintf(p, "ply\nformat ascii 1.0\n");
+	while ((size_t)(p - in) < (2u << 20))
+		p += sprintf(p, "comment %0100d\n", 0);
+	p += sprintf(p, "element vertex 1\nproperty float x\n"
+	    "property float y\nproperty float z\nend_header\n1 2 3\n");
+	expect_limit(PLY, in, (size_t)(p - in), QR_LIMIT_PLY_HEADER, 1u << 20,
+	    4u << 20);
+
+	/* An ascii face of 600000 indices, about 1.2 MiB. */
+	h = strlen(face_ascii);
+	memcpy(in, face_ascii, h);
+	p = in + h;
+	p += sprintf(p, "%u", (unsigned)count);
+	for (i = 0; i < count; i++) {
+		*p++ = ' ';
+		*p++ = '0';
+	}
+	*p++ = '\n';
+	expect_limit(PLY, in, (size_t)(p - in), QR_LIMIT_PLY_RECORD, 1u << 20,
+	    2u << 20);
+
+	/* The same face in binary: 2.4 MB. */
+	h = strlen(face_binary);
+	memcpy(in, face_binary, h);
+	memcpy(in + h, xyz, 12);
+	memcpy(in + h + 12, &count, 4);
+	for (i = 0; i < count; i++)
+		memcpy(in + h + 16 + 4 * i, &zero, 4);
+	expect_limit(PLY, in, h + 16 + 4 * (size_t)count, QR_LIMIT_PLY_RECORD,
+	    1u << 20, 4u << 20);
+
+	/* A v statement of 5 MiB, its coordinates padded with blanks. */
+	memcpy(in, "v 1 2 3", 7);
+	memset(in + 7, ' ', (5u << 20) - 8);
+	in[(5u << 20) - 1] = '\n';
+	expect_limit(OBJ, in, 5u << 20, QR_LIMIT_OBJ_STATEMENT, 4u << 20,
+	    8u << 20);
 	free(in);
 }
 
@@ -904,6 +1004,7 @@ main(void)
 		cmocka_unit_test(test_ply_errors),
 		cmocka_unit_test(test_ply_crlf_end_header),
 		cmocka_unit_test(test_ply_header_too_long),
+		cmocka_unit_test(test_limits),
 		cmocka_unit_test(test_ply_float_overflow_refused),
 		cmocka_unit_test(test_ply_float_overflow_bounds),
 		cmocka_unit_test(test_numtext),

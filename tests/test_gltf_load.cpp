@@ -72,7 +72,7 @@ struct Loaded {
 
 void
 load(Loaded *r, const void *p, size_t n, const char *dir,
-    const qr_gltf_limits *lim = nullptr)
+    const qr_limits *lim = nullptr)
 {
 	qr_gltf_free(r->g);
 	r->g = nullptr;
@@ -89,7 +89,7 @@ load(Loaded *r, const void *p, size_t n, const char *dir,
 
 void
 load_text(Loaded *r, const std::string &s, const char *dir = nullptr,
-    const qr_gltf_limits *lim = nullptr)
+    const qr_limits *lim = nullptr)
 {
 	load(r, s.data(), s.size(), dir, lim);
 }
@@ -561,11 +561,13 @@ test_json_depth_and_bom(void **)
 	    ",\"asset\":{");
 	load_text(&r, d63);
 	assert_loads(r);
-	qr_gltf_limits lim;
-	std::memset(&lim, 0, sizeof(lim));
-	lim.max_json_depth = 63;
+	qr_limits lim;
+	qr_limits_default(&lim);
+	lim.value[QR_LIMIT_JSON_DEPTH] = 63;
 	load_text(&r, d63, nullptr, &lim);
 	assert_int_equal(r.status, QR_ERR_UNSUPPORTED);
+	assert_int_equal(r.diag.limit, QR_LIMIT_JSON_DEPTH);
+	assert_non_null(std::strstr(r.diag.msg, "json-depth=63"));
 
 	load_text(&r, "\xef\xbb\xbf" + triangle_gltf());
 	assert_refused(r);
@@ -716,12 +718,13 @@ test_uri_confinement(void **)
 	    t.asset.c_str());
 	assert_int_equal(r.status, QR_ERR_PARSE);
 	assert_refused_at(r, "/buffers/0/uri");
-	qr_gltf_limits lim;
-	std::memset(&lim, 0, sizeof(lim));
-	lim.max_buffer_bytes = 16;
+	qr_limits lim;
+	qr_limits_default(&lim);
+	lim.value[QR_LIMIT_BUFFER] = 16;
 	load_text(&r, triangle_json("\"uri\":\"a.bin\","), t.asset.c_str(),
 	    &lim);
 	assert_int_equal(r.status, QR_ERR_UNSUPPORTED);
+	assert_int_equal(r.diag.limit, QR_LIMIT_BUFFER);
 	assert_refused_at(r, "/buffers/0/uri");
 
 	// Images are never refused for their URIs, only classified.
@@ -807,23 +810,46 @@ test_data_uris(void **)
 	assert_refused_at(r, "/buffers/0/uri");
 
 	// Over the limits: per buffer and in all.
-	qr_gltf_limits lim;
-	std::memset(&lim, 0, sizeof(lim));
-	lim.max_buffer_bytes = 1024;
+	qr_limits lim;
+	qr_limits_default(&lim);
+	lim.value[QR_LIMIT_BUFFER] = 1024;
 	Bytes big(4096, 1);
 	std::memcpy(big.data(), bin.data(), bin.size());
 	load_text(&r, with_uri(data_uri(big)), nullptr, &lim);
 	assert_int_equal(r.status, QR_ERR_UNSUPPORTED);
+	assert_int_equal(r.diag.limit, QR_LIMIT_BUFFER);
 	assert_placed(r);
-	lim.max_buffer_bytes = 0;
-	lim.max_total_bytes = 1024;
+	qr_limits_default(&lim);
+	lim.value[QR_LIMIT_DATA_URI] = 1024;
 	load_text(&r, with_uri(data_uri(big)), nullptr, &lim);
 	assert_int_equal(r.status, QR_ERR_UNSUPPORTED);
+	assert_int_equal(r.diag.limit, QR_LIMIT_DATA_URI);
 	assert_placed(r);
-	lim.max_total_bytes = 0;
-	lim.max_input_bytes = 100;
+	qr_limits_default(&lim);
+	lim.value[QR_LIMIT_BUFFERS] = 1024;
+	load_text(&r, with_uri(data_uri(big)), nullptr, &lim);
+	assert_int_equal(r.status, QR_ERR_UNSUPPORTED);
+	assert_int_equal(r.diag.limit, QR_LIMIT_BUFFERS);
+	assert_placed(r);
+	qr_limits_default(&lim);
+	lim.value[QR_LIMIT_INPUT] = 100;
 	load_text(&r, triangle_gltf(), nullptr, &lim);
 	assert_int_equal(r.status, QR_ERR_UNSUPPORTED);
+	assert_int_equal(r.diag.limit, QR_LIMIT_INPUT);
+	qr_limits_default(&lim);
+	lim.value[QR_LIMIT_JSON] = 100;
+	load_text(&r, triangle_gltf(), nullptr, &lim);
+	assert_int_equal(r.status, QR_ERR_UNSUPPORTED);
+	assert_int_equal(r.diag.limit, QR_LIMIT_JSON);
+	// Each limit raised to the asset's need lets it through.
+	lim.value[QR_LIMIT_JSON] = triangle_gltf().size();
+	lim.value[QR_LIMIT_ACCESSOR] = 3;
+	load_text(&r, triangle_gltf(), nullptr, &lim);
+	assert_loads(r);
+	lim.value[QR_LIMIT_ACCESSOR] = 2;
+	load_text(&r, triangle_gltf(), nullptr, &lim);
+	assert_int_equal(r.status, QR_ERR_UNSUPPORTED);
+	assert_int_equal(r.diag.limit, QR_LIMIT_ACCESSOR);
 }
 
 void

@@ -10,9 +10,11 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "parse.h"
+#include "quatrot/limits.h"
 #include "rotspec.h"
 
 static const double h = 0.70710678118654752440;
@@ -253,6 +255,75 @@ test_refusals(void **state)
 	}
 }
 
+/* Limit names and values as --limit and QUATROT_MAX_* give them. */
+static void
+test_limit_values(void **state)
+{
+	static const struct {
+		enum qr_limit	 id;
+		const char	*text;
+	} bad[] = {
+		{ QR_LIMIT_INPUT, "2T" }, { QR_LIMIT_INPUT, "0" },
+		{ QR_LIMIT_INPUT, "" }, { QR_LIMIT_INPUT, "-1" },
+		{ QR_LIMIT_INPUT, "1.5M" }, { QR_LIMIT_INPUT, "4MB" },
+		{ QR_LIMIT_INPUT, "4m" }, { QR_LIMIT_INPUT, " 4" },
+		{ QR_LIMIT_INPUT, "99999999999999999999" },
+		{ QR_LIMIT_INPUT, "17179869184T" },
+		{ QR_LIMIT_JSON_DEPTH, "1025" },
+		{ QR_LIMIT_OBJ_STATEMENT, "1M" }, { QR_LIMIT_NONE, "1" },
+	};
+	struct qr_limits l;
+	enum qr_limit id;
+	uint64_t v = 7;
+	int k;
+
+	(void)state;
+	qr_limits_default(&l);
+	for (k = QR_LIMIT_NONE + 1; k < QR_LIMIT_COUNT; k++) {
+		const struct qr_limit_info *info =
+		    qr_limit_describe((enum qr_limit)k);
+		char env[64];
+		size_t i;
+
+		assert_non_null(info);
+		assert_int_equal(l.value[k], info->def);
+		assert_int_equal(qr_limit_get(NULL, (enum qr_limit)k),
+		    info->def);
+		assert_true(info->min <= info->def && info->def <= info->max);
+		assert_int_equal(qr_limit_find(info->name, strlen(info->name),
+		    &id), QR_OK);
+		assert_int_equal(id, k);
+		/* QUATROT_MAX_ and the name, upper case, '-' as '_'. */
+		snprintf(env, sizeof(env), "QUATROT_MAX_%s", info->name);
+		for (i = 12; env[i] != '\0'; i++)
+			env[i] = env[i] == '-' ? '_' : (char)(env[i] - 32);
+		assert_string_equal(env, info->env);
+	}
+	assert_null(qr_limit_describe(QR_LIMIT_NONE));
+	assert_null(qr_limit_describe(QR_LIMIT_COUNT));
+	assert_int_equal(qr_limit_find("json-depthx", 10, &id), QR_OK);
+	assert_int_equal(id, QR_LIMIT_JSON_DEPTH);
+	assert_int_equal(qr_limit_find("json", 3, &id), QR_ERR_USAGE);
+	assert_int_equal(qr_limit_find("", 0, &id), QR_ERR_USAGE);
+
+	assert_int_equal(qr_limit_parse(QR_LIMIT_INPUT, "123", &v), QR_OK);
+	assert_int_equal(v, 123);
+	assert_int_equal(qr_limit_parse(QR_LIMIT_INPUT, "3k", &v), QR_OK);
+	assert_int_equal(v, 3072);
+	assert_int_equal(qr_limit_parse(QR_LIMIT_INPUT, "5M", &v), QR_OK);
+	assert_int_equal(v, 5u << 20);
+	assert_int_equal(qr_limit_parse(QR_LIMIT_INPUT, "8G", &v), QR_OK);
+	assert_int_equal(v, (uint64_t)8 << 30);
+	assert_int_equal(qr_limit_parse(QR_LIMIT_INPUT, "1T", &v), QR_OK);
+	assert_int_equal(v, (uint64_t)1 << 40);
+	v = 7;
+	for (k = 0; k < (int)(sizeof(bad) / sizeof(bad[0])); k++)
+		if (qr_limit_parse(bad[k].id, bad[k].text, &v) != QR_ERR_USAGE)
+			fail_msg("'%s' accepted for limit %d", bad[k].text,
+			    (int)bad[k].id);
+	assert_int_equal(v, 7);
+}
+
 int
 main(void)
 {
@@ -264,6 +335,7 @@ main(void)
 		cmocka_unit_test(test_euler_option),
 		cmocka_unit_test(test_align_and_matrix_options),
 		cmocka_unit_test(test_refusals),
+		cmocka_unit_test(test_limit_values),
 	};
 
 	return cmocka_run_group_tests_name("parse", tests, NULL, NULL);

@@ -30,6 +30,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "quatrot/limits.h"
 #include "quatrot/status.h"
 
 #ifdef __cplusplus
@@ -37,26 +38,6 @@ extern "C" {
 #endif
 
 struct qr_gltf;
-
-/*
- * Limits on what an input may make quatrot read or allocate; a field of 0
- * takes the default below, and NULL limits mean all defaults.  Going over
- * a limit is QR_ERR_UNSUPPORTED (the input may be valid, just too big).
- */
-struct qr_gltf_limits {
-	uint64_t	max_input_bytes;	/* the .gltf or .glb itself */
-	uint64_t	max_buffer_bytes;	/* one buffer: file, data: URI
-						   or GLB BIN chunk */
-	uint64_t	max_total_bytes;	/* all buffers together */
-	uint32_t	max_json_depth;		/* nested JSON arrays/objects */
-	uint32_t	max_node_depth;		/* depth of the node forest */
-};
-
-#define QR_GLTF_DEFAULT_MAX_INPUT	((uint64_t)2 << 30)	/* 2 GiB */
-#define QR_GLTF_DEFAULT_MAX_BUFFER	((uint64_t)2 << 30)	/* 2 GiB */
-#define QR_GLTF_DEFAULT_MAX_TOTAL	((uint64_t)4 << 30)	/* 4 GiB */
-#define QR_GLTF_DEFAULT_MAX_DEPTH	64
-#define QR_GLTF_DEFAULT_MAX_NODE_DEPTH	1024
 
 /*
  * Where and what: msg is "PLACE: what is wrong", PLACE being a JSON
@@ -70,6 +51,7 @@ struct qr_gltf_diag {
 	char		pointer[256];
 	uint64_t	offset;
 	int		has_offset;
+	enum qr_limit	limit;		/* the limit gone over, or NONE */
 };
 
 /*
@@ -88,7 +70,7 @@ struct qr_gltf_diag {
  * exception; its what() is in the message).
  */
 qr_status	qr_gltf_load(const void *bytes, size_t len, const char *base_dir,
-		    const struct qr_gltf_limits *limits, struct qr_gltf **out,
+		    const struct qr_limits *limits, struct qr_gltf **out,
 		    struct qr_gltf_diag *diag);
 
 /* Releases g; NULL is allowed. */

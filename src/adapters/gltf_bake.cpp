@@ -350,7 +350,7 @@ Bake::place_pivot(size_t n, size_t depth)
 	if (i.skin >= 0 && i.mesh >= 0 && identity_node(i) && !animated_[n] &&
 	    i.camera < 0 && !oriented_light_[n] && instancing_[n][0] < 0 &&
 	    instancing_[n][1] < 0 && instancing_[n][2] < 0 &&
-	    depth < QR_GLTF_DEFAULT_MAX_NODE_DEPTH) {
+	    depth < c_->g->lim.node_depth) {
 		for (size_t k = 0; k < i.child_count; k++)
 			place_pivot(i.children[k], depth + 1);
 		return;
@@ -596,7 +596,7 @@ Bake::want_animations()
 
 		if (st != QR_OK)
 			return st;
-		if (!copy.scan(text, 64, &error, &offset) ||
+		if (!copy.scan(text, RESCAN_DEPTH, &error, &offset) ||
 		    copy.member(copy.root(), "output") == nullptr)
 			return QR_ERR_INTERNAL;
 		copy.replace(*copy.member(copy.root(), "output"),

@@ -176,10 +176,17 @@ json_prescan(const unsigned char *p, size_t n, uint64_t base,
 			break;
 		case '[':
 		case '{':
-			if (++depth > max_depth)
-				return fail_off(d, QR_ERR_UNSUPPORTED, base + i,
-				    "JSON nested deeper than %u levels",
-				    max_depth);
+			if (++depth > max_depth) {
+				char msg[128];
+
+				qr_limit_message(msg, sizeof(msg),
+				    QR_LIMIT_JSON_DEPTH, max_depth,
+				    "JSON nested more deeply");
+				fail_off(d, QR_ERR_UNSUPPORTED, base + i, "%s",
+				    msg);
+				d->limit = QR_LIMIT_JSON_DEPTH;
+				return QR_ERR_UNSUPPORTED;
+			}
 			break;
 		case ']':
 		case '}':

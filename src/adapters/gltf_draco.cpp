@@ -390,11 +390,12 @@ rotate_values(const qr_rotation *rot, draco::PointCloud *pc, int id,
 	return true;
 }
 
-// Values a Draco stream may decode to per byte of it.  A regular grid of
-// a million vertices, the best case for Draco's predictors, measured 134
-// (Draco 1.5.5, 11-bit positions, compression level 10); a stream that
-// claims more is a decompression bomb, refused before Draco allocates.
-const uint64_t DRACO_VALUES_PER_BYTE = 1024;
+// Values a Draco stream may decode to per byte of it come from the limit
+// draco-ratio (default 1024).  A regular grid of a million vertices, the
+// best case for Draco's predictors, measured 134 (Draco 1.5.5, 11-bit
+// positions, compression level 10); a stream that claims more is a
+// decompression bomb, refused before Draco allocates.  A stream may
+// always decode to this many values, whatever its size:
 const uint64_t DRACO_VALUES_FREE = (uint64_t)1 << 20;
 
 // The stream's own counts, read before decoding, against the stream's size
@@ -414,16 +415,14 @@ check_counts(Context *c, const qr_gltf_primitive_info &pi, size_t m,
 		return fail_at(c->diag, QR_ERR_PARSE, ext + "/bufferView",
 		    "%s", why.c_str());
 	uint64_t values = 3 * dc.faces + dc.points;
-	if (values > DRACO_VALUES_FREE + DRACO_VALUES_PER_BYTE *
-	    v.byte_length)
-		return fail_at(c->diag, QR_ERR_UNSUPPORTED, ext +
+	uint64_t ratio = c->g->lim.draco_ratio;
+	if (values > DRACO_VALUES_FREE + ratio * v.byte_length)
+		return fail_limit(c->diag, QR_LIMIT_DRACO_RATIO, ratio, ext +
 		    "/bufferView", "the Draco stream of %llu bytes claims "
-		    "%llu faces and %llu points, more than quatrot decodes "
-		    "(%llu values a byte); nothing was written",
-		    (unsigned long long)v.byte_length,
+		    "%llu faces and %llu points, too many values for its "
+		    "size", (unsigned long long)v.byte_length,
 		    (unsigned long long)dc.faces,
-		    (unsigned long long)dc.points,
-		    (unsigned long long)DRACO_VALUES_PER_BYTE);
+		    (unsigned long long)dc.points);
 	if (pi.indices >= 0 && pi.mode == 4 &&
 	    qr_gltf_accessor(c->g, (size_t)pi.indices, &ai) == QR_OK &&
 	    ai.count != 3 * dc.faces)

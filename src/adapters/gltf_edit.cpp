@@ -69,8 +69,8 @@ Context::open(const qr_gltf *asset, unsigned char *bytes, size_t len,
 	g = asset;
 	rot = rotation;
 	diag = d;
-	if (!doc.scan(std::string_view((const char *)bytes, len), 64, &error,
-	    &offset))
+	if (!doc.scan(std::string_view((const char *)bytes, len), RESCAN_DEPTH,
+	    &error, &offset))
 		return fail_off(d, QR_ERR_PARSE, offset, "%s", error.c_str());
 	nodes = NewItems("nodes", qr_gltf_count(g, QR_GLTF_NODES));
 	views = NewItems("bufferViews", qr_gltf_count(g, QR_GLTF_BUFFER_VIEWS));
@@ -1259,7 +1259,7 @@ AccessorEdits::edit_json(Job *j)
 		std::string error;
 		size_t offset;
 
-		if (!sub.scan(text, 64, &error, &offset))
+		if (!sub.scan(text, RESCAN_DEPTH, &error, &offset))
 			return QR_ERR_INTERNAL;
 		d = &sub;
 		acc = &sub.root();

@@ -39,21 +39,37 @@ constexpr uint32_t GL_FLOAT = 5126;
 constexpr uint32_t GL_ARRAY_BUFFER = 34962;
 constexpr uint32_t GL_ELEMENT_ARRAY_BUFFER = 34963;
 
+// The limits of include/quatrot/limits.h that the adapter applies.
 struct Limits {
 	uint64_t	input;
+	uint64_t	json;
 	uint64_t	buffer;
 	uint64_t	total;
+	uint64_t	data_uri;
+	uint64_t	accessor;
+	uint64_t	draco_ratio;
+	uint64_t	meshopt_ratio;
 	uint32_t	depth;
 	uint32_t	node_depth;
 };
 
-Limits		limits_from(const qr_gltf_limits *l);
+Limits		limits_from(const qr_limits *l);
+
+// The depth to scan JSON at once it has passed the loader's json-depth
+// check (the input, its parts, and texts built from them): that limit's
+// largest value, so that a raised limit never makes a later scan fail.
+constexpr size_t RESCAN_DEPTH = 1024;
 
 // Diagnostics: each returns s, having filled d (which may be NULL).
 qr_status	fail_at(qr_gltf_diag *d, qr_status s, const std::string &ptr,
 		    const char *fmt, ...) __attribute__((format(printf, 4, 5)));
 qr_status	fail_off(qr_gltf_diag *d, qr_status s, uint64_t off,
 		    const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+// QR_ERR_UNSUPPORTED for going over limit id of value max at ptr: the
+// message is "PTR: TEXT: over the limit NAME=MAX", and d->limit is id.
+qr_status	fail_limit(qr_gltf_diag *d, qr_limit id, uint64_t max,
+		    const std::string &ptr, const char *fmt, ...)
+		    __attribute__((format(printf, 5, 6)));
 
 // One component of type ctype (5120 ... 5126) at p, as stored: integers
 // are not normalized.
@@ -138,7 +154,8 @@ public:
 		    std::string *why, bool *missing = nullptr) const;
 
 	// Reads the regular file rel, which must hold at least min_size and
-	// at most max_size bytes, into *out.
+	// at most max_size bytes, into *out.  A larger file is
+	// QR_ERR_UNSUPPORTED, read no further, *why being "N bytes".
 	qr_status read(const std::string &rel, uint64_t min_size,
 		    uint64_t max_size, std::vector<unsigned char> *out,
 		    std::string *real, std::string *why) const;
@@ -305,6 +322,7 @@ qr_status	tinygltf_build(json *root, Layout &lay,
 // many small parts would otherwise keep three trees of it.
 struct qr_gltf {
 	qrg::Layout				lay;
+	qrg::Limits				lim;
 	std::vector<std::vector<unsigned char>>	buffer_bytes;
 };
 

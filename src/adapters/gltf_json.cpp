@@ -217,9 +217,9 @@ private:
 	bool open(json &&v)
 	{
 		if (stack_.size() >= max_depth_) {
-			status_ = fail_at(diag_, QR_ERR_UNSUPPORTED,
-			    pointer(nullptr), "JSON nested deeper than %u "
-			    "levels", max_depth_);
+			status_ = fail_limit(diag_, QR_LIMIT_JSON_DEPTH,
+			    max_depth_, pointer(nullptr), "JSON nested more "
+			    "deeply");
 			return false;
 		}
 		bool check = true;

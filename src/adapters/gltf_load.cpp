@@ -14,19 +14,19 @@
 namespace qrg {
 
 Limits
-limits_from(const qr_gltf_limits *l)
+limits_from(const qr_limits *l)
 {
 	Limits r;
-	r.input = l != nullptr && l->max_input_bytes != 0 ?
-	    l->max_input_bytes : QR_GLTF_DEFAULT_MAX_INPUT;
-	r.buffer = l != nullptr && l->max_buffer_bytes != 0 ?
-	    l->max_buffer_bytes : QR_GLTF_DEFAULT_MAX_BUFFER;
-	r.total = l != nullptr && l->max_total_bytes != 0 ?
-	    l->max_total_bytes : QR_GLTF_DEFAULT_MAX_TOTAL;
-	r.depth = l != nullptr && l->max_json_depth != 0 ?
-	    l->max_json_depth : QR_GLTF_DEFAULT_MAX_DEPTH;
-	r.node_depth = l != nullptr && l->max_node_depth != 0 ?
-	    l->max_node_depth : QR_GLTF_DEFAULT_MAX_NODE_DEPTH;
+	r.input = qr_limit_get(l, QR_LIMIT_INPUT);
+	r.json = qr_limit_get(l, QR_LIMIT_JSON);
+	r.buffer = qr_limit_get(l, QR_LIMIT_BUFFER);
+	r.total = qr_limit_get(l, QR_LIMIT_BUFFERS);
+	r.data_uri = qr_limit_get(l, QR_LIMIT_DATA_URI);
+	r.accessor = qr_limit_get(l, QR_LIMIT_ACCESSOR);
+	r.draco_ratio = qr_limit_get(l, QR_LIMIT_DRACO_RATIO);
+	r.meshopt_ratio = qr_limit_get(l, QR_LIMIT_MESHOPT_RATIO);
+	r.depth = (uint32_t)qr_limit_get(l, QR_LIMIT_JSON_DEPTH);
+	r.node_depth = (uint32_t)qr_limit_get(l, QR_LIMIT_NODE_DEPTH);
 	return r;
 }
 
@@ -62,7 +62,25 @@ fail_at(qr_gltf_diag *d, qr_status s, const std::string &ptr,
 	snprintf(d->pointer, sizeof(d->pointer), "%s", ptr.c_str());
 	d->offset = 0;
 	d->has_offset = 0;
+	d->limit = QR_LIMIT_NONE;
 	return s;
+}
+
+qr_status
+fail_limit(qr_gltf_diag *d, qr_limit id, uint64_t max, const std::string &ptr,
+    const char *fmt, ...)
+{
+	if (d == nullptr)
+		return QR_ERR_UNSUPPORTED;
+	char what[384], msg[448];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(what, sizeof(what), fmt, ap);
+	va_end(ap);
+	qr_limit_message(msg, sizeof(msg), id, max, what);
+	fail_at(d, QR_ERR_UNSUPPORTED, ptr, "%s", msg);
+	d->limit = id;
+	return QR_ERR_UNSUPPORTED;
 }
 
 qr_status
@@ -79,6 +97,7 @@ fail_off(qr_gltf_diag *d, qr_status s, uint64_t off, const char *fmt, ...)
 	d->pointer[0] = '\0';
 	d->offset = off;
 	d->has_offset = 1;
+	d->limit = QR_LIMIT_NONE;
 	return s;
 }
 
@@ -125,17 +144,18 @@ load_buffers(Layout &lay, const GlbParts &parts, const Resolver &res,
 		case QR_GLTF_SOURCE_GLB:
 			// Used in place, never copied: counted, not read.
 			if (parts.bin_len > room)
-				return fail_at(d, QR_ERR_UNSUPPORTED, ptr_idx(
-				    "/buffers", i), "buffers over the limit of "
-				    "%llu bytes in all",
-				    (unsigned long long)lim.total);
+				return fail_limit(d, QR_LIMIT_BUFFERS,
+				    lim.total, ptr_idx("/buffers", i),
+				    "%llu more bytes of buffers",
+				    (unsigned long long)parts.bin_len);
 			total += parts.bin_len;
 			break;
 		case QR_GLTF_SOURCE_DATA:
 			if (b.data_size > room)
-				return fail_at(d, QR_ERR_UNSUPPORTED, ptr,
-				    "buffers over the limit of %llu bytes in "
-				    "all", (unsigned long long)lim.total);
+				return fail_limit(d, QR_LIMIT_BUFFERS,
+				    lim.total, ptr, "%llu more bytes of "
+				    "buffers",
+				    (unsigned long long)b.data_size);
 			base64_decode(b.uri.data() + b.ref.payload,
 			    b.uri.size() - b.ref.payload, &v);
 			break;
@@ -144,6 +164,14 @@ load_buffers(Layout &lay, const GlbParts &parts, const Resolver &res,
 			uint64_t max = std::min(lim.buffer, room);
 			qr_status st = res.read(b.ref.path, b.byte_length, max,
 			    &v, &b.path, &why);
+			if (st == QR_ERR_UNSUPPORTED && max == lim.buffer)
+				return fail_limit(d, QR_LIMIT_BUFFER, lim.buffer,
+				    ptr, "\"%s\": %s", b.uri.c_str(),
+				    why.c_str());
+			if (st == QR_ERR_UNSUPPORTED)
+				return fail_limit(d, QR_LIMIT_BUFFERS, lim.total,
+				    ptr, "\"%s\": %s more bytes of buffers",
+				    b.uri.c_str(), why.c_str());
 			if (st != QR_OK)
 				return fail_at(d, st, ptr, "\"%s\": %s",
 				    b.uri.c_str(), why.c_str());
@@ -195,13 +223,12 @@ resolve_images(Layout &lay, const Resolver &res)
 
 qr_status
 load(const unsigned char *p, size_t n, const char *base_dir,
-    const qr_gltf_limits *limits, qr_gltf **out, qr_gltf_diag *d)
+    const qr_limits *limits, qr_gltf **out, qr_gltf_diag *d)
 {
 	Limits lim = limits_from(limits);
 	if ((uint64_t)n > lim.input)
-		return fail_off(d, QR_ERR_UNSUPPORTED, 0, "input of %zu bytes: "
-		    "over the limit of %llu bytes", n,
-		    (unsigned long long)lim.input);
+		return fail_limit(d, QR_LIMIT_INPUT, lim.input, "", "%zu bytes",
+		    n);
 	if (n == 0)
 		return fail_off(d, QR_ERR_PARSE, 0, "empty input");
 
@@ -218,10 +245,14 @@ load(const unsigned char *p, size_t n, const char *base_dir,
 		text_len = parts.json_len;
 		base = 20;
 	}
+	if ((uint64_t)text_len > lim.json)
+		return fail_limit(d, QR_LIMIT_JSON, lim.json, "", "%zu bytes of "
+		    "JSON", text_len);
 	if ((st = json_prescan(text, text_len, base, lim.depth, d)) != QR_OK)
 		return st;
 
 	std::unique_ptr<qr_gltf> g(new qr_gltf);
+	g->lim = lim;
 	json dom;
 	if ((st = json_parse(text, text_len, base, lim.depth, &dom, d)) !=
 	    QR_OK)
@@ -299,7 +330,7 @@ using namespace qrg;
 
 extern "C" qr_status
 qr_gltf_load(const void *bytes, size_t len, const char *base_dir,
-    const struct qr_gltf_limits *limits, struct qr_gltf **out,
+    const struct qr_limits *limits, struct qr_gltf **out,
     struct qr_gltf_diag *diag)
 {
 	if (out == nullptr || (bytes == nullptr && len != 0))

@@ -62,11 +62,14 @@ meshopt_decoded(Context *c, size_t view, const unsigned char **out)
 	if (mode != "\"ATTRIBUTES\"")
 		return fail_at(c->diag, QR_ERR_UNSUPPORTED, p + "/mode",
 		    "only ATTRIBUTES data is rotated; nothing was written");
-	// Refuse decompression bombs before allocating.
-	if (count * stride > 256 * length + ((uint64_t)1 << 20))
-		return fail_at(c->diag, QR_ERR_UNSUPPORTED, p + "/count",
-		    "%llu bytes from %llu compressed ones is more than quatrot "
-		    "decodes; nothing was written",
+	// Refuse decompression bombs before allocating: a view may decode
+	// to 1 MiB, and to meshopt-ratio bytes for each compressed byte
+	// beyond that.
+	uint64_t ratio = c->g->lim.meshopt_ratio;
+	if (count * stride > ratio * length + ((uint64_t)1 << 20))
+		return fail_limit(c->diag, QR_LIMIT_MESHOPT_RATIO, ratio,
+		    p + "/count", "%llu bytes from %llu compressed ones, "
+		    "too many for their size",
 		    (unsigned long long)(count * stride),
 		    (unsigned long long)length);
 	std::vector<unsigned char> &d = c->decoded[view];

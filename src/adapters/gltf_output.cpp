@@ -141,7 +141,7 @@ edited_text(const qrj::Document &doc, const qrj::Value &obj,
 	qrj::Document d;
 	size_t offset;
 
-	if (edits.empty() || !d.scan(copy, 64, &error, &offset))
+	if (edits.empty() || !d.scan(copy, RESCAN_DEPTH, &error, &offset))
 		return copy;
 	for (const auto &e : edits)
 		set_member(&d, d.root(), e.first.c_str(), e.second);
@@ -242,7 +242,7 @@ check_output_json(std::string_view text, const qrj::Document &input,
 	// Edits nest a few levels below what the input had.  The output is
 	// checked, not indexed: an index of it would take as much memory
 	// again as the input's (a scene of 40000 parts: 140 MB).
-	if (!out.check(text, 1024, &error, &offset,
+	if (!out.check(text, RESCAN_DEPTH, &error, &offset,
 	    [&huge](std::string_view number) {
 		huge += number_overflows((const unsigned char *)number.data(),
 		    number.size());
@@ -308,7 +308,7 @@ compact_buffers(Context *c, const std::vector<size_t> &which,
 	std::string error;
 	size_t offset;
 
-	if (!d.scan(*text, 1024, &error, &offset))
+	if (!d.scan(*text, RESCAN_DEPTH, &error, &offset))
 		return QR_ERR_INTERNAL;
 	const qrj::Value *views = d.at("/bufferViews");
 	std::map<uint64_t, std::vector<Range>> ranges;	// by buffer

@@ -54,7 +54,7 @@ add_node(const qr_gltf *g, uint32_t n, const double parent[16],
 	double local[16], world[16];
 	qr_status st;
 
-	if (depth > QR_GLTF_DEFAULT_MAX_NODE_DEPTH ||
+	if (depth > g->lim.node_depth ||
 	    qr_gltf_node(g, n, &info) != QR_OK)
 		return QR_ERR_INTERNAL;
 	local_matrix(info, local);

@@ -381,8 +381,7 @@ Resolver::read(const std::string &rel, uint64_t min_size, uint64_t max_size,
 	}
 	if (size > max_size) {
 		close(fd);
-		*why = "file larger than the limit of " +
-		    std::to_string(max_size) + " bytes";
+		*why = std::to_string(size) + " bytes";
 		return QR_ERR_UNSUPPORTED;
 	}
 

@@ -402,8 +402,8 @@ private:
 	// ---- diagnostics: each returns false with status_ set
 	bool err(const std::string &ptr, const char *fmt, ...)
 	    __attribute__((format(printf, 3, 4)));
-	bool err_status(qr_status st, const std::string &ptr, const char *fmt,
-	    ...) __attribute__((format(printf, 4, 5)));
+	bool err_limit(qr_limit id, uint64_t max, const std::string &ptr,
+	    const char *fmt, ...) __attribute__((format(printf, 5, 6)));
 
 	// ---- typed members
 	static const json *member(const json &o, const char *key);
@@ -486,16 +486,16 @@ Structure::err(const std::string &ptr, const char *fmt, ...)
 }
 
 bool
-Structure::err_status(qr_status st, const std::string &ptr, const char *fmt,
-    ...)
+Structure::err_limit(qr_limit id, uint64_t max, const std::string &ptr,
+    const char *fmt, ...)
 {
-	char buf[400];
+	char buf[320];
 	va_list ap;
 
 	va_start(ap, fmt);
 	vsnprintf(buf, sizeof(buf), fmt, ap);
 	va_end(ap);
-	status_ = fail_at(diag_, st, ptr, "%s", buf);
+	status_ = fail_limit(diag_, id, max, ptr, "%s", buf);
 	return false;
 }
 
@@ -816,11 +816,9 @@ Structure::buffers()
 				b.source = QR_GLTF_SOURCE_GLB;
 			} else if (fallback) {
 				if (b.byte_length > lim_.buffer)
-					return err_status(QR_ERR_UNSUPPORTED,
-					    p_len, "%llu bytes: over the limit "
-					    "of %llu bytes per buffer",
-					    (unsigned long long)b.byte_length,
-					    (unsigned long long)lim_.buffer);
+					return err_limit(QR_LIMIT_BUFFER,
+					    lim_.buffer, p_len, "%llu bytes",
+					    (unsigned long long)b.byte_length);
 				b.source = QR_GLTF_SOURCE_NONE;
 			} else if (lay_.glb && i == 0) {
 				return err(ptr, "no uri and no GLB BIN chunk "
@@ -858,11 +856,12 @@ Structure::buffers()
 			return err(p_uri, "data: URI holds %llu bytes, fewer "
 			    "than byteLength (%llu)", (unsigned long long)n,
 			    (unsigned long long)b.byte_length);
+		if (n > lim_.data_uri)
+			return err_limit(QR_LIMIT_DATA_URI, lim_.data_uri, p_uri,
+			    "data: URI of %llu bytes", (unsigned long long)n);
 		if (n > lim_.buffer)
-			return err_status(QR_ERR_UNSUPPORTED, p_uri,
-			    "data: URI of %llu bytes: over the limit of %llu "
-			    "bytes per buffer", (unsigned long long)n,
-			    (unsigned long long)lim_.buffer);
+			return err_limit(QR_LIMIT_BUFFER, lim_.buffer, p_uri,
+			    "data: URI of %llu bytes", (unsigned long long)n);
 		b.data_size = n;
 	}
 	return true;
@@ -1063,6 +1062,13 @@ Structure::accessors()
 		    !get_string(o, ptr, "type", true, &a.type, nullptr) ||
 		    !get_bool(o, ptr, "normalized", &a.normalized))
 			return false;
+		// Before anything loops over the elements: an accessor with
+		// no bufferView is all zeros (with its sparse values), so a
+		// tiny file could claim any number of them.
+		if (a.count > lim_.accessor)
+			return err_limit(QR_LIMIT_ACCESSOR, lim_.accessor,
+			    ptr_key(ptr, "count"), "%llu elements",
+			    (unsigned long long)a.count);
 		if (has_offset && a.view < 0)
 			return err(ptr_key(ptr, "byteOffset"), "given without "
 			    "a bufferView");
@@ -1604,9 +1610,8 @@ Structure::graph()
 		uint32_t n = stack.back();
 		stack.pop_back();
 		if (depth[n] > lim_.node_depth)
-			return err_status(QR_ERR_UNSUPPORTED,
-			    ptr_idx("/nodes", n), "node hierarchy deeper than "
-			    "%u levels", lim_.node_depth);
+			return err_limit(QR_LIMIT_NODE_DEPTH, lim_.node_depth,
+			    ptr_idx("/nodes", n), "a deeper node hierarchy");
 		for (uint32_t c : nodes[n].children) {
 			depth[c] = depth[n] + 1;
 			stack.push_back(c);

@@ -13,6 +13,12 @@ usage: gltf_asset.py make DIR      writes DIR/a.gltf with its buffer in
                                    vertices, with an indices accessor of
                                    INDICES; only the stream's header is
                                    there, the rest is cut off
+       gltf_asset.py limits DIR    writes assets each just over one limit:
+                                   sparse.gltf (an accessor of 2^40
+                                   elements, all but one zero), deep.gltf
+                                   (nodes 12 deep, JSON 16 deep) and
+                                   meshopt.gltf (16 compressed bytes that
+                                   claim 100 million vertices)
        gltf_asset.py show FILE     prints what a case checks: container,
                                    buffers, images, node 0, and the values
                                    of accessor 0 (POSITION)
@@ -106,6 +112,48 @@ def draco(folder, faces, points, indices):
         f.write(glb)
 
 
+def data_uri(b):
+    return "data:application/octet-stream;base64," + base64.b64encode(b).decode()
+
+
+def limits(folder):
+    os.makedirs(folder, exist_ok=True)
+    one = struct.pack("<I3f", 0, 1, 2, 3)
+    sparse = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+              "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "mode": 0}]}],
+              "accessors": [{"componentType": 5126, "type": "VEC3", "count": 1 << 40,
+                             "min": [0, 0, 0], "max": [1, 2, 3],
+                             "sparse": {"count": 1, "indices": {"bufferView": 0, "componentType": 5125},
+                                        "values": {"bufferView": 1}}}],
+              "bufferViews": [{"buffer": 0, "byteLength": 4}, {"buffer": 0, "byteOffset": 4, "byteLength": 12}],
+              "buffers": [{"byteLength": 16, "uri": data_uri(one)}]}
+    deep = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+            "nodes": [{"children": [i + 1]} for i in range(11)] + [{"mesh": 0}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "mode": 0}]}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "type": "VEC3", "count": 1,
+                           "min": [1, 2, 3], "max": [1, 2, 3]}],
+            "bufferViews": [{"buffer": 0, "byteLength": 12}],
+            "buffers": [{"byteLength": 12, "uri": data_uri(one[4:])}],
+            "extras": {"a": [[[[[[[[[[[[[[1]]]]]]]]]]]]]]}}
+    count, stride = 100000000, 12
+    meshopt = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+               "extensionsUsed": ["EXT_meshopt_compression"],
+               "extensionsRequired": ["EXT_meshopt_compression"],
+               "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "mode": 0}]}],
+               "accessors": [{"bufferView": 0, "componentType": 5126, "type": "VEC3", "count": count,
+                              "min": [0, 0, 0], "max": [1, 1, 1]}],
+               "bufferViews": [{"buffer": 1, "byteLength": count * stride, "byteStride": stride,
+                                "extensions": {"EXT_meshopt_compression": {
+                                    "buffer": 0, "byteLength": 16, "byteStride": stride,
+                                    "count": count, "mode": "ATTRIBUTES"}}}],
+               "buffers": [{"byteLength": 16, "uri": data_uri(bytes(16))},
+                           {"byteLength": count * stride,
+                            "extensions": {"EXT_meshopt_compression": {"fallback": True}}}]}
+    for name, d in (("sparse", sparse), ("deep", deep), ("meshopt", meshopt)):
+        with open(os.path.join(folder, name + ".gltf"), "w") as f:
+            json.dump(d, f)
+
+
 def load(path):
     raw = open(path, "rb").read()
     if raw[:4] == b"glTF":
@@ -159,4 +207,5 @@ def show(path):
 
 
 if __name__ == "__main__":
-    {"make": make, "scaled": scaled, "show": show, "draco": draco}[sys.argv[1]](*sys.argv[2:])
+    {"make": make, "scaled": scaled, "show": show, "draco": draco,
+     "limits": limits}[sys.argv[1]](*sys.argv[2:])
