@@ -123,8 +123,15 @@ deps-python: deps
 quatrot: $(OUT)/quatrot
 	cp $(OUT)/quatrot $@
 
-$(OUT)/quatrot: $(OUT)/main.o $(CORE_OBJ)
+CLI_OBJ = $(QR_CLI_C:%.c=$(OUT)/%.o)
+
+$(OUT)/quatrot: $(CLI_OBJ) $(CORE_OBJ)
 	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $(QR_LDLIBS) $(LDLIBS)
+
+$(OUT)/cli/%.o: src/cli/%.c | $(OUT)
+	@mkdir -p $(OUT)/cli
+	$(CC) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CFLAGS) $(CFLAGS) -MMD -MP -c \
+	    -o $@ $<
 
 $(OUT)/%.o: src/%.c | $(OUT)
 	$(CC) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CFLAGS) $(ISA_FLAGS_$*) $(CFLAGS) \
@@ -304,6 +311,8 @@ lint-man:
 	@echo "== man page lint"
 	@mandoc -Tlint -W warning man/quatrot.1
 	@echo "man/quatrot.1: mandoc -Tlint clean"
+	@echo "== README Layout against the tree"
+	@python3 tests/layout.py README.md
 
 # Kernel throughput, then whole files against cp(1).  The meshes are
 # written to BENCH_DIR (default: a fresh folder under /tmp) and removed.
@@ -335,4 +344,5 @@ uninstall:
 clean:
 	rm -rf build quatrot
 
--include $(wildcard build/*/*.d build/*/tests/*.d build/*/adapters/*.d)
+-include $(wildcard build/*/*.d build/*/tests/*.d build/*/adapters/*.d \
+    build/*/cli/*.d)

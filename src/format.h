@@ -6,7 +6,7 @@
  * pass, writes the rotated asset to a qr_writer; in a collecting pass
  * (job->rot == NULL) it only gathers the positions' bounds and sum, for a
  * pivot at the centre or the centroid.  It never prints: what went wrong
- * and where is left in job->diag for main.c.
+ * and where is left in job->diag for src/cli.
  */
 #ifndef QUATROT_FORMAT_H
 #define QUATROT_FORMAT_H
@@ -43,7 +43,7 @@ struct qr_job {
 	/* OBJ, rotating pass: the names given to mtllib, each ending in NUL. */
 	struct qr_buf	 libs;
 	struct qr_diag	 diag;
-	/* Warnings for main.c, one a line, as many as fit; the rest counted. */
+	/* Warnings for src/cli, one a line, as many as fit; the rest counted. */
 	char		 warnings[1024];
 	unsigned	 warnings_dropped;
 };

@@ -10,6 +10,10 @@ QR_KERNEL_ISA_C	 = kernel_sse2.c kernel_avx2.c kernel_avx512.c
 ISA_FLAGS_kernel_sse2	= -msse2
 ISA_FLAGS_kernel_avx2	= -mavx2
 ISA_FLAGS_kernel_avx512	= -mavx512f -mavx512vl -mavx512dq
+# The command-line program: the only code that prints or exits.
+QR_CLI_C	 = cli/main.c cli/options.c cli/messages.c cli/print.c \
+		   cli/stream_driver.c cli/gltf_driver.c cli/resources.c \
+		   cli/materials.c cli/batch.c
 # Number text behind a C interface.
 QR_CORE_CXX	 = numtext.cpp
 # The glTF adapter, C++ behind extern "C" (include/quatrot/gltf*.h);

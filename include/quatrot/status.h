@@ -3,7 +3,7 @@
  *
  * The library never prints and never exits: it returns one of these and,
  * where a function has a result, writes it through its last parameter.
- * Only src/main.c turns a status into a message and an exit status.
+ * Only the program (src/cli) turns a status into a message and an exit status.
  */
 #ifndef QUATROT_STATUS_H
 #define QUATROT_STATUS_H

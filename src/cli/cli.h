@@ -1,0 +1,166 @@
+/*
+ * What the files of the command-line program share.  Only these files
+ * print or exit: the library under them returns a status and a
+ * diagnostic, and they turn it into a message and an exit status.
+ */
+#ifndef QUATROT_CLI_H
+#define QUATROT_CLI_H
+
+#include <getopt.h>
+#include <stdarg.h>
+#include <stdatomic.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "detect.h"
+#include "format.h"
+#include "io.h"
+#include "quatrot/gltf.h"
+#include "quatrot/gltf_rotate.h"
+#include "quatrot/limits.h"
+#include "quatrot/quat.h"
+
+#define EXIT_INPUT	1
+#define EXIT_USAGE	2
+#define EXIT_LOSSY	3
+
+/*
+ * A message being built, written to stderr with one write(2) when it is
+ * whole, so that the messages of files rotated side by side never mix
+ * within a line.  What does not fit is cut.
+ */
+struct line {
+	char	text[4096];
+	size_t	len;
+};
+
+/* What the command line asked for, beyond the rotation. */
+struct request {
+	const char	*input;		/* path, or NULL for stdin */
+	const char	*output;	/* path, or NULL for stdout */
+	enum qr_format	 from, to;
+	int		 in_place, dry_run, verbose, digits;
+	int		 allow_unknown;
+	enum { PIVOT_ORIGIN, PIVOT_POINT, PIVOT_CENTER, PIVOT_CENTROID } pivot;
+	struct qr_vec3	 pivot_point;
+	const char	*mode;
+	int		 quiet;
+	struct qr_limits limits;	/* defaults, QUATROT_MAX_*, --limit */
+};
+
+/* The program's name in messages. */
+extern const char *progname;
+
+enum long_only {
+	OPT_QUAT_XYZW = 256,
+	OPT_ALIGN,
+	OPT_MATRIX,
+	OPT_PRINT,
+	OPT_KERNEL,
+	OPT_ALLOW_UNKNOWN,
+	OPT_DIGITS,
+	OPT_QUIET,
+	OPT_FAIL_FAST,
+	OPT_KEEP_GOING,
+	OPT_LIMIT
+};
+
+/* The long options, for getopt_long and for suggestions. */
+extern const struct option long_options[];
+
+/* A batch: several inputs, rewritten in place (-i) or written into -O DIR. */
+struct batch {
+	const char	*dir;		/* -O, or NULL */
+	int		 jobs;		/* -j, or 0 for the online cores */
+	int		 fail_fast;
+	struct qr_quat	 total;
+	struct request	*files;		/* one request per input */
+	char		**outputs;	/* the -O paths they write, malloc'd */
+	int		*status;	/* each file's exit status, -1: not run */
+	size_t		 count;
+	atomic_size_t	 next;		/* the next file to start */
+	atomic_int	 stop;		/* --fail-fast saw a failure */
+};
+
+/* main.c */
+void		plan_output(struct request *req);
+
+/* options.c */
+void		usage(FILE *f);
+const char *	option_word(const char *arg, int letter);
+void		bad_long_option(const char *arg, int known);
+void		select_kernel(const char *name, const char *source);
+void		parse_pivot(const char *arg, struct request *req);
+enum qr_format	parse_format(const char *arg, const char *option);
+int		parse_whole(const char *arg, const char *option, int lo,
+		    int hi);
+void		limits_from_environment(struct qr_limits *limits);
+void		limit_option(struct qr_limits *limits, const char *arg);
+
+/* messages.c */
+void		line_add(struct line *l, const char *fmt, ...)
+		    __attribute__((format(printf, 2, 3)));
+void		line_send(struct line *l);
+void		say(const char *fmt, ...)
+		    __attribute__((format(printf, 1, 2)));
+int		usage_status(const char *fmt, ...)
+		    __attribute__((format(printf, 1, 2)));
+void		usage_error(const char *fmt, ...)
+		    __attribute__((format(printf, 1, 2), noreturn));
+const char *	input_name(const struct request *req);
+void		line_escaped(struct line *l, const char *text, size_t n);
+void		input_message(const struct request *req, const char *where,
+		    const char *text, size_t n);
+int		report_diag(const struct request *req, qr_status st,
+		    const struct qr_diag *d);
+int		report(const struct request *req, qr_status st,
+		    const struct qr_job *job, const struct qr_reader *in);
+void		print_lines(const struct request *req, const char *prefix,
+		    const char *w, size_t len);
+void		print_warning_lines(const struct request *req, const char *w,
+		    size_t len);
+void		print_warnings(const struct request *req,
+		    const struct qr_job *job);
+double		seconds_now(void);
+int		report_gltf(const struct request *req, qr_status st,
+		    const struct qr_gltf_diag *diag);
+const char *	plural(size_t n);
+
+/* print.c */
+void		print_rotation(const struct qr_rotation *rot);
+
+/* stream_driver.c */
+qr_status	process(enum qr_format f, struct qr_reader *in,
+		    struct qr_writer *out, struct qr_job *job);
+int		rotate_asset(struct request *req, struct qr_quat total);
+
+/* gltf_driver.c */
+int		rotate_gltf(struct request *req, struct qr_quat total,
+		    enum qr_format from, struct qr_reader *in);
+
+/* resources.c */
+char *		folder_of(const char *path);
+char *		output_folder(const char *target);
+char *		path_in(const char *out_dir, const char *rel);
+int		other_folder(const char *in_dir, const char *out_dir);
+int		claim(const char *path, const char *source, int copied);
+void		drop_claims(void);
+int		copy_beside(const char *src, const char *out_dir,
+		    const char *rel, int keep, char **dst);
+int		copy_resources(const struct request *req,
+		    const struct qr_gltf *g,
+		    const struct qr_gltf_output *result, const char *in_dir,
+		    const char *out_dir);
+void		claims_begin(int on);
+
+/* materials.c */
+void		copy_materials(const struct request *req,
+		    const struct qr_buf *libs, const char *in_dir,
+		    const char *out_dir);
+
+/* batch.c */
+int		run_batch(struct batch *b, const struct request *req,
+		    struct qr_quat total, char **inputs, size_t n);
+
+#endif /* !QUATROT_CLI_H */

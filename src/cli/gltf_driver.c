@@ -1,0 +1,290 @@
+/*
+ * quatrot: one glTF asset: loaded, rotated, checked and written.
+ */
+#include <errno.h>
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <signal.h>
+
+#include "cli.h"
+
+/* With -v: what the glTF rotation did, its notes first. */
+static void
+verbose_gltf(const struct request *req, enum qr_format from, const char *mode,
+    const struct qr_gltf *g, const struct qr_gltf_output *result,
+    double started)
+{
+	const struct qr_gltf_report *r = &result->report;
+	size_t scenes = qr_gltf_count(g, QR_GLTF_SCENES);
+
+	if (!req->verbose)
+		return;
+	if (result->notes != NULL)
+		print_lines(req, "", result->notes, strlen(result->notes));
+	say("%s: %s: %s, mode %s, %zu scene%s: %zu accessor%s "
+	    "(%zu elements) transformed, %zu node%s changed and %zu added, "
+	    "%zu animation sampler%s changed, %zu Draco stream%s and %zu "
+	    "meshopt view%s encoded again, %zu accessor%s widened to float, "
+	    "%zu warning%s, kernel %s, %.3f s%s\n", progname, input_name(req),
+	    qr_format_name(from), mode, scenes, plural(scenes), r->accessors,
+	    plural(r->accessors), r->elements, r->nodes_changed,
+	    plural(r->nodes_changed), r->nodes_added, r->samplers,
+	    plural(r->samplers), r->draco, plural(r->draco), r->meshopt,
+	    plural(r->meshopt), r->widened, plural(r->widened), r->warnings,
+	    plural(r->warnings), qr_kernel_name(qr_kernel_active()),
+	    seconds_now() - started, req->dry_run ?
+	    " (dry run, nothing written)" : "");
+}
+
+/*
+ * Writes the files of a rotated glTF: every file goes to a temporary file
+ * first, unchanged external files are copied (when copy is set), and only
+ * then are they renamed into place, the changed buffers before the asset
+ * itself (to target, NULL for stdout).
+ */
+static int
+write_gltf(const struct request *req, const struct qr_gltf *g,
+    const struct qr_gltf_output *result, const char *target,
+    const char *in_dir, const char *out_dir, int copy)
+{
+	struct qr_writer *out;
+	char **names;
+	size_t f, k, n = result->file_count, opened = 0;
+	int err = 0, status = 0;
+
+	if (n > 1 && out_dir == NULL) {
+		say("%s: %s: buffer %" PRId64 " changes and has "
+		    "nowhere to go next to stdout (use -o, or -t glb); nothing "
+		    "was written\n", progname, input_name(req),
+		    result->files[1].buffer);
+		return EXIT_LOSSY;
+	}
+	out = calloc(n, sizeof(*out));
+	names = calloc(n, sizeof(*names));
+	if (out == NULL || names == NULL) {
+		free(out);
+		free(names);
+		say("%s: %s\n", progname, strerror(ENOMEM));
+		return EXIT_INPUT;
+	}
+	/* files[0], the asset, goes last: out[f] writes files[(f + 1) % n]. */
+	for (f = 0; f < n; f++, opened++) {
+		const struct qr_gltf_file *file = &result->files[(f + 1) % n];
+		int is_buffer = f + 1 < n;
+
+		if (is_buffer && (names[f] = path_in(out_dir, file->path)) ==
+		    NULL) {
+			status = EXIT_INPUT;
+			break;
+		}
+		if (is_buffer && (err = claim(names[f], target, 0)) != 0) {
+			say("%s: %s: cannot write %s next to the output: %s\n",
+			    progname, input_name(req), file->path, err ==
+			    EEXIST ? "another input of the batch writes a file "
+			    "of that name there; nothing was written" :
+			    strerror(err));
+			status = EXIT_INPUT;
+			break;
+		}
+		if (qr_writer_open(is_buffer ? names[f] : target, &out[f],
+		    &err) != QR_OK) {
+			if (is_buffer)
+				say("%s: %s: cannot write %s next to "
+				    "the output: %s\n", progname,
+				    input_name(req), file->path, strerror(err));
+			else
+				say("%s: %s: cannot write: %s\n",
+				    progname, target != NULL ? target :
+				    "stdout", strerror(err));
+			status = EXIT_INPUT;
+			break;
+		}
+		for (k = 0; k < file->piece_count; k++)
+			qr_writer_put(&out[f], file->pieces[k].data,
+			    file->pieces[k].len);
+	}
+	/* Unchanged external files are copied (each atomically) before
+	 * anything is renamed into place. */
+	if (status == 0 && copy)
+		status = copy_resources(req, g, result, in_dir, out_dir);
+	for (f = 0; f < opened && status != 0; f++)
+		qr_writer_abort(&out[f]);
+	for (f = 0; f < n && status == 0; f++)
+		if (qr_writer_commit(&out[f]) != QR_OK) {
+			say("%s: %s: %s\n", progname,
+			    names[f] != NULL ? names[f] : target != NULL ?
+			    target : "stdout", strerror(out[f].error));
+			status = EXIT_INPUT;
+			for (k = f + 1; k < n; k++)
+				qr_writer_abort(&out[k]);
+		}
+	for (f = 0; f < n; f++)
+		free(names[f]);
+	free(names);
+	free(out);
+	return status;
+}
+
+/* The output's file name without folder and extension, malloc'd. */
+static char *
+output_stem(const char *target)
+{
+	const char *base = strrchr(target, '/');
+	char *stem, *dot;
+
+	stem = strdup(base != NULL ? base + 1 : target);
+	if (stem != NULL && (dot = strrchr(stem, '.')) != NULL && dot != stem)
+		*dot = '\0';
+	return stem;
+}
+
+/*
+ * Rotates a glTF or GLB asset: the whole file is read into memory,
+ * loaded and checked, then edited in the mode asked for.
+ */
+int
+rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
+    struct qr_reader *in)
+{
+	struct qr_gltf_diag diag;
+	struct qr_gltf *g = NULL;
+	struct qr_gltf_output result;
+	struct qr_gltf_request how;
+	struct qr_rotation rot;
+	const char *target = req->in_place ? req->input : req->output;
+	const char *mode = req->mode != NULL ? req->mode : "bake";
+	char *in_dir = NULL, *out_dir = NULL, *stem = NULL;
+	const char *w;
+	size_t have, index;
+	uint64_t max;
+	int status = 0, local = strcmp(mode, "local") == 0;
+	double started = seconds_now();
+	qr_status st;
+
+	memset(&diag, 0, sizeof(diag));
+	memset(&result, 0, sizeof(result));
+	memset(&how, 0, sizeof(how));
+	how.mode = strcmp(mode, "root") == 0 ? QR_GLTF_ROOT :
+	    local ? QR_GLTF_LOCAL : QR_GLTF_BAKE;
+	how.container = req->to == QR_FORMAT_GLB && from == QR_FORMAT_GLTF ?
+	    QR_GLTF_TO_GLB : req->to == QR_FORMAT_GLTF &&
+	    from == QR_FORMAT_GLB ? QR_GLTF_TO_GLTF : QR_GLTF_KEEP;
+	if (req->to != QR_FORMAT_UNKNOWN && req->to != from &&
+	    how.container == QR_GLTF_KEEP) {
+		say("%s: %s: converting %s to %s is not supported "
+		    "by this version; nothing was written\n", progname,
+		    input_name(req), qr_format_name(from),
+		    qr_format_name(req->to));
+		qr_reader_close(in);
+		return EXIT_LOSSY;
+	}
+	/*
+	 * The whole asset, for the loader, but never more than one byte
+	 * over the limit input.
+	 */
+	max = qr_limit_get(&req->limits, QR_LIMIT_INPUT);
+	do {
+		uint64_t want = (in->end - in->start) * 2 + 65536;
+
+		have = qr_reader_fill(in, (size_t)(want < max ? want : max + 1),
+		    &st);
+	} while (st == QR_OK && !in->eof && have <= max);
+	if (st == QR_OK && have > max) {
+		memset(&diag, 0, sizeof(diag));
+		qr_limit_message(diag.msg, sizeof(diag.msg), QR_LIMIT_INPUT, max,
+		    "the file");
+		diag.limit = QR_LIMIT_INPUT;
+		qr_reader_close(in);
+		return report_gltf(req, QR_ERR_UNSUPPORTED, &diag);
+	}
+	if (st != QR_OK) {
+		say("%s: %s: %s\n", progname, input_name(req),
+		    strerror(in->error != 0 ? in->error : ENOMEM));
+		qr_reader_close(in);
+		return EXIT_INPUT;
+	}
+	if (req->input != NULL)
+		in_dir = folder_of(req->input);
+	if (target != NULL) {
+		out_dir = output_folder(target);
+		stem = output_stem(target);
+		how.bin_stem = stem;
+		/* Changed buffers must not overwrite the input's. */
+		how.rename_buffers = !req->in_place && out_dir != NULL &&
+		    in_dir != NULL && strcmp(out_dir, in_dir) == 0;
+	}
+	st = qr_gltf_load(in->buf + in->start, have, in_dir, &req->limits, &g,
+	    &diag);
+	if (st != QR_OK) {
+		status = report_gltf(req, st, &diag);
+		goto done;
+	}
+	if ((w = qr_gltf_unknown_required(g, &index)) != NULL &&
+	    !req->allow_unknown) {
+		struct line l;
+
+		l.len = 0;
+		line_add(&l, "%s: %s: /extensionsRequired/%zu: requires the "
+		    "unknown extension ", progname, input_name(req), index);
+		line_escaped(&l, w, strlen(w));
+		line_add(&l, " (--allow-unknown rotates anyway); nothing "
+		    "was written");
+		line_send(&l);
+		status = EXIT_LOSSY;
+		goto done;
+	}
+	if (local && (req->pivot == PIVOT_CENTER ||
+	    req->pivot == PIVOT_CENTROID)) {
+		/* Each mesh's own centre or centroid. */
+		how.local_pivot = req->pivot == PIVOT_CENTER ? 1 : 2;
+		req->pivot = PIVOT_ORIGIN;
+	} else if (req->pivot == PIVOT_CENTER || req->pivot == PIVOT_CENTROID) {
+		struct qr_vec3 center, centroid;
+
+		if ((st = qr_gltf_scene_pivots(g, &center, &centroid,
+		    &diag)) != QR_OK) {
+			status = report_gltf(req, st, &diag);
+			goto done;
+		}
+		req->pivot_point = req->pivot == PIVOT_CENTER ? center :
+		    centroid;
+	}
+	if (qr_rotation_init(total, req->pivot == PIVOT_ORIGIN ? NULL :
+	    &req->pivot_point, &rot) != QR_OK) {
+		status = usage_status("the composed rotation is degenerate");
+		goto done;
+	}
+	if ((st = qr_gltf_rotate(g, in->buf + in->start, have, &rot, &how,
+	    &result, &diag)) != QR_OK) {
+		status = report_gltf(req, st, &diag);
+		goto done;
+	}
+	if (result.warnings != NULL)
+		print_warning_lines(req, result.warnings,
+		    strlen(result.warnings));
+	if (req->dry_run) {
+		verbose_gltf(req, from, mode, g, &result, started);
+		goto done;
+	}
+	if (target == NULL && isatty(STDOUT_FILENO) &&
+	    (from == QR_FORMAT_GLB ? how.container != QR_GLTF_TO_GLTF :
+	    how.container == QR_GLTF_TO_GLB))
+		usage_error("refusing to write GLB to a terminal; redirect it "
+		    "or use -o");
+	if ((status = write_gltf(req, g, &result, target, in_dir, out_dir,
+	    how.container != QR_GLTF_TO_GLB)) != 0)
+		goto done;
+	verbose_gltf(req, from, mode, g, &result, started);
+done:
+	qr_gltf_output_free(&result);
+	qr_gltf_free(g);
+	free(in_dir);
+	free(out_dir);
+	free(stem);
+	qr_reader_close(in);
+	return status;
+}

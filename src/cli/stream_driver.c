@@ -1,0 +1,232 @@
+/*
+ * quatrot: one input file: its format, and the OBJ and PLY passes.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <signal.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+
+qr_status
+process(enum qr_format f, struct qr_reader *in, struct qr_writer *out,
+    struct qr_job *job)
+{
+	return f == QR_FORMAT_OBJ ? qr_obj_process(in, out, job) :
+	    qr_ply_process(in, out, job);
+}
+
+/* Measures the positions for a pivot at the centre or the centroid. */
+static int
+find_pivot(struct request *req, enum qr_format f, struct qr_reader *in)
+{
+	struct qr_job job;
+	struct qr_bounds *b = &job.bounds;
+	qr_status st;
+	int i;
+
+	memset(&job, 0, sizeof(job));
+	job.limits = &req->limits;
+	qr_bounds_init(b);
+	/*
+	 * A pipe is spooled before the first pass, which may move on from
+	 * the bytes first read, whatever the format reads at a time.
+	 */
+	if ((st = qr_reader_spool(in)) == QR_OK) {
+		st = process(f, in, NULL, &job);
+		if (st != QR_OK) {
+			/* The rotating pass, which would warn, is not run. */
+			print_warnings(req, &job);
+			return report(req, st, &job, in);
+		}
+		st = qr_reader_rewind(in);
+	}
+	if (st != QR_OK) {
+		say("%s: %s: cannot read it twice: %s\n", progname,
+		    input_name(req), strerror(in->error));
+		return EXIT_INPUT;
+	}
+	for (i = 0; i < 3 && b->count > 0; i++) {
+		double v = req->pivot == PIVOT_CENTER ?
+		    b->min[i] / 2 + b->max[i] / 2 :
+		    (double)(b->sum[i] / (long double)b->count);
+
+		if (i == 0)
+			req->pivot_point.x = v;
+		else if (i == 1)
+			req->pivot_point.y = v;
+		else
+			req->pivot_point.z = v;
+	}
+	return 0;
+}
+
+/*
+ * The size of the input in bytes, for telling its format: known once it
+ * was all read, or for a regular file.
+ */
+static uint64_t
+input_size(const struct qr_reader *in)
+{
+	struct stat st;
+
+	if (in->eof && in->offset == 0)
+		return in->end;
+	if (fstat(in->fd, &st) == 0 && S_ISREG(st.st_mode))
+		return (uint64_t)st.st_size;
+	return QR_SIZE_UNKNOWN;
+}
+
+/* Rotates one asset file as the request says; returns the exit status. */
+int
+rotate_asset(struct request *req, struct qr_quat total)
+{
+	struct qr_reader in;
+	struct qr_writer out;
+	struct qr_rotation rot;
+	struct qr_job job;
+	const char *target;
+	enum qr_format from;
+	size_t have;
+	double started = seconds_now();
+	int err = 0, status;
+	qr_status st;
+
+	if (req->output != NULL && qr_packing_of_path(req->output) != NULL) {
+		say("%s: %s: writing %s is not supported by this version; "
+		    "nothing was written\n", progname, req->output,
+		    qr_packing_of_path(req->output));
+		return EXIT_LOSSY;
+	}
+	/* An output that cannot be written fails before the input is read. */
+	target = req->in_place ? req->input : req->output;
+	if (target != NULL && !req->dry_run &&
+	    qr_output_check(target, &err) != QR_OK) {
+		say("%s: %s: cannot write: %s\n", progname, target,
+		    strerror(err));
+		return EXIT_INPUT;
+	}
+	if (qr_reader_open(req->input, 1u << 20, &in, &err) != QR_OK) {
+		say("%s: %s: %s\n", progname, input_name(req),
+		    strerror(err));
+		return EXIT_INPUT;
+	}
+	have = qr_reader_fill(&in, 4096, &st);
+	if (st != QR_OK) {
+		say("%s: %s: %s\n", progname, input_name(req),
+		    strerror(in.error));
+		qr_reader_close(&in);
+		return EXIT_INPUT;
+	}
+	memset(&job, 0, sizeof(job));
+	if ((st = qr_detect(req->input, req->from, in.buf + in.start, have,
+	    input_size(&in), &from, &job.diag)) != QR_OK) {
+		qr_reader_close(&in);
+		return report_diag(req, st, &job.diag);
+	}
+	if (from == QR_FORMAT_GLTF || from == QR_FORMAT_GLB)
+		return rotate_gltf(req, total, from, &in);
+	if (req->to != QR_FORMAT_UNKNOWN && req->to != from) {
+		say("%s: %s: converting %s to %s is not supported "
+		    "by this version; nothing was written\n", progname,
+		    input_name(req), qr_format_name(from),
+		    qr_format_name(req->to));
+		qr_reader_close(&in);
+		return EXIT_LOSSY;
+	}
+	if (req->mode != NULL && strcmp(req->mode, "bake") != 0) {
+		qr_reader_close(&in);
+		return usage_status("option --mode %s is for glTF; '%s' is %s",
+		    req->mode, input_name(req), qr_format_name(from));
+	}
+	if (target == NULL && !req->dry_run && isatty(STDOUT_FILENO) &&
+	    from == QR_FORMAT_PLY &&
+	    qr_ply_head_is_binary(in.buf + in.start, have))
+		usage_error("refusing to write binary PLY to a terminal; "
+		    "redirect it or use -o");
+
+	if (req->pivot == PIVOT_CENTER || req->pivot == PIVOT_CENTROID)
+		if ((status = find_pivot(req, from, &in)) != 0) {
+			qr_reader_close(&in);
+			return status;
+		}
+	if (qr_rotation_init(total, req->pivot == PIVOT_ORIGIN ? NULL :
+	    &req->pivot_point, &rot) != QR_OK) {
+		qr_reader_close(&in);
+		return usage_status("the composed rotation is degenerate");
+	}
+
+	/* A dry run reads and rotates everything and discards the output. */
+	st = req->dry_run ? qr_writer_open_discard(&out) :
+	    qr_writer_open(target, &out, &err);
+	if (st != QR_OK) {
+		say("%s: %s: cannot write: %s\n", progname, target,
+		    strerror(err));
+		qr_reader_close(&in);
+		return EXIT_INPUT;
+	}
+
+	memset(&job, 0, sizeof(job));
+	job.rot = &rot;
+	job.limits = &req->limits;
+	job.digits = req->digits;
+	st = process(from, &in, &out, &job);
+	print_warnings(req, &job);
+	if (st == QR_ERR_UNSUPPORTED && qr_reader_rewind(&in) == QR_OK) {
+		/*
+		 * Status 3 is for valid input only: if the rest of the file
+		 * is malformed, that is the error to report.
+		 */
+		struct qr_job check;
+
+		memset(&check, 0, sizeof(check));
+		check.limits = &req->limits;
+		qr_bounds_init(&check.bounds);
+		if ((st = process(from, &in, NULL, &check)) != QR_OK &&
+		    st != QR_ERR_UNSUPPORTED)
+			job.diag = check.diag;
+		else
+			st = QR_ERR_UNSUPPORTED;
+	}
+	if (st != QR_OK) {
+		qr_writer_abort(&out);
+		qr_job_free(&job);
+		status = report(req, st, &job, &in);
+		qr_reader_close(&in);
+		return status;
+	}
+	qr_reader_close(&in);
+	if (!req->dry_run && from == QR_FORMAT_OBJ && target != NULL) {
+		char *in_dir = folder_of(req->input);
+		char *out_dir = output_folder(target);
+
+		copy_materials(req, &job.libs, in_dir, out_dir);
+		free(in_dir);
+		free(out_dir);
+	}
+	qr_job_free(&job);
+	if (req->dry_run) {
+		qr_writer_abort(&out);
+	} else if (qr_writer_commit(&out) != QR_OK) {
+		say("%s: %s: %s\n", progname,
+		    target != NULL ? target : "stdout", strerror(out.error));
+		return EXIT_INPUT;
+	}
+	if (job.points + job.directions == 0 && !req->quiet)
+		say("%s: %s: warning: no vertices: nothing was "
+		    "rotated\n", progname, input_name(req));
+	if (req->verbose)
+		say("%s: %s: %s, %llu points, %llu normals, "
+		    "%llu numbers moved exactly, kernel %s, %.3f s%s\n",
+		    progname, input_name(req), qr_format_name(from),
+		    (unsigned long long)job.points,
+		    (unsigned long long)job.directions,
+		    (unsigned long long)job.exact,
+		    qr_kernel_name(qr_kernel_active()),
+		    seconds_now() - started, req->dry_run ?
+		    " (dry run, nothing written)" : "");
+	return 0;
+}
