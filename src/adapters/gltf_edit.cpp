@@ -912,6 +912,16 @@ fallback_range(Buffer *buf, const qr_gltf_buffer_view_info &v, size_t n)
 
 } // namespace
 
+bool
+AccessorEdits::takes_view(const Job &j, size_t view)
+{
+	if (view_names_.empty())
+		view_names_ = names_of_views(c_->doc,
+		    qr_gltf_count(c_->g, QR_GLTF_BUFFER_VIEWS));
+	return j.index == j.source && extensions_all_known(c_) &&
+	    view_names_[view] == 1 && c_->moved.count(view) == 0;
+}
+
 qr_status
 AccessorEdits::relocate(Job *j)
 {
@@ -966,16 +976,33 @@ AccessorEdits::relocate(Job *j)
 		size_t at = buf.append(bytes.data(), bytes.size());
 		size_t view_at = buf.no_data ? fallback_range(&buf, v,
 		    bytes.size()) : at;
-		std::string view = "{\"buffer\":" + std::to_string(p.buffer) +
-		    ",\"byteOffset\":" + std::to_string(view_at) +
-		    ",\"byteLength\":" + std::to_string(bytes.size());
+		bool strided = which == 0 && (stride != elem ||
+		    v.byte_stride != 0);
+		size_t index;
 
-		if (which == 0 && (stride != elem || v.byte_stride != 0))
-			view += ",\"byteStride\":" + std::to_string(stride);
-		if (which == 0 && v.target != 0)
-			view += ",\"target\":" + std::to_string(v.target);
-		size_t index = c_->views.add(p.meshopt >= 0 ? view : view + "}");
+		if (p.meshopt >= 0 && takes_view(*j, (size_t)p.meshopt)) {
+			// The meshopt view itself takes the data (and, in
+			// recompress(), its stream): its old bytes become
+			// unreferenced.
+			index = (size_t)p.meshopt;
+			c_->moved[index] = std::make_pair(view_at, bytes.size());
+			buf.recoded = true;
+			if (strided)
+				set_member(&c_->doc, *c_->doc.at("/bufferViews/" +
+				    std::to_string(index)), "byteStride",
+				    std::to_string(stride));
+		} else {
+			std::string view = "{\"buffer\":" +
+			    std::to_string(p.buffer) + ",\"byteOffset\":" +
+			    std::to_string(view_at) + ",\"byteLength\":" +
+			    std::to_string(bytes.size());
 
+			if (strided)
+				view += ",\"byteStride\":" + std::to_string(stride);
+			if (which == 0 && v.target != 0)
+				view += ",\"target\":" + std::to_string(v.target);
+			index = c_->views.add(p.meshopt >= 0 ? view : view + "}");
+		}
 		(which == 0 ? base_view_ : values_view_)[ji] = (int64_t)index;
 		reloc_from_[ji][which] = p.meshopt;
 		reloc_view_[ji][which] = (int64_t)index;
@@ -1124,13 +1151,15 @@ AccessorEdits::recompress(Job *j)
 		size_t view = (size_t)reloc_view_[ji][which];
 		std::string ext;
 
-		if ((st = meshopt_encoded(c_, (size_t)from, copy.data(),
-		    p.count, p.stride, &ext)) != QR_OK)
-			return st;
+		bool in_place = view == (size_t)from;
 
-		c_->views.set(view, c_->views.get(view) +
-		    ",\"extensions\":{\"EXT_meshopt_compression\":" + ext +
-		    "}}");
+		if ((st = meshopt_encoded(c_, (size_t)from, copy.data(),
+		    p.count, p.stride, in_place, &ext)) != QR_OK)
+			return st;
+		if (!in_place)
+			c_->views.set(view, c_->views.get(view) +
+			    ",\"extensions\":{\"EXT_meshopt_compression\":" +
+			    ext + "}}");
 		c_->report.meshopt++;
 	}
 	return QR_OK;

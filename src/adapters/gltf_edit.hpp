@@ -15,9 +15,10 @@
 // the original text (json_splice.hpp).  Buffer bytes are rotated where
 // they are, in the input's memory, so a large GLB costs little more than
 // its own size; new data (copies, widened accessors) is appended to the
-// end of a buffer.  A buffer that a Draco re-encoding left holding bytes
-// no view references any more is rebuilt from the referenced ranges when
-// it is written (compact_buffers).
+// end of a buffer.  A re-encoded Draco stream or meshopt view takes over
+// the view it replaces where nothing else names that view, and a buffer
+// that so holds bytes no view references any more is rebuilt from the
+// referenced ranges when it is written (compact_buffers).
 #ifndef QUATROT_GLTF_EDIT_HPP
 #define QUATROT_GLTF_EDIT_HPP
 
@@ -106,9 +107,10 @@ struct Buffer {
 	// need when that is more than size.
 	bool		 no_data = false;
 	size_t		 need = 0;
-	// A Draco stream or meshopt view was re-encoded into it: the bytes
-	// it superseded may be unreferenced, so finish() rebuilds it from
-	// the ranges still referenced (compact_buffers).
+	// A Draco stream or meshopt view was re-encoded into it, or a
+	// meshopt view that took the new data over had its fallback range
+	// in it: the bytes superseded may be unreferenced, so finish()
+	// rebuilds it from the ranges still referenced (compact_buffers).
 	bool		 recoded = false;
 
 	size_t	tail_at() const { return (size + 3) & ~(size_t)3; }
@@ -130,9 +132,9 @@ struct Context {
 	std::string		 notes;		// the same, for -v
 	qr_gltf_report		 report{};	// counts, for -v
 	std::vector<bool>	 node_changed;	// by node, for the report
-	// Views whose bytes a re-encoded Draco stream replaced, by view:
-	// the stream's offset in the view's buffer and its length.  finish()
-	// writes them into the view's JSON.
+	// Views whose bytes a re-encoded Draco stream or meshopt view
+	// replaced, by view: the new range's offset in the view's buffer and
+	// its length.  finish() writes them into the view's JSON.
 	std::map<size_t, std::pair<size_t, size_t>> moved;
 	// EXT_meshopt_compression views decoded so far, by view.
 	std::map<size_t, std::vector<unsigned char>> decoded;
@@ -196,6 +198,9 @@ private:
 			    Part p, int which) const;
 	qr_status	resolve_sharing();
 	qr_status	check_fit(Job *j);
+	// Whether the part of job j in compressed view `view` may take that
+	// view over: nothing but the accessor j rewrites names it.
+	bool		takes_view(const Job &j, size_t view);
 	qr_status	relocate(Job *j);
 	qr_status	transform(Job *j);
 	qr_status	recompress(Job *j);
@@ -214,6 +219,9 @@ private:
 	// The meshopt view a relocated part came from (-1: none), and the
 	// index of the view that replaces it.
 	std::vector<std::array<int64_t, 2>> reloc_from_, reloc_view_;
+	// How many "bufferView" members name each view of the input, once
+	// a compressed part is relocated.
+	std::vector<size_t>	 view_names_;
 };
 
 // Output: the JSON applied, the buffers written, GLB chunks rebuilt.
@@ -253,12 +261,14 @@ qr_status	want_mesh(Context *c, AccessorEdits *e, size_t m,
 // filters undone), kept in c->decoded (gltf_meshopt.cpp).
 qr_status	meshopt_decoded(Context *c, size_t view,
 		    const unsigned char **out);
-// Encodes count elements of stride bytes at data as the extension of a
-// view replacing view (into the same compressed buffer), checked by
-// decoding it again; *ext is the extension's JSON object.
+// Encodes count elements of stride bytes at data, the rotated contents
+// of compressed view `view`, into the same compressed buffer, checked by
+// decoding it again.  in_place: view takes the stream itself, its
+// extension's members edited in c->doc; else *ext is the extension's
+// JSON object for a new view.
 qr_status	meshopt_encoded(Context *c, size_t view,
 		    const unsigned char *data, size_t count, size_t stride,
-		    std::string *ext);
+		    bool in_place, std::string *ext);
 // Whether meshopt stream[0, n) decodes to count elements of stride bytes
 // equal to data (the internal check of a re-encoded view).
 bool		meshopt_round_trip(const unsigned char *stream, size_t n,
@@ -274,8 +284,13 @@ qr_status	rotate_draco(Context *c, size_t m, size_t p, const double *t);
 // Whether every name in extensionsUsed is an extension quatrot knows
 // (one it does not know may name byte ranges quatrot cannot see).
 bool		extensions_all_known(const Context *c);
-// How many "bufferView" members anywhere in doc name view.
+// How many "bufferView" members anywhere in doc name view (one that is
+// not an index names every view), and the same for each of views views.
 size_t		names_of_view(const qrj::Document &doc, size_t view);
+std::vector<size_t> names_of_views(const qrj::Document &doc, size_t views);
+// Sets member key of obj to text, adding it when obj has none.
+void		set_member(qrj::Document *d, const qrj::Value &obj,
+		    const char *key, const std::string &text);
 // Rebuilds each buffer that a re-encoding touched (Buffer::recoded) and
 // that out writes as plain bytes from the byte ranges that the views of
 // *text (the output JSON) still reference, each range keeping its

@@ -105,7 +105,7 @@ meshopt_round_trip(const unsigned char *stream, size_t n,
 
 qr_status
 meshopt_encoded(Context *c, size_t view, const unsigned char *data,
-    size_t count, size_t stride, std::string *ext)
+    size_t count, size_t stride, bool in_place, std::string *ext)
 {
 	uint32_t buffer = (uint32_t)ext_uint(c, view, "buffer");
 	std::vector<unsigned char> out(meshopt_encodeVertexBufferBound(count,
@@ -121,10 +121,30 @@ meshopt_encoded(Context *c, size_t view, const unsigned char *data,
 		    "written");
 	size_t at = c->buffers[buffer].append(out.data(), n);
 
-	*ext = "{\"buffer\":" + std::to_string(buffer) + ",\"byteOffset\":" +
-	    std::to_string(at) + ",\"byteLength\":" + std::to_string(n) +
-	    ",\"byteStride\":" + std::to_string(stride) + ",\"count\":" +
-	    std::to_string(count) + ",\"mode\":\"ATTRIBUTES\"}";
+	c->buffers[buffer].recoded = true;
+	if (!in_place) {
+		*ext = "{\"buffer\":" + std::to_string(buffer) +
+		    ",\"byteOffset\":" + std::to_string(at) +
+		    ",\"byteLength\":" + std::to_string(n) +
+		    ",\"byteStride\":" + std::to_string(stride) +
+		    ",\"count\":" + std::to_string(count) +
+		    ",\"mode\":\"ATTRIBUTES\"}";
+		return QR_OK;
+	}
+	// The view keeps its extension object, key order and all: the
+	// stream's place and shape change, and the filter, undone when it
+	// was decoded, goes.
+	const qrj::Value *e = c->doc.at("/bufferViews/" + std::to_string(view) +
+	    "/extensions/EXT_meshopt_compression");
+
+	if (e == nullptr)
+		return QR_ERR_INTERNAL;
+	set_member(&c->doc, *e, "byteOffset", std::to_string(at));
+	set_member(&c->doc, *e, "byteLength", std::to_string(n));
+	set_member(&c->doc, *e, "byteStride", std::to_string(stride));
+	set_member(&c->doc, *e, "count", std::to_string(count));
+	c->doc.remove_member(*e, "filter");
+	ext->clear();
 	return QR_OK;
 }
 

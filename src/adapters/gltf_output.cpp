@@ -116,18 +116,6 @@ buffer_length(const Buffer &b, uint64_t declared)
 	return b.tail.empty() ? (size_t)declared : b.tail_at() + b.tail.size();
 }
 
-void
-set_member(qrj::Document *d, const qrj::Value &obj, const char *key,
-    const std::string &text)
-{
-	const qrj::Value *m = d->member(obj, key);
-
-	if (m != nullptr)
-		d->replace(*m, text);
-	else
-		d->add_member(obj, key, text);
-}
-
 // Members of one buffer's JSON to set, kept until the buffers array is
 // known: -t glb rebuilds that array from the buffers' texts.
 using MemberEdits = std::vector<std::pair<std::string, std::string>>;
@@ -277,10 +265,11 @@ extensions_all_known(const Context *c)
 	return true;
 }
 
-size_t
-names_of_view(const qrj::Document &doc, size_t view)
+std::vector<size_t>
+names_of_views(const qrj::Document &doc, size_t views)
 {
-	size_t n = 0;
+	std::vector<size_t> n(views, 0);
+	size_t any = 0;		// members that are not an index
 
 	for (size_t i = 0; i < doc.size(); i++) {
 		const qrj::Value &v = doc.value(i);
@@ -290,12 +279,35 @@ names_of_view(const qrj::Document &doc, size_t view)
 		for (const auto &m : v.members) {
 			uint64_t x;
 
-			if (m.first == "bufferView" && (!json_uint(doc,
-			    &doc.value(m.second), &x) || x == view))
-				n++;
+			if (m.first != "bufferView")
+				continue;
+			if (!json_uint(doc, &doc.value(m.second), &x))
+				any++;
+			else if (x < views)
+				n[(size_t)x]++;
 		}
 	}
+	for (size_t &k : n)
+		k += any;
 	return n;
+}
+
+size_t
+names_of_view(const qrj::Document &doc, size_t view)
+{
+	return names_of_views(doc, view + 1)[view];
+}
+
+void
+set_member(qrj::Document *d, const qrj::Value &obj, const char *key,
+    const std::string &text)
+{
+	const qrj::Value *m = d->member(obj, key);
+
+	if (m != nullptr)
+		d->replace(*m, text);
+	else
+		d->add_member(obj, key, text);
 }
 
 qr_status

@@ -413,7 +413,8 @@ def check_json(oc, src, out, ia, oa, case):
         oc.problems.append(f"json: cannot load: {e}")
         return
     changes = jsondiff.diff(a, b)
-    pats = list(ALLOW[case.mode]) + (CONVERT if case.to_glb else [])
+    pats = list(ALLOW[case.mode]) + (CONVERT if case.to_glb else []) + \
+        recoded_meshopt(oa, case.mode)
     for c in jsondiff.disallowed(changes, pats)[:8]:
         oc.problems.append(f"json: not allowed in {case.mode} mode: {c}")
     if case.mode == "root":
@@ -421,6 +422,28 @@ def check_json(oc, src, out, ia, oa, case):
     if fallback_buffers(a) != fallback_buffers(b):
         oc.problems.append("json: a meshopt fallback buffer without uri changed: "
                            f"{fallback_buffers(a)} -> {fallback_buffers(b)}")
+
+
+def recoded_meshopt(oa, mode):
+    """What else may change in an EXT_meshopt_compression view that holds
+    rotated geometry (the output's geometry accessors name it), as it may
+    in an accessor: its stream is encoded again in place, so the stream's
+    byteStride changes with the data's (widened to float) and its filter
+    goes (undone by the decoder, and the world check decodes the new
+    stream without it).  Other views, and root mode, get nothing more."""
+    if mode == "root":
+        return []
+    accs = oa.json.get("accessors", [])
+    views = set()
+    for i in jsondiff.geometry_accessors(oa, mode):
+        if not isinstance(i, int) or not 0 <= i < len(accs):
+            continue
+        views.add(accs[i].get("bufferView"))
+        views.add(accs[i].get("sparse", {}).get("values", {}).get("bufferView"))
+    ext = "extensions/EXT_meshopt_compression"
+    return [p for v in sorted(x for x in views if isinstance(x, int))
+            for p in (f"changed:/bufferViews/{v}/{ext}/byteStride",
+                      f"removed:/bufferViews/{v}/{ext}/filter")]
 
 
 def fallback_buffers(doc):

@@ -931,6 +931,34 @@ class JsonDiff(unittest.TestCase):
         self.assertEqual(jsondiff.compare_accessors(a, b, range(2)), [])
 
 
+    def test_recoded_meshopt_scope(self):
+        """check.py lets a meshopt view's stream change its byteStride and
+        lose its filter only where rotated geometry lives, not in root
+        mode, and nothing else of the extension."""
+        import types
+        import check
+        ext = {"buffer": 0, "byteOffset": 0, "byteLength": 40, "byteStride": 4,
+               "mode": "ATTRIBUTES", "filter": "OCTAHEDRAL", "count": 3}
+        a = {"meshes": [{"primitives": [{"attributes": {"NORMAL": 0, "TEXCOORD_0": 1}}]}],
+             "accessors": [{"bufferView": 0}, {"bufferView": 1}],
+             "bufferViews": [{"buffer": 1, "byteLength": 12, "extensions": {
+                 "EXT_meshopt_compression": dict(ext)}} for _ in range(2)]}
+        b = copy.deepcopy(a)
+        for v in b["bufferViews"]:
+            mo = v["extensions"]["EXT_meshopt_compression"]
+            mo["byteStride"] = 12
+            mo["count"] = 4
+            del mo["filter"]
+        ch = jsondiff.diff(a, b)
+        out = types.SimpleNamespace(json=b)
+        left = jsondiff.disallowed(ch, check.recoded_meshopt(out, "bake"))
+        ext0, ext1 = ("/bufferViews/%d/extensions/EXT_meshopt_compression" % i for i in (0, 1))
+        self.assertEqual(sorted((c.kind, c.pointer) for c in left),
+                         [("changed", ext0 + "/count"), ("changed", ext1 + "/byteStride"),
+                          ("changed", ext1 + "/count"), ("removed", ext1 + "/filter")])
+        self.assertEqual(check.recoded_meshopt(out, "root"), [])
+
+
 class MeshoptDecoder(unittest.TestCase):
     def test_against_uncompressed_fallback(self):
         path = os.path.join(CORPUS, "gltf", "quirks", "meshopt-fallback", "meshopt-fallback.gltf")
