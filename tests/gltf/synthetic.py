@@ -710,8 +710,84 @@ def meshopt_fallback():
             "meshopt-fallback/meshopt-fallback.bin": bytes(streams)}
 
 
+def octahedral(n: np.ndarray) -> bytes:
+    """Unit vectors as EXT_meshopt_compression OCTAHEDRAL filter input,
+    8 bits (byteStride 4): x and y of the octahedral map in units of the
+    third byte, 127; the fourth byte 0."""
+    s = np.abs(n).sum(axis=1)
+    x, y = n[:, 0] / s, n[:, 1] / s
+    sx, sy = np.where(x >= 0, 1.0, -1.0), np.where(y >= 0, 1.0, -1.0)
+    back = n[:, 2] < 0
+    x, y = np.where(back, (1 - np.abs(y)) * sx, x), np.where(back, (1 - np.abs(x)) * sy, y)
+    out = np.zeros((len(n), 4), dtype=np.int8)
+    out[:, 0], out[:, 1], out[:, 2] = np.round(x * 127), np.round(y * 127), 127
+    return out.tobytes()
+
+
+def meshopt_compact():
+    """A GLB whose BIN chunk starts with EXT_meshopt_compression streams
+    (float positions, stride 12; 8-bit normals with the OCTAHEDRAL filter,
+    stride 4, KHR_mesh_quantization) over a fallback buffer without data,
+    followed by plain views (texture coordinates, indices) and an image:
+    re-encoded streams must replace the old ones' bytes in their own views,
+    the plain views move down and keep their alignment, and the fallback
+    buffer stays as it is (issue 9 item 10; the CLI case
+    gltf_meshopt_compact checks the sizes)."""
+    n = 12
+    u, v = np.meshgrid(np.linspace(0.1, np.pi - 0.1, n), np.linspace(0, 2 * np.pi, n))
+    nrm = np.stack([np.sin(u) * np.cos(v), np.sin(u) * np.sin(v), np.cos(u)], -1).reshape(-1, 3)
+    pos = (nrm * [1.0, 2.0, 0.5] + [0.25, 0, 0]).astype("<f4")
+    uv = np.stack([u, v], -1).reshape(-1, 2).astype("<f4")
+    idx = []
+    for i in range(n - 1):
+        for k in range(n - 1):
+            a, b_, c, d = i * n + k, i * n + k + 1, (i + 1) * n + k, (i + 1) * n + k + 1
+            idx += [a, c, b_, b_, c, d]
+    idx = np.asarray(idx, dtype="<u2")
+    count = len(pos)
+    b = th.Builder()
+    streams = [(pos.tobytes(), 12, None), (octahedral(nrm), 4, "OCTAHEDRAL")]
+    fallback_at = 0
+    for raw, stride, _ in streams:
+        b.view(meshopt_encode(raw, stride))
+    uv_view = b.view(uv.tobytes(), stride=8, target=34962)
+    idx_view = b.view(idx.tobytes(), target=34963)
+    png = b.view(png_1x1())
+    for i, (raw, stride, filt) in enumerate(streams):
+        bv = b.j["bufferViews"][i]
+        mo = {"buffer": 0, "byteOffset": bv["byteOffset"], "byteLength": bv["byteLength"],
+              "byteStride": stride, "mode": "ATTRIBUTES", "count": count}
+        if filt:
+            mo["filter"] = filt
+        b.j["bufferViews"][i] = {"buffer": 1, "byteOffset": fallback_at, "byteLength": len(raw),
+                                 "byteStride": stride, "target": 34962,
+                                 "extensions": {"EXT_meshopt_compression": mo}}
+        fallback_at += len(raw)
+    b.j["accessors"] = [
+        {"bufferView": 0, "componentType": th.FLOAT, "count": count, "type": "VEC3",
+         "min": [float(x) for x in pos.min(0)], "max": [float(x) for x in pos.max(0)]},
+        {"bufferView": 1, "componentType": 5120, "normalized": True, "count": count,
+         "type": "VEC3"},
+        {"bufferView": uv_view, "componentType": th.FLOAT, "count": count, "type": "VEC2"},
+        {"bufferView": idx_view, "componentType": 5123, "count": len(idx), "type": "SCALAR"}]
+    b.j["extensionsUsed"] = ["EXT_meshopt_compression", "KHR_mesh_quantization"]
+    b.j["extensionsRequired"] = ["EXT_meshopt_compression", "KHR_mesh_quantization"]
+    b.j["scene"] = 0
+    b.j["scenes"] = [{"nodes": [0]}]
+    b.j["nodes"] = [{"mesh": 0, "translation": [0, 0, 1]}]
+    b.j["meshes"] = [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2},
+                                      "indices": 3}]}]
+    whole = b.glb()
+    doc = b.finish()
+    doc["buffers"].append({"byteLength": fallback_at,
+                           "extensions": {"EXT_meshopt_compression": {"fallback": True}}})
+    doc["images"] = [{"bufferView": png, "mimeType": "image/png"}]
+    return th.glb_with_json(whole, doc)
+
+
 ASSETS = {
     "meshopt-fallback": meshopt_fallback,
+    "meshopt-compact.glb": meshopt_compact,
     "huge-numbers.glb": huge_numbers,
     "empty-scene.glb": empty_scene,
     "unreferenced-bin.glb": unreferenced_bin,
