@@ -310,6 +310,54 @@ set_member(qrj::Document *d, const qrj::Value &obj, const char *key,
 		d->add_member(obj, key, text);
 }
 
+namespace {
+
+// The EXT_meshopt_compression extension of every view in text, renumbered
+// and shifted as the views' own buffer and byteOffset were when buffers
+// were merged (-t glb): its buffer still holds the input's index, and its
+// byteOffset an offset into that buffer.
+bool
+rebase_meshopt(std::string *text, const std::vector<int64_t> &index,
+    const std::vector<size_t> &base)
+{
+	qrj::Document d;
+	std::string error;
+	size_t offset;
+
+	if (!d.scan(*text, RESCAN_DEPTH, &error, &offset))
+		return false;
+	const qrj::Value *views = d.at("/bufferViews");
+
+	if (views == nullptr || views->kind != qrj::Kind::Array)
+		return true;
+	for (size_t e : views->elements) {
+		const qrj::Value *ex = d.member(d.value(e), "extensions");
+		const qrj::Value *mo = ex != nullptr &&
+		    ex->kind == qrj::Kind::Object ? d.member(*ex,
+		    "EXT_meshopt_compression") : nullptr;
+
+		if (mo == nullptr || mo->kind != qrj::Kind::Object)
+			continue;
+		const qrj::Value *b = d.member(*mo, "buffer");
+		const qrj::Value *o = d.member(*mo, "byteOffset");
+		uint64_t old, at = 0;
+
+		// The loader checked both.
+		if (!json_uint(d, b, &old) || old >= index.size() ||
+		    (o != nullptr && !json_uint(d, o, &at)))
+			return false;
+		if (index[old] != (int64_t)old)
+			d.replace(*b, std::to_string(index[old]));
+		if (base[old] != 0)
+			set_member(&d, *mo, "byteOffset",
+			    std::to_string(at + base[old]));
+	}
+	*text = d.apply();
+	return true;
+}
+
+} // namespace
+
 qr_status
 compact_buffers(Context *c, const std::vector<size_t> &which,
     std::string *text, Output *out)
@@ -756,6 +804,9 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 	c->views.flush(&doc);
 	c->accessors.flush(&doc);
 	std::string text = doc.apply();
+
+	if (moved_done && !rebase_meshopt(&text, new_index, base))
+		return QR_ERR_INTERNAL;
 	// Buffers written as plain bytes (a GLB's BIN chunk kept, .bin
 	// files) lose the bytes a re-encoding left unreferenced.
 	std::vector<size_t> plain(changed_files);
