@@ -165,6 +165,24 @@ note_radians(const char *list, size_t n, char *note, size_t notelen)
 	    list, fixed);
 }
 
+/*
+ * The axis and angle of "-r AXIS:ANGLE", the texts of both parts (256
+ * bytes each) kept for messages; bare says the angle had no unit.
+ */
+static qr_status
+rotate_parts(const char *arg, char axis_text[256], char angle_text[256],
+    struct qr_vec3 *axis, double *a, enum qr_angle_unit *unit, int *bare,
+    char *why, size_t whylen)
+{
+	qr_status st;
+
+	if ((st = split_colon(arg, "AXIS:ANGLE", axis_text, angle_text, 256,
+	    why, whylen)) != QR_OK ||
+	    (st = qr_rotspec_vector(axis_text, axis, why, whylen)) != QR_OK)
+		return st;
+	return angle(angle_text, a, unit, bare, why, whylen);
+}
+
 static qr_status
 parse_rotate(const char *arg, struct qr_quat *out, char *why, size_t whylen,
     char *note, size_t notelen)
@@ -176,10 +194,8 @@ parse_rotate(const char *arg, struct qr_quat *out, char *why, size_t whylen,
 	int bare;
 	qr_status st;
 
-	if ((st = split_colon(arg, "AXIS:ANGLE", axis_text, angle_text,
-	    sizeof(axis_text), why, whylen)) != QR_OK ||
-	    (st = qr_rotspec_vector(axis_text, &axis, why, whylen)) != QR_OK ||
-	    (st = angle(angle_text, &a, &unit, &bare, why, whylen)) != QR_OK)
+	if ((st = rotate_parts(arg, axis_text, angle_text, &axis, &a, &unit,
+	    &bare, why, whylen)) != QR_OK)
 		return st;
 	if (qr_quat_from_axis_angle_units(axis, a, unit, out) != QR_OK)
 		return fail(QR_ERR_DEGENERATE, why, whylen,
@@ -294,6 +310,29 @@ parse_matrix(const char *arg, struct qr_quat *out, char *why, size_t whylen)
 		return fail(QR_ERR_DEGENERATE, why, whylen,
 		    "the matrix is not a rotation (orthonormal with "
 		    "determinant +1 to within %g)", QR_MATRIX_TOLERANCE);
+	return QR_OK;
+}
+
+qr_status
+qr_rotspec_rotate_part(const char *arg, unsigned long k, unsigned long n,
+    struct qr_quat *out, char *why, size_t whylen)
+{
+	char axis_text[256], angle_text[256];
+	struct qr_vec3 axis;
+	enum qr_angle_unit unit;
+	double a;
+	int bare;
+	qr_status st;
+
+	if (n == 0)
+		return fail(QR_ERR_USAGE, why, whylen, "no steps");
+	if ((st = rotate_parts(arg, axis_text, angle_text, &axis, &a, &unit,
+	    &bare, why, whylen)) != QR_OK)
+		return st;
+	if (qr_quat_from_axis_angle_units(axis, a * (double)k / (double)n,
+	    unit, out) != QR_OK)
+		return fail(QR_ERR_DEGENERATE, why, whylen,
+		    "the axis '%s' is zero", axis_text);
 	return QR_OK;
 }
 

@@ -40,6 +40,16 @@ qr_status	qr_rotspec_parse_noting(enum qr_rotspec kind, const char *arg,
 		    size_t notelen);
 
 /*
+ * The rotation "-r arg" names, its angle as written times k / n (n > 0):
+ * 360 degrees in four steps turns a quarter-turn each, exactly, and 720
+ * degrees is two turns, not the identity its quaternion is.  The product
+ * k * ANGLE is divided by n once, in double.  Errors as qr_rotspec_parse.
+ */
+qr_status	qr_rotspec_rotate_part(const char *arg, unsigned long k,
+		    unsigned long n, struct qr_quat *out, char *why,
+		    size_t whylen);
+
+/*
  * Parses a direction: "x", "y", "z", "-x", "-y", "-z" or "X,Y,Z".  Its
  * length is not checked.  QR_ERR_USAGE or QR_ERR_DEGENERATE with why as
  * above.

@@ -13,7 +13,7 @@ ISA_FLAGS_kernel_avx512	= -mavx512f -mavx512vl -mavx512dq
 # The command-line program: the only code that prints or exits.
 QR_CLI_C	 = cli/main.c cli/options.c cli/messages.c cli/print.c \
 		   cli/stream_driver.c cli/gltf_driver.c cli/resources.c \
-		   cli/materials.c cli/batch.c
+		   cli/materials.c cli/batch.c cli/frames.c
 # Number text behind a C interface.
 QR_CORE_CXX	 = numtext.cpp
 # The glTF adapter, C++ behind extern "C" (include/quatrot/gltf*.h);

@@ -46,6 +46,7 @@ struct request {
 	struct qr_vec3	 pivot_point;
 	const char	*mode;
 	int		 quiet;
+	int		 own_buffers;	/* changed buffers named after -o */
 	struct qr_limits limits;	/* defaults, QUATROT_MAX_*, --limit */
 };
 
@@ -63,7 +64,8 @@ enum long_only {
 	OPT_QUIET,
 	OPT_FAIL_FAST,
 	OPT_KEEP_GOING,
-	OPT_LIMIT
+	OPT_LIMIT,
+	OPT_FRAMES
 };
 
 /* The long options, for getopt_long and for suggestions. */
@@ -158,6 +160,22 @@ void		claims_begin(int on);
 void		copy_materials(const struct request *req,
 		    const struct qr_buf *libs, const char *in_dir,
 		    const char *out_dir);
+
+/* frames.c */
+/*
+ * Whether pattern holds exactly one %d (with an optional 0 flag and
+ * width, such as %03d) and no other conversion but %%.
+ */
+int		frames_pattern_check(const char *pattern);
+/*
+ * Writes frames k = 0 ... n-1 of the rotation, each named by the pattern
+ * req->output; single_rotate is the argument of the only rotation given
+ * when it was -r (its angle then split as written), else NULL (the
+ * shortest way, total^(k/n)).  Stops at the first frame that fails and
+ * returns its exit status.
+ */
+int		run_frames(const struct request *req, struct qr_quat total,
+		    const char *single_rotate, unsigned long n);
 
 /* batch.c */
 int		run_batch(struct batch *b, const struct request *req,

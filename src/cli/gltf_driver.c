@@ -213,9 +213,13 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		out_dir = output_folder(target);
 		stem = output_stem(target);
 		how.bin_stem = stem;
-		/* Changed buffers must not overwrite the input's. */
-		how.rename_buffers = !req->in_place && out_dir != NULL &&
-		    in_dir != NULL && strcmp(out_dir, in_dir) == 0;
+		/*
+		 * Changed buffers must not overwrite the input's, nor
+		 * another frame's.
+		 */
+		how.rename_buffers = (!req->in_place && out_dir != NULL &&
+		    in_dir != NULL && strcmp(out_dir, in_dir) == 0) ||
+		    req->own_buffers;
 	}
 	st = qr_gltf_load(in->buf + in->start, have, in_dir, &req->limits, &g,
 	    &diag);

@@ -101,7 +101,8 @@ main(int argc, char *argv[])
 	const char *kernel_name = NULL, *env;
 	char why[512], note[512], option[3] = "-?";
 	struct qr_buf notes = { NULL, 0, 0, 0 };
-	int c, print = 0, rotations = 0;
+	const char *single_rotate = NULL;
+	int c, print = 0, rotations = 0, frames = 0;
 
 	memset(&req, 0, sizeof(req));
 	memset(&batch, 0, sizeof(batch));
@@ -185,6 +186,9 @@ main(int argc, char *argv[])
 		case OPT_LIMIT:
 			limit_option(&req.limits, optarg);
 			continue;
+		case OPT_FRAMES:
+			frames = parse_whole(optarg, "--frames", 1, 100000);
+			continue;
 		case 'n':
 			req.dry_run = 1;
 			continue;
@@ -225,6 +229,7 @@ main(int argc, char *argv[])
 		}
 		/* The first rotation given is applied first: q = qn ... q1. */
 		total = qr_quat_mul(step, total);
+		single_rotate = rotations == 0 && c == 'r' ? optarg : NULL;
 		rotations++;
 	}
 
@@ -257,6 +262,9 @@ main(int argc, char *argv[])
 		usage_error("-O and -i cannot be used together");
 	if (req.in_place && req.output != NULL)
 		usage_error("-i and -o cannot be used together");
+	if (frames > 0 && (req.in_place || batch.dir != NULL))
+		usage_error("--frames writes its own files: not with %s",
+		    req.in_place ? "-i" : "-O");
 	if (req.in_place || batch.dir != NULL)
 		return run_batch(&batch, &req, total, argv + optind,
 		    (size_t)(argc - optind));
@@ -266,6 +274,16 @@ main(int argc, char *argv[])
 		    "DIR)", argv[optind], argv[optind + 1]);
 	if (optind < argc && strcmp(argv[optind], "-") != 0)
 		req.input = argv[optind];
+	if (frames > 0) {
+		if (req.output == NULL || !frames_pattern_check(req.output))
+			usage_error("--frames needs -o naming each frame with "
+			    "one %%d (such as -o turn-%%03d.obj)");
+		if (req.input == NULL)
+			usage_error("--frames reads its input once for each "
+			    "frame: give a file, not standard input");
+		return run_frames(&req, total, single_rotate,
+		    (unsigned long)frames);
+	}
 	plan_output(&req);
 	return rotate_asset(&req, total);
 }

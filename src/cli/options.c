@@ -29,6 +29,7 @@ const struct option long_options[] = {
 	{ "fail-fast",	no_argument,		NULL, OPT_FAIL_FAST },
 	{ "keep-going",	no_argument,		NULL, OPT_KEEP_GOING },
 	{ "limit",	required_argument,	NULL, OPT_LIMIT },
+	{ "frames",	required_argument,	NULL, OPT_FRAMES },
 	{ "digits",	required_argument,	NULL, OPT_DIGITS },
 	{ "dry-run",	no_argument,		NULL, 'n' },
 	{ "verbose",	no_argument,		NULL, 'v' },
@@ -50,6 +51,7 @@ usage(FILE *f)
 	    "               rotation ... input ...\n"
 	    "       quatrot -O dir [options] [-j n] [--fail-fast | --keep-going]\n"
 	    "               rotation ... input ...\n"
+	    "       quatrot --frames n -o pattern [options] rotation ... input\n"
 	    "       quatrot --print rotation ...\n"
 	    "rotations, applied in the order given:\n"
 	    "  -r, --rotate AXIS:ANGLE   AXIS x, y, z, -x, -y, -z or X,Y,Z;"
@@ -83,6 +85,8 @@ usage(FILE *f)
 	    " in text (default: shortest)\n"
 	    "      --limit NAME=VALUE    raise or lower a limit (see the man"
 	    " page's LIMITS)\n"
+	    "      --frames N            N files turned 0/N to (N-1)/N of the"
+	    " way (-o f-%%03d.obj)\n"
 	    "  -n, --dry-run             read, rotate and check; write"
 	    " nothing\n"
 	    "  -v, --verbose             report what was done on standard"
