@@ -33,7 +33,7 @@ WARN	+= -Werror
 WERROR	 = -Werror
 endif
 
-QR_CPPFLAGS = -Iinclude -Isrc -D_GNU_SOURCE
+QR_CPPFLAGS = $(QR_INCLUDES) -D_GNU_SOURCE
 QR_CFLAGS   = -std=c11 $(WARN) -ffp-contract=off -fno-math-errno
 QR_CXXFLAGS = -std=c++17 -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
 QR_LDLIBS   = $(QR_LIBS)
@@ -56,7 +56,7 @@ else ifeq ($(ARCH),x86_64)
 ISA_C	 = $(QR_KERNEL_ISA_C)
 endif
 
-CORE_SRC = $(addprefix src/,$(QR_CORE_C) $(ISA_C))
+CORE_SRC = $(addprefix src/,$(QR_CORE_ALL_C) $(ISA_C))
 CORE_CXX = $(addprefix src/,$(QR_CORE_CXX))
 GLTF_SRC = $(addprefix src/,$(QR_GLTF_CXX))
 CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o) \
@@ -128,23 +128,16 @@ CLI_OBJ = $(QR_CLI_C:%.c=$(OUT)/%.o)
 $(OUT)/quatrot: $(CLI_OBJ) $(CORE_OBJ)
 	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $(QR_LDLIBS) $(LDLIBS)
 
-$(OUT)/cli/%.o: src/cli/%.c | $(OUT)
-	@mkdir -p $(OUT)/cli
-	$(CC) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CFLAGS) $(CFLAGS) -MMD -MP -c \
-	    -o $@ $<
 
 $(OUT)/%.o: src/%.c | $(OUT)
-	$(CC) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CFLAGS) $(ISA_FLAGS_$*) $(CFLAGS) \
-	    -MMD -MP -c -o $@ $<
+	@mkdir -p $(@D)
+	$(CC) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CFLAGS) \
+	    $(ISA_FLAGS_$(notdir $*)) $(CFLAGS) -MMD -MP -c -o $@ $<
 
 $(OUT)/%.o: src/%.cpp | $(OUT)
+	@mkdir -p $(@D)
 	$(CXX) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CXXFLAGS) $(WERROR) $(CXXFLAGS) \
 	    -MMD -MP -c -o $@ $<
-
-$(OUT)/adapters/%.o: src/adapters/%.cpp | $(OUT)
-	@mkdir -p $(OUT)/adapters
-	$(CXX) $(QR_CPPFLAGS) -Isrc/adapters $(CPPFLAGS) $(QR_CXXFLAGS) \
-	    $(WERROR) $(ADAPTER_FLAGS_$*) $(CXXFLAGS) -MMD -MP -c -o $@ $<
 
 $(OUT)/tests/%.o: tests/%.cpp | $(OUT)
 	$(CXX) $(QR_CPPFLAGS) $(CPPFLAGS) $(QR_CXXFLAGS) $(WERROR) $(CXXFLAGS) \
@@ -161,7 +154,7 @@ $(OUT)/test_gltf_load: $(OUT)/tests/test_gltf_load.o $(CORE_OBJ)
 
 # The in-place JSON editor the glTF writer uses, tested on its own.
 $(OUT)/test_json_splice: $(OUT)/tests/test_json_splice.o \
-    $(OUT)/adapters/json_splice.o
+    $(OUT)/gltf/write/json_splice.o
 	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $$(pkg-config --libs cmocka) \
 	    $(LDLIBS)
 
@@ -344,5 +337,4 @@ uninstall:
 clean:
 	rm -rf build quatrot
 
--include $(wildcard build/*/*.d build/*/tests/*.d build/*/adapters/*.d \
-    build/*/cli/*.d)
+-include $(shell find build -name '*.d' 2>/dev/null)

@@ -1,32 +1,50 @@
 # What the program is built from, in one place: included by the Makefile
 # and by tests/fuzz/Makefile.fuzz.  Names are relative to src/.
 
-# The C core; the SIMD kernels exist for x86-64, each compiled with its
-# own ISA flags and chosen at run time.
-QR_CORE_C	 = status.c limits.c quat.c rotation.c kernel.c kernel_scalar.c \
-		   parse.c rotspec.c io.c detect.c format.c textrot.c obj.c \
-		   ply.c
-QR_KERNEL_ISA_C	 = kernel_sse2.c kernel_avx2.c kernel_avx512.c
+# Every folder a source may include from, as -I options.
+QR_INCLUDES	 = -Iinclude -Isrc -Isrc/core -Isrc/kernel -Isrc/stream \
+		   -Isrc/gltf -Isrc/gltf/load -Isrc/gltf/edit -Isrc/gltf/write
+
+# The C core: quaternion maths, rotation preparation, command-line
+# numbers and rotations, statuses and limits.
+QR_CORE_C	 = core/status.c core/limits.c core/quat.c core/rotation.c \
+		   core/parse.c core/rotspec.c
+# The kernels: dispatch and the scalar reference; the SIMD kernels exist
+# for x86-64, each compiled with its own ISA flags (by file name) and
+# chosen at run time.
+QR_KERNEL_C	 = kernel/kernel.c kernel/kernel_scalar.c
+QR_KERNEL_ISA_C	 = kernel/kernel_sse2.c kernel/kernel_avx2.c \
+		   kernel/kernel_avx512.c
 ISA_FLAGS_kernel_sse2	= -msse2
 ISA_FLAGS_kernel_avx2	= -mavx2
 ISA_FLAGS_kernel_avx512	= -mavx512f -mavx512vl -mavx512dq
+# The streams: buffered input and atomic output, format detection, the
+# OBJ and PLY edits, exact number moves; number text behind a C
+# interface in C++.
+QR_STREAM_C	 = stream/io.c stream/detect.c stream/format.c \
+		   stream/textrot.c stream/obj.c stream/ply.c
+QR_STREAM_CXX	 = stream/numtext.cpp
 # The command-line program: the only code that prints or exits.
 QR_CLI_C	 = cli/main.c cli/options.c cli/messages.c cli/print.c \
 		   cli/stream_driver.c cli/gltf_driver.c cli/resources.c \
 		   cli/materials.c cli/batch.c cli/frames.c
-# Number text behind a C interface.
-QR_CORE_CXX	 = numtext.cpp
-# The glTF adapter, C++ behind extern "C" (include/quatrot/gltf*.h);
-# tinygltf's implementation is compiled from Debian's header into our own
-# translation unit (gltf_tinygltf.cpp), its namespace renamed: libdraco
-# exports a clashing copy of the plain tinygltf symbols.
-QR_GLTF_CXX	 = adapters/gltf_container.cpp adapters/gltf_json.cpp \
-		   adapters/gltf_uri.cpp adapters/gltf_validate.cpp \
-		   adapters/gltf_tinygltf.cpp adapters/gltf_load.cpp \
-		   adapters/gltf_root.cpp adapters/json_splice.cpp \
-		   adapters/gltf_edit.cpp adapters/gltf_output.cpp \
-		   adapters/gltf_bake.cpp adapters/gltf_local.cpp \
-		   adapters/gltf_rotate.cpp adapters/gltf_draco.cpp \
-		   adapters/gltf_meshopt.cpp
+# The glTF adapter, C++ behind extern "C" (include/quatrot/gltf*.h):
+# loading, editing and writing.  tinygltf's implementation is compiled
+# from Debian's header into our own translation unit (gltf_tinygltf.cpp),
+# its namespace renamed: libdraco exports a clashing copy of the plain
+# tinygltf symbols.
+QR_GLTF_CXX	 = gltf/load/gltf_container.cpp gltf/load/gltf_json.cpp \
+		   gltf/load/gltf_uri.cpp gltf/load/gltf_validate.cpp \
+		   gltf/load/gltf_tinygltf.cpp gltf/load/gltf_load.cpp \
+		   gltf/edit/gltf_edit.cpp gltf/edit/gltf_bake.cpp \
+		   gltf/edit/gltf_root.cpp gltf/edit/gltf_local.cpp \
+		   gltf/edit/gltf_draco.cpp gltf/edit/gltf_meshopt.cpp \
+		   gltf/edit/gltf_rotate.cpp gltf/write/json_splice.cpp \
+		   gltf/write/gltf_output.cpp
 # Libraries besides libc: Draco and meshoptimizer for the adapter.
 QR_LIBS		 = -ldraco -lmeshoptimizer -lm -pthread
+
+# The library, as the program, the unit tests and the fuzz harnesses
+# link it: C, the ISA kernels where the Makefile adds them, and C++.
+QR_CORE_ALL_C	 = $(QR_CORE_C) $(QR_KERNEL_C) $(QR_STREAM_C)
+QR_CORE_CXX	 = $(QR_STREAM_CXX)

@@ -1,7 +1,7 @@
 /*
- * Unit tests of the OBJ and PLY stream edits (src/obj.c, src/ply.c), the
- * token rotation they share (src/textrot.c) and number text
- * (src/numtext.cpp).  Each test feeds a small input through the format
+ * Unit tests of the OBJ and PLY stream edits (src/stream/obj.c and
+ * ply.c), the token rotation they share (textrot.c) and number text
+ * (numtext.cpp).  Each test feeds a small input through the format
  * module from a temporary file and compares the bytes that come out with
  * an expected text written out by hand: for quarter-turns the expected
  * tokens are the input's, moved and negated; for other rotations the

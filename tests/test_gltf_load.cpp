@@ -1,4 +1,4 @@
-// Unit tests of glTF loading (include/quatrot/gltf.h, src/adapters/),
+// Unit tests of glTF loading (include/quatrot/gltf.h, src/gltf/),
 // through the C interface only:
 //  - every asset of ../shared/corpus/gltf loads (quirks included) and
 //    every one of ../shared/corpus/bad/gltf is refused with a message
@@ -46,7 +46,7 @@ extern "C" {
 #include <cmocka.h>
 }
 
-#include "adapters/gltf_edit.hpp"
+#include "gltf_edit.hpp"
 #include "quatrot/gltf.h"
 
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-// Unit tests of in-place JSON editing (src/adapters/json_splice.cpp).
+// Unit tests of in-place JSON editing (src/gltf/write/json_splice.cpp).
 // Expected texts are written out by hand: every byte not edited must come
 // out exactly as it went in.
 #include <cstdarg>
@@ -11,7 +11,7 @@ extern "C" {
 
 #include <string>
 
-#include "adapters/json_splice.hpp"
+#include "json_splice.hpp"
 
 namespace {
 

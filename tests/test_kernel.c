@@ -1,5 +1,5 @@
 /*
- * Unit tests of the rotation kernels (src/kernel*.c).
+ * Unit tests of the rotation kernels (src/kernel/).
  *
  * Every test runs once per kernel that this build and this CPU have.  The
  * scalar kernel is the reference for bits: every other kernel must give

@@ -1,6 +1,6 @@
 /*
- * Unit tests of strict number parsing (src/parse.c) and of the rotation
- * options (src/rotspec.c).  Expected rotations are worked out by hand in
+ * Unit tests of strict number parsing (src/core/parse.c) and of the rotation
+ * options (src/core/rotspec.c).  Expected rotations are worked out by hand in
  * the comments, or from scipy 1.17.1 where stated.
  */
 #include <stdarg.h>

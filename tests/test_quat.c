@@ -1,6 +1,6 @@
 /*
- * Unit tests of the quaternion module (src/quat.c) and of rotation
- * preparation (src/rotation.c).
+ * Unit tests of the quaternion module (src/core/quat.c) and of rotation
+ * preparation (src/core/rotation.c).
  *
  * The first group reproduces the worked examples of the lecture the
  * project grew from (../shared/notes/quaternions-lecture.txt) with its own

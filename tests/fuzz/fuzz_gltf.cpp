@@ -1,7 +1,7 @@
 /*
  * libFuzzer harness for the glTF and GLB path: qr_gltf_load (the GLB
  * container, the JSON checks, tinygltf, the data checks) and
- * qr_gltf_rotate in bake, root and local mode (src/adapters/).
+ * qr_gltf_rotate in bake, root and local mode (src/gltf/).
  *
  * The input is a .gltf or .glb file, loaded with no base folder, so that
  * every external URI is refused and only data: URIs and the BIN chunk

@@ -1,5 +1,5 @@
 /*
- * libFuzzer harness for the OBJ stream edit (qr_obj_process, src/obj.c).
+ * libFuzzer harness for the OBJ stream edit (qr_obj_process, src/stream/obj.c).
  *
  * The input is an OBJ file; fuzz_stream.c runs it through every pass.
  * The padding puts about 4 MiB (obj.c reads 4 MiB blocks) of comment

@@ -1,5 +1,5 @@
 /*
- * libFuzzer harness for the PLY stream edit (qr_ply_process, src/ply.c).
+ * libFuzzer harness for the PLY stream edit (qr_ply_process, src/stream/ply.c).
  *
  * The input is a PLY file; fuzz_stream.c runs it through every pass.
  * The padding gives the first element about 1 MiB (ply.c reads 1 MiB

@@ -1,7 +1,7 @@
 /*
  * libFuzzer harness for the rotation options (qr_rotspec_parse and
- * qr_rotspec_vector, src/rotspec.c) and the number parsers under them
- * (qr_parse_number and qr_parse_numbers, src/parse.c).
+ * qr_rotspec_vector, src/core/rotspec.c) and the number parsers under them
+ * (qr_parse_number and qr_parse_numbers, src/core/parse.c).
  *
  * The input is cut at newlines and NUL bytes into NUL-terminated
  * arguments, and each goes to every parser:
