@@ -59,3 +59,16 @@ echo "# -t glb packs the JSON and the external buffer into one GLB:"
 run --align z:y -t glb -o "$out/tower_yup.glb" tower_zup.gltf
 ls "$out" | grep tower | sed "s/^/  /"
 head -c 4 "$out/tower_yup.glb"; echo " ($(wc -c < "$out/tower_yup.glb") bytes)"
+echo
+echo "# --spin adds a turntable animation after the asset's own, and"
+echo "# --frames writes turntable frames of any format:"
+run --align z:y --spin y:360 -p center -o "$out/tower_spin.gltf" tower_zup.gltf
+python3 -c '
+import json, sys
+doc = json.load(open(sys.argv[1]))
+for a in doc["animations"]:
+    t = doc["accessors"][a["samplers"][0]["input"]]
+    print("  animation %r: %d keys from %s to %s s" % (a.get("name"), t["count"],
+        t["min"][0], t["max"][0]))' "$out/tower_spin.gltf"
+run --frames 4 -r y:360 -o "$out/cube-turn-%d.obj" cube.obj
+ls "$out" | grep cube-turn | sed "s/^/  /"

@@ -53,6 +53,17 @@ struct qr_gltf_request {
 	/* local mode: pivots "center" and "centroid" are per mesh. */
 	int			 local_pivot;	/* 0 given point, 1 center,
 						   2 centroid */
+	/*
+	 * --spin, when spin_count is 2 or more: an animation named
+	 * "quatrot-spin" is added that turns every scene about spin_pivot
+	 * after the rotation, its LINEAR rotation keys spin_keys[0, count)
+	 * (unit quaternions, the first the identity, each step under 180
+	 * degrees) at times spin_duration * k / (count - 1) seconds.
+	 */
+	const struct qr_quat	*spin_keys;
+	size_t			 spin_count;
+	double			 spin_duration;
+	struct qr_vec3		 spin_pivot;
 };
 
 /* A run of output bytes. */
@@ -114,7 +125,17 @@ struct qr_gltf_output {
  * carrying the rotation (and, for a pivot, the translation pivot - R
  * pivot), whose children are the scene's old roots.  No vertex byte
  * changes.  A scene without nodes has nothing to parent and stays as it
- * is; when no scene has nodes nothing changes and a note says so.  --mode bake and local: DESIGN.md section 3.
+ * is; when no scene has nodes nothing changes and a note says so.
+ * --mode bake and local: DESIGN.md section 3.
+ *
+ * --spin (req->spin_count >= 2): after the mode's edit, each scene with
+ * nodes gets two more nodes above its roots (as root mode places its
+ * node): "quatrot-spin" with translation spin_pivot and the animated
+ * rotation, and under it "quatrot-spin-pivot" with translation
+ * -spin_pivot.  The new animation "quatrot-spin" has one sampler (its
+ * times and keys appended to buffer 0, or to a new buffer when buffer 0
+ * holds no data) and one channel per scene.  Existing nodes and
+ * animations keep their indices.
  */
 qr_status	qr_gltf_rotate(const struct qr_gltf *g, void *bytes, size_t len,
 		    const struct qr_rotation *rot,

@@ -47,6 +47,8 @@ struct request {
 	const char	*mode;
 	int		 quiet;
 	int		 own_buffers;	/* changed buffers named after -o */
+	const char	*spin;		/* --spin AXIS:ANGLE, or NULL */
+	double		 duration;	/* --duration, or 0 for 4 s */
 	struct qr_limits limits;	/* defaults, QUATROT_MAX_*, --limit */
 };
 
@@ -65,7 +67,9 @@ enum long_only {
 	OPT_FAIL_FAST,
 	OPT_KEEP_GOING,
 	OPT_LIMIT,
-	OPT_FRAMES
+	OPT_FRAMES,
+	OPT_SPIN,
+	OPT_DURATION
 };
 
 /* The long options, for getopt_long and for suggestions. */
@@ -97,6 +101,8 @@ void		parse_pivot(const char *arg, struct request *req);
 enum qr_format	parse_format(const char *arg, const char *option);
 int		parse_whole(const char *arg, const char *option, int lo,
 		    int hi);
+/* The argument of option: seconds, above 0 and at most 10^6, or exits. */
+double		parse_seconds(const char *arg, const char *option);
 void		limits_from_environment(struct qr_limits *limits);
 void		limit_option(struct qr_limits *limits, const char *arg);
 

@@ -3,6 +3,7 @@
  */
 #include <errno.h>
 #include <inttypes.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +12,7 @@
 #include <signal.h>
 
 #include "cli.h"
+#include "rotspec.h"
 
 /* With -v: what the glTF rotation did, its notes first. */
 static void
@@ -142,6 +144,51 @@ output_stem(const char *target)
 	return stem;
 }
 
+/* The keys of --spin: the identity, then one per step of at most 90. */
+struct spin {
+	struct qr_quat	*keys;
+	size_t		 count;
+};
+
+/*
+ * The keys of "--spin arg": its angle as written split into the fewest
+ * steps of at most 90 degrees, each key on the same side as the one
+ * before (so that interpolation never goes the other way round).
+ * Returns an exit status; out->keys is malloc'd on success.
+ */
+static int
+spin_keys(const char *arg, struct spin *out)
+{
+	double degrees;
+	unsigned long steps, k;
+	char why[512];
+
+	if (qr_rotspec_rotate_degrees(arg, &degrees, why, sizeof(why)) !=
+	    QR_OK)
+		return usage_status("option --spin: %s", why);
+	if (!(fabs(degrees) > 0) || fabs(degrees) > 360 * 1e4)
+		return usage_status("option --spin: the angle must be nonzero "
+		    "and at most 10000 turns");
+	steps = (unsigned long)ceil(fabs(degrees) / 90 - 1e-9);
+	if (steps == 0)
+		steps = 1;
+	out->count = steps + 1;
+	if ((out->keys = malloc(out->count * sizeof(*out->keys))) == NULL)
+		return usage_status("out of memory");
+	for (k = 0; k <= steps; k++) {
+		struct qr_quat *q = &out->keys[k];
+
+		if (qr_rotspec_rotate_part(arg, k, steps, q, why, sizeof(why)) !=
+		    QR_OK) {
+			free(out->keys);
+			return usage_status("option --spin: %s", why);
+		}
+		if (k > 0 && qr_quat_dot(*q, out->keys[k - 1]) < 0)
+			*q = qr_quat_scale(*q, -1);
+	}
+	return 0;
+}
+
 /*
  * Rotates a glTF or GLB asset: the whole file is read into memory,
  * loaded and checked, then edited in the mode asked for.
@@ -155,6 +202,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	struct qr_gltf_output result;
 	struct qr_gltf_request how;
 	struct qr_rotation rot;
+	struct spin spin = { NULL, 0 };
 	const char *target = req->in_place ? req->input : req->output;
 	const char *mode = req->mode != NULL ? req->mode : "bake";
 	char *in_dir = NULL, *out_dir = NULL, *stem = NULL;
@@ -262,6 +310,15 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		status = usage_status("the composed rotation is degenerate");
 		goto done;
 	}
+	if (req->spin != NULL) {
+		if ((status = spin_keys(req->spin, &spin)) != 0)
+			goto done;
+		how.spin_keys = spin.keys;
+		how.spin_count = spin.count;
+		how.spin_duration = req->duration > 0 ? req->duration : 4;
+		if (req->pivot != PIVOT_ORIGIN)
+			how.spin_pivot = req->pivot_point;
+	}
 	if ((st = qr_gltf_rotate(g, in->buf + in->start, have, &rot, &how,
 	    &result, &diag)) != QR_OK) {
 		status = report_gltf(req, st, &diag);
@@ -286,6 +343,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 done:
 	qr_gltf_output_free(&result);
 	qr_gltf_free(g);
+	free(spin.keys);
 	free(in_dir);
 	free(out_dir);
 	free(stem);

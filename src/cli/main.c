@@ -189,6 +189,12 @@ main(int argc, char *argv[])
 		case OPT_FRAMES:
 			frames = parse_whole(optarg, "--frames", 1, 100000);
 			continue;
+		case OPT_SPIN:
+			req.spin = optarg;
+			continue;
+		case OPT_DURATION:
+			req.duration = parse_seconds(optarg, "--duration");
+			continue;
 		case 'n':
 			req.dry_run = 1;
 			continue;
@@ -253,7 +259,7 @@ main(int argc, char *argv[])
 		close_stdout();
 		return 0;
 	}
-	if (rotations == 0)
+	if (rotations == 0 && req.spin == NULL)
 		usage_error("no rotation given (use -r, -q, --quat-xyzw, -e, "
 		    "--align or --matrix)");
 	if (req.output != NULL && batch.dir != NULL)
@@ -262,6 +268,11 @@ main(int argc, char *argv[])
 		usage_error("-O and -i cannot be used together");
 	if (req.in_place && req.output != NULL)
 		usage_error("-i and -o cannot be used together");
+	if (frames > 0 && req.spin != NULL)
+		usage_error("--frames and --spin cannot be used together");
+	if (req.duration > 0 && req.spin == NULL)
+		usage_error("--duration is the length of a --spin, and none "
+		    "was given");
 	if (frames > 0 && (req.in_place || batch.dir != NULL))
 		usage_error("--frames writes its own files: not with %s",
 		    req.in_place ? "-i" : "-O");

@@ -30,6 +30,8 @@ const struct option long_options[] = {
 	{ "keep-going",	no_argument,		NULL, OPT_KEEP_GOING },
 	{ "limit",	required_argument,	NULL, OPT_LIMIT },
 	{ "frames",	required_argument,	NULL, OPT_FRAMES },
+	{ "spin",	required_argument,	NULL, OPT_SPIN },
+	{ "duration",	required_argument,	NULL, OPT_DURATION },
 	{ "digits",	required_argument,	NULL, OPT_DIGITS },
 	{ "dry-run",	no_argument,		NULL, 'n' },
 	{ "verbose",	no_argument,		NULL, 'v' },
@@ -45,7 +47,8 @@ usage(FILE *f)
 	fprintf(f,
 	    "usage: quatrot [-hnVv] [-f format] [-m mode] [-o output] [-p pivot]\n"
 	    "               [-t format] [--allow-unknown] [--digits n]\n"
-	    "               [--kernel name] [--limit name=value] [--quiet]\n"
+	    "               [--duration seconds] [--kernel name]\n"
+	    "               [--limit name=value] [--quiet] [--spin axis:angle]\n"
 	    "               rotation ... [input]\n"
 	    "       quatrot -i [options] [-j n] [--fail-fast | --keep-going]\n"
 	    "               rotation ... input ...\n"
@@ -79,6 +82,10 @@ usage(FILE *f)
 	    "  -p, --pivot PIVOT         origin (default), center, centroid or"
 	    " X,Y,Z\n"
 	    "  -m, --mode MODE           glTF: bake (default), root or local\n"
+	    "      --spin AXIS:ANGLE     glTF: add an animation turning the"
+	    " scene by ANGLE\n"
+	    "      --duration SECONDS    how long the --spin takes (default:"
+	    " 4)\n"
 	    "      --allow-unknown       glTF: rotate despite unknown required"
 	    " extensions\n"
 	    "      --digits N            significant digits of rotated numbers"
@@ -270,6 +277,19 @@ parse_whole(const char *arg, const char *option, int lo, int hi)
 		usage_error("option %s: '%s' is not a whole number from %d to "
 		    "%d", option, arg, lo, hi);
 	return (int)v;
+}
+
+double
+parse_seconds(const char *arg, const char *option)
+{
+	const char *end;
+	double v;
+
+	if (qr_parse_number(arg, &end, &v) != QR_OK || *end != '\0' ||
+	    !(v > 0) || v > 1e6)
+		usage_error("option %s: '%s' is not a number of seconds "
+		    "above 0 and at most 1000000", option, arg);
+	return v;
 }
 
 /* Sets limit id from text, or exits: source names where text came from. */

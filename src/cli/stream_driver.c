@@ -142,6 +142,12 @@ rotate_asset(struct request *req, struct qr_quat total)
 		return usage_status("option --mode %s is for glTF; '%s' is %s",
 		    req->mode, input_name(req), qr_format_name(from));
 	}
+	if (req->spin != NULL) {
+		qr_reader_close(&in);
+		return usage_status("option --spin adds a glTF animation; '%s' "
+		    "is %s (--frames writes turntable frames of any format)",
+		    input_name(req), qr_format_name(from));
+	}
 	if (target == NULL && !req->dry_run && isatty(STDOUT_FILENO) &&
 	    from == QR_FORMAT_PLY &&
 	    qr_ply_head_is_binary(in.buf + in.start, have))

@@ -337,6 +337,25 @@ qr_rotspec_rotate_part(const char *arg, unsigned long k, unsigned long n,
 }
 
 qr_status
+qr_rotspec_rotate_degrees(const char *arg, double *out, char *why,
+    size_t whylen)
+{
+	char axis_text[256], angle_text[256];
+	struct qr_vec3 axis;
+	enum qr_angle_unit unit;
+	double a;
+	int bare;
+	qr_status st;
+
+	if ((st = rotate_parts(arg, axis_text, angle_text, &axis, &a, &unit,
+	    &bare, why, whylen)) != QR_OK)
+		return st;
+	*out = unit == QR_DEGREES ? a : unit == QR_TURNS ? 360 * a :
+	    a * (180 / M_PI);
+	return QR_OK;
+}
+
+qr_status
 qr_rotspec_parse(enum qr_rotspec kind, const char *arg, struct qr_quat *out,
     char *why, size_t whylen)
 {

@@ -50,6 +50,13 @@ qr_status	qr_rotspec_rotate_part(const char *arg, unsigned long k,
 		    size_t whylen);
 
 /*
+ * The angle of "-r arg" as written, in degrees (radians and turns
+ * converted), for splitting it into steps.  Errors as qr_rotspec_parse.
+ */
+qr_status	qr_rotspec_rotate_degrees(const char *arg, double *out,
+		    char *why, size_t whylen);
+
+/*
  * Parses a direction: "x", "y", "z", "-x", "-y", "-z" or "X,Y,Z".  Its
  * length is not checked.  QR_ERR_USAGE or QR_ERR_DEGENERATE with why as
  * above.

@@ -2,6 +2,7 @@
 """Independent world-space check of a rotated glTF asset (numpy only).
 
 usage: worldspace.py INPUT OUTPUT [-q W,X,Y,Z] [-p X,Y,Z] [--mode world|local]
+                     [--spin AXIS:DEGREES:SECONDS]
                      [--no-anim] [--unused] [--max-report N]
        worldspace.py --read FILE...
 
@@ -1419,7 +1420,7 @@ def check_exact_data(res: Result, inp: Asset, out: Asset, R, max_report=5):
 
 def compare_world(inp: Asset, out: Asset, q, pivot, anim=True, unused=None,
                   max_report=5, name=None, draco_bounds=False, rounded_data=True,
-                  draco=None) -> Result:
+                  draco=None, spin=None) -> Result:
     """The world-space check of OUTPUT against INPUT (bake and root modes).
 
     unused: None (meshes no scene instances are not checked), "rotated"
@@ -1432,6 +1433,11 @@ def compare_world(inp: Asset, out: Asset, q, pivot, anim=True, unused=None,
     (bake mode); False when it must be the input's unchanged (root mode).
     Under a signed permutation the bake-mode data must be exact instead
     (check_exact_data), and the world-space bound has no rounding term.
+    spin: (axis, degrees, duration) of quatrot's --spin: the output has
+    one animation more than the input, named "quatrot-spin", whose pose at
+    each sampled time t must be the input's static pose turned by R, then
+    by degrees * t / duration about axis through the pivot (the angle as
+    written: 360 is a full turn).
     """
     res = Result(name or f"{inp.path} -> {out.path}")
     R = rotation_matrix_wxyz(q)
@@ -1451,6 +1457,20 @@ def compare_world(inp: Asset, out: Asset, q, pivot, anim=True, unused=None,
         compare_items(res, "static pose", si, so, R, pivot, extents, max_report)
         if anim:
             na, nb = len(inp.arr("animations")), len(out.arr("animations"))
+            if spin is not None:
+                nb -= 1
+                if nb < 0 or out.arr("animations")[nb].get("name") != "quatrot-spin":
+                    res.fail("no animation \"quatrot-spin\" last in the output")
+                else:
+                    axis, degrees, duration = spin
+                    ts = eo.animation_times(nb)
+                    if abs(ts[0]) > 0 or abs(ts[-1] - duration) > 0:
+                        res.fail(f"spin times run from {ts[0]} to {ts[-1]}, not 0 to {duration}")
+                    for t in ts:
+                        Rt = rotation_matrix_wxyz(quat_axis_angle(axis, degrees * t / duration)) @ R
+                        res.poses += 1
+                        compare_items(res, f"spin t={t:.6g}", si, eo.evaluate(eo.pose_at(nb, t)),
+                                      Rt, pivot, extents, max_report)
             if na != nb:
                 res.fail(f"{na} animations in the input, {nb} in the output")
             for ai in range(min(na, nb)):
@@ -1964,7 +1984,15 @@ def main(argv=None) -> int:
     ap.add_argument("--read", action="store_true",
                     help="evaluate each FILE against itself with the identity")
     ap.add_argument("--max-report", type=int, default=5)
+    ap.add_argument("--spin", metavar="AXIS:DEGREES:SECONDS",
+                    help="the output has quatrot's --spin animation (AXIS x, y, z or X,Y,Z)")
     args = ap.parse_args(argv)
+    spin = None
+    if args.spin:
+        axis, degrees, seconds = args.spin.rsplit(":", 2)
+        named = {"x": (1, 0, 0), "y": (0, 1, 0), "z": (0, 0, 1)}
+        spin = (named[axis] if axis in named else parse_vec(axis, 3, "--spin"),
+                float(degrees), float(seconds))
     q = parse_vec(args.quat, 4, "--quat")
     if not any(q):
         print("worldspace.py: zero quaternion", file=sys.stderr)
@@ -1993,7 +2021,7 @@ def main(argv=None) -> int:
             res = compare_local(ai, ao, q, p, args.max_report, name)
         else:
             res = compare_world(ai, ao, q, p, not args.no_anim, args.unused, args.max_report, name,
-                                args.draco_bounds)
+                                args.draco_bounds, spin=spin)
         print(format_result(res, args.max_report))
         if res.error:
             status = max(status, 3)

@@ -76,6 +76,8 @@ Context::open(const qr_gltf *asset, unsigned char *bytes, size_t len,
 	views = NewItems("bufferViews", qr_gltf_count(g, QR_GLTF_BUFFER_VIEWS));
 	accessors = NewItems("accessors", qr_gltf_count(g, QR_GLTF_ACCESSORS));
 	new_buffers = NewItems("buffers", qr_gltf_count(g, QR_GLTF_BUFFERS));
+	animations = NewItems("animations", qr_gltf_count(g,
+	    QR_GLTF_ANIMATIONS));
 	buffers.resize(qr_gltf_count(g, QR_GLTF_BUFFERS));
 	node_changed.assign(qr_gltf_count(g, QR_GLTF_NODES), false);
 	for (size_t b = 0; b < buffers.size(); b++) {

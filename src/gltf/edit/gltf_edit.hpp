@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <string>
 #include <unordered_map>
@@ -128,6 +129,7 @@ struct Context {
 	NewItems		 views{"bufferViews", 0};
 	NewItems		 accessors{"accessors", 0};
 	NewItems		 new_buffers{"buffers", 0};
+	NewItems		 animations{"animations", 0};
 	std::string		 warnings;	// lines, each ending in '\n'
 	std::string		 notes;		// the same, for -v
 	qr_gltf_report		 report{};	// counts, for -v
@@ -248,6 +250,19 @@ qr_status	check_output_json(std::string_view text,
 
 // The modes: each edits c->doc and the data.
 qr_status	edit_root(Context *c);
+// Puts new nodes above each scene's roots: wrap(children, count) adds the
+// nodes that go above the given children and returns the topmost one's
+// index.  A root that must stay a root (a skinned mesh node with an
+// identity transform, not animated) keeps its place and has the new nodes
+// put between it and its children.  *wrapped: how many scenes had nodes.
+using Wrapper = std::function<size_t(const uint32_t *children,
+    size_t count)>;
+qr_status	wrap_scenes(Context *c, const Wrapper &wrap, size_t *wrapped);
+// The wrapper of --mode root, for c's rotation.
+Wrapper		root_wrapper(Context *c);
+// --spin: an animation "quatrot-spin" turning every scene as req says,
+// over what the mode made; see gltf_rotate.h.
+qr_status	edit_spin(Context *c, const qr_gltf_request *req);
 qr_status	edit_bake(Context *c);
 qr_status	edit_local(Context *c, const qr_gltf_request *req);
 

@@ -206,7 +206,7 @@ keeps_root(const qr_gltf *g, uint32_t n, const std::vector<bool> &animated)
 }
 
 qr_status
-edit_root(Context *c)
+wrap_scenes(Context *c, const Wrapper &wrap, size_t *wrapped)
 {
 	size_t scenes = qr_gltf_count(c->g, QR_GLTF_SCENES);
 	size_t nodes = qr_gltf_count(c->g, QR_GLTF_NODES);
@@ -242,8 +242,7 @@ edit_root(Context *c)
 		std::string list = "[";
 
 		if (!moved.empty() || kept.empty())
-			list += std::to_string(c->nodes.add(root_node(c->rot,
-			    moved.data(), moved.size())));
+			list += std::to_string(wrap(moved.data(), moved.size()));
 		for (uint32_t n : kept) {
 			qr_gltf_node_info i;
 			std::string np = "/nodes/" + std::to_string(n);
@@ -255,8 +254,7 @@ edit_root(Context *c)
 			if (i.child_count == 0 || inserted[n])
 				continue;
 			inserted[n] = true;
-			size_t q = c->nodes.add(root_node(c->rot, i.children,
-			    i.child_count));
+			size_t q = wrap(i.children, i.child_count);
 
 			c->doc.replace(*c->doc.member(*node, "children"),
 			    "[" + std::to_string(q) + "]");
@@ -270,11 +268,32 @@ edit_root(Context *c)
 		else
 			c->doc.add_member(*scene, "nodes", list);
 	}
-	if (parented == 0)
-		c->note(scenes == 0 ? "mode root: the asset has no scene, so "
-		    "nothing to parent; nothing changed" : "mode root: no scene "
-		    "has nodes, so nothing to parent; nothing changed");
+	*wrapped = parented;
 	return QR_OK;
+}
+
+// The wrapper of --mode root: one node with the rotation (and the
+// pivot's translation) above the children.
+Wrapper
+root_wrapper(Context *c)
+{
+	return [c](const uint32_t *children, size_t count) {
+		return c->nodes.add(root_node(c->rot, children, count));
+	};
+}
+
+qr_status
+edit_root(Context *c)
+{
+	size_t parented = 0;
+	qr_status st = wrap_scenes(c, root_wrapper(c), &parented);
+
+	if (st == QR_OK && parented == 0)
+		c->note(qr_gltf_count(c->g, QR_GLTF_SCENES) == 0 ? "mode root: "
+		    "the asset has no scene, so nothing to parent; nothing "
+		    "changed" : "mode root: no scene has nodes, so nothing to "
+		    "parent; nothing changed");
+	return st;
 }
 
 } // namespace qrg

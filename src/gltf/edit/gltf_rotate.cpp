@@ -1,5 +1,5 @@
-// qr_gltf_rotate: one entry for the three modes, every exception caught
-// at the C boundary.  See include/quatrot/gltf_rotate.h.
+// qr_gltf_rotate: one entry for the three modes and --spin, every
+// exception caught at the C boundary.  See include/quatrot/gltf_rotate.h.
 #include <new>
 
 #include "gltf_edit.hpp"
@@ -32,10 +32,13 @@ qr_gltf_rotate(const qr_gltf *g, void *bytes, size_t len,
 			delete o;
 			return st;
 		}
+		bool spin = req->spin_count >= 2;
+
 		if (!rot->is_identity) {
 			switch (req->mode) {
 			case QR_GLTF_ROOT:
-				st = qrg::edit_root(&c);
+				// With --spin, the root node comes with it.
+				st = spin ? QR_OK : qrg::edit_root(&c);
 				break;
 			case QR_GLTF_BAKE:
 				st = qrg::edit_bake(&c);
@@ -48,6 +51,10 @@ qr_gltf_rotate(const qr_gltf *g, void *bytes, size_t len,
 				delete o;
 				return st;
 			}
+		}
+		if (spin && (st = qrg::edit_spin(&c, req)) != QR_OK) {
+			delete o;
+			return st;
 		}
 		if ((st = qrg::finish(&c, in, len, req, o)) != QR_OK) {
 			delete o;

@@ -803,6 +803,7 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 	c->nodes.flush(&doc);
 	c->views.flush(&doc);
 	c->accessors.flush(&doc);
+	c->animations.flush(&doc);
 	std::string text = doc.apply();
 
 	if (moved_done && !rebase_meshopt(&text, new_index, base))
