@@ -255,6 +255,48 @@ test_refusals(void **state)
 	}
 }
 
+/*
+ * Parts of "-r AXIS:ANGLE" (--frames, --spin): the angle as written,
+ * split k/n; quarter-turns come out exact, and 720 degrees is two turns.
+ */
+static void
+test_rotate_parts(void **state)
+{
+	struct qr_quat q;
+	double d;
+	char why[256];
+
+	(void)state;
+	assert_int_equal(qr_rotspec_rotate_part("z:360", 1, 4, &q, why,
+	    sizeof(why)), QR_OK);
+	assert_true(q.w == q.z && q.x == 0 && q.y == 0 &&
+	    q.w * q.w * 2 > 0.999999999 && q.w * q.w * 2 < 1.000000001);
+	assert_int_equal(qr_rotspec_rotate_part("z:360", 2, 4, &q, why,
+	    sizeof(why)), QR_OK);
+	assert_true(q.w == 0 && q.z == 1);
+	assert_int_equal(qr_rotspec_rotate_part("x:720", 1, 4, &q, why,
+	    sizeof(why)), QR_OK);
+	assert_true(q.w == 0 && q.x == 1);
+	assert_int_equal(qr_rotspec_rotate_part("x:720", 0, 4, &q, why,
+	    sizeof(why)), QR_OK);
+	assert_true(q.w == 1 && q.x == 0);
+	assert_int_equal(qr_rotspec_rotate_part("x:90", 1, 0, &q, why,
+	    sizeof(why)), QR_ERR_USAGE);
+	assert_int_equal(qr_rotspec_rotate_part("0,0,0:90", 1, 2, &q, why,
+	    sizeof(why)), QR_ERR_DEGENERATE);
+	assert_int_equal(qr_rotspec_rotate_degrees("y:-270", &d, why,
+	    sizeof(why)), QR_OK);
+	assert_true(d == -270);
+	assert_int_equal(qr_rotspec_rotate_degrees("y:2turn", &d, why,
+	    sizeof(why)), QR_OK);
+	assert_true(d == 720);
+	assert_int_equal(qr_rotspec_rotate_degrees("y:1rad", &d, why,
+	    sizeof(why)), QR_OK);
+	assert_true(fabs(d - 57.295779513082323) < 1e-12);
+	assert_int_equal(qr_rotspec_rotate_degrees("y", &d, why,
+	    sizeof(why)), QR_ERR_USAGE);
+}
+
 /* Limit names and values as --limit and QUATROT_MAX_* give them. */
 static void
 test_limit_values(void **state)
@@ -336,6 +378,7 @@ main(void)
 		cmocka_unit_test(test_align_and_matrix_options),
 		cmocka_unit_test(test_refusals),
 		cmocka_unit_test(test_limit_values),
+		cmocka_unit_test(test_rotate_parts),
 	};
 
 	return cmocka_run_group_tests_name("parse", tests, NULL, NULL);

@@ -165,43 +165,44 @@ note_radians(const char *list, size_t n, char *note, size_t notelen)
 	    list, fixed);
 }
 
-/*
- * The axis and angle of "-r AXIS:ANGLE", the texts of both parts (256
- * bytes each) kept for messages; bare says the angle had no unit.
- */
+/* "-r AXIS:ANGLE" in parts; the texts are kept for messages. */
+struct rotate_spec {
+	char			axis_text[256], angle_text[256];
+	struct qr_vec3		axis;
+	double			angle;
+	enum qr_angle_unit	unit;
+	int			bare;	/* the angle had no unit */
+};
+
 static qr_status
-rotate_parts(const char *arg, char axis_text[256], char angle_text[256],
-    struct qr_vec3 *axis, double *a, enum qr_angle_unit *unit, int *bare,
-    char *why, size_t whylen)
+rotate_parts(const char *arg, struct rotate_spec *r, char *why, size_t whylen)
 {
 	qr_status st;
 
-	if ((st = split_colon(arg, "AXIS:ANGLE", axis_text, angle_text, 256,
-	    why, whylen)) != QR_OK ||
-	    (st = qr_rotspec_vector(axis_text, axis, why, whylen)) != QR_OK)
+	if ((st = split_colon(arg, "AXIS:ANGLE", r->axis_text, r->angle_text,
+	    sizeof(r->axis_text), why, whylen)) != QR_OK ||
+	    (st = qr_rotspec_vector(r->axis_text, &r->axis, why, whylen)) !=
+	    QR_OK)
 		return st;
-	return angle(angle_text, a, unit, bare, why, whylen);
+	return angle(r->angle_text, &r->angle, &r->unit, &r->bare, why,
+	    whylen);
 }
 
 static qr_status
 parse_rotate(const char *arg, struct qr_quat *out, char *why, size_t whylen,
     char *note, size_t notelen)
 {
-	char axis_text[256], angle_text[256];
-	struct qr_vec3 axis;
-	enum qr_angle_unit unit;
-	double a;
-	int bare;
+	struct rotate_spec r;
 	qr_status st;
 
-	if ((st = rotate_parts(arg, axis_text, angle_text, &axis, &a, &unit,
-	    &bare, why, whylen)) != QR_OK)
+	if ((st = rotate_parts(arg, &r, why, whylen)) != QR_OK)
 		return st;
-	if (qr_quat_from_axis_angle_units(axis, a, unit, out) != QR_OK)
+	if (qr_quat_from_axis_angle_units(r.axis, r.angle, r.unit, out) !=
+	    QR_OK)
 		return fail(QR_ERR_DEGENERATE, why, whylen,
-		    "the axis '%s' is zero", axis_text);
-	if (bare && looks_like_radians(a))
-		note_radians(angle_text, 1, note, notelen);
+		    "the axis '%s' is zero", r.axis_text);
+	if (r.bare && looks_like_radians(r.angle))
+		note_radians(r.angle_text, 1, note, notelen);
 	return QR_OK;
 }
 
@@ -317,22 +318,17 @@ qr_status
 qr_rotspec_rotate_part(const char *arg, unsigned long k, unsigned long n,
     struct qr_quat *out, char *why, size_t whylen)
 {
-	char axis_text[256], angle_text[256];
-	struct qr_vec3 axis;
-	enum qr_angle_unit unit;
-	double a;
-	int bare;
+	struct rotate_spec r;
 	qr_status st;
 
 	if (n == 0)
 		return fail(QR_ERR_USAGE, why, whylen, "no steps");
-	if ((st = rotate_parts(arg, axis_text, angle_text, &axis, &a, &unit,
-	    &bare, why, whylen)) != QR_OK)
+	if ((st = rotate_parts(arg, &r, why, whylen)) != QR_OK)
 		return st;
-	if (qr_quat_from_axis_angle_units(axis, a * (double)k / (double)n,
-	    unit, out) != QR_OK)
+	if (qr_quat_from_axis_angle_units(r.axis, r.angle * (double)k /
+	    (double)n, r.unit, out) != QR_OK)
 		return fail(QR_ERR_DEGENERATE, why, whylen,
-		    "the axis '%s' is zero", axis_text);
+		    "the axis '%s' is zero", r.axis_text);
 	return QR_OK;
 }
 
@@ -340,18 +336,13 @@ qr_status
 qr_rotspec_rotate_degrees(const char *arg, double *out, char *why,
     size_t whylen)
 {
-	char axis_text[256], angle_text[256];
-	struct qr_vec3 axis;
-	enum qr_angle_unit unit;
-	double a;
-	int bare;
+	struct rotate_spec r;
 	qr_status st;
 
-	if ((st = rotate_parts(arg, axis_text, angle_text, &axis, &a, &unit,
-	    &bare, why, whylen)) != QR_OK)
+	if ((st = rotate_parts(arg, &r, why, whylen)) != QR_OK)
 		return st;
-	*out = unit == QR_DEGREES ? a : unit == QR_TURNS ? 360 * a :
-	    a * (180 / M_PI);
+	*out = r.unit == QR_DEGREES ? r.angle : r.unit == QR_TURNS ?
+	    360 * r.angle : r.angle * (180 / M_PI);
 	return QR_OK;
 }
 
