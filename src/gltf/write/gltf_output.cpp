@@ -506,27 +506,74 @@ compact_buffers(Context *c, const std::vector<size_t> &which,
 	return QR_OK;
 }
 
-qr_status
-finish(Context *c, const unsigned char *bytes, size_t len,
-    const qr_gltf_request *req, Output *out)
-{
-	bool glb_in = qr_gltf_is_glb(c->g);
-	bool glb_out = req->container == QR_GLTF_TO_GLB ||
-	    (req->container == QR_GLTF_KEEP && glb_in);
-	qrj::Document &doc = c->doc;
-	Writer w(c, out);
-	size_t nbuf = qr_gltf_count(c->g, QR_GLTF_BUFFERS);
-	std::vector<size_t> changed_files;
-	// -t glb: the file buffers, in order, become one BIN buffer.
-	std::vector<size_t> embedded, base(c->buffers.size(), 0);
-	std::vector<int64_t> new_index(c->buffers.size(), -1);
-	std::vector<std::string> added;	// JSON of the buffers the edit added
-	bool listed = false;		// added went into a rebuilt list
-	std::string images;	// image bytes embedded, after the buffers
-	size_t bin_size = 0;
-	int64_t bin_buffer = -1;	// the buffer stored in the BIN chunk
-	std::vector<MemberEdits> buffer_edits(nbuf);
+// The output of one edit, assembled: where each buffer goes (kept,
+// written to a file, a data: URI, or the BIN chunk of -t glb), the JSON
+// that says so, and the files' pieces.
+class Assembly {
+public:
+	Assembly(Context *context, const unsigned char *input, size_t length,
+	    const qr_gltf_request *request, Output *output)
+	    : c(context), bytes(input), len(length), req(request),
+	    out(output), doc(context->doc), w(context, output),
+	    glb_in(qr_gltf_is_glb(context->g)),
+	    glb_out(request->container == QR_GLTF_TO_GLB ||
+	    (request->container == QR_GLTF_KEEP && glb_in)),
+	    nbuf(qr_gltf_count(context->g, QR_GLTF_BUFFERS)),
+	    base(context->buffers.size(), 0),
+	    new_index(context->buffers.size(), -1), buffer_edits(nbuf) {}
 
+	// Each buffer's place and the JSON edits it needs.
+	qr_status	plan_buffers();
+	// -t glb: the buffers with data and the images in buffer 0.
+	qr_status	renumber_buffers();
+	qr_status	embed_images();
+	void		list_buffers();
+	// Views that took a re-encoded stream, when not renumbered.
+	qr_status	place_moved_views();
+	// The names of the changed external buffers.
+	qr_status	name_changed_files();
+	// The output JSON, checked.
+	qr_status	json_text(std::string *text);
+	// The files' pieces: the asset (text, in a GLB if so), then the
+	// changed buffers.
+	qr_status	write(std::string *text);
+
+	bool		embedding() const
+	{
+		return !embedded.empty() || (glb_out && !glb_in);
+	}
+
+private:
+	Context			*c;
+	const unsigned char	*bytes;
+	size_t			 len;
+	const qr_gltf_request	*req;
+	Output			*out;
+	qrj::Document		&doc;
+	Writer			 w;
+	bool			 glb_in, glb_out;
+	size_t			 nbuf;
+	std::vector<size_t>	 changed_files;
+	std::vector<std::string> file_paths;	// where each is written
+	// -t glb: the file buffers, in order, become one BIN buffer.
+	std::vector<size_t>	 embedded, base;
+	std::vector<int64_t>	 new_index;
+	std::vector<std::string> added;	// JSON of the buffers the edit added
+	bool			 listed = false;	// added went into a
+							// rebuilt list
+	std::string		 images;	// image bytes embedded, after
+						// the buffers
+	size_t			 bin_size = 0;
+	int64_t			 bin_buffer = -1;	// the buffer in the
+							// BIN chunk
+	std::vector<MemberEdits> buffer_edits;
+	bool			 moved_done = false;	// c->moved written
+							// into the views
+};
+
+qr_status
+Assembly::plan_buffers()
+{
 	// Buffers the edit added hold little (zeros it had to write out):
 	// data: URIs, in GLB and .gltf alike.
 	for (size_t b = nbuf; b < c->buffers.size(); b++) {
@@ -609,152 +656,171 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			embedded.push_back(b);
 		added.clear();
 	}
-	bool moved_done = false;	// c->moved written into the views
+	return QR_OK;
+}
 
-	if (!embedded.empty() || (glb_out && !glb_in)) {
-		bool file_images = false;
+qr_status
+Assembly::renumber_buffers()
+{
+	bool file_images = false;
 
-		for (size_t i = 0; i < qr_gltf_count(c->g, QR_GLTF_IMAGES); i++) {
-			qr_gltf_image_info im;
+	for (size_t i = 0; i < qr_gltf_count(c->g, QR_GLTF_IMAGES); i++) {
+		qr_gltf_image_info im;
 
-			file_images |= qr_gltf_image(c->g, i, &im) == QR_OK &&
-			    (im.source == QR_GLTF_IMAGE_FILE ||
-			    im.source == QR_GLTF_IMAGE_DATA);
-		}
-		size_t next = embedded.empty() && !file_images ? 0 : 1;
-
-		for (size_t b : embedded) {
-			bin_size = (bin_size + 3) & ~(size_t)3;
-			base[b] = bin_size;
-			new_index[b] = 0;
-			bin_size += buffer_length(c->buffers[b],
-			    c->buffers[b].size);
-		}
-		for (size_t b = 0; b < c->buffers.size(); b++)
-			if (new_index[b] < 0)
-				new_index[b] = (int64_t)next++;
-		size_t views = qr_gltf_count(c->g, QR_GLTF_BUFFER_VIEWS);
-
-		for (size_t v = 0; v < views; v++) {
-			qr_gltf_buffer_view_info info;
-			std::string p = "/bufferViews/" + std::to_string(v);
-			const qrj::Value *vv = doc.at(p);
-
-			qr_gltf_buffer_view(c->g, v, &info);
-			if (vv == nullptr)
-				return QR_ERR_INTERNAL;
-			auto mv = c->moved.find(v);
-
-			if (new_index[info.buffer] != (int64_t)info.buffer)
-				set_member(&doc, *vv, "buffer",
-				    std::to_string(new_index[info.buffer]));
-			if (mv != c->moved.end()) {
-				set_member(&doc, *vv, "byteOffset",
-				    std::to_string(mv->second.first +
-				    base[info.buffer]));
-				set_member(&doc, *vv, "byteLength",
-				    std::to_string(mv->second.second));
-			} else if (base[info.buffer] != 0) {
-				set_member(&doc, *vv, "byteOffset",
-				    std::to_string(info.byte_offset +
-				    base[info.buffer]));
-			}
-		}
-		moved_done = true;
-		// Views the edit added are renumbered the same way.
-		if (!rebase_views(&c->views, new_index, base))
-			return QR_ERR_INTERNAL;
-		size_t nimages = qr_gltf_count(c->g, QR_GLTF_IMAGES);
-
-		for (size_t i = 0; i < nimages; i++) {
-			qr_gltf_image_info im;
-			std::string p = "/images/" + std::to_string(i);
-			const qrj::Value *iv = doc.at(p);
-
-			if (qr_gltf_image(c->g, i, &im) != QR_OK || iv == nullptr)
-				return QR_ERR_INTERNAL;
-			if (im.source == QR_GLTF_IMAGE_MISSING ||
-			    im.source == QR_GLTF_IMAGE_REFUSED)
-				c->warn(p + "/uri: " + im.uri + " not embedded: " +
-				    im.why);
-			if (im.source != QR_GLTF_IMAGE_FILE &&
-			    im.source != QR_GLTF_IMAGE_DATA)
-				continue;
-			std::string data, data_mime;
-
-			if (im.source == QR_GLTF_IMAGE_DATA) {
-				UriRef ref;
-				std::string why;
-				std::vector<unsigned char> raw;
-
-				// The loader checked the URI.
-				if (!uri_parse(im.uri, &ref, &why) || !ref.base64)
-					return QR_ERR_INTERNAL;
-				base64_decode(im.uri + ref.payload,
-				    std::strlen(im.uri) - ref.payload, &raw);
-				data.assign(raw.begin(), raw.end());
-				data_mime = ref.mime;
-			} else {
-				std::ifstream f(im.path, std::ios::binary);
-
-				data.assign(std::istreambuf_iterator<char>(f),
-				    std::istreambuf_iterator<char>());
-				if (!f.good() && !f.eof())
-					return fail_at(c->diag, QR_ERR_IO,
-					    p + "/uri", "cannot read %s", im.path);
-			}
-			const qrj::Value *mime = doc.member(*iv, "mimeType");
-			const char *type = data_mime.rfind("image/", 0) == 0 ?
-			    data_mime.c_str() : image_mime(data);
-
-			if (mime == nullptr && type == nullptr)
-				return fail_at(c->diag, QR_ERR_UNSUPPORTED,
-				    p + "/uri", "the image's media type is not "
-				    "known, so it cannot be embedded in a GLB; "
-				    "nothing was written");
-			while ((bin_size + images.size()) % 4 != 0)
-				images.push_back('\0');
-			size_t at = bin_size + images.size();
-
-			images += data;
-			size_t view = c->views.add("{\"buffer\":0,"
-			    "\"byteOffset\":" + std::to_string(at) +
-			    ",\"byteLength\":" + std::to_string(data.size()) +
-			    "}");
-
-			doc.remove_member(*iv, "uri");
-			doc.add_member(*iv, "bufferView", std::to_string(view));
-			if (mime == nullptr)
-				doc.add_member(*iv, "mimeType", qrj::quote(type));
-		}
-		// The buffers array: the BIN buffer, then the data: URI
-		// buffers in their order.
-		const qrj::Value *list = doc.at("/buffers");
-		std::string text = "[";
-		size_t total = bin_size + images.size();
-
-		if (!embedded.empty() || !images.empty())
-			text += "{\"byteLength\":" + std::to_string(total) + "}";
-		for (size_t b = 0; b < nbuf; b++) {
-			if (std::find(embedded.begin(), embedded.end(), b) !=
-			    embedded.end())
-				continue;
-			const qrj::Value *bv = doc.at("/buffers/" +
-			    std::to_string(b));
-
-			text += (text.size() > 1 ? "," : "") +
-			    edited_text(doc, *bv, buffer_edits[b]);
-		}
-		for (const std::string &t : added)
-			text += (text.size() > 1 ? "," : "") + t;
-		text += "]";
-		listed = !embedded.empty() || !images.empty();
-		if (list != nullptr && listed)
-			doc.replace(*list, text);
-		else if (list == nullptr && listed)
-			doc.add_member(doc.root(), "buffers", text);
-		bin_buffer = !embedded.empty() || !images.empty() ? 0 : -1;
+		file_images |= qr_gltf_image(c->g, i, &im) == QR_OK &&
+		    (im.source == QR_GLTF_IMAGE_FILE ||
+		    im.source == QR_GLTF_IMAGE_DATA);
 	}
+	size_t next = embedded.empty() && !file_images ? 0 : 1;
+
+	for (size_t b : embedded) {
+		bin_size = (bin_size + 3) & ~(size_t)3;
+		base[b] = bin_size;
+		new_index[b] = 0;
+		bin_size += buffer_length(c->buffers[b],
+		    c->buffers[b].size);
+	}
+	for (size_t b = 0; b < c->buffers.size(); b++)
+		if (new_index[b] < 0)
+			new_index[b] = (int64_t)next++;
+	size_t views = qr_gltf_count(c->g, QR_GLTF_BUFFER_VIEWS);
+
+	for (size_t v = 0; v < views; v++) {
+		qr_gltf_buffer_view_info info;
+		std::string p = "/bufferViews/" + std::to_string(v);
+		const qrj::Value *vv = doc.at(p);
+
+		qr_gltf_buffer_view(c->g, v, &info);
+		if (vv == nullptr)
+			return QR_ERR_INTERNAL;
+		auto mv = c->moved.find(v);
+
+		if (new_index[info.buffer] != (int64_t)info.buffer)
+			set_member(&doc, *vv, "buffer",
+			    std::to_string(new_index[info.buffer]));
+		if (mv != c->moved.end()) {
+			set_member(&doc, *vv, "byteOffset",
+			    std::to_string(mv->second.first +
+			    base[info.buffer]));
+			set_member(&doc, *vv, "byteLength",
+			    std::to_string(mv->second.second));
+		} else if (base[info.buffer] != 0) {
+			set_member(&doc, *vv, "byteOffset",
+			    std::to_string(info.byte_offset +
+			    base[info.buffer]));
+		}
+	}
+	moved_done = true;
+	// Views the edit added are renumbered the same way.
+	if (!rebase_views(&c->views, new_index, base))
+		return QR_ERR_INTERNAL;
+	return QR_OK;
+}
+
+qr_status
+Assembly::embed_images()
+{
+	size_t nimages = qr_gltf_count(c->g, QR_GLTF_IMAGES);
+
+	for (size_t i = 0; i < nimages; i++) {
+		qr_gltf_image_info im;
+		std::string p = "/images/" + std::to_string(i);
+		const qrj::Value *iv = doc.at(p);
+
+		if (qr_gltf_image(c->g, i, &im) != QR_OK || iv == nullptr)
+			return QR_ERR_INTERNAL;
+		if (im.source == QR_GLTF_IMAGE_MISSING ||
+		    im.source == QR_GLTF_IMAGE_REFUSED)
+			c->warn(p + "/uri: " + im.uri + " not embedded: " +
+			    im.why);
+		if (im.source != QR_GLTF_IMAGE_FILE &&
+		    im.source != QR_GLTF_IMAGE_DATA)
+			continue;
+		std::string data, data_mime;
+
+		if (im.source == QR_GLTF_IMAGE_DATA) {
+			UriRef ref;
+			std::string why;
+			std::vector<unsigned char> raw;
+
+			// The loader checked the URI.
+			if (!uri_parse(im.uri, &ref, &why) || !ref.base64)
+				return QR_ERR_INTERNAL;
+			base64_decode(im.uri + ref.payload,
+			    std::strlen(im.uri) - ref.payload, &raw);
+			data.assign(raw.begin(), raw.end());
+			data_mime = ref.mime;
+		} else {
+			std::ifstream f(im.path, std::ios::binary);
+
+			data.assign(std::istreambuf_iterator<char>(f),
+			    std::istreambuf_iterator<char>());
+			if (!f.good() && !f.eof())
+				return fail_at(c->diag, QR_ERR_IO,
+				    p + "/uri", "cannot read %s", im.path);
+		}
+		const qrj::Value *mime = doc.member(*iv, "mimeType");
+		const char *type = data_mime.rfind("image/", 0) == 0 ?
+		    data_mime.c_str() : image_mime(data);
+
+		if (mime == nullptr && type == nullptr)
+			return fail_at(c->diag, QR_ERR_UNSUPPORTED,
+			    p + "/uri", "the image's media type is not "
+			    "known, so it cannot be embedded in a GLB; "
+			    "nothing was written");
+		while ((bin_size + images.size()) % 4 != 0)
+			images.push_back('\0');
+		size_t at = bin_size + images.size();
+
+		images += data;
+		size_t view = c->views.add("{\"buffer\":0,"
+		    "\"byteOffset\":" + std::to_string(at) +
+		    ",\"byteLength\":" + std::to_string(data.size()) +
+		    "}");
+
+		doc.remove_member(*iv, "uri");
+		doc.add_member(*iv, "bufferView", std::to_string(view));
+		if (mime == nullptr)
+			doc.add_member(*iv, "mimeType", qrj::quote(type));
+	}
+	return QR_OK;
+}
+
+void
+Assembly::list_buffers()
+{
+	// The buffers array: the BIN buffer, then the data: URI
+	// buffers in their order.
+	const qrj::Value *list = doc.at("/buffers");
+	std::string text = "[";
+	size_t total = bin_size + images.size();
+
+	if (!embedded.empty() || !images.empty())
+		text += "{\"byteLength\":" + std::to_string(total) + "}";
+	for (size_t b = 0; b < nbuf; b++) {
+		if (std::find(embedded.begin(), embedded.end(), b) !=
+		    embedded.end())
+			continue;
+		const qrj::Value *bv = doc.at("/buffers/" +
+		    std::to_string(b));
+
+		text += (text.size() > 1 ? "," : "") +
+		    edited_text(doc, *bv, buffer_edits[b]);
+	}
+	for (const std::string &t : added)
+		text += (text.size() > 1 ? "," : "") + t;
+	text += "]";
+	listed = !embedded.empty() || !images.empty();
+	if (list != nullptr && listed)
+		doc.replace(*list, text);
+	else if (list == nullptr && listed)
+		doc.add_member(doc.root(), "buffers", text);
+	bin_buffer = !embedded.empty() || !images.empty() ? 0 : -1;
+}
+
+qr_status
+Assembly::place_moved_views()
+{
 	// Views that took a re-encoded Draco stream.
 	for (const auto &mv : c->moved) {
 		const qrj::Value *vv = doc.at("/bufferViews/" +
@@ -769,10 +835,14 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 		set_member(&doc, *vv, "byteLength",
 		    std::to_string(mv.second.second));
 	}
+	return QR_OK;
+}
+
+qr_status
+Assembly::name_changed_files()
+{
 	// Changed external buffers: written under their own name, or renamed
 	// when the output shares the input's folder.
-	std::vector<std::string> file_paths;
-
 	for (size_t b : changed_files) {
 		qr_gltf_buffer_info info;
 		UriRef ref;
@@ -799,14 +869,20 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			    e.first.c_str(), e.second);
 	for (size_t i = 0; i < added.size() && !listed; i++)
 		c->new_buffers.add(added[i]);
+	return QR_OK;
+}
+
+qr_status
+Assembly::json_text(std::string *text)
+{
 	c->new_buffers.flush(&doc);
 	c->nodes.flush(&doc);
 	c->views.flush(&doc);
 	c->accessors.flush(&doc);
 	c->animations.flush(&doc);
-	std::string text = doc.apply();
+	*text = doc.apply();
 
-	if (moved_done && !rebase_meshopt(&text, new_index, base))
+	if (moved_done && !rebase_meshopt(text, new_index, base))
 		return QR_ERR_INTERNAL;
 	// Buffers written as plain bytes (a GLB's BIN chunk kept, .bin
 	// files) lose the bytes a re-encoding left unreferenced.
@@ -814,18 +890,24 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 
 	if (glb_in && glb_out && bin_buffer >= 0)
 		plain.push_back((size_t)bin_buffer);
-	qr_status st = compact_buffers(c, plain, &text, out);
+	qr_status st = compact_buffers(c, plain, text, out);
 
 	if (st != QR_OK)
 		return st;
-	st = check_output_json(text, doc, c->diag);
+	st = check_output_json(*text, doc, c->diag);
 
 	if (st != QR_OK)
 		return st;
 
+	return QR_OK;
+}
+
+qr_status
+Assembly::write(std::string *text)
+{
 	w.file("", -1);
 	if (!glb_out) {
-		w.own(std::move(text));
+		w.own(std::move(*text));
 	} else {
 		GlbParts parts;
 		std::string head, bin_head;
@@ -841,15 +923,15 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 			    parts.bin_offset + parts.bin_len;
 			rest = len - rest_at;
 		}
-		while (text.size() % 4 != 0)
-			text.push_back(' ');
+		while (text->size() % 4 != 0)
+			text->push_back(' ');
 		if (glb_in && bin_buffer >= 0)
 			bin_len = buffer_length(c->buffers[(size_t)bin_buffer],
 			    c->buffers[(size_t)bin_buffer].size);
 		else if (bin_buffer >= 0)
 			bin_len = bin_size + images.size();
 		size_t padded = (bin_len + 3) & ~(size_t)3;
-		uint64_t total = 12 + 8 + (uint64_t)text.size() +
+		uint64_t total = 12 + 8 + (uint64_t)text->size() +
 		    (bin_buffer >= 0 ? 8 + padded : 0) + rest;
 
 		if (total > UINT32_MAX)
@@ -858,10 +940,10 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 		head = "glTF";
 		put_u32(&head, 2);
 		put_u32(&head, (uint32_t)total);
-		put_u32(&head, (uint32_t)text.size());
+		put_u32(&head, (uint32_t)text->size());
 		head += "JSON";
 		w.own(std::move(head));
-		w.own(std::move(text));
+		w.own(std::move(*text));
 		if (bin_buffer >= 0) {
 			put_u32(&bin_head, (uint32_t)padded);
 			bin_head.append("BIN\0", 4);
@@ -890,6 +972,29 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 	}
 	w.done();
 	return QR_OK;
+}
+
+qr_status
+finish(Context *c, const unsigned char *bytes, size_t len,
+    const qr_gltf_request *req, Output *out)
+{
+	Assembly a(c, bytes, len, req, out);
+	std::string text;
+	qr_status st;
+
+	if ((st = a.plan_buffers()) != QR_OK)
+		return st;
+	if (a.embedding()) {
+		if ((st = a.renumber_buffers()) != QR_OK ||
+		    (st = a.embed_images()) != QR_OK)
+			return st;
+		a.list_buffers();
+	}
+	if ((st = a.place_moved_views()) != QR_OK ||
+	    (st = a.name_changed_files()) != QR_OK ||
+	    (st = a.json_text(&text)) != QR_OK)
+		return st;
+	return a.write(&text);
 }
 
 } // namespace qrg
