@@ -443,6 +443,221 @@ check_counts(Context *c, const qr_gltf_primitive_info &pi, size_t m,
 	return QR_OK;
 }
 
+// Rotates the POSITION, NORMAL and TANGENT attributes of mesh (decoded
+// from primitive p of mesh m), positions about t; *want gets what the
+// new stream must decode to, by attribute id.  A quantized attribute
+// that the rotation cannot keep is widened to float, its accessor too.
+qr_status
+rotate_attributes(Context *c, size_t m, size_t p, const std::string &ext,
+    draco::PointCloud *mesh, const double *t,
+    std::vector<std::pair<int, Columns>> *want)
+{
+	static const char *const semantics[] = { "POSITION", "NORMAL",
+	    "TANGENT" };
+
+	for (const char *s : semantics) {
+		int64_t uid = qr_gltf_draco_attribute(c->g, m, p, s);
+		int64_t acc = qr_gltf_find_attribute(c->g, m, p, -1, s);
+
+		if (uid < 0)
+			continue;
+		int id = mesh->GetAttributeIdByUniqueId((uint32_t)uid);
+		draco::PointAttribute *att = id >= 0 ? mesh->attribute(id) :
+		    nullptr;
+		qr_gltf_accessor_info ai;
+
+		if (att == nullptr || acc < 0 ||
+		    qr_gltf_accessor(c->g, (size_t)acc, &ai) != QR_OK ||
+		    ai.count != mesh->num_points() ||
+		    att->num_components() < 3 || att->num_components() > 4)
+			return fail_at(c->diag, QR_ERR_PARSE, ptr_key(ext +
+			    "/attributes", s), "the Draco attribute does not "
+			    "match its accessor (id, count or components)");
+		bool position = std::strcmp(s, "POSITION") == 0;
+		bool widened = false;
+
+		if (!draco_type_fits(*att, ai))
+			return fail_at(c->diag, QR_ERR_PARSE, ptr_key(ext +
+			    "/attributes", s), "the Draco attribute's data type "
+			    "does not match its accessor's componentType");
+		double scale = ai.component_type != GL_FLOAT && ai.normalized ?
+		    norm_scale(ai.component_type) : 1;
+
+		// What the new stream must decode to, rotated apart from
+		// rotate_values() from the values as decoded.
+		want->emplace_back(id, sorted_columns(*mesh, *att, scale, c->rot,
+		    position ? t : nullptr));
+		if (!rotate_values(c->rot, mesh, id, ai,
+		    position ? t : nullptr, &widened))
+			return fail_at(c->diag, QR_ERR_INTERNAL, ptr_key(ext +
+			    "/attributes", s), "the Draco attribute's values "
+			    "cannot be rotated");
+		want->back().second.scale = widened ? 1 : scale;
+		if (widened) {
+			// Now float data: the accessor says so.
+			const qrj::Value *a = c->doc.at("/accessors/" +
+			    std::to_string(acc));
+			const qrj::Value *ct = a != nullptr ?
+			    c->doc.member(*a, "componentType") : nullptr;
+
+			if (ct == nullptr)
+				return QR_ERR_INTERNAL;
+			c->doc.replace(*ct, std::to_string(GL_FLOAT));
+			c->doc.remove_member(*a, "normalized");
+			c->report.widened++;
+		}
+	}
+	return QR_OK;
+}
+
+// Encodes mesh with enc as the input stream was (sequential or not),
+// into *out, then decodes it again: the counts, the attributes and the
+// values in want must come back (within the quantization step of raw,
+// the stream decoded without dequantization), else an internal error.
+// *back is the stream decoded.
+qr_status
+encode_checked(Context *c, const std::string &ext, draco::ExpertEncoder &enc,
+    const draco::PointCloud *mesh, const draco::PointCloud *raw,
+    const draco::Mesh *faces, const DracoCounts &header,
+    const std::vector<std::pair<int, Columns>> &want,
+    draco::EncoderBuffer *out, std::unique_ptr<draco::PointCloud> *back)
+{
+	std::string why;
+
+	if (faces != nullptr)
+		enc.SetEncodingMethod(header.sequential ?
+		    draco::MESH_SEQUENTIAL_ENCODING :
+		    draco::MESH_EDGEBREAKER_ENCODING);
+	else
+		enc.SetEncodingMethod(header.sequential ?
+		    draco::POINT_CLOUD_SEQUENTIAL_ENCODING :
+		    draco::POINT_CLOUD_KD_TREE_ENCODING);
+	draco::Status encoded = enc.EncodeToBuffer(out);
+
+	if (!encoded.ok())
+		return fail_at(c->diag, QR_ERR_UNSUPPORTED, ext,
+		    "Draco cannot re-encode the rotated primitive: %s; nothing "
+		    "was written", encoded.error_msg_string().c_str());
+	// The new stream must decode to the same counts and attributes.
+	*back = decode((const unsigned char *)out->data(), out->size(), false,
+	    &why);
+
+	if (*back == nullptr || (*back)->num_points() != mesh->num_points() ||
+	    (faces != nullptr && static_cast<const draco::Mesh *>(
+	    back->get())->num_faces() != faces->num_faces()) ||
+	    (*back)->num_attributes() != mesh->num_attributes())
+		return fail_at(c->diag, QR_ERR_INTERNAL, ext,
+		    "the re-encoded Draco stream does not decode to the same "
+		    "geometry");
+	for (int a = 0; a < mesh->num_attributes(); a++)
+		if ((*back)->GetAttributeByUniqueId(
+		    mesh->attribute(a)->unique_id()) == nullptr)
+			return fail_at(c->diag, QR_ERR_INTERNAL, ext,
+			    "the re-encoded Draco stream lost attribute id %u",
+			    mesh->attribute(a)->unique_id());
+	// Internal check: the rotated values come back, within the
+	// stream's quantization step.
+	for (const auto &w : want) {
+		uint32_t uid = mesh->attribute(w.first)->unique_id();
+		const draco::PointAttribute *got =
+		    (*back)->GetAttributeByUniqueId(uid);
+		const draco::PointAttribute *r = raw->GetAttributeByUniqueId(uid);
+		double s = w.second.scale;
+		double tol = draco_tolerance(r, w.second, s == 1 &&
+		    got != nullptr && got->data_type() == draco::DT_FLOAT32 ?
+		    0 : 1 / s);
+
+		if (got == nullptr || !same_columns(w.second,
+		    sorted_columns(**back, *got, s, nullptr, nullptr), tol))
+			return fail_at(c->diag, QR_ERR_INTERNAL, ext, "internal "
+			    "check: the re-encoded Draco stream does not decode "
+			    "to the rotated values of attribute id %u (within "
+			    "%.3g); nothing was written", uid, tol);
+	}
+	return QR_OK;
+}
+
+// The POSITION accessor's min and max from the positions of back (the
+// new stream decoded), when the accessor has no bufferView of its own.
+qr_status
+position_bounds(Context *c, size_t m, size_t p, const std::string &ext,
+    const draco::PointCloud &back)
+{
+	double lo[3] = { INFINITY, INFINITY, INFINITY };
+	double hi[3] = { -INFINITY, -INFINITY, -INFINITY };
+
+	// POSITION bounds, as a decoder will see them.
+	int64_t uid = qr_gltf_draco_attribute(c->g, m, p, "POSITION");
+	const draco::PointAttribute *pos = uid >= 0 ?
+	    back.GetAttributeByUniqueId((uint32_t)uid) : nullptr;
+
+	// Bounds in the accessor's own terms: codes for integer data (as
+	// for any quantized accessor), values for float data.
+	for (draco::AttributeValueIndex i(0); pos != nullptr &&
+	    i < (uint32_t)pos->size(); i++) {
+		double f[4];
+
+		if (!pos->ConvertValue<double>(i, 3, f))
+			return fail_at(c->diag, QR_ERR_INTERNAL, ext,
+			    "the re-encoded Draco positions cannot be read");
+		for (int k = 0; k < 3; k++) {
+			lo[k] = std::fmin(lo[k], f[k]);
+			hi[k] = std::fmax(hi[k], f[k]);
+		}
+	}
+	int64_t acc = qr_gltf_find_attribute(c->g, m, p, -1, "POSITION");
+	qr_gltf_accessor_info ai;
+
+	if (pos != nullptr && acc >= 0 &&
+	    qr_gltf_accessor(c->g, (size_t)acc, &ai) == QR_OK &&
+	    ai.buffer_view < 0) {
+		const qrj::Value *a = c->doc.at("/accessors/" +
+		    std::to_string(acc));
+		const qrj::Value *mn = a != nullptr ? c->doc.member(*a, "min") :
+		    nullptr;
+		const qrj::Value *mx = a != nullptr ? c->doc.member(*a, "max") :
+		    nullptr;
+
+		if (mn != nullptr)
+			c->doc.replace(*mn, number_list(lo, 3));
+		if (mx != nullptr)
+			c->doc.replace(*mx, number_list(hi, 3));
+	}
+	return QR_OK;
+}
+
+// Puts the new stream out into v's buffer: the view of primitive pi
+// takes it when only this primitive names it, else a new view does.
+qr_status
+place_stream(Context *c, const qr_gltf_primitive_info &pi,
+    const qr_gltf_buffer_view_info &v, const std::string &ext,
+    const draco::EncoderBuffer &out)
+{
+	size_t at = c->buffers[v.buffer].append(out.data(), out.size());
+	size_t old = (size_t)pi.draco_buffer_view;
+
+	c->buffers[v.buffer].recoded = true;
+	// A view that only this primitive names takes the new stream, and
+	// its old bytes become unreferenced (finish() drops them).
+	if (!v.meshopt && extensions_all_known(c) &&
+	    names_of_view(c->doc, old) == 1 &&
+	    c->moved.find(old) == c->moved.end()) {
+		c->moved[old] = std::make_pair(at, out.size());
+		c->report.draco++;
+		return QR_OK;
+	}
+	size_t view = c->views.add("{\"buffer\":" + std::to_string(v.buffer) +
+	    ",\"byteOffset\":" + std::to_string(at) + ",\"byteLength\":" +
+	    std::to_string(out.size()) + "}");
+	const qrj::Value *bv = c->doc.at(ext + "/bufferView");
+
+	if (bv == nullptr)
+		return QR_ERR_INTERNAL;
+	c->doc.replace(*bv, std::to_string(view));
+	c->report.draco++;
+	return QR_OK;
+}
+
 } // namespace
 
 qr_status
@@ -482,10 +697,6 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 	// Draco decodes a mesh stream to a draco::Mesh.
 	const draco::Mesh *faces = header.mesh ?
 	    static_cast<const draco::Mesh *>(mesh.get()) : nullptr;
-	static const char *const semantics[] = { "POSITION", "NORMAL",
-	    "TANGENT" };
-	double lo[3] = { INFINITY, INFINITY, INFINITY };
-	double hi[3] = { -INFINITY, -INFINITY, -INFINITY };
 	draco::ExpertEncoder enc = faces != nullptr ?
 	    draco::ExpertEncoder(*faces) : draco::ExpertEncoder(*mesh);
 
@@ -499,170 +710,16 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 	}
 	// What the new stream must decode to, by attribute id.
 	std::vector<std::pair<int, Columns>> want;
-
-	for (const char *s : semantics) {
-		int64_t uid = qr_gltf_draco_attribute(c->g, m, p, s);
-		int64_t acc = qr_gltf_find_attribute(c->g, m, p, -1, s);
-
-		if (uid < 0)
-			continue;
-		int id = mesh->GetAttributeIdByUniqueId((uint32_t)uid);
-		draco::PointAttribute *att = id >= 0 ? mesh->attribute(id) :
-		    nullptr;
-		qr_gltf_accessor_info ai;
-
-		if (att == nullptr || acc < 0 ||
-		    qr_gltf_accessor(c->g, (size_t)acc, &ai) != QR_OK ||
-		    ai.count != mesh->num_points() ||
-		    att->num_components() < 3 || att->num_components() > 4)
-			return fail_at(c->diag, QR_ERR_PARSE, ptr_key(ext +
-			    "/attributes", s), "the Draco attribute does not "
-			    "match its accessor (id, count or components)");
-		bool position = std::strcmp(s, "POSITION") == 0;
-		bool widened = false;
-
-		if (!draco_type_fits(*att, ai))
-			return fail_at(c->diag, QR_ERR_PARSE, ptr_key(ext +
-			    "/attributes", s), "the Draco attribute's data type "
-			    "does not match its accessor's componentType");
-		double scale = ai.component_type != GL_FLOAT && ai.normalized ?
-		    norm_scale(ai.component_type) : 1;
-
-		// What the new stream must decode to, rotated apart from
-		// rotate_values() from the values as decoded.
-		want.emplace_back(id, sorted_columns(*mesh, *att, scale, c->rot,
-		    position ? t : nullptr));
-		if (!rotate_values(c->rot, mesh.get(), id, ai,
-		    position ? t : nullptr, &widened))
-			return fail_at(c->diag, QR_ERR_INTERNAL, ptr_key(ext +
-			    "/attributes", s), "the Draco attribute's values "
-			    "cannot be rotated");
-		want.back().second.scale = widened ? 1 : scale;
-		if (widened) {
-			// Now float data: the accessor says so.
-			const qrj::Value *a = c->doc.at("/accessors/" +
-			    std::to_string(acc));
-			const qrj::Value *ct = a != nullptr ?
-			    c->doc.member(*a, "componentType") : nullptr;
-
-			if (ct == nullptr)
-				return QR_ERR_INTERNAL;
-			c->doc.replace(*ct, std::to_string(GL_FLOAT));
-			c->doc.remove_member(*a, "normalized");
-			c->report.widened++;
-		}
-	}
-	if (faces != nullptr)
-		enc.SetEncodingMethod(header.sequential ?
-		    draco::MESH_SEQUENTIAL_ENCODING :
-		    draco::MESH_EDGEBREAKER_ENCODING);
-	else
-		enc.SetEncodingMethod(header.sequential ?
-		    draco::POINT_CLOUD_SEQUENTIAL_ENCODING :
-		    draco::POINT_CLOUD_KD_TREE_ENCODING);
 	draco::EncoderBuffer out;
-	draco::Status encoded = enc.EncodeToBuffer(&out);
+	std::unique_ptr<draco::PointCloud> back;
 
-	if (!encoded.ok())
-		return fail_at(c->diag, QR_ERR_UNSUPPORTED, ext,
-		    "Draco cannot re-encode the rotated primitive: %s; nothing "
-		    "was written", encoded.error_msg_string().c_str());
-	// The new stream must decode to the same counts and attributes.
-	std::unique_ptr<draco::PointCloud> back = decode((const unsigned char *)
-	    out.data(), out.size(), false, &why);
-
-	if (back == nullptr || back->num_points() != mesh->num_points() ||
-	    (faces != nullptr && static_cast<const draco::Mesh *>(
-	    back.get())->num_faces() != faces->num_faces()) ||
-	    back->num_attributes() != mesh->num_attributes())
-		return fail_at(c->diag, QR_ERR_INTERNAL, ext,
-		    "the re-encoded Draco stream does not decode to the same "
-		    "geometry");
-	for (int a = 0; a < mesh->num_attributes(); a++)
-		if (back->GetAttributeByUniqueId(
-		    mesh->attribute(a)->unique_id()) == nullptr)
-			return fail_at(c->diag, QR_ERR_INTERNAL, ext,
-			    "the re-encoded Draco stream lost attribute id %u",
-			    mesh->attribute(a)->unique_id());
-	// Internal check: the rotated values come back, within the
-	// stream's quantization step.
-	for (const auto &w : want) {
-		uint32_t uid = mesh->attribute(w.first)->unique_id();
-		const draco::PointAttribute *got =
-		    back->GetAttributeByUniqueId(uid);
-		const draco::PointAttribute *r = raw->GetAttributeByUniqueId(uid);
-		double s = w.second.scale;
-		double tol = draco_tolerance(r, w.second, s == 1 &&
-		    got != nullptr && got->data_type() == draco::DT_FLOAT32 ?
-		    0 : 1 / s);
-
-		if (got == nullptr || !same_columns(w.second,
-		    sorted_columns(*back, *got, s, nullptr, nullptr), tol))
-			return fail_at(c->diag, QR_ERR_INTERNAL, ext, "internal "
-			    "check: the re-encoded Draco stream does not decode "
-			    "to the rotated values of attribute id %u (within "
-			    "%.3g); nothing was written", uid, tol);
-	}
-	// POSITION bounds, as a decoder will see them.
-	int64_t uid = qr_gltf_draco_attribute(c->g, m, p, "POSITION");
-	const draco::PointAttribute *pos = uid >= 0 ?
-	    back->GetAttributeByUniqueId((uint32_t)uid) : nullptr;
-
-	// Bounds in the accessor's own terms: codes for integer data (as
-	// for any quantized accessor), values for float data.
-	for (draco::AttributeValueIndex i(0); pos != nullptr &&
-	    i < (uint32_t)pos->size(); i++) {
-		double f[4];
-
-		if (!pos->ConvertValue<double>(i, 3, f))
-			return fail_at(c->diag, QR_ERR_INTERNAL, ext,
-			    "the re-encoded Draco positions cannot be read");
-		for (int k = 0; k < 3; k++) {
-			lo[k] = std::fmin(lo[k], f[k]);
-			hi[k] = std::fmax(hi[k], f[k]);
-		}
-	}
-	int64_t acc = qr_gltf_find_attribute(c->g, m, p, -1, "POSITION");
-	qr_gltf_accessor_info ai;
-
-	if (pos != nullptr && acc >= 0 &&
-	    qr_gltf_accessor(c->g, (size_t)acc, &ai) == QR_OK &&
-	    ai.buffer_view < 0) {
-		const qrj::Value *a = c->doc.at("/accessors/" +
-		    std::to_string(acc));
-		const qrj::Value *mn = a != nullptr ? c->doc.member(*a, "min") :
-		    nullptr;
-		const qrj::Value *mx = a != nullptr ? c->doc.member(*a, "max") :
-		    nullptr;
-
-		if (mn != nullptr)
-			c->doc.replace(*mn, number_list(lo, 3));
-		if (mx != nullptr)
-			c->doc.replace(*mx, number_list(hi, 3));
-	}
-	size_t at = c->buffers[v.buffer].append(out.data(), out.size());
-	size_t old = (size_t)pi.draco_buffer_view;
-
-	c->buffers[v.buffer].recoded = true;
-	// A view that only this primitive names takes the new stream, and
-	// its old bytes become unreferenced (finish() drops them).
-	if (!v.meshopt && extensions_all_known(c) &&
-	    names_of_view(c->doc, old) == 1 &&
-	    c->moved.find(old) == c->moved.end()) {
-		c->moved[old] = std::make_pair(at, out.size());
-		c->report.draco++;
-		return QR_OK;
-	}
-	size_t view = c->views.add("{\"buffer\":" + std::to_string(v.buffer) +
-	    ",\"byteOffset\":" + std::to_string(at) + ",\"byteLength\":" +
-	    std::to_string(out.size()) + "}");
-	const qrj::Value *bv = c->doc.at(ext + "/bufferView");
-
-	if (bv == nullptr)
-		return QR_ERR_INTERNAL;
-	c->doc.replace(*bv, std::to_string(view));
-	c->report.draco++;
-	return QR_OK;
+	if ((st = rotate_attributes(c, m, p, ext, mesh.get(), t, &want)) !=
+	    QR_OK ||
+	    (st = encode_checked(c, ext, enc, mesh.get(), raw.get(), faces,
+	    header, want, &out, &back)) != QR_OK ||
+	    (st = position_bounds(c, m, p, ext, *back)) != QR_OK)
+		return st;
+	return place_stream(c, pi, v, ext, out);
 }
 
 } // namespace qrg
