@@ -13,7 +13,8 @@
  *	2	or one comment line fills the whole block, without a newline:
  *		either way the input's first statement joins the comment,
  *		so the padded file means what the input after its first
- *		statement means alone.
+ *		statement means alone (or the whole input, when that
+ *		statement holds a NUL byte, refused even in a comment).
  */
 #include <stdint.h>
 #include <string.h>
@@ -50,8 +51,20 @@ static int
 obj_pad(const uint8_t *data, size_t size, uint32_t seed, struct fz_pad *pad)
 {
 	static uint8_t line[LINE_LEN];
-	size_t span = size < 4096 ? size : 4096, at, filler, full, last, i;
+	size_t span, at, filler, full, last, i;
 	int variant = (int)((seed >> 13) % (fz_skip("long-line") ? 2 : 3));
+
+	/*
+	 * A UTF-8 byte order mark is one only at the start of the file
+	 * (obj.c keeps it and reads its block after it): it goes first,
+	 * and the filler stands in front of the rest of the input.
+	 */
+	if (size >= 3 && memcmp(data, "\xef\xbb\xbf", 3) == 0) {
+		fz_bytes_put(&pad->file, data, 3);
+		data += 3;
+		size -= 3;
+	}
+	span = size < 4096 ? size : 4096;
 
 	/*
 	 * The block ends at byte at of the input: anywhere in its first 4
@@ -82,8 +95,14 @@ obj_pad(const uint8_t *data, size_t size, uint32_t seed, struct fz_pad *pad)
 	if (variant != 0) {
 		size_t skip = after_first_statement(data, size);
 
-		pad->same = data + skip;
-		pad->same_len = size - skip;
+		/*
+		 * A NUL byte is refused wherever it is, in a comment too:
+		 * then the padded file means what the whole input means.
+		 */
+		if (memchr(data, '\0', skip) == NULL) {
+			pad->same = data + skip;
+			pad->same_len = size - skip;
+		}
 	}
 	if (variant == 2) {
 		fz_bytes_put(&pad->file, "#", 1);
