@@ -501,13 +501,22 @@ obj_stream(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 			 * The rest of a long statement that is not v or vn.
 			 * Its last two bytes stay in the buffer, so that a
 			 * newline at the start of the next read still sees
-			 * whether a backslash (and CR) continued it.
+			 * whether a backslash (and CR) continued it; but a
+			 * newline among them, seen continued already, would
+			 * lose what came before it: the next read starts
+			 * after it instead, where nothing before matters.
 			 */
 			stop = statement_end(p, end, in->eof);
-			if (stop == NULL)
+			if (stop == NULL) {
+				const char *nl;
+
 				stop = have > 2 ? end - 2 : p;
-			else
+				nl = memrchr(stop, '\n', (size_t)(end - stop));
+				if (nl != NULL)
+					stop = nl + 1;
+			} else {
 				copying = 0;
+			}
 			if ((st = check_text(p, stop, offset, job)) != QR_OK)
 				return st;
 			if (job->rot != NULL)
