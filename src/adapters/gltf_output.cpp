@@ -613,10 +613,12 @@ finish(Context *c, const unsigned char *bytes, size_t len,
 
 			if (qr_gltf_image(c->g, i, &im) != QR_OK || iv == nullptr)
 				return QR_ERR_INTERNAL;
+			// An image refused for having no uri has none to name.
 			if (im.source == QR_GLTF_IMAGE_MISSING ||
 			    im.source == QR_GLTF_IMAGE_REFUSED)
-				c->warn(p + "/uri: " + im.uri + " not embedded: " +
-				    im.why);
+				c->warn(im.uri != nullptr ? p + "/uri: " +
+				    im.uri + " not embedded: " + im.why : p +
+				    ": not embedded: " + im.why);
 			if (im.source != QR_GLTF_IMAGE_FILE &&
 			    im.source != QR_GLTF_IMAGE_DATA)
 				continue;
