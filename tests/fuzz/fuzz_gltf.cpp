@@ -34,7 +34,7 @@
 #include "quatrot/quat.h"
 
 extern "C" {
-#include "fuzz_stream.h"	/* fz_fail */
+#include "fuzz_stream.h"	/* fz_fail, fz_make_rotation */
 }
 
 namespace {
@@ -49,18 +49,6 @@ struct qr_rotation rot_general_origin;
 
 /* The byte sum of everything read, kept so that no read is optimized out. */
 volatile uint64_t touched;
-
-void
-make_rotation(double x, double y, double z, double degrees,
-    const struct qr_vec3 *pivot, struct qr_rotation *out)
-{
-	struct qr_vec3 axis = { x, y, z };
-	struct qr_quat q;
-
-	if (qr_quat_from_axis_angle_units(axis, degrees, QR_DEGREES, &q) !=
-	    QR_OK || qr_rotation_init(q, pivot, out) != QR_OK)
-		fz_fail("cannot set up a rotation of %g degrees", degrees);
-}
 
 /* The message of a failed call must end inside its array. */
 void
@@ -217,9 +205,9 @@ LLVMFuzzerInitialize(int *argc, char ***argv)
 
 	(void)argc;
 	(void)argv;
-	make_rotation(0, 0, 1, 90, NULL, &rot_quarter);
-	make_rotation(1, 2, 3, 37, &general_pivot, &rot_general);
-	make_rotation(1, 2, 3, 37, NULL, &rot_general_origin);
+	fz_make_rotation(0, 0, 1, 90, NULL, &rot_quarter);
+	fz_make_rotation(1, 2, 3, 37, &general_pivot, &rot_general);
+	fz_make_rotation(1, 2, 3, 37, NULL, &rot_general_origin);
 	if (!rot_quarter.is_permutation || rot_general.is_permutation ||
 	    rot_general_origin.is_permutation)
 		fz_fail("the fixed rotations are not what the harness expects");

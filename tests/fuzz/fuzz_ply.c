@@ -55,34 +55,6 @@ split(const uint8_t *p, size_t n, const uint8_t *w[], size_t wl[])
 	return k;
 }
 
-static int
-is_word(const uint8_t *w, size_t n, const char *s)
-{
-	return strlen(s) == n && memcmp(w, s, n) == 0;
-}
-
-/* The size of a PLY type named w, or 0. */
-static size_t
-type_size(const uint8_t *w, size_t n)
-{
-	static const struct {
-		const char	*name, *alias;
-		size_t		 size;
-	} types[] = {
-		{ "char", "int8", 1 }, { "uchar", "uint8", 1 },
-		{ "short", "int16", 2 }, { "ushort", "uint16", 2 },
-		{ "int", "int32", 4 }, { "uint", "uint32", 4 },
-		{ "float", "float32", 4 }, { "double", "float64", 8 }
-	};
-	size_t i;
-
-	for (i = 0; i < sizeof(types) / sizeof(types[0]); i++)
-		if (is_word(w, n, types[i].name) || is_word(w, n,
-		    types[i].alias))
-			return types[i].size;
-	return 0;
-}
-
 /* An element count as ply.c takes it: 1 to 10 digits, below 2^32. */
 static int
 count_of(const uint8_t *w, size_t n, uint64_t *out)
@@ -136,28 +108,28 @@ read_head(const uint8_t *data, size_t size, struct head *h)
 		if (memchr(data + at, '\r', len) != NULL)
 			return 0;
 		n = split(data + at, len, w, wl);
-		if (n == 1 && is_word(w[0], wl[0], "end_header")) {
+		if (n == 1 && fz_is_word(w[0], wl[0], "end_header")) {
 			h->body = at + len + 1;
 			break;
 		}
-		if (n == 3 && is_word(w[0], wl[0], "format")) {
-			h->ascii = is_word(w[1], wl[1], "ascii");
+		if (n == 3 && fz_is_word(w[0], wl[0], "format")) {
+			h->ascii = fz_is_word(w[1], wl[1], "ascii");
 			have_format = 1;
-		} else if (n == 3 && is_word(w[0], wl[0], "element")) {
+		} else if (n == 3 && fz_is_word(w[0], wl[0], "element")) {
 			if (elements++ == 0) {
 				if (!count_of(w[2], wl[2], &h->records))
 					return 0;
 				h->count = w[2];
 				h->count_len = wl[2];
 			}
-		} else if (n >= 1 && is_word(w[0], wl[0], "property") &&
+		} else if (n >= 1 && fz_is_word(w[0], wl[0], "property") &&
 		    elements == 1) {
 			size_t s;
 
-			if (n == 5 && is_word(w[1], wl[1], "list"))
-				s = type_size(w[2], wl[2]);
+			if (n == 5 && fz_is_word(w[1], wl[1], "list"))
+				s = fz_ply_type(w[2], wl[2], NULL);
 			else if (n == 3)
-				s = type_size(w[1], wl[1]);
+				s = fz_ply_type(w[1], wl[1], NULL);
 			else
 				return 0;
 			if (s == 0)

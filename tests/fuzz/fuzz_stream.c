@@ -141,8 +141,38 @@ lowest_free_fd(void)
 	return fd;
 }
 
-static void
-make_rotation(double x, double y, double z, double degrees,
+int
+fz_is_word(const uint8_t *w, size_t n, const char *s)
+{
+	return strlen(s) == n && memcmp(w, s, n) == 0;
+}
+
+size_t
+fz_ply_type(const uint8_t *w, size_t n, int *real)
+{
+	static const struct {
+		const char	*name, *alias;
+		size_t		 size;
+	} types[] = {
+		{ "char", "int8", 1 }, { "uchar", "uint8", 1 },
+		{ "short", "int16", 2 }, { "ushort", "uint16", 2 },
+		{ "int", "int32", 4 }, { "uint", "uint32", 4 },
+		{ "float", "float32", 4 }, { "double", "float64", 8 }
+	};
+	size_t i;
+
+	for (i = 0; i < sizeof(types) / sizeof(types[0]); i++)
+		if (fz_is_word(w, n, types[i].name) || fz_is_word(w, n,
+		    types[i].alias)) {
+			if (real != NULL)
+				*real = i < 6 ? 0 : (int)i - 5;
+			return types[i].size;
+		}
+	return 0;
+}
+
+void
+fz_make_rotation(double x, double y, double z, double degrees,
     const struct qr_vec3 *pivot, struct qr_rotation *out)
 {
 	struct qr_vec3 axis = { x, y, z };
@@ -167,12 +197,12 @@ fz_stream_init(void)
 		snprintf(memfd_path[i], sizeof(memfd_path[i]),
 		    "/proc/self/fd/%d", memfd[i]);
 	}
-	make_rotation(0, 0, 1, 0, NULL, &rot_identity);
-	make_rotation(0, 0, 1, 90, NULL, &rot_quarter);
-	make_rotation(0, 0, 1, -90, NULL, &rot_back);
-	make_rotation(0, 0, 1, 180, NULL, &rot_half);
-	make_rotation(0, 0, 1, 90, &integer_pivot, &rot_pivot);
-	make_rotation(1, 2, 3, 37, &general_pivot, &rot_general);
+	fz_make_rotation(0, 0, 1, 0, NULL, &rot_identity);
+	fz_make_rotation(0, 0, 1, 90, NULL, &rot_quarter);
+	fz_make_rotation(0, 0, 1, -90, NULL, &rot_back);
+	fz_make_rotation(0, 0, 1, 180, NULL, &rot_half);
+	fz_make_rotation(0, 0, 1, 90, &integer_pivot, &rot_pivot);
+	fz_make_rotation(1, 2, 3, 37, &general_pivot, &rot_general);
 	if (!rot_identity.is_identity || !rot_quarter.is_permutation ||
 	    !rot_back.is_permutation || !rot_half.is_permutation ||
 	    !rot_pivot.is_permutation || rot_general.is_permutation)
@@ -294,6 +324,15 @@ run(const struct fz_format *f, const char *pass, int which, size_t cap,
 	return st;
 }
 
+qr_status
+fz_stream_pass(const struct fz_format *f, const char *pass,
+    const uint8_t *data, size_t size, const struct qr_rotation *rot,
+    int digits, struct qr_job *job, struct fz_bytes *out, int *whole)
+{
+	write_file(1, data, size);
+	return run(f, pass, 1, CAP_SMALL, rot, digits, job, out, whole);
+}
+
 /* Bounds of finite positions: empty, or min <= max and all finite. */
 static void
 check_bounds(const struct fz_format *f, const struct qr_job *job)
@@ -356,16 +395,15 @@ equal_but_plus(const struct fz_bytes *a, const struct fz_bytes *b)
 	}
 }
 
-/* Whether a[0, alen) and b[0, blen) are the same bytes (NULL if empty). */
-static int
-same_bytes(const uint8_t *a, size_t alen, const uint8_t *b, size_t blen)
+int
+fz_same_bytes(const uint8_t *a, size_t alen, const uint8_t *b, size_t blen)
 {
 	return alen == blen && (alen == 0 || memcmp(a, b, alen) == 0);
 }
 
-/* The first offset where a and b differ, for messages. */
-static size_t
-first_difference(const uint8_t *a, size_t alen, const uint8_t *b, size_t blen)
+size_t
+fz_first_difference(const uint8_t *a, size_t alen, const uint8_t *b,
+    size_t blen)
 {
 	size_t i;
 
@@ -409,7 +447,7 @@ round_trip(const struct fz_format *f, const struct fz_bytes *quarter)
 		fz_fail("%s: +90 then -90 degrees about z gives %zu bytes, "
 		    "180 degrees twice %zu bytes, first difference at byte "
 		    "%zu", f->name, back.len, twice.len,
-		    first_difference(back.p, back.len, twice.p, twice.len));
+		    fz_first_difference(back.p, back.len, twice.p, twice.len));
 }
 
 /*
@@ -452,11 +490,11 @@ general(const struct fz_format *f, const uint8_t *data, size_t size,
 			    qr_kernel_name(kernels[k]), (int)st0,
 			    qr_kernel_name(kernels[0]));
 		if (st == QR_OK && whole[0] && whole[k] &&
-		    !same_bytes(out[k].p, out[k].len, out[0].p, out[0].len))
+		    !fz_same_bytes(out[k].p, out[k].len, out[0].p, out[0].len))
 			fz_fail("%s general pass: kernel %s differs from %s "
 			    "at byte %zu", f->name, qr_kernel_name(kernels[k]),
 			    qr_kernel_name(kernels[0]),
-			    first_difference(out[k].p, out[k].len, out[0].p,
+			    fz_first_difference(out[k].p, out[k].len, out[0].p,
 			    out[0].len));
 	}
 	(void)qr_kernel_select(QR_KERNEL_AUTO);
@@ -574,11 +612,11 @@ fz_stream_one(const struct fz_format *f, const uint8_t *data, size_t size)
 		fz_fail("%s: %llu positions measured, %llu rotated", f->name,
 		    (unsigned long long)collect.bounds.count,
 		    (unsigned long long)same.points);
-	if (si == QR_OK && whole_i && !same_bytes(identity.p, identity.len,
+	if (si == QR_OK && whole_i && !fz_same_bytes(identity.p, identity.len,
 	    data, size))
 		fz_fail("%s: the identity changed the input (%zu bytes to "
 		    "%zu, first difference at byte %zu)", f->name, size,
-		    identity.len, first_difference(data, size, identity.p,
+		    identity.len, fz_first_difference(data, size, identity.p,
 		    identity.len));
 
 	sq = run(f, "quarter", 0, CAP_SMALL, &rot_quarter, 0, &turned,

@@ -1,5 +1,6 @@
 /*
- * The shared driver of the OBJ and PLY fuzz harnesses.
+ * The shared driver of the OBJ and PLY fuzz harnesses (and the passes
+ * of the round-trip harness).
  *
  * Each input is written to a memory file (memfd_create) and read back
  * through qr_reader_open on /proc/self/fd/N, as quatrot reads any named
@@ -72,6 +73,19 @@ struct fz_format {
 
 /* Called once from LLVMFuzzerInitialize. */
 void	fz_stream_init(void);
+/*
+ * One pass of f over data[0, size), for a harness with passes of its
+ * own: rot NULL collects; digits as job.digits.  The output of a
+ * successful pass is copied to out, and *whole says whether all of it
+ * was still in the writer's buffer.  data may be a previous output.
+ */
+qr_status	fz_stream_pass(const struct fz_format *f, const char *pass,
+		    const uint8_t *data, size_t size,
+		    const struct qr_rotation *rot, int digits,
+		    struct qr_job *job, struct fz_bytes *out, int *whole);
+/* The rotation by degrees about (x, y, z) about pivot (NULL: origin). */
+void	fz_make_rotation(double x, double y, double z, double degrees,
+	    const struct qr_vec3 *pivot, struct qr_rotation *out);
 /* Runs every pass over one input; aborts on a broken invariant. */
 void	fz_stream_one(const struct fz_format *f, const uint8_t *data,
 	    size_t size);
@@ -92,6 +106,20 @@ int	fz_skip(const char *check);
 /* Prints the broken invariant and aborts, for libFuzzer to keep the input. */
 void	fz_fail(const char *fmt, ...)
 	    __attribute__((format(printf, 1, 2), noreturn));
+
+/* Whether a[0, alen) and b[0, blen) are the same bytes (NULL if empty). */
+int	fz_same_bytes(const uint8_t *a, size_t alen, const uint8_t *b,
+	    size_t blen);
+/* The first offset where a and b differ, for messages. */
+size_t	fz_first_difference(const uint8_t *a, size_t alen, const uint8_t *b,
+	    size_t blen);
+/* Whether the word w[0, n) is s. */
+int	fz_is_word(const uint8_t *w, size_t n, const char *s);
+/*
+ * The size of the PLY type named w[0, n) (its name or its alias), or 0;
+ * *real (if not NULL) is 0 for integers, 1 for float, 2 for double.
+ */
+size_t	fz_ply_type(const uint8_t *w, size_t n, int *real);
 
 /* A well-mixed 32-bit hash of the input (FNV-1a, then a finalizer). */
 uint32_t	fz_hash(const uint8_t *data, size_t size);
