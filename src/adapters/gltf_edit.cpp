@@ -154,6 +154,10 @@ quat_left(const qr_rotation *rot, const double r[4], double out[4])
 	out[1] = p.y;
 	out[2] = p.z;
 	out[3] = p.w;
+	// A product of unit quaternions can round past 1 (q then q^-1
+	// about x gave w = 1.0000000000000002, which glTF refuses).
+	for (int i = 0; i < 4; i++)
+		out[i] = std::fmin(1.0, std::fmax(-1.0, out[i]));
 }
 
 void
