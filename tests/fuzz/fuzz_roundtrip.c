@@ -653,6 +653,9 @@ compare_general(const struct fz_format *f, const uint8_t *in, size_t inlen,
 	size_t k, pa = 0, pb = 0;
 	int ok;
 
+	/* Nothing to compare (and no pointer to walk from). */
+	if (inlen == 0)
+		return;
 	if (f->text_only)
 		ok = obj_vectors(in, inlen, &a) &&
 		    obj_vectors(mid->p, mid->len, &m) &&
