@@ -72,7 +72,7 @@ SUDO	:= $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps deps-python deps-node check test test-unit test-cli \
 	test-corpus test-gltf test-install test-faults test-memcheck \
-	deps-valgrind \
+	deps-valgrind deps-clang fuzz-short \
 	lint-man bench demo install uninstall clean
 
 all: deps quatrot
@@ -250,6 +250,32 @@ deps-valgrind:
 		$(SUDO) apt-get update -qq && \
 		DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq \
 		    --no-install-recommends valgrind >/dev/null || exit 1; }
+
+# clang with its libFuzzer and sanitizer runtimes (Debian 12: clang-14;
+# libclang-rt-dev holds the runtimes), for tests/fuzz/Makefile.fuzz:
+# checked by linking an empty fuzz target.
+deps-clang:
+	@echo 'int LLVMFuzzerTestOneInput(void) { return 0; }' | \
+	    clang -fsanitize=fuzzer,address -x c -o /dev/null - \
+	    2>/dev/null || { \
+		echo "make: installing Debian packages: clang libclang-rt-dev"; \
+		$(SUDO) apt-get update -qq && \
+		DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq \
+		    --no-install-recommends clang libclang-rt-dev >/dev/null || \
+		    exit 1; }
+
+# Each fuzz harness for FUZZ_SHORT seconds (default 30), one line of
+# figures each: a crash, a leak or a broken invariant fails.  .ci/run
+# runs it, so that a regression in a parser shows at the next push.
+FUZZ_SHORT ?= 30
+fuzz-short: deps deps-clang
+	@echo "== fuzz harnesses, $(FUZZ_SHORT) s each"
+	@mkdir -p build
+	@$(MAKE) --no-print-directory -f tests/fuzz/Makefile.fuzz -j$(JOBS) all \
+	    >build/fuzz-build.log 2>&1 || { tail -n 20 build/fuzz-build.log; \
+	    exit 1; }
+	@$(MAKE) --no-print-directory -f tests/fuzz/Makefile.fuzz fuzz-short \
+	    FUZZ_SHORT=$(FUZZ_SHORT)
 
 # install and uninstall into a scratch DESTDIR, checking what lands where.
 test-install: all
