@@ -616,7 +616,15 @@ Bake::want_instancing()
 {
 	static const char *const names[] = { "TRANSLATION", "ROTATION",
 	    "SCALE" };
+	bool scale_kept = !c_->rot->is_permutation ||
+	    (c_->rot->perm[0] == 0 && c_->rot->perm[1] == 1);
 
+	// Scales that stay as they are, first: an accessor that is also a
+	// TRANSLATION or ROTATION (of this node or another) is then copied
+	// for that, not transformed under the scales.
+	for (size_t n = 0; n < nnodes_ && scale_kept; n++)
+		if (kind_[n] == Kind::Conj && instancing_[n][2] >= 0)
+			edits_.keep((uint32_t)instancing_[n][2]);
 	for (size_t n = 0; n < nnodes_; n++) {
 		if (kind_[n] != Kind::Conj)
 			continue;
@@ -626,8 +634,7 @@ Bake::want_instancing()
 			if (instancing_[n][k] < 0)
 				continue;
 			x.op = k < 2 ? Op::Linear : Op::ScalePerm;
-			if (k == 2 && (!c_->rot->is_permutation ||
-			    (c_->rot->perm[0] == 0 && c_->rot->perm[1] == 1)))
+			if (k == 2 && scale_kept)
 				continue;
 			qr_status st = edits_.want((uint32_t)instancing_[n][k],
 			    x, "/nodes/" + std::to_string(n) + "/extensions/"

@@ -383,7 +383,7 @@ AccessorEdits::want_index(uint32_t a, const Xform &x, size_t *use)
 		}
 		seen = seen || j.index == a;
 	}
-	if (!seen) {
+	if (!seen && kept_.count(a) == 0) {
 		mine.push_back(jobs_.size());
 		jobs_.push_back(Job{a, a, x, "", false, false, false, 0, false});
 		return QR_OK;

@@ -172,6 +172,9 @@ public:
 	// The same for a consumer that is new text: *use is the accessor
 	// it must name.
 	qr_status	want_index(uint32_t a, const Xform &x, size_t *use);
+	// A consumer of accessor a needs its bytes as they are: a transform
+	// wanted for a after this goes to a copy (rule 8).
+	void		keep(uint32_t a) { kept_[a] = true; }
 	// A new float MAT4 accessor holding m (count 4x4 column-major
 	// matrices), stored in buffer; returns its index.
 	size_t		add_matrices(const std::vector<float> &m, uint32_t buffer);
@@ -206,6 +209,8 @@ private:
 	std::vector<Job>	 jobs_;
 	// The jobs of each source accessor, as positions in jobs_.
 	std::unordered_map<uint32_t, std::vector<size_t>> jobs_of_;
+	// The accessors some consumer needs untransformed (keep()).
+	std::unordered_map<uint32_t, bool> kept_;
 	// Relocation results, by job: new base and sparse-values views.
 	std::vector<int64_t>	 base_view_, values_view_;
 	// Where those copies start in their buffers.
