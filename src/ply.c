@@ -609,15 +609,9 @@ rotate_values(const struct qr_rotation *rot, const struct vertex_plan *plan,
 	if (plan->integer[g]) {
 		double r[3];
 
-		/*
-		 * Moved and negated; a zero shift is not added, as -0 + 0
-		 * would make a -0 of a double component +0.
-		 */
-		for (j = 0; j < 3; j++) {
-			r[j] = rot->sign[j] * v[rot->perm[j]];
-			if (plan->kind[g] == QR_POINTS && rot->t[j] != 0)
-				r[j] += rot->t[j];
-		}
+		for (j = 0; j < 3; j++)
+			r[j] = rot->sign[j] * v[rot->perm[j]] +
+			    (plan->kind[g] == QR_POINTS ? rot->t[j] : 0);
 		memcpy(v, r, sizeof(r));
 	} else if (plan->widest[g] == T_FLOAT64) {
 		qr_rotate(rot, plan->kind[g], QR_F64, v, 1, 3 * sizeof(double));

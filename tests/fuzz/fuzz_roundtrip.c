@@ -15,10 +15,13 @@
  * a quarter turn and its inverse the output is the input byte for byte,
  * but that a '+' written before a number may be gone: a token is negated
  * textually, "+1" to "-1", and "-1" back to "1" (no spelling of -1 could
- * give "+1" back while "1" also comes back).  After the general rotation
- * and its inverse every byte outside the rotated numbers is the input's,
- * and each component of each vector (OBJ v and vn, the x y z and nx ny
- * nz of PLY's vertex element) is within the bound below of the input's.
+ * give "+1" back while "1" also comes back), and that in a PLY triple
+ * with an integer property a zero may come back with the other sign (an
+ * integer has no -0: ply.c makes such a triple's zeros +0).  After the
+ * general rotation and its inverse every byte outside the rotated
+ * numbers is the input's, and each component of each vector (OBJ v and
+ * vn, the x y z and nx ny nz of PLY's vertex element) is within the
+ * bound below of the input's.
  *
  * glTF.  The identity gives the file back byte for byte.  Otherwise the
  * output is loaded again, turned back, and loaded again; for every
@@ -162,6 +165,8 @@ struct vec_at {
 	int	type[3];	/* V_F32, V_F64 (PLY), V_TEXT (OBJ) */
 	int	text;		/* tokens, else binary values */
 	int	swapped;	/* binary, the other byte order */
+	int	integer;	/* PLY: a component is integer-typed */
+	int	integral[3];	/* PLY: which */
 };
 
 /* A file's vectors, and their components' places in file order. */
@@ -290,6 +295,7 @@ obj_vectors(const uint8_t *data, size_t size, struct vec_list *l)
 			}
 			v.text = 1;
 			v.swapped = 0;
+			v.integer = 0;
 			vec_add(l, &v);
 		}
 		p = stop;
@@ -533,6 +539,10 @@ ply_vectors(const uint8_t *data, size_t size, struct vec_list *l)
 				v[j].type[i] = p->fl == 2 ? V_F64 : V_F32;
 				v[j].text = h.format == 0;
 				v[j].swapped = h.format == 2;
+				if (!(found[j] & 7))
+					v[j].integer = 0;
+				v[j].integer |= p->fl == 0;
+				v[j].integral[i] = p->fl == 0;
 				found[j] |= 1 << i;
 				field_add(l, off, len);
 			}
@@ -641,6 +651,79 @@ same_but_plus(const uint8_t *in, size_t inlen, const uint8_t *out,
 	return j == outlen;
 }
 
+/* Whether the bytes outside the fields of a (in in) and b (in out) agree. */
+static int
+same_outside(const struct vec_list *a, const uint8_t *in, size_t inlen,
+    const struct vec_list *b, const uint8_t *out, size_t outlen)
+{
+	size_t k, pa = 0, pb = 0;
+
+	if (a->nfields != b->nfields)
+		return 0;
+	for (k = 0; k < a->nfields; k++) {
+		if (a->field[k][0] < pa || b->field[k][0] < pb ||
+		    !fz_same_bytes(in + pa, a->field[k][0] - pa, out + pb,
+		    b->field[k][0] - pb))
+			return 0;
+		pa = a->field[k][0] + a->field[k][1];
+		pb = b->field[k][0] + b->field[k][1];
+	}
+	return fz_same_bytes(in + pa, inlen - pa, out + pb, outlen - pb);
+}
+
+/*
+ * Whether the component at p (len bytes; text, or binary integral or
+ * floating) is a zero of either sign.
+ */
+static int
+is_zero(const uint8_t *p, size_t len, int text, int integral)
+{
+	struct qr_num num;
+	size_t i;
+
+	if (text)
+		return qr_num_scan((const char *)p, (const char *)p + len, 1,
+		    &num) && num.value == 0;
+	for (i = 0; i < len; i++)
+		if ((p[i] & 0x7f) != 0 || (p[i] != 0 && (integral ||
+		    (i != 0 && i + 1 != len))))
+			return 0;
+	return 1;
+}
+
+/*
+ * PLY, a quarter turn and back: the input but that a zero of a triple
+ * with an integer property may have lost or gained its sign, as a -0
+ * stored in an integer property (which has none) does; ply.c makes such
+ * a triple's zeros +0.
+ */
+static int
+same_but_zero_signs(const uint8_t *in, size_t inlen, const uint8_t *out,
+    size_t outlen)
+{
+	static struct vec_list a, b;
+	size_t k;
+	int i;
+
+	if (!ply_vectors(in, inlen, &a) || !ply_vectors(out, outlen, &b) ||
+	    a.n != b.n || !same_outside(&a, in, inlen, &b, out, outlen))
+		return 0;
+	for (k = 0; k < a.n; k++)
+		for (i = 0; i < 3; i++) {
+			const struct vec_at *va = &a.v[k], *vb = &b.v[k];
+
+			if (fz_same_bytes(in + va->off[i], va->len[i],
+			    out + vb->off[i], vb->len[i]))
+				continue;
+			if (!va->integer || !is_zero(in + va->off[i],
+			    va->len[i], va->text, va->integral[i]) ||
+			    !is_zero(out + vb->off[i], vb->len[i], vb->text,
+			    vb->integral[i]))
+				return 0;
+		}
+	return 1;
+}
+
 /*
  * After the general rotation and back: the bytes between the vectors'
  * components are the input's, and each vector is within the bound.
@@ -650,7 +733,7 @@ compare_general(const struct fz_format *f, const uint8_t *in, size_t inlen,
     const struct fz_bytes *mid, const struct fz_bytes *back)
 {
 	static struct vec_list a, m, b;
-	size_t k, pa = 0, pb = 0;
+	size_t k;
 	int ok;
 
 	/* Nothing to compare (and no pointer to walk from). */
@@ -666,22 +749,12 @@ compare_general(const struct fz_format *f, const uint8_t *in, size_t inlen,
 		    ply_vectors(back->p, back->len, &b);
 	if (!ok)
 		return;
-	if (a.n != m.n || a.n != b.n || a.nfields != b.nfields)
-		fz_fail("%s: %zu vectors, %zu after 37 degrees, %zu after it "
-		    "and back", f->name, a.n, m.n, b.n);
-	for (k = 0; k < a.nfields; k++) {
-		size_t ga = a.field[k][0] - pa, gb = b.field[k][0] - pb;
-
-		if (a.field[k][0] < pa || b.field[k][0] < pb || ga != gb ||
-		    !fz_same_bytes(in + pa, ga, back->p + pb, gb))
-			fz_fail("%s: after 37 degrees and back the bytes "
-			    "before rotated number %zu differ", f->name, k);
-		pa = a.field[k][0] + a.field[k][1];
-		pb = b.field[k][0] + b.field[k][1];
-	}
-	if (!fz_same_bytes(in + pa, inlen - pa, back->p + pb, back->len - pb))
-		fz_fail("%s: after 37 degrees and back the bytes after the "
-		    "last rotated number differ", f->name);
+	if (a.n != m.n || a.n != b.n || !same_outside(&a, in, inlen, &b,
+	    back->p, back->len))
+		fz_fail("%s: after 37 degrees and back the bytes outside the "
+		    "rotated numbers differ (%zu vectors, %zu after 37 "
+		    "degrees, %zu after it and back)", f->name, a.n, m.n,
+		    b.n);
 	for (k = 0; k < a.n; k++) {
 		double vin[3], vmid[3], vback[3];
 		int f1, f2;
@@ -729,7 +802,9 @@ stream_round_trips(const struct fz_format *f, const uint8_t *data,
 		if (!whole)
 			continue;
 		if (k != GENERAL) {
-			if (!same_but_plus(data, size, back.p, back.len))
+			if (!same_but_plus(data, size, back.p, back.len) &&
+			    (f->text_only || !same_but_zero_signs(data, size,
+			    back.p, back.len)))
 				fz_fail("%s: %s and back is not the input "
 				    "(%zu bytes to %zu, from byte %zu)",
 				    f->name, pair_name[k], size, back.len,
