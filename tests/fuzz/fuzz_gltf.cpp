@@ -11,7 +11,7 @@
  * with the container converted (GLB to .gltf with a .bin and with a
  * data: URI, .gltf to GLB), and in local mode with the pivots "center"
  * (local_pivot 1) and "centroid" (local_pivot 2), there about the
- * origin as main.c does.  The scene pivots are measured once, as main.c
+ * origin as src/cli does.  The scene pivots are measured once, as src/cli
  * does for those pivots in the other modes.
  *
  * The rotation edits the input's bytes and the loaded buffers in place,
@@ -34,14 +34,14 @@
 #include "quatrot/quat.h"
 
 extern "C" {
-#include "fuzz_stream.h"	/* fz_fail */
+#include "fuzz_stream.h"	/* fz_fail, fz_make_rotation */
 }
 
 namespace {
 
 /*
  * The rotations, prepared once: the general one also without its pivot,
- * as main.c passes it with the per-mesh pivots of local mode.
+ * as src/cli passes it with the per-mesh pivots of local mode.
  */
 struct qr_rotation rot_quarter;
 struct qr_rotation rot_general;
@@ -49,18 +49,6 @@ struct qr_rotation rot_general_origin;
 
 /* The byte sum of everything read, kept so that no read is optimized out. */
 volatile uint64_t touched;
-
-void
-make_rotation(double x, double y, double z, double degrees,
-    const struct qr_vec3 *pivot, struct qr_rotation *out)
-{
-	struct qr_vec3 axis = { x, y, z };
-	struct qr_quat q;
-
-	if (qr_quat_from_axis_angle_units(axis, degrees, QR_DEGREES, &q) !=
-	    QR_OK || qr_rotation_init(q, pivot, out) != QR_OK)
-		fz_fail("cannot set up a rotation of %g degrees", degrees);
-}
 
 /* The message of a failed call must end inside its array. */
 void
@@ -217,9 +205,9 @@ LLVMFuzzerInitialize(int *argc, char ***argv)
 
 	(void)argc;
 	(void)argv;
-	make_rotation(0, 0, 1, 90, NULL, &rot_quarter);
-	make_rotation(1, 2, 3, 37, &general_pivot, &rot_general);
-	make_rotation(1, 2, 3, 37, NULL, &rot_general_origin);
+	fz_make_rotation(0, 0, 1, 90, NULL, &rot_quarter);
+	fz_make_rotation(1, 2, 3, 37, &general_pivot, &rot_general);
+	fz_make_rotation(1, 2, 3, 37, NULL, &rot_general_origin);
 	if (!rot_quarter.is_permutation || rot_general.is_permutation ||
 	    rot_general_origin.is_permutation)
 		fz_fail("the fixed rotations are not what the harness expects");
@@ -266,7 +254,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		rotate_once(data, size, &rot_general, QR_GLTF_BAKE,
 		    QR_GLTF_TO_GLB, "out", 0);
 	}
-	/* main.c rotates about the origin when the pivot is per mesh. */
+	/* src/cli rotates about the origin when the pivot is per mesh. */
 	rotate_once(data, size, &rot_general_origin, QR_GLTF_LOCAL,
 	    QR_GLTF_KEEP, "out", 1);
 	rotate_once(data, size, &rot_quarter, QR_GLTF_LOCAL, QR_GLTF_KEEP,

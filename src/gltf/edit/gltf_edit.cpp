@@ -156,6 +156,10 @@ quat_left(const qr_rotation *rot, const double r[4], double out[4])
 	out[1] = p.y;
 	out[2] = p.z;
 	out[3] = p.w;
+	// A product of unit quaternions can round past 1 (q then q^-1
+	// about x gave w = 1.0000000000000002, which glTF refuses).
+	for (int i = 0; i < 4; i++)
+		out[i] = std::fmin(1.0, std::fmax(-1.0, out[i]));
 }
 
 void
@@ -381,7 +385,7 @@ AccessorEdits::want_index(uint32_t a, const Xform &x, size_t *use)
 		}
 		seen = seen || j.index == a;
 	}
-	if (!seen) {
+	if (!seen && kept_.count(a) == 0) {
 		mine.push_back(jobs_.size());
 		jobs_.push_back(Job{a, a, x, "", false, false, false, 0, false});
 		return QR_OK;
