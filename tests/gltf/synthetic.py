@@ -303,6 +303,32 @@ def shared_output():
     return patch(th.build(model), edit)
 
 
+def shared_translation_scale():
+    """One output accessor animating a node's translation and its uniform
+    scale through two samplers (section 3 rule 8): under a rotation the
+    translations turn and the scales stay, so the one accessor is rotated
+    once, for one of them, and copied for the other.  Before the fix the
+    scale channel took the rotated values (a general rotation made the
+    scales non-uniform)."""
+    pos, nrm = tri()
+    t = np.array([0.0, 1.0])
+    vals = np.array([[1, 1, 1], [2, 2, 2]], dtype=float)
+    model = {
+        "scenes": [[0]],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {
+            "POSITION": Data(pos, minmax=True), "NORMAL": Data(nrm)}}]}],
+        "animations": [{"samplers": [(t, Data(vals), "LINEAR")],
+                        "channels": [(0, "translation", 0)]}],
+    }
+
+    def edit(doc):
+        a = doc["animations"][0]
+        a["samplers"].append(dict(a["samplers"][0]))
+        a["channels"].append({"sampler": 1, "target": {"node": 0, "path": "scale"}})
+    return patch(th.build(model), edit)
+
+
 def skin_fallback():
     """Joints under a non-uniform root, skin without inverse bind matrices:
     its skinned data is rotated but its joints are not, so IBMs are made."""
@@ -804,6 +830,7 @@ ASSETS = {
     "fallback.glb": fallback,
     "lights.glb": lights,
     "shared-output.glb": shared_output,
+    "shared-translation-scale.glb": shared_translation_scale,
     "skin-fallback.glb": skin_fallback,
     "instancing.glb": instancing,
     "quantized.glb": quantized,

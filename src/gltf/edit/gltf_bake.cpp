@@ -80,6 +80,8 @@ private:
 	void		settle_meshes();
 	qr_status	carriers();
 	qr_status	want_skins();
+	Xform		channel_xform(const Channel &ch) const;
+	void		keep_unchanged();
 	qr_status	want_animations();
 	qr_status	want_instancing();
 	qr_status	edit_nodes();
@@ -514,6 +516,53 @@ Bake::want_skins()
 	return QR_OK;
 }
 
+// What a channel's output needs: Op::None for a channel whose values
+// stay as they are (weights, a kept node, a scale the rotation leaves).
+Xform
+Bake::channel_xform(const Channel &ch) const
+{
+	Kind k = kind_[ch.node];
+	bool root = pivot_[ch.node];
+	Xform x;
+
+	if (ch.path == "weights" || k == Kind::Keep)
+		return x;
+	if (ch.path == "translation") {
+		x.op = !root ? Op::Linear : ch.cubic ? Op::AffineCubic :
+		    Op::Affine;
+		if (root)
+			std::memcpy(x.t, c_->rot->t, sizeof(x.t));
+		if (root && c_->rot->t[0] == 0 && c_->rot->t[1] == 0 &&
+		    c_->rot->t[2] == 0)
+			x.op = Op::Linear;
+	} else if (ch.path == "rotation") {
+		x.op = k == Kind::Conj ? Op::Linear : Op::QuatLeft;
+	} else if (ch.path == "scale" && k == Kind::Conj &&
+	    c_->rot->is_permutation &&
+	    !(c_->rot->perm[0] == 0 && c_->rot->perm[1] == 1)) {
+		x.op = Op::ScalePerm;
+	}
+	return x;
+}
+
+// Rule 8, before any transform is asked for: the accessors some consumer
+// needs as they are (animation outputs whose channel leaves them, the
+// instance scales a rotation leaves) are kept, so that a consumer that
+// needs them transformed gets a copy instead of taking them over.
+void
+Bake::keep_unchanged()
+{
+	bool scale_kept = !c_->rot->is_permutation ||
+	    (c_->rot->perm[0] == 0 && c_->rot->perm[1] == 1);
+
+	for (const Channel &ch : channels_)
+		if (ch.path != "weights" && channel_xform(ch).op == Op::None)
+			edits_.keep(ch.output);
+	for (size_t n = 0; n < nnodes_ && scale_kept; n++)
+		if (kind_[n] == Kind::Conj && instancing_[n][2] >= 0)
+			edits_.keep((uint32_t)instancing_[n][2]);
+}
+
 // Rule 2 for animation outputs; weight channels follow a moved mesh.
 qr_status
 Bake::want_animations()
@@ -537,29 +586,8 @@ Bake::want_animations()
 				    std::to_string(carrier_[n]));
 			continue;
 		}
-		Kind k = kind_[n];
-		bool root = pivot_[n];
-
-		if (k == Kind::Keep)
+		if ((x = channel_xform(ch)).op == Op::None)
 			continue;
-		if (ch.path == "translation") {
-			x.op = !root ? Op::Linear : ch.cubic ? Op::AffineCubic :
-			    Op::Affine;
-			if (root)
-				std::memcpy(x.t, c_->rot->t, sizeof(x.t));
-			if (root && c_->rot->t[0] == 0 && c_->rot->t[1] == 0 &&
-			    c_->rot->t[2] == 0)
-				x.op = Op::Linear;
-		} else if (ch.path == "rotation") {
-			x.op = k == Kind::Conj ? Op::Linear : Op::QuatLeft;
-		} else if (ch.path == "scale") {
-			if (k != Kind::Conj || !c_->rot->is_permutation ||
-			    (c_->rot->perm[0] == 0 && c_->rot->perm[1] == 1))
-				continue;
-			x.op = Op::ScalePerm;
-		} else {
-			continue;
-		}
 		// One sampler, one transform: a second channel on the same
 		// sampler wanting another gets its own copy of the sampler.
 		auto &list = given[ch.anim];
@@ -619,12 +647,8 @@ Bake::want_instancing()
 	bool scale_kept = !c_->rot->is_permutation ||
 	    (c_->rot->perm[0] == 0 && c_->rot->perm[1] == 1);
 
-	// Scales that stay as they are, first: an accessor that is also a
-	// TRANSLATION or ROTATION (of this node or another) is then copied
-	// for that, not transformed under the scales.
-	for (size_t n = 0; n < nnodes_ && scale_kept; n++)
-		if (kind_[n] == Kind::Conj && instancing_[n][2] >= 0)
-			edits_.keep((uint32_t)instancing_[n][2]);
+	// Scales that stay as they are were kept (keep_unchanged): an
+	// accessor that is also a TRANSLATION or ROTATION is copied for that.
 	for (size_t n = 0; n < nnodes_; n++) {
 		if (kind_[n] != Kind::Conj)
 			continue;
@@ -746,6 +770,7 @@ Bake::run()
 			place_pivot(n, 0);
 	if ((st = carriers()) != QR_OK)
 		return st;
+	keep_unchanged();
 	for (size_t m = 0; m < nmeshes_; m++)
 		if (rotate_mesh_[m] &&
 		    (st = want_mesh(c_, &edits_, m, nullptr)) != QR_OK)
