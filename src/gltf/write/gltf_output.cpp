@@ -358,6 +358,121 @@ rebase_meshopt(std::string *text, const std::vector<int64_t> &index,
 
 } // namespace
 
+namespace {
+
+// The byte ranges the views of d reference, by buffer: each view's, and
+// its EXT_meshopt_compression extension's.  A buffer with a range that
+// cannot be read is in *unreadable.  False when the views cannot be read
+// at all (then nothing is compacted).
+bool
+referenced_ranges(const qrj::Document &d,
+    std::map<uint64_t, std::vector<Range>> *ranges,
+    std::set<uint64_t> *unreadable)
+{
+	const qrj::Value *views = d.at("/bufferViews");
+
+	if (views == nullptr || views->kind != qrj::Kind::Array)
+		return false;
+	for (size_t e : views->elements) {
+		const qrj::Value &v = d.value(e);
+		uint64_t buffer, off = 0, len, stride = 0;
+
+		if (v.kind != qrj::Kind::Object)
+			return false;
+		const qrj::Value *o = d.member(v, "byteOffset");
+		const qrj::Value *st = d.member(v, "byteStride");
+
+		if (!json_uint(d, d.member(v, "buffer"), &buffer))
+			return false;
+		if (!json_uint(d, d.member(v, "byteLength"), &len) ||
+		    (o != nullptr && !json_uint(d, o, &off)) ||
+		    (st != nullptr && !json_uint(d, st, &stride)))
+			unreadable->insert(buffer);
+		else
+			(*ranges)[buffer].push_back(Range{off, len,
+			    std::max<uint64_t>(4, stride), &v});
+		const qrj::Value *ex = d.member(v, "extensions");
+		const qrj::Value *mo = ex != nullptr &&
+		    ex->kind == qrj::Kind::Object ? d.member(*ex,
+		    "EXT_meshopt_compression") : nullptr;
+
+		if (mo == nullptr || mo->kind != qrj::Kind::Object)
+			continue;
+		if (!json_uint(d, d.member(*mo, "buffer"), &buffer))
+			return false;
+		if (!json_uint(d, d.member(*mo, "byteOffset"), &off) ||
+		    !json_uint(d, d.member(*mo, "byteLength"), &len))
+			unreadable->insert(buffer);
+		else
+			(*ranges)[buffer].push_back(Range{off, len, 4, mo});
+	}
+	return true;
+}
+
+// The bytes of buf that the ranges rs reference, laid end to end: ranges
+// that overlap move together, at an offset that every one of them is
+// aligned at (4, or its byteStride if larger); each range's new offset
+// goes to its moved.  False when an alignment would pass 64 KiB.
+bool
+pack_ranges(const Buffer &buf, std::vector<Range> &rs, std::string *out)
+{
+	std::string &bytes = *out;
+	bool ok = true;
+
+	std::sort(rs.begin(), rs.end(), [](const Range &x,
+	    const Range &y) { return x.offset < y.offset; });
+	for (size_t i = 0; i < rs.size() && ok;) {
+		uint64_t start = rs[i].offset, end = start + rs[i].length;
+		uint64_t align = rs[i].align;
+		size_t j = i + 1;
+
+		for (; j < rs.size() && rs[j].offset < end; j++) {
+			end = std::max(end, rs[j].offset + rs[j].length);
+			align = align / gcd64(align, rs[j].align) *
+			    rs[j].align;
+			ok &= align <= 65536;
+		}
+		// A single range (or ranges each aligned from the
+		// first) goes to a multiple of the alignment; other
+		// overlaps keep their offsets modulo it.
+		uint64_t at = bytes.size();
+		bool whole = true;
+
+		for (size_t k = i; k < j; k++)
+			whole &= (rs[k].offset - start) % rs[k].align == 0;
+		if (whole)
+			at = (at + align - 1) / align * align;
+		else
+			at += (start % align + align - at % align) % align;
+		bytes.resize(at, '\0');
+		for (uint64_t k = start; k < end; ) {
+			// The buffer as written: data, zeros, tail.
+			if (k < buf.size) {
+				uint64_t n = std::min<uint64_t>(end,
+				    buf.size) - k;
+
+				bytes.append((const char *)buf.data + k, n);
+				k += n;
+			} else if (k < buf.tail_at()) {
+				uint64_t n = std::min<uint64_t>(end,
+				    buf.tail_at()) - k;
+
+				bytes.append(n, '\0');
+				k += n;
+			} else {
+				bytes.append(buf.tail, k - buf.tail_at(),
+				    end - k);
+				k = end;
+			}
+		}
+		for (; i < j; i++)
+			rs[i].moved = at + (rs[i].offset - start);
+	}
+	return ok;
+}
+
+} // namespace
+
 qr_status
 compact_buffers(Context *c, const std::vector<size_t> &which,
     std::string *text, Output *out)
@@ -370,45 +485,11 @@ compact_buffers(Context *c, const std::vector<size_t> &which,
 
 	if (!d.scan(*text, RESCAN_DEPTH, &error, &offset))
 		return QR_ERR_INTERNAL;
-	const qrj::Value *views = d.at("/bufferViews");
 	std::map<uint64_t, std::vector<Range>> ranges;	// by buffer
 	std::set<uint64_t> unreadable;	// buffers some range of is not clear
 
-	if (views == nullptr || views->kind != qrj::Kind::Array)
+	if (!referenced_ranges(d, &ranges, &unreadable))
 		return QR_OK;
-	for (size_t e : views->elements) {
-		const qrj::Value &v = d.value(e);
-		uint64_t buffer, off = 0, len, stride = 0;
-
-		if (v.kind != qrj::Kind::Object)
-			return QR_OK;
-		const qrj::Value *o = d.member(v, "byteOffset");
-		const qrj::Value *st = d.member(v, "byteStride");
-
-		if (!json_uint(d, d.member(v, "buffer"), &buffer))
-			return QR_OK;
-		if (!json_uint(d, d.member(v, "byteLength"), &len) ||
-		    (o != nullptr && !json_uint(d, o, &off)) ||
-		    (st != nullptr && !json_uint(d, st, &stride)))
-			unreadable.insert(buffer);
-		else
-			ranges[buffer].push_back(Range{off, len,
-			    std::max<uint64_t>(4, stride), &v});
-		const qrj::Value *ex = d.member(v, "extensions");
-		const qrj::Value *mo = ex != nullptr &&
-		    ex->kind == qrj::Kind::Object ? d.member(*ex,
-		    "EXT_meshopt_compression") : nullptr;
-
-		if (mo == nullptr || mo->kind != qrj::Kind::Object)
-			continue;
-		if (!json_uint(d, d.member(*mo, "buffer"), &buffer))
-			return QR_OK;
-		if (!json_uint(d, d.member(*mo, "byteOffset"), &off) ||
-		    !json_uint(d, d.member(*mo, "byteLength"), &len))
-			unreadable.insert(buffer);
-		else
-			ranges[buffer].push_back(Range{off, len, 4, mo});
-	}
 	bool edited = false;
 
 	for (size_t b : which) {
@@ -427,60 +508,9 @@ compact_buffers(Context *c, const std::vector<size_t> &which,
 			fits &= r.offset <= have && r.length <= have - r.offset;
 		if (!fits)
 			continue;
-		// Ranges that overlap move together, at an offset that every
-		// one of them is aligned at (4, or its byteStride if larger).
-		std::sort(rs.begin(), rs.end(), [](const Range &x,
-		    const Range &y) { return x.offset < y.offset; });
 		std::string bytes;
-		bool ok = true;
+		bool ok = pack_ranges(buf, rs, &bytes);
 
-		for (size_t i = 0; i < rs.size() && ok;) {
-			uint64_t start = rs[i].offset, end = start + rs[i].length;
-			uint64_t align = rs[i].align;
-			size_t j = i + 1;
-
-			for (; j < rs.size() && rs[j].offset < end; j++) {
-				end = std::max(end, rs[j].offset + rs[j].length);
-				align = align / gcd64(align, rs[j].align) *
-				    rs[j].align;
-				ok &= align <= 65536;
-			}
-			// A single range (or ranges each aligned from the
-			// first) goes to a multiple of the alignment; other
-			// overlaps keep their offsets modulo it.
-			uint64_t at = bytes.size();
-			bool whole = true;
-
-			for (size_t k = i; k < j; k++)
-				whole &= (rs[k].offset - start) % rs[k].align == 0;
-			if (whole)
-				at = (at + align - 1) / align * align;
-			else
-				at += (start % align + align - at % align) % align;
-			bytes.resize(at, '\0');
-			for (uint64_t k = start; k < end; ) {
-				// The buffer as written: data, zeros, tail.
-				if (k < buf.size) {
-					uint64_t n = std::min<uint64_t>(end,
-					    buf.size) - k;
-
-					bytes.append((const char *)buf.data + k, n);
-					k += n;
-				} else if (k < buf.tail_at()) {
-					uint64_t n = std::min<uint64_t>(end,
-					    buf.tail_at()) - k;
-
-					bytes.append(n, '\0');
-					k += n;
-				} else {
-					bytes.append(buf.tail, k - buf.tail_at(),
-					    end - k);
-					k = end;
-				}
-			}
-			for (; i < j; i++)
-				rs[i].moved = at + (rs[i].offset - start);
-		}
 		if (!ok || bytes.size() >= have)
 			continue;
 		for (const Range &r : rs) {
