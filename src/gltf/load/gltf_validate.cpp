@@ -2281,8 +2281,11 @@ validate_structure(const json &root, bool glb, const GlbParts *parts,
 	return s.run();
 }
 
+namespace {
+
+// Each buffer with data holds at least its byteLength.
 qr_status
-validate_data(Layout &lay, qr_gltf_diag *d)
+check_buffer_sizes(const Layout &lay, qr_gltf_diag *d)
 {
 	for (size_t i = 0; i < lay.buffers.size(); i++) {
 		const LBuffer &b = lay.buffers[i];
@@ -2294,6 +2297,13 @@ validate_data(Layout &lay, qr_gltf_diag *d)
 			    (unsigned long long)b.byte_length,
 			    (unsigned long long)b.data_size);
 	}
+	return QR_OK;
+}
+
+// Where each view's and accessor's data is (sparse parts too).
+void
+bind_data(Layout &lay)
+{
 	for (LView &v : lay.views)
 		v.data = v.meshopt ? nullptr : lay.buffers[v.buffer].data ==
 		    nullptr ? nullptr : lay.buffers[v.buffer].data + v.offset;
@@ -2307,8 +2317,12 @@ validate_data(Layout &lay, qr_gltf_diag *d)
 			a.sval = vv.data ? vv.data + a.sval_offset : nullptr;
 		}
 	}
+}
 
-	// Sparse indices: strictly increasing, below count.
+// Sparse indices: strictly increasing, below count.
+qr_status
+check_sparse_indices(const Layout &lay, qr_gltf_diag *d)
+{
 	for (size_t i = 0; i < lay.accessors.size(); i++) {
 		const LAccessor &a = lay.accessors[i];
 		if (a.scount == 0 || a.sidx == nullptr)
@@ -2335,8 +2349,13 @@ validate_data(Layout &lay, qr_gltf_diag *d)
 			prev = x;
 		}
 	}
+	return QR_OK;
+}
 
-	// Floats: finite, in every float accessor.
+// Floats: finite, in every float accessor.
+qr_status
+check_floats(const Layout &lay, qr_gltf_diag *d)
+{
 	for (size_t i = 0; i < lay.accessors.size(); i++) {
 		const LAccessor &a = lay.accessors[i];
 		if (a.ctype != GL_FLOAT)
@@ -2348,9 +2367,14 @@ validate_data(Layout &lay, qr_gltf_diag *d)
 			    "element %llu, component %u is not a finite "
 			    "number", (unsigned long long)bad_e, bad_c);
 	}
+	return QR_OK;
+}
 
-	// Indices: below the vertex count, never the restart value; each
-	// accessor once per vertex count.
+// Indices: below the vertex count, never the restart value; each
+// accessor once per vertex count.
+qr_status
+check_index_values(const Layout &lay, qr_gltf_diag *d)
+{
 	std::set<std::pair<size_t, uint64_t>> checked;
 	for (size_t m = 0; m < lay.meshes.size(); m++)
 		for (size_t k = 0; k < lay.meshes[m].primitives.size(); k++) {
@@ -2375,8 +2399,13 @@ validate_data(Layout &lay, qr_gltf_diag *d)
 			    "the primitive restart value" : ("past the " +
 			    std::to_string(vertices) + " vertices").c_str());
 		}
+	return QR_OK;
+}
 
-	// Joints: below the joint count of every skin the mesh is used with.
+// Joints: below the joint count of every skin the mesh is used with.
+qr_status
+check_joint_values(const Layout &lay, qr_gltf_diag *d)
+{
 	for (size_t n = 0; n < lay.nodes.size(); n++) {
 		const LNode &node = lay.nodes[n];
 		if (node.skin < 0 || node.mesh < 0)
@@ -2413,8 +2442,13 @@ validate_data(Layout &lay, qr_gltf_diag *d)
 					    (unsigned long long)joints);
 			}
 	}
+	return QR_OK;
+}
 
-	// Inverse bind matrices: affine (last row 0, 0, 0, 1).
+// Inverse bind matrices: affine (last row 0, 0, 0, 1).
+qr_status
+check_bind_matrices(const Layout &lay, qr_gltf_diag *d)
+{
 	for (size_t s = 0; s < lay.skins.size(); s++) {
 		if (lay.skins[s].ibm < 0)
 			continue;
@@ -2436,6 +2470,24 @@ validate_data(Layout &lay, qr_gltf_diag *d)
 			    (long long)lay.skins[s].ibm);
 	}
 	return QR_OK;
+}
+
+} // namespace
+
+qr_status
+validate_data(Layout &lay, qr_gltf_diag *d)
+{
+	qr_status st;
+
+	if ((st = check_buffer_sizes(lay, d)) != QR_OK)
+		return st;
+	bind_data(lay);
+	if ((st = check_sparse_indices(lay, d)) != QR_OK ||
+	    (st = check_floats(lay, d)) != QR_OK ||
+	    (st = check_index_values(lay, d)) != QR_OK ||
+	    (st = check_joint_values(lay, d)) != QR_OK)
+		return st;
+	return check_bind_matrices(lay, d);
 }
 
 } // namespace qrg
