@@ -433,6 +433,7 @@ private:
 	bool buffers();
 	bool buffer_views();
 	bool meshopt_view(const json &ext, const std::string &ptr, LView &v);
+	bool sparse(const json &o, const std::string &ptr, LAccessor &a);
 	bool accessors();
 	bool accessor_range(const std::string &ptr, uint64_t offset,
 	    uint32_t csize, uint64_t length, int64_t view);
@@ -1123,68 +1124,78 @@ Structure::accessors()
 				return false;
 		}
 
-		const json *sp;
-		if (!get_object(o, ptr, "sparse", false, &sp))
-			return false;
-		if (sp == nullptr)
-			continue;
-		std::string sptr = ptr_key(ptr, "sparse");
-		const json *ji, *jv;
-		uint64_t itype = 0;
-		if (!common(*sp, sptr) ||
-		    !get_uint(*sp, sptr, "count", true, 1, UINT64_MAX,
-		    &a.scount, nullptr) ||
-		    !get_object(*sp, sptr, "indices", true, &ji) ||
-		    !get_object(*sp, sptr, "values", true, &jv))
-			return false;
-		if (a.scount > a.count)
-			return err(ptr_key(sptr, "count"), "%llu sparse "
-			    "elements, more than the accessor's count (%llu)",
-			    (unsigned long long)a.scount,
-			    (unsigned long long)a.count);
-		std::string iptr = ptr_key(sptr, "indices");
-		std::string vptr = ptr_key(sptr, "values");
-		if (!common(*ji, iptr) || !common(*jv, vptr) ||
-		    !get_index(*ji, iptr, "bufferView", true,
-		    lay_.views.size(), "bufferView", &a.sidx_view) ||
-		    !get_uint(*ji, iptr, "byteOffset", false, 0, UINT64_MAX,
-		    &a.sidx_offset, nullptr) ||
-		    !get_uint(*ji, iptr, "componentType", true, 0, UINT32_MAX,
-		    &itype, nullptr) ||
-		    !get_index(*jv, vptr, "bufferView", true,
-		    lay_.views.size(), "bufferView", &a.sval_view) ||
-		    !get_uint(*jv, vptr, "byteOffset", false, 0, UINT64_MAX,
-		    &a.sval_offset, nullptr))
-			return false;
-		if (itype != GL_UNSIGNED_BYTE && itype != GL_UNSIGNED_SHORT &&
-		    itype != GL_UNSIGNED_INT)
-			return err(ptr_key(iptr, "componentType"), "%llu: "
-			    "sparse indices must be UNSIGNED_BYTE, "
-			    "UNSIGNED_SHORT or UNSIGNED_INT",
-			    (unsigned long long)itype);
-		a.sidx_type = (uint32_t)itype;
-		if (!view_without_stride(a.sidx_view, ptr_key(iptr,
-		    "bufferView"), "sparse indices") ||
-		    !view_without_stride(a.sval_view, ptr_key(vptr,
-		    "bufferView"), "sparse values") ||
-		    !set_view_usage(a.sidx_view, Usage::OTHER, ptr_key(iptr,
-		    "bufferView")) ||
-		    !set_view_usage(a.sval_view, Usage::OTHER, ptr_key(vptr,
-		    "bufferView")))
-			return false;
-		uint64_t ilen, vlen;
-		if (__builtin_mul_overflow(a.scount,
-		    (uint64_t)component_size(a.sidx_type), &ilen) ||
-		    __builtin_mul_overflow(a.scount,
-		    (uint64_t)a.csize * a.ncomp, &vlen))
-			return err(ptr_key(sptr, "count"), "overflows 64 bits "
-			    "of bytes");
-		if (!accessor_range(iptr, a.sidx_offset,
-		    component_size(a.sidx_type), ilen, a.sidx_view) ||
-		    !accessor_range(vptr, a.sval_offset, a.csize, vlen,
-		    a.sval_view))
+		if (!sparse(o, ptr, a))
 			return false;
 	}
+	return true;
+}
+
+// The sparse part of accessor a (at ptr), if any: its counts, types and
+// ranges.
+bool
+Structure::sparse(const json &o, const std::string &ptr, LAccessor &a)
+{
+	const json *sp;
+	if (!get_object(o, ptr, "sparse", false, &sp))
+		return false;
+	if (sp == nullptr)
+		return true;
+	std::string sptr = ptr_key(ptr, "sparse");
+	const json *ji, *jv;
+	uint64_t itype = 0;
+	if (!common(*sp, sptr) ||
+	    !get_uint(*sp, sptr, "count", true, 1, UINT64_MAX,
+	    &a.scount, nullptr) ||
+	    !get_object(*sp, sptr, "indices", true, &ji) ||
+	    !get_object(*sp, sptr, "values", true, &jv))
+		return false;
+	if (a.scount > a.count)
+		return err(ptr_key(sptr, "count"), "%llu sparse "
+		    "elements, more than the accessor's count (%llu)",
+		    (unsigned long long)a.scount,
+		    (unsigned long long)a.count);
+	std::string iptr = ptr_key(sptr, "indices");
+	std::string vptr = ptr_key(sptr, "values");
+	if (!common(*ji, iptr) || !common(*jv, vptr) ||
+	    !get_index(*ji, iptr, "bufferView", true,
+	    lay_.views.size(), "bufferView", &a.sidx_view) ||
+	    !get_uint(*ji, iptr, "byteOffset", false, 0, UINT64_MAX,
+	    &a.sidx_offset, nullptr) ||
+	    !get_uint(*ji, iptr, "componentType", true, 0, UINT32_MAX,
+	    &itype, nullptr) ||
+	    !get_index(*jv, vptr, "bufferView", true,
+	    lay_.views.size(), "bufferView", &a.sval_view) ||
+	    !get_uint(*jv, vptr, "byteOffset", false, 0, UINT64_MAX,
+	    &a.sval_offset, nullptr))
+		return false;
+	if (itype != GL_UNSIGNED_BYTE && itype != GL_UNSIGNED_SHORT &&
+	    itype != GL_UNSIGNED_INT)
+		return err(ptr_key(iptr, "componentType"), "%llu: "
+		    "sparse indices must be UNSIGNED_BYTE, "
+		    "UNSIGNED_SHORT or UNSIGNED_INT",
+		    (unsigned long long)itype);
+	a.sidx_type = (uint32_t)itype;
+	if (!view_without_stride(a.sidx_view, ptr_key(iptr,
+	    "bufferView"), "sparse indices") ||
+	    !view_without_stride(a.sval_view, ptr_key(vptr,
+	    "bufferView"), "sparse values") ||
+	    !set_view_usage(a.sidx_view, Usage::OTHER, ptr_key(iptr,
+	    "bufferView")) ||
+	    !set_view_usage(a.sval_view, Usage::OTHER, ptr_key(vptr,
+	    "bufferView")))
+		return false;
+	uint64_t ilen, vlen;
+	if (__builtin_mul_overflow(a.scount,
+	    (uint64_t)component_size(a.sidx_type), &ilen) ||
+	    __builtin_mul_overflow(a.scount,
+	    (uint64_t)a.csize * a.ncomp, &vlen))
+		return err(ptr_key(sptr, "count"), "overflows 64 bits "
+		    "of bytes");
+	if (!accessor_range(iptr, a.sidx_offset,
+	    component_size(a.sidx_type), ilen, a.sidx_view) ||
+	    !accessor_range(vptr, a.sval_offset, a.csize, vlen,
+	    a.sval_view))
+		return false;
 	return true;
 }
 
