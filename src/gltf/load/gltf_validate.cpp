@@ -446,6 +446,10 @@ private:
 	bool nodes();
 	bool scenes();
 	bool skins();
+	bool samplers(const json &js, const std::string &sptr,
+	    LAnimation &an);
+	bool channels(const json &jc, const std::string &cptr,
+	    LAnimation &an);
 	bool animations();
 	bool images();
 	bool graph();
@@ -1817,132 +1821,147 @@ Structure::animations()
 		if (!jc->is_array() || jc->empty())
 			return err(cptr, "must be a non-empty array");
 
-		an.samplers.resize(js->size());
-		for (size_t k = 0; k < js->size(); k++) {
-			const json &so = (*js)[k];
-			std::string p = ptr_idx(sptr, k);
-			LSampler &s = an.samplers[k];
-			int64_t in, out;
-			if (!so.is_object())
-				return err(p, "must be an object");
-			if (!common(so, p) ||
-			    !get_index(so, p, "input", true,
-			    lay_.accessors.size(), "accessor", &in) ||
-			    !get_index(so, p, "output", true,
-			    lay_.accessors.size(), "accessor", &out) ||
-			    !get_string(so, p, "interpolation", false,
-			    &s.interpolation, nullptr))
-				return false;
-			s.input = (uint32_t)in;
-			s.output = (uint32_t)out;
-			if (s.interpolation != "LINEAR" &&
-			    s.interpolation != "STEP" &&
-			    s.interpolation != "CUBICSPLINE")
-				return err(ptr_key(p, "interpolation"),
-				    "unknown interpolation \"%s\"",
-				    s.interpolation.c_str());
-			std::string ip = ptr_key(p, "input");
-			std::string op = ptr_key(p, "output");
-			const LAccessor &ai = lay_.accessors[s.input];
-			if (ai.type != "SCALAR" || ai.ctype != GL_FLOAT ||
-			    ai.normalized)
-				return err(ip, "accessor %u has format %s; "
-				    "animation input must be SCALAR FLOAT",
-				    s.input, format_text(ai).c_str());
-			if (s.interpolation == "CUBICSPLINE" && ai.count < 2)
-				return err(ip, "CUBICSPLINE needs at least two "
-				    "keyframes");
-			if (!view_without_stride(ai.view, ip, "animation "
-			    "data") ||
-			    !view_without_stride(lay_.accessors[s.output].view,
-			    op, "animation data") ||
-			    !set_acc_usage(s.input, AccUsage::ANIM_INPUT, ip) ||
-			    !set_acc_usage(s.output, AccUsage::ANIM_OUTPUT,
-			    op) ||
-			    !set_view_usage(ai.view, Usage::OTHER, ip) ||
-			    !set_view_usage(lay_.accessors[s.output].view,
-			    Usage::OTHER, op))
-				return false;
-		}
+		if (!samplers(*js, sptr, an) || !channels(*jc, cptr, an))
+			return false;
+	}
+	return true;
+}
 
-		an.channels.resize(jc->size());
-		for (size_t k = 0; k < jc->size(); k++) {
-			const json &co = (*jc)[k];
-			std::string p = ptr_idx(cptr, k);
-			LChannel &c = an.channels[k];
-			int64_t sampler;
-			const json *tg;
-			if (!co.is_object())
-				return err(p, "must be an object");
-			if (!common(co, p) ||
-			    !get_index(co, p, "sampler", true,
-			    an.samplers.size(), "sampler", &sampler) ||
-			    !get_object(co, p, "target", true, &tg))
-				return false;
-			c.sampler = (uint32_t)sampler;
-			std::string tp = ptr_key(p, "target");
-			if (!common(*tg, tp) ||
-			    !get_index(*tg, tp, "node", false,
-			    lay_.nodes.size(), "node", &c.node) ||
-			    !get_string(*tg, tp, "path", true, &c.path,
-			    nullptr))
-				return false;
-			std::string pp = ptr_key(tp, "path");
-			if (c.path != "translation" && c.path != "rotation" &&
-			    c.path != "scale" && c.path != "weights" &&
+// The samplers js (at sptr) of animation an.
+bool
+Structure::samplers(const json &js, const std::string &sptr, LAnimation &an)
+{
+	an.samplers.resize(js.size());
+	for (size_t k = 0; k < js.size(); k++) {
+		const json &so = js[k];
+		std::string p = ptr_idx(sptr, k);
+		LSampler &s = an.samplers[k];
+		int64_t in, out;
+		if (!so.is_object())
+			return err(p, "must be an object");
+		if (!common(so, p) ||
+		    !get_index(so, p, "input", true,
+		    lay_.accessors.size(), "accessor", &in) ||
+		    !get_index(so, p, "output", true,
+		    lay_.accessors.size(), "accessor", &out) ||
+		    !get_string(so, p, "interpolation", false,
+		    &s.interpolation, nullptr))
+			return false;
+		s.input = (uint32_t)in;
+		s.output = (uint32_t)out;
+		if (s.interpolation != "LINEAR" &&
+		    s.interpolation != "STEP" &&
+		    s.interpolation != "CUBICSPLINE")
+			return err(ptr_key(p, "interpolation"),
+			    "unknown interpolation \"%s\"",
+			    s.interpolation.c_str());
+		std::string ip = ptr_key(p, "input");
+		std::string op = ptr_key(p, "output");
+		const LAccessor &ai = lay_.accessors[s.input];
+		if (ai.type != "SCALAR" || ai.ctype != GL_FLOAT ||
+		    ai.normalized)
+			return err(ip, "accessor %u has format %s; "
+			    "animation input must be SCALAR FLOAT",
+			    s.input, format_text(ai).c_str());
+		if (s.interpolation == "CUBICSPLINE" && ai.count < 2)
+			return err(ip, "CUBICSPLINE needs at least two "
+			    "keyframes");
+		if (!view_without_stride(ai.view, ip, "animation "
+		    "data") ||
+		    !view_without_stride(lay_.accessors[s.output].view,
+		    op, "animation data") ||
+		    !set_acc_usage(s.input, AccUsage::ANIM_INPUT, ip) ||
+		    !set_acc_usage(s.output, AccUsage::ANIM_OUTPUT,
+		    op) ||
+		    !set_view_usage(ai.view, Usage::OTHER, ip) ||
+		    !set_view_usage(lay_.accessors[s.output].view,
+		    Usage::OTHER, op))
+			return false;
+	}
+	return true;
+}
+
+// The channels jc (at cptr) of animation an, its samplers read.
+bool
+Structure::channels(const json &jc, const std::string &cptr, LAnimation &an)
+{
+	an.channels.resize(jc.size());
+	for (size_t k = 0; k < jc.size(); k++) {
+		const json &co = jc[k];
+		std::string p = ptr_idx(cptr, k);
+		LChannel &c = an.channels[k];
+		int64_t sampler;
+		const json *tg;
+		if (!co.is_object())
+			return err(p, "must be an object");
+		if (!common(co, p) ||
+		    !get_index(co, p, "sampler", true,
+		    an.samplers.size(), "sampler", &sampler) ||
+		    !get_object(co, p, "target", true, &tg))
+			return false;
+		c.sampler = (uint32_t)sampler;
+		std::string tp = ptr_key(p, "target");
+		if (!common(*tg, tp) ||
+		    !get_index(*tg, tp, "node", false,
+		    lay_.nodes.size(), "node", &c.node) ||
+		    !get_string(*tg, tp, "path", true, &c.path,
+		    nullptr))
+			return false;
+		std::string pp = ptr_key(tp, "path");
+		if (c.path != "translation" && c.path != "rotation" &&
+		    c.path != "scale" && c.path != "weights" &&
+		    c.path != "pointer")
+			return err(pp, "unknown path \"%s\"",
+			    c.path.c_str());
+		for (size_t e = 0; e < k; e++)
+			if (c.node >= 0 && an.channels[e].node ==
+			    c.node && an.channels[e].path == c.path &&
 			    c.path != "pointer")
-				return err(pp, "unknown path \"%s\"",
-				    c.path.c_str());
-			for (size_t e = 0; e < k; e++)
-				if (c.node >= 0 && an.channels[e].node ==
-				    c.node && an.channels[e].path == c.path &&
-				    c.path != "pointer")
-					return err(tp, "channel %zu already "
-					    "animates %s of node %lld", e,
-					    c.path.c_str(), (long long)c.node);
-			const LSampler &s = an.samplers[c.sampler];
-			const LAccessor &ao = lay_.accessors[s.output];
-			std::string sp = ptr_key(p, "sampler");
-			uint64_t expect = lay_.accessors[s.input].count;
-			if (s.interpolation == "CUBICSPLINE")
-				expect *= 3;
-			bool ok = true;
-			if (c.path == "translation" || c.path == "scale") {
-				ok = ao.type == "VEC3" && ao.ctype == GL_FLOAT;
-			} else if (c.path == "rotation") {
-				ok = ao.type == "VEC4" && (ao.ctype == GL_FLOAT ||
-				    (ao.normalized && ao.ctype != GL_UNSIGNED_INT));
-			} else if (c.path == "weights") {
-				ok = ao.type == "SCALAR" && (ao.ctype ==
-				    GL_FLOAT || ao.normalized);
-			}
-			if (!ok)
-				return err(sp, "output accessor %u has format "
-				    "%s, not valid for %s", s.output,
-				    format_text(ao).c_str(), c.path.c_str());
-			if (c.node < 0 || c.path == "pointer")
-				continue;
-			const LNode &n = lay_.nodes[(size_t)c.node];
-			if (c.path != "weights" && n.has_matrix)
-				return err(ptr_key(tp, "node"), "node %lld has a "
-				    "matrix, which cannot be animated by "
-				    "%s", (long long)c.node, c.path.c_str());
-			if (c.path == "weights") {
-				size_t targets = n.mesh >= 0 ?
-				    lay_.meshes[(size_t)n.mesh].primitives[0]
-				    .targets.size() : 0;
-				if (targets == 0)
-					return err(ptr_key(tp, "node"), "node "
-					    "%lld has no morph targets to "
-					    "weigh", (long long)c.node);
-				expect *= targets;
-			}
-			if (ao.count != expect)
-				return err(sp, "output accessor %u has %llu "
-				    "elements, %llu expected", s.output,
-				    (unsigned long long)ao.count,
-				    (unsigned long long)expect);
+				return err(tp, "channel %zu already "
+				    "animates %s of node %lld", e,
+				    c.path.c_str(), (long long)c.node);
+		const LSampler &s = an.samplers[c.sampler];
+		const LAccessor &ao = lay_.accessors[s.output];
+		std::string sp = ptr_key(p, "sampler");
+		uint64_t expect = lay_.accessors[s.input].count;
+		if (s.interpolation == "CUBICSPLINE")
+			expect *= 3;
+		bool ok = true;
+		if (c.path == "translation" || c.path == "scale") {
+			ok = ao.type == "VEC3" && ao.ctype == GL_FLOAT;
+		} else if (c.path == "rotation") {
+			ok = ao.type == "VEC4" && (ao.ctype == GL_FLOAT ||
+			    (ao.normalized && ao.ctype != GL_UNSIGNED_INT));
+		} else if (c.path == "weights") {
+			ok = ao.type == "SCALAR" && (ao.ctype ==
+			    GL_FLOAT || ao.normalized);
 		}
+		if (!ok)
+			return err(sp, "output accessor %u has format "
+			    "%s, not valid for %s", s.output,
+			    format_text(ao).c_str(), c.path.c_str());
+		if (c.node < 0 || c.path == "pointer")
+			continue;
+		const LNode &n = lay_.nodes[(size_t)c.node];
+		if (c.path != "weights" && n.has_matrix)
+			return err(ptr_key(tp, "node"), "node %lld has a "
+			    "matrix, which cannot be animated by "
+			    "%s", (long long)c.node, c.path.c_str());
+		if (c.path == "weights") {
+			size_t targets = n.mesh >= 0 ?
+			    lay_.meshes[(size_t)n.mesh].primitives[0]
+			    .targets.size() : 0;
+			if (targets == 0)
+				return err(ptr_key(tp, "node"), "node "
+				    "%lld has no morph targets to "
+				    "weigh", (long long)c.node);
+			expect *= targets;
+		}
+		if (ao.count != expect)
+			return err(sp, "output accessor %u has %llu "
+			    "elements, %llu expected", s.output,
+			    (unsigned long long)ao.count,
+			    (unsigned long long)expect);
 	}
 	return true;
 }
