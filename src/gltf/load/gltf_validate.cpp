@@ -438,6 +438,9 @@ private:
 	bool accessor_range(const std::string &ptr, uint64_t offset,
 	    uint32_t csize, uint64_t length, int64_t view);
 	bool meshes();
+	bool attribute_sets(const std::string &aptr, LPrimitive &p);
+	bool draco_primitive(const json &o, const std::string &ptr,
+	    LPrimitive &p);
 	bool primitive(const json &o, const std::string &ptr, LPrimitive &p);
 	bool attribute_map(const json &o, const std::string &ptr, bool morph,
 	    AttrList *out);
@@ -1285,40 +1288,8 @@ Structure::primitive(const json &o, const std::string &ptr, LPrimitive &p)
 	if (!attribute_map(*jattr, aptr, false, &p.attributes))
 		return false;
 
-	// Sets start at 0 and have no gaps; JOINTS_n and WEIGHTS_n pair up.
-	std::map<std::string, std::set<uint32_t>> sets;
-	uint64_t count = 0;
-	for (const auto &kv : p.attributes) {
-		Semantic s;
-		parse_semantic(kv.first, false, &s);
-		if (s.base == "TEXCOORD" || s.base == "COLOR" ||
-		    s.base == "JOINTS" || s.base == "WEIGHTS")
-			sets[s.base].insert(s.set);
-		std::string ap = ptr_key(aptr, kv.first);
-		if (!check_attribute(ap, kv.first, kv.second, false))
-			return false;
-		uint64_t c = lay_.accessors[kv.second].count;
-		if (count != 0 && c != count)
-			return err(ap, "accessor %u has %llu elements, the "
-			    "primitive's other attributes %llu", kv.second,
-			    (unsigned long long)c, (unsigned long long)count);
-		count = c;
-	}
-	for (const auto &kv : sets) {
-		uint32_t expect = 0;
-		for (uint32_t n : kv.second)
-			if (n != expect++)
-				return err(aptr, "%s_%u without %s_%u: sets "
-				    "must be numbered from 0 without gaps",
-				    kv.first.c_str(), n, kv.first.c_str(),
-				    expect - 1);
-	}
-	size_t nj = sets.count("JOINTS") ? sets["JOINTS"].size() : 0;
-	size_t nw = sets.count("WEIGHTS") ? sets["WEIGHTS"].size() : 0;
-	if (nj != nw)
-		return err(aptr, "%zu JOINTS_n but %zu WEIGHTS_n attributes",
-		    nj, nw);
-	p.joints_sets = (uint32_t)nj;
+	if (!attribute_sets(aptr, p))
+		return false;
 
 	if (p.indices >= 0) {
 		std::string ip = ptr_key(ptr, "indices");
@@ -1375,6 +1346,56 @@ Structure::primitive(const json &o, const std::string &ptr, LPrimitive &p)
 		}
 	}
 
+	return draco_primitive(o, ptr, p);
+}
+
+// Primitive p's attributes (at aptr): one element count, sets numbered
+// from 0 without gaps, JOINTS_n and WEIGHTS_n in pairs.
+bool
+Structure::attribute_sets(const std::string &aptr, LPrimitive &p)
+{
+	std::map<std::string, std::set<uint32_t>> sets;
+	uint64_t count = 0;
+	for (const auto &kv : p.attributes) {
+		Semantic s;
+		parse_semantic(kv.first, false, &s);
+		if (s.base == "TEXCOORD" || s.base == "COLOR" ||
+		    s.base == "JOINTS" || s.base == "WEIGHTS")
+			sets[s.base].insert(s.set);
+		std::string ap = ptr_key(aptr, kv.first);
+		if (!check_attribute(ap, kv.first, kv.second, false))
+			return false;
+		uint64_t c = lay_.accessors[kv.second].count;
+		if (count != 0 && c != count)
+			return err(ap, "accessor %u has %llu elements, the "
+			    "primitive's other attributes %llu", kv.second,
+			    (unsigned long long)c, (unsigned long long)count);
+		count = c;
+	}
+	for (const auto &kv : sets) {
+		uint32_t expect = 0;
+		for (uint32_t n : kv.second)
+			if (n != expect++)
+				return err(aptr, "%s_%u without %s_%u: sets "
+				    "must be numbered from 0 without gaps",
+				    kv.first.c_str(), n, kv.first.c_str(),
+				    expect - 1);
+	}
+	size_t nj = sets.count("JOINTS") ? sets["JOINTS"].size() : 0;
+	size_t nw = sets.count("WEIGHTS") ? sets["WEIGHTS"].size() : 0;
+	if (nj != nw)
+		return err(aptr, "%zu JOINTS_n but %zu WEIGHTS_n attributes",
+		    nj, nw);
+	p.joints_sets = (uint32_t)nj;
+	return true;
+}
+
+// The KHR_draco_mesh_compression extension of primitive o (at ptr), if
+// any: its bufferView and attribute ids, each naming an attribute of p.
+bool
+Structure::draco_primitive(const json &o, const std::string &ptr,
+    LPrimitive &p)
+{
 	const json *ext = member(o, "extensions");
 	const json *dr = ext != nullptr ?
 	    member(*ext, "KHR_draco_mesh_compression") : nullptr;
