@@ -82,6 +82,14 @@ qr_job_warn(struct qr_job *job, uint64_t line, const char *fmt, ...)
 }
 
 void
+qr_job_position(struct qr_job *job, const double p[3])
+{
+	qr_bounds_add(&job->bounds, p);
+	if (job->geometry != NULL)
+		qr_geometry_vertex(job->geometry, p);
+}
+
+void
 qr_bounds_init(struct qr_bounds *b)
 {
 	int i;

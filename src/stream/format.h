@@ -5,7 +5,11 @@
  * A format module reads its input from a qr_reader and, in a rotating
  * pass, writes the rotated asset to a qr_writer; in a collecting pass
  * (job->rot == NULL) it only gathers the positions' bounds and sum, for a
- * pivot at the centre or the centroid.  It never prints: what went wrong
+ * pivot at the centre or the centroid, and, when job->geometry is set,
+ * what --preview draws: every position, and the faces, lines and points
+ * that index them (a collecting pass with a geometry sink reads OBJ on
+ * one thread, as negative OBJ indices count back from the vertices read
+ * so far).  It never prints: what went wrong
  * and where is left in job->diag for src/cli.
  */
 #ifndef QUATROT_FORMAT_H
@@ -14,6 +18,7 @@
 #include <stdint.h>
 
 #include "io.h"
+#include "quatrot/geometry.h"
 #include "quatrot/kernel.h"
 #include "quatrot/limits.h"
 #include "quatrot/status.h"
@@ -37,6 +42,8 @@ struct qr_job {
 	const struct qr_limits *limits;	/* NULL: the defaults */
 	int		 digits;	/* text output digits, 0 = shortest */
 	struct qr_bounds bounds;	/* filled by a collecting pass */
+	/* Collecting pass: NULL, or where the geometry goes. */
+	struct qr_geometry *geometry;
 	uint64_t	 points;	/* positions rotated */
 	uint64_t	 directions;	/* normals rotated */
 	uint64_t	 exact;		/* numbers moved exactly as text */
@@ -75,6 +82,12 @@ void		qr_job_warn(struct qr_job *job, uint64_t line, const char *fmt,
  * status.
  */
 void		qr_job_free(struct qr_job *job);
+
+/*
+ * A collecting pass read the position p: added to job->bounds and, with
+ * a sink, to job->geometry.
+ */
+void		qr_job_position(struct qr_job *job, const double p[3]);
 
 /* Starts empty bounds, adds one finite position, or adds other bounds. */
 void		qr_bounds_init(struct qr_bounds *b);

@@ -201,7 +201,7 @@ vector_statement(const char *line, const char *end, enum statement kind,
 			double pos[3] = { vec.num[0].value, vec.num[1].value,
 			    vec.num[2].value };
 
-			qr_bounds_add(&job->bounds, pos);
+			qr_job_position(job, pos);
 		}
 		return QR_OK;
 	}
@@ -259,6 +259,70 @@ library_statement(const char *p, const char *end, struct qr_buf *libs)
 	}
 }
 
+/*
+ * The vertex index that the OBJ reference at [p, stop) names, 0-based:
+ * the number before any '/', counted from 1, or back from the vertices
+ * read so far when negative; -1 for a reference that names none.
+ */
+static int64_t
+vertex_reference(const char *p, const char *stop, size_t vertices)
+{
+	int64_t v = 0;
+	int negative = p < stop && *p == '-', digits = 0;
+
+	if (negative || (p < stop && *p == '+'))
+		p++;
+	for (; p < stop && *p >= '0' && *p <= '9' && v < INT64_MAX / 16;
+	    p++, digits++)
+		v = v * 10 + (*p - '0');
+	if (digits == 0 || v == 0 || (p < stop && *p != '/'))
+		return -1;
+	return negative ? (int64_t)vertices - v : v - 1;
+}
+
+/*
+ * For a collecting pass with a geometry sink: adds the face (f), line (l)
+ * or points (p) of the statement [p, end) to it; other statements, and
+ * references that name no vertex, are left out.  Faces are fanned into
+ * triangles, lines split into segments.
+ */
+static void
+geometry_statement(const char *p, const char *end, struct qr_geometry *g)
+{
+	uint64_t lines = 0;
+	const char *stop;
+	char kind;
+	int64_t prev = -1;
+	size_t n = 0;
+
+	p = skip_space(p, end, &lines);
+	if (p + 1 >= end || (*p != 'f' && *p != 'l' && *p != 'p') ||
+	    !(is_blank(p[1]) || p[1] == '\\'))
+		return;
+	kind = *p++;
+	if (kind == 'f')
+		qr_geometry_face_begin(g);
+	for (;; n++) {
+		int64_t v;
+
+		p = skip_space(p, end, &lines);
+		/* A comment may end the statement. */
+		if ((stop = token_end(p, end)) == p || *p == '#')
+			break;
+		v = vertex_reference(p, stop, qr_geometry_vertices(g));
+		if (kind == 'f')
+			qr_geometry_face(g, v);
+		else if (kind == 'p')
+			qr_geometry_point(g, v);
+		else if (n > 0)
+			qr_geometry_line(g, prev, v);
+		prev = v;
+		p = stop;
+	}
+	if (kind == 'f')
+		qr_geometry_face_end(g);
+}
+
 /* Counts the newlines in [p, end). */
 static uint64_t
 count_lines(const char *p, const char *end)
@@ -303,7 +367,11 @@ process_run(void *arg)
 			const char *q = next;
 
 			r->lines += lines;
-			while (q < r->end && classify(q, r->end) == OTHER) {
+			/* A geometry sink sees each statement. */
+			if (r->job.geometry != NULL)
+				geometry_statement(p, next, r->job.geometry);
+			while (r->job.geometry == NULL && q < r->end &&
+			    classify(q, r->end) == OTHER) {
 				q = statement_end_counting(q, r->end, 1,
 				    &lines);
 				r->lines += lines;
@@ -377,7 +445,8 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 
 	if ((size_t)(end - p) >= SPLIT_MIN)
 		mid = last_statement_end(p, p + (end - p) / 2);
-	if (mid != NULL && mid > p && mid < end)
+	/* A geometry sink counts vertices in order: one thread. */
+	if (mid != NULL && mid > p && mid < end && job->geometry == NULL)
 		n = 2;
 	for (i = 0; i < n; i++) {
 		memset(&runs[i], 0, sizeof(runs[i]));

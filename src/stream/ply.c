@@ -65,6 +65,9 @@ struct ply_element {
 	size_t			 record_size;	/* if fixed */
 	int			 pos[3];	/* property index of x y z, or -1 */
 	int			 nrm[3];	/* of nx ny nz, or -1 */
+	int			 faces;		/* "face": the property index of
+						   its vertex_indices list, or
+						   -1 */
 };
 
 struct ply_header {
@@ -158,6 +161,7 @@ add_element(struct ply_header *h, const char *name, size_t n, uint64_t count)
 	e->fixed = 1;
 	e->pos[0] = e->pos[1] = e->pos[2] = -1;
 	e->nrm[0] = e->nrm[1] = e->nrm[2] = -1;
+	e->faces = -1;
 	return QR_OK;
 }
 
@@ -212,6 +216,10 @@ layout(struct ply_element *e, struct qr_diag *d, uint64_t line)
 			e->fixed = 0;
 		p->offset = e->record_size;
 		e->record_size += types[p->type].size;
+		if (p->is_list && strcmp(e->name, "face") == 0 &&
+		    (strcmp(p->name, "vertex_indices") == 0 ||
+		    strcmp(p->name, "vertex_index") == 0))
+			e->faces = (int)i;
 		if (strcmp(e->name, "vertex") != 0 || p->is_list)
 			continue;
 		/* Two properties of one name make the record ambiguous. */
@@ -725,11 +733,61 @@ record_size(const struct ply_element *e, const unsigned char *p,
 	return at <= avail ? at : 0;
 }
 
-/* Rotates the triples of one binary record at p (offsets off[g][j]). */
+/*
+ * The offset of property k in the binary record at p, whose lists before
+ * k are known to lie within it (record_size() measured it).
+ */
+static size_t
+property_offset(const struct ply_element *e, const unsigned char *p, size_t k,
+    int swap)
+{
+	size_t at = 0, i;
+
+	for (i = 0; i < k; i++) {
+		const struct ply_property *q = &e->props[i];
+
+		if (q->is_list)
+			at += types[q->count_type].size + (size_t)load(p + at,
+			    q->count_type, swap) * types[q->type].size;
+		else
+			at += types[q->type].size;
+	}
+	return at;
+}
+
+/* A vertex index read as a double: -1 unless a whole number >= 0. */
+static int64_t
+vertex_index(double v)
+{
+	return v >= 0 && v <= 0x1p62 && v == nearbyint(v) ? (int64_t)v : -1;
+}
+
+/*
+ * Hands the vertex_indices list of the binary face record at p (measured
+ * by record_size()) to g as a polygon.
+ */
+static void
+binary_face(const struct ply_element *e, const unsigned char *p, int swap,
+    struct qr_geometry *g)
+{
+	const struct ply_property *q = &e->props[e->faces];
+	size_t at = property_offset(e, p, (size_t)e->faces, swap), n, k;
+
+	n = (size_t)load(p + at, q->count_type, swap);
+	at += types[q->count_type].size;
+	qr_geometry_face_begin(g);
+	for (k = 0; k < n; k++, at += types[q->type].size)
+		qr_geometry_face(g, vertex_index(load(p + at, q->type, swap)));
+	qr_geometry_face_end(g);
+}
+
+/*
+ * Rotates the triples of one binary record at p (offsets off[g][j]), or,
+ * when rot is NULL, hands its position to job.
+ */
 static int
 rotate_record(const struct qr_rotation *rot, const struct vertex_plan *plan,
-    unsigned char *p, size_t off[2][3], int swap,
-    struct qr_bounds *bounds)
+    unsigned char *p, size_t off[2][3], int swap, struct qr_job *job)
 {
 	int g, j;
 
@@ -743,7 +801,7 @@ rotate_record(const struct qr_rotation *rot, const struct vertex_plan *plan,
 		}
 		if (rot == NULL) {
 			if (plan->kind[g] == QR_POINTS)
-				qr_bounds_add(bounds, v);
+				qr_job_position(job, v);
 			continue;
 		}
 		if (!rotate_values(rot, plan, g, v, t))
@@ -1033,8 +1091,7 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 			}
 			for (i = 0; i < n && rest.groups > 0; i++)
 				if (!rotate_record(job->rot, &rest,
-				    p + i * size, rest_off, swap,
-				    &job->bounds))
+				    p + i * size, rest_off, swap, job))
 					return qr_diag_offset(&job->diag,
 					    QR_ERR_UNSUPPORTED, in->offset +
 					    in->start + i * size, "a rotated "
@@ -1075,27 +1132,13 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 			    "count in the vertex element" :
 			    "file ends inside the vertex element");
 		for (g = 0; g < plan->groups; g++)
-			for (j = 0; j < 3; j++) {
-				size_t at = 0, i;
-
-				for (i = 0; i < (size_t)plan->idx[g][j]; i++) {
-					const struct ply_property *q =
-					    &e->props[i];
-
-					if (q->is_list)
-						at += types[q->count_type].size +
-						    (size_t)load(p + at,
-						    q->count_type, swap) *
-						    types[q->type].size;
-					else
-						at += types[q->type].size;
-				}
-				o[g][j] = at;
-			}
+			for (j = 0; j < 3; j++)
+				o[g][j] = property_offset(e, p,
+				    (size_t)plan->idx[g][j], swap);
 		if ((st = check_finite(plan, p, 1, size, o, swap, in->offset +
 		    in->start, job, NULL)) != QR_OK)
 			return st;
-		if (!rotate_record(job->rot, plan, p, o, swap, &job->bounds))
+		if (!rotate_record(job->rot, plan, p, o, swap, job))
 			return qr_diag_offset(&job->diag, QR_ERR_UNSUPPORTED,
 			    in->offset + in->start, "a rotated coordinate "
 			    "does not fit its type");
@@ -1135,6 +1178,8 @@ copy_lists(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 
 			if (size == 0)
 				break;
+			if (job->geometry != NULL && e->faces >= 0)
+				binary_face(e, p + used, swap, job->geometry);
 			used += size;
 			left--;
 		}
@@ -1259,6 +1304,8 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 	uint64_t lines = *line;
 	int g, j, got, exact, rotate = plan != NULL && plan->e == e;
 	int prop_tok[64];
+	struct qr_geometry *faces = job->geometry != NULL && e->faces >= 0 ?
+	    job->geometry : NULL;
 
 	if (rotate && e->nprops > 64) {
 		*status = qr_diag_set(&job->diag, QR_ERR_UNSUPPORTED, *line,
@@ -1290,6 +1337,8 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 				return -1;
 			}
 			count = num.value;
+			if (faces != NULL && (int)i == e->faces)
+				qr_geometry_face_begin(faces);
 			for (k = 0; k < (size_t)count; k++) {
 				if ((got = next_token(&p, end, at_eof, &t,
 				    &lines)) != 1) {
@@ -1308,7 +1357,12 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 					    types[q->type].name);
 					return -1;
 				}
+				if (faces != NULL && (int)i == e->faces)
+					qr_geometry_face(faces,
+					    vertex_index(num.value));
 			}
+			if (faces != NULL && (int)i == e->faces)
+				qr_geometry_face_end(faces);
 			prop_tok[i < 64 ? i : 63] = -1;
 			continue;
 		}
@@ -1350,7 +1404,7 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 				    vec[g].num[1].value, vec[g].num[2].value };
 
 				if (plan->kind[g] == QR_POINTS)
-					qr_bounds_add(&job->bounds, v);
+					qr_job_position(job, v);
 				continue;
 			}
 			if (plan->integer[g] &&
@@ -1467,6 +1521,7 @@ ascii_element(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 {
 	uint64_t left = e->nprops == 0 ? 0 : e->count;
 	uint64_t record_max = qr_limit_get(job->limits, QR_LIMIT_PLY_RECORD);
+	struct qr_geometry_mark mark;
 	qr_status st = QR_OK;
 
 	/* An element without properties has empty records: nothing to read. */
@@ -1477,9 +1532,17 @@ ascii_element(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 
 		if (st != QR_OK)
 			return qr_diag_set(&job->diag, st, 0, "read failed");
+		/* A record read again from its start adds its face once. */
+		if (job->geometry != NULL)
+			qr_geometry_save(job->geometry, &mark);
 		while (left > 0 && (r = ascii_record(e, plan, &p, end, in->eof,
-		    line, out, job, &st)) == 1)
+		    line, out, job, &st)) == 1) {
 			left--;
+			if (job->geometry != NULL)
+				qr_geometry_save(job->geometry, &mark);
+		}
+		if (r == 0 && job->geometry != NULL)
+			qr_geometry_rewind(job->geometry, &mark);
 		if (r < 0)
 			return st;
 		if (r == 0 && p == in->buf + in->start) {

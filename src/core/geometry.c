@@ -1,0 +1,189 @@
+/* The drawable geometry of an asset; see include/quatrot/geometry.h. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "quatrot/geometry.h"
+
+/*
+ * Makes room for one more item of size bytes in a and returns where it
+ * goes, or NULL (g->failed set) when memory runs out.
+ */
+static void *
+grow(struct qr_geometry *g, struct qr_array *a, size_t size)
+{
+	if (g->failed)
+		return NULL;
+	if (a->count == a->cap) {
+		size_t cap = a->cap > 0 ? a->cap * 2 : 1024;
+		void *data;
+
+		if (cap > SIZE_MAX / size ||
+		    (data = realloc(a->data, cap * size)) == NULL) {
+			g->failed = 1;
+			return NULL;
+		}
+		a->data = data;
+		a->cap = cap;
+	}
+	return (char *)a->data + a->count++ * size;
+}
+
+void
+qr_geometry_init(struct qr_geometry *g)
+{
+	memset(g, 0, sizeof(*g));
+}
+
+void
+qr_geometry_free(struct qr_geometry *g)
+{
+	free(g->positions.data);
+	free(g->triangles.data);
+	free(g->lines.data);
+	free(g->points.data);
+	qr_geometry_init(g);
+}
+
+size_t
+qr_geometry_vertices(const struct qr_geometry *g)
+{
+	return g->positions.count;
+}
+
+const float *
+qr_geometry_position(const struct qr_geometry *g, size_t i)
+{
+	return (const float *)g->positions.data + 3 * i;
+}
+
+void
+qr_geometry_vertex(struct qr_geometry *g, const double p[3])
+{
+	float *v = grow(g, &g->positions, 3 * sizeof(float));
+
+	if (v != NULL) {
+		v[0] = (float)p[0];
+		v[1] = (float)p[1];
+		v[2] = (float)p[2];
+	}
+}
+
+/* Adds the n indices of one primitive to a, or drops it. */
+static void
+primitive(struct qr_geometry *g, struct qr_array *a, const int64_t *idx,
+    size_t n)
+{
+	uint32_t *v;
+	size_t i;
+
+	for (i = 0; i < n; i++)
+		if (idx[i] < 0 || idx[i] > (int64_t)UINT32_MAX) {
+			g->dropped++;
+			return;
+		}
+	if ((v = grow(g, a, n * sizeof(uint32_t))) != NULL)
+		for (i = 0; i < n; i++)
+			v[i] = (uint32_t)idx[i];
+}
+
+void
+qr_geometry_triangle(struct qr_geometry *g, int64_t a, int64_t b, int64_t c)
+{
+	int64_t idx[3] = { a, b, c };
+
+	primitive(g, &g->triangles, idx, 3);
+}
+
+void
+qr_geometry_line(struct qr_geometry *g, int64_t a, int64_t b)
+{
+	int64_t idx[2] = { a, b };
+
+	primitive(g, &g->lines, idx, 2);
+}
+
+void
+qr_geometry_point(struct qr_geometry *g, int64_t a)
+{
+	primitive(g, &g->points, &a, 1);
+}
+
+void
+qr_geometry_face_begin(struct qr_geometry *g)
+{
+	g->face_size = 0;
+}
+
+void
+qr_geometry_face(struct qr_geometry *g, int64_t index)
+{
+	if (g->face_size == 0)
+		g->face_first = index;
+	else if (g->face_size >= 2)
+		qr_geometry_triangle(g, g->face_first, g->face_prev, index);
+	g->face_prev = index;
+	g->face_size++;
+}
+
+void
+qr_geometry_face_end(struct qr_geometry *g)
+{
+	if (g->face_size == 2)
+		qr_geometry_line(g, g->face_first, g->face_prev);
+	else if (g->face_size == 1)
+		qr_geometry_point(g, g->face_first);
+	g->face_size = 0;
+}
+
+void
+qr_geometry_save(const struct qr_geometry *g, struct qr_geometry_mark *m)
+{
+	m->positions = g->positions.count;
+	m->triangles = g->triangles.count;
+	m->lines = g->lines.count;
+	m->points = g->points.count;
+	m->dropped = g->dropped;
+}
+
+void
+qr_geometry_rewind(struct qr_geometry *g, const struct qr_geometry_mark *m)
+{
+	g->positions.count = m->positions;
+	g->triangles.count = m->triangles;
+	g->lines.count = m->lines;
+	g->points.count = m->points;
+	g->dropped = m->dropped;
+	g->face_size = 0;
+}
+
+/* Keeps the primitives of n indices in a whose indices are below max. */
+static uint64_t
+keep_valid(struct qr_array *a, size_t n, size_t max)
+{
+	uint32_t *v = a->data;
+	size_t i, k, kept = 0;
+
+	for (i = 0; i < a->count; i++) {
+		for (k = 0; k < n && v[i * n + k] < max; k++)
+			continue;
+		if (k < n)
+			continue;
+		memmove(v + kept * n, v + i * n, n * sizeof(uint32_t));
+		kept++;
+	}
+	k = a->count - kept;
+	a->count = kept;
+	return k;
+}
+
+qr_status
+qr_geometry_finish(struct qr_geometry *g)
+{
+	size_t n = g->positions.count;
+
+	if (g->failed)
+		return QR_ERR_NOMEM;
+	g->dropped += keep_valid(&g->triangles, 3, n) +
+	    keep_valid(&g->lines, 2, n) + keep_valid(&g->points, 1, n);
+	return QR_OK;
+}
