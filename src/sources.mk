@@ -39,6 +39,7 @@ QR_GLTF_CXX	 = gltf/load/gltf_container.cpp gltf/load/gltf_json.cpp \
 		   gltf/edit/gltf_edit.cpp gltf/edit/gltf_bake.cpp \
 		   gltf/edit/gltf_root.cpp gltf/edit/gltf_local.cpp \
 		   gltf/edit/gltf_draco.cpp gltf/edit/gltf_meshopt.cpp \
+		   gltf/edit/gltf_geometry.cpp \
 		   gltf/edit/gltf_rotate.cpp gltf/write/json_splice.cpp \
 		   gltf/write/gltf_output.cpp
 # Libraries besides libc: Draco and meshoptimizer for the adapter.
