@@ -63,7 +63,7 @@ CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o) \
 	   $(GLTF_SRC:src/%.cpp=$(OUT)/%.o)
 
 UNIT_TESTS = test_quat test_kernel test_parse test_formats test_json_splice \
-	     test_gltf_load
+	     test_gltf_load test_preview
 UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 
 # Debian packages the build and the tests need, each found by pkg-config

@@ -3,7 +3,8 @@
 
 # Every folder a source may include from, as -I options.
 QR_INCLUDES	 = -Iinclude -Isrc -Isrc/core -Isrc/kernel -Isrc/stream \
-		   -Isrc/gltf -Isrc/gltf/load -Isrc/gltf/edit -Isrc/gltf/write
+		   -Isrc/gltf -Isrc/gltf/load -Isrc/gltf/edit -Isrc/gltf/write \
+		   -Isrc/preview
 
 # The C core: quaternion maths, rotation preparation, command-line
 # numbers and rotations, statuses and limits, drawable geometry.
@@ -24,6 +25,9 @@ ISA_FLAGS_kernel_avx512	= -mavx512f -mavx512vl -mavx512dq
 QR_STREAM_C	 = stream/io.c stream/detect.c stream/format.c \
 		   stream/textrot.c stream/obj.c stream/ply.c
 QR_STREAM_CXX	 = stream/numtext.cpp
+# The --preview renderer: views with a z-buffer, its bitmap font, PNG
+# encoding (stb_image_write, header-only from Debian's libstb-dev).
+QR_PREVIEW_C	 = preview/render.c preview/font.c preview/png.c
 # The command-line program: the only code that prints or exits.
 QR_CLI_C	 = cli/main.c cli/options.c cli/messages.c cli/print.c \
 		   cli/stream_driver.c cli/gltf_driver.c cli/resources.c \
@@ -47,5 +51,5 @@ QR_LIBS		 = -ldraco -lmeshoptimizer -lm -pthread
 
 # The library, as the program, the unit tests and the fuzz harnesses
 # link it: C, the ISA kernels where the Makefile adds them, and C++.
-QR_CORE_ALL_C	 = $(QR_CORE_C) $(QR_KERNEL_C) $(QR_STREAM_C)
+QR_CORE_ALL_C	 = $(QR_CORE_C) $(QR_KERNEL_C) $(QR_STREAM_C) $(QR_PREVIEW_C)
 QR_CORE_CXX	 = $(QR_STREAM_CXX)
