@@ -4,7 +4,8 @@
 #	make check		unit and CLI tests: normal, ASan+UBSan, scalar-only
 #	make test-memcheck	CLI and corpus tests under valgrind (CI runs it)
 #	make bench		kernel throughput against memcpy
-#	make demo		run quatrot on the samples in data/
+#	make demo		run quatrot on the samples in data/ (and draw
+#				data/preview.png)
 #	make install		PREFIX (/usr/local) and DESTDIR honoured
 #	make uninstall, make clean
 #

@@ -31,7 +31,7 @@ QR_PREVIEW_C	 = preview/render.c preview/font.c preview/png.c
 # The command-line program: the only code that prints or exits.
 QR_CLI_C	 = cli/main.c cli/options.c cli/messages.c cli/print.c \
 		   cli/stream_driver.c cli/gltf_driver.c cli/resources.c \
-		   cli/materials.c cli/batch.c cli/frames.c
+		   cli/materials.c cli/batch.c cli/frames.c cli/preview.c
 # The glTF adapter, C++ behind extern "C" (include/quatrot/gltf*.h):
 # loading, editing and writing.  tinygltf's implementation is compiled
 # from Debian's header into our own translation unit (gltf_tinygltf.cpp),

@@ -59,3 +59,7 @@ echo "# -t glb packs the JSON and the external buffer into one GLB:"
 run --align z:y -t glb -o "$out/tower_yup.glb" tower_zup.gltf
 ls "$out" | grep tower | sed "s/^/  /"
 head -c 4 "$out/tower_yup.glb"; echo " ($(wc -c < "$out/tower_yup.glb") bytes)"
+echo
+echo "# --preview draws the tower before and after, from the front, the side and"
+echo "# the top; with -n nothing else is written (data/preview.png):"
+run -v -n --align z:y --preview preview.png tower_zup.gltf 2>&1 | grep preview

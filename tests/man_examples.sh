@@ -115,6 +115,12 @@ claim_check() {
 	"quatrot -m local -p centroid -r x:90 -o fixed.glb triangle.glb")
 		gltf_claim local-centroid "$root/data/triangle.glb" fixed.glb \
 		    0.70710678118654752,0.70710678118654752,0,0 ;;
+	"quatrot -n --align z:y --preview tower.png tower_zup.gltf && od -An -c -N 4 tower.png")
+		# a 1200x800 PNG whose before and after views differ, and
+		# nothing else written
+		python3 "$root/tests/cli/tools/png_check.py" tower.png 1200 800 &&
+		    (cd "$root/data" && ls; echo tower.png) | sort >"$scratch/a" &&
+		    ls | sort >"$scratch/b" && cmp "$scratch/a" "$scratch/b" ;;
 	"quatrot -n -r 1,1,0:45 cube_be.ply && echo ok")
 		# nothing written: the folder is as it was
 		(cd "$root/data" && ls -l --time-style=+ . | sed 1d) >"$scratch/a" &&

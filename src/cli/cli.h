@@ -15,6 +15,7 @@
 
 #include "detect.h"
 #include "format.h"
+#include "quatrot/geometry.h"
 #include "io.h"
 #include "quatrot/gltf.h"
 #include "quatrot/gltf_rotate.h"
@@ -48,6 +49,8 @@ struct request {
 	int		 quiet;
 	int		 own_buffers;	/* changed buffers named after -o */
 	struct qr_limits limits;	/* defaults, QUATROT_MAX_*, --limit */
+	const char	*preview;	/* --preview FILE.png, or NULL */
+	int		 preview_w, preview_h;	/* --preview-size */
 };
 
 /* The program's name in messages. */
@@ -65,7 +68,9 @@ enum long_only {
 	OPT_FAIL_FAST,
 	OPT_KEEP_GOING,
 	OPT_LIMIT,
-	OPT_FRAMES
+	OPT_FRAMES,
+	OPT_PREVIEW,
+	OPT_PREVIEW_SIZE
 };
 
 /* The long options, for getopt_long and for suggestions. */
@@ -99,6 +104,7 @@ int		parse_whole(const char *arg, const char *option, int lo,
 		    int hi);
 void		limits_from_environment(struct qr_limits *limits);
 void		limit_option(struct qr_limits *limits, const char *arg);
+void		parse_preview_size(const char *arg, struct request *req);
 
 /* messages.c */
 void		line_add(struct line *l, const char *fmt, ...)
@@ -131,6 +137,9 @@ const char *	plural(size_t n);
 
 /* print.c */
 void		print_rotation(const struct qr_rotation *rot);
+/* The first line --print writes, "quaternion W X Y Z", without newline. */
+void		quaternion_line(const struct qr_rotation *rot, char *buf,
+		    size_t size);
 
 /* stream_driver.c */
 qr_status	process(enum qr_format f, struct qr_reader *in,
@@ -176,6 +185,20 @@ int		frames_pattern_check(const char *pattern);
  */
 int		run_frames(const struct request *req, struct qr_quat total,
 		    const char *single_rotate, unsigned long n);
+
+/* preview.c */
+/*
+ * Draws geo before and after rot as req->preview asks and writes the PNG
+ * into *png, opened for it and left for preview_commit() (or
+ * qr_writer_abort()); returns 0, or the exit status of a failure, png
+ * then closed.
+ */
+int		preview_open(const struct request *req,
+		    const struct qr_geometry *geo, const struct qr_rotation *rot,
+		    struct qr_writer *png);
+/* Renames the preview into place; returns the exit status. */
+int		preview_commit(const struct request *req,
+		    const struct qr_geometry *geo, struct qr_writer *png);
 
 /* batch.c */
 int		run_batch(struct batch *b, const struct request *req,

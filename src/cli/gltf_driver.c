@@ -11,6 +11,7 @@
 #include <signal.h>
 
 #include "cli.h"
+#include "quatrot/gltf_geometry.h"
 
 /* With -v: what the glTF rotation did, its notes first. */
 static void
@@ -155,19 +156,22 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	struct qr_gltf_output result;
 	struct qr_gltf_request how;
 	struct qr_rotation rot;
+	struct qr_geometry geo;
+	struct qr_writer png;
 	const char *target = req->in_place ? req->input : req->output;
 	const char *mode = req->mode != NULL ? req->mode : "bake";
 	char *in_dir = NULL, *out_dir = NULL, *stem = NULL;
 	const char *w;
 	size_t have, index;
 	uint64_t max;
-	int status = 0, local = strcmp(mode, "local") == 0;
+	int status = 0, local = strcmp(mode, "local") == 0, drawn = 0;
 	double started = seconds_now();
 	qr_status st;
 
 	memset(&diag, 0, sizeof(diag));
 	memset(&result, 0, sizeof(result));
 	memset(&how, 0, sizeof(how));
+	qr_geometry_init(&geo);
 	how.mode = strcmp(mode, "root") == 0 ? QR_GLTF_ROOT :
 	    local ? QR_GLTF_LOCAL : QR_GLTF_BAKE;
 	how.container = req->to == QR_FORMAT_GLB && from == QR_FORMAT_GLTF ?
@@ -262,6 +266,14 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		status = usage_status("the composed rotation is degenerate");
 		goto done;
 	}
+	/* Read before the rotation, which edits the buffers in place. */
+	if (req->preview != NULL && ((st = qr_gltf_scene_geometry(g, &geo,
+	    &diag)) != QR_OK || (st = qr_geometry_finish(&geo)) != QR_OK)) {
+		snprintf(diag.msg + strlen(diag.msg), sizeof(diag.msg) -
+		    strlen(diag.msg), "; nothing was written");
+		status = report_gltf(req, st, &diag);
+		goto done;
+	}
 	if ((st = qr_gltf_rotate(g, in->buf + in->start, have, &rot, &how,
 	    &result, &diag)) != QR_OK) {
 		status = report_gltf(req, st, &diag);
@@ -270,20 +282,31 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	if (result.warnings != NULL)
 		print_warning_lines(req, result.warnings,
 		    strlen(result.warnings));
-	if (req->dry_run) {
-		verbose_gltf(req, from, mode, g, &result, started);
-		goto done;
-	}
-	if (target == NULL && isatty(STDOUT_FILENO) &&
+	if (!req->dry_run && target == NULL && isatty(STDOUT_FILENO) &&
 	    (from == QR_FORMAT_GLB ? how.container != QR_GLTF_TO_GLTF :
 	    how.container == QR_GLTF_TO_GLB))
 		usage_error("refusing to write GLB to a terminal; redirect it "
 		    "or use -o");
+	/* The picture is made before the asset is written, and kept only
+	 * if the asset is. */
+	if (req->preview != NULL &&
+	    (status = preview_open(req, &geo, &rot, &png)) != 0)
+		goto done;
+	drawn = req->preview != NULL;
+	if (req->dry_run) {
+		verbose_gltf(req, from, mode, g, &result, started);
+		goto done;
+	}
 	if ((status = write_gltf(req, g, &result, target, in_dir, out_dir,
 	    how.container != QR_GLTF_TO_GLB)) != 0)
 		goto done;
 	verbose_gltf(req, from, mode, g, &result, started);
 done:
+	if (drawn && status == 0)
+		status = preview_commit(req, &geo, &png);
+	else if (drawn)
+		qr_writer_abort(&png);
+	qr_geometry_free(&geo);
 	qr_gltf_output_free(&result);
 	qr_gltf_free(g);
 	free(in_dir);

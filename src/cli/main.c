@@ -91,6 +91,38 @@ plan_output(struct request *req)
 	req->to = named;
 }
 
+/*
+ * The usage errors of --preview and --preview-size: one picture of one
+ * output (so not with several, as -i, -O and --frames write), of the
+ * asset turned as a whole (not --mode local), and not over the input or
+ * the output.
+ */
+static void
+check_preview(struct request *req, int several, const char *input)
+{
+	if (req->preview == NULL) {
+		if (req->preview_w > 0)
+			usage_error("--preview-size sizes the picture of "
+			    "--preview, which was not given");
+		return;
+	}
+	if (several)
+		usage_error("--preview draws one file: not with -i, -O or "
+		    "--frames");
+	if (req->mode != NULL && strcmp(req->mode, "local") == 0)
+		usage_error("--preview draws the asset turned as a whole: not "
+		    "with --mode local");
+	if ((input != NULL && strcmp(req->preview, input) == 0) ||
+	    (req->output != NULL && strcmp(req->preview, req->output) == 0))
+		usage_error("--preview %s would overwrite the %s", req->preview,
+		    req->output != NULL && strcmp(req->preview,
+		    req->output) == 0 ? "output" : "input");
+	if (req->preview_w == 0) {
+		req->preview_w = 1200;
+		req->preview_h = 800;
+	}
+}
+
 int
 main(int argc, char *argv[])
 {
@@ -189,6 +221,12 @@ main(int argc, char *argv[])
 		case OPT_FRAMES:
 			frames = parse_whole(optarg, "--frames", 1, 100000);
 			continue;
+		case OPT_PREVIEW:
+			req.preview = optarg;
+			continue;
+		case OPT_PREVIEW_SIZE:
+			parse_preview_size(optarg, &req);
+			continue;
 		case 'n':
 			req.dry_run = 1;
 			continue;
@@ -265,6 +303,8 @@ main(int argc, char *argv[])
 	if (frames > 0 && (req.in_place || batch.dir != NULL))
 		usage_error("--frames writes its own files: not with %s",
 		    req.in_place ? "-i" : "-O");
+	check_preview(&req, frames > 0 || req.in_place || batch.dir != NULL,
+	    optind < argc ? argv[optind] : NULL);
 	if (req.in_place || batch.dir != NULL)
 		return run_batch(&batch, &req, total, argv + optind,
 		    (size_t)(argc - optind));

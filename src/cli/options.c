@@ -30,6 +30,8 @@ const struct option long_options[] = {
 	{ "keep-going",	no_argument,		NULL, OPT_KEEP_GOING },
 	{ "limit",	required_argument,	NULL, OPT_LIMIT },
 	{ "frames",	required_argument,	NULL, OPT_FRAMES },
+	{ "preview",	required_argument,	NULL, OPT_PREVIEW },
+	{ "preview-size", required_argument,	NULL, OPT_PREVIEW_SIZE },
 	{ "digits",	required_argument,	NULL, OPT_DIGITS },
 	{ "dry-run",	no_argument,		NULL, 'n' },
 	{ "verbose",	no_argument,		NULL, 'v' },
@@ -46,6 +48,7 @@ usage(FILE *f)
 	    "usage: quatrot [-hnVv] [-f format] [-m mode] [-o output] [-p pivot]\n"
 	    "               [-t format] [--allow-unknown] [--digits n]\n"
 	    "               [--kernel name] [--limit name=value] [--quiet]\n"
+	    "               [--preview file.png [--preview-size WxH]]\n"
 	    "               rotation ... [input]\n"
 	    "       quatrot -i [options] [-j n] [--fail-fast | --keep-going]\n"
 	    "               rotation ... input ...\n"
@@ -87,8 +90,12 @@ usage(FILE *f)
 	    " page's LIMITS)\n"
 	    "      --frames N            N files turned 0/N to (N-1)/N of the"
 	    " way (-o f-%%03d.obj)\n"
+	    "      --preview FILE.png    draw the asset before and after, from"
+	    " the front, side, top\n"
+	    "      --preview-size WxH    the picture's size (default:"
+	    " 1200x800)\n"
 	    "  -n, --dry-run             read, rotate and check; write"
-	    " nothing\n"
+	    " nothing (but --preview)\n"
 	    "  -v, --verbose             report what was done on standard"
 	    " error\n"
 	    "      --quiet               report errors only\n"
@@ -328,4 +335,25 @@ limit_option(struct qr_limits *limits, const char *arg)
 	snprintf(source, sizeof(source), "option --limit %s",
 	    qr_limit_describe(id)->name);
 	set_limit(limits, id, eq + 1, source);
+}
+
+/* --preview-size WxH: each a whole number from 64 to 4096, or exits. */
+void
+parse_preview_size(const char *arg, struct request *req)
+{
+	const char *p = arg;
+	long v[2];
+	int i;
+
+	for (i = 0; i < 2; i++) {
+		char *end;
+
+		v[i] = *p >= '0' && *p <= '9' ? strtol(p, &end, 10) : 0;
+		if (v[i] < 64 || v[i] > 4096 || *end != (i == 0 ? 'x' : '\0'))
+			usage_error("option --preview-size: '%s' is not WxH, "
+			    "a width and a height from 64 to 4096 pixels", arg);
+		p = end + 1;
+	}
+	req->preview_w = (int)v[0];
+	req->preview_h = (int)v[1];
 }

@@ -13,6 +13,15 @@ print_number(double x, const char *sep)
 	printf("%.17g%s", x + 0.0, sep);
 }
 
+void
+quaternion_line(const struct qr_rotation *rot, char *buf, size_t size)
+{
+	const struct qr_quat *q = &rot->q;
+
+	snprintf(buf, size, "quaternion %.17g %.17g %.17g %.17g", q->w + 0.0,
+	    q->x + 0.0, q->y + 0.0, q->z + 0.0);
+}
+
 /*
  * The --print format: the quaternion normalized with w >= 0, the axis and
  * angle in degrees (axis 1,0,0 for the identity), the matrix row-major.
@@ -26,13 +35,11 @@ print_rotation(const struct qr_rotation *rot)
 	long double n = sqrtl(vx * vx + vy * vy + vz * vz);
 	long double degrees = 0;
 	double axis[3] = { 1, 0, 0 };
+	char line[128];
 	int i;
 
-	printf("quaternion ");
-	print_number(q->w, " ");
-	print_number(q->x, " ");
-	print_number(q->y, " ");
-	print_number(q->z, "\n");
+	quaternion_line(rot, line, sizeof(line));
+	printf("%s\n", line);
 	if (n > 0) {
 		axis[0] = (double)(vx / n);
 		axis[1] = (double)(vy / n);

@@ -19,9 +19,14 @@ process(enum qr_format f, struct qr_reader *in, struct qr_writer *out,
 	    qr_ply_process(in, out, job);
 }
 
-/* Measures the positions for a pivot at the centre or the centroid. */
+/*
+ * The collecting pass: measures the positions for a pivot at the centre
+ * or the centroid, and gathers what --preview draws into geo (if not
+ * NULL).
+ */
 static int
-find_pivot(struct request *req, enum qr_format f, struct qr_reader *in)
+find_pivot(struct request *req, enum qr_format f, struct qr_reader *in,
+    struct qr_geometry *geo)
 {
 	struct qr_job job;
 	struct qr_bounds *b = &job.bounds;
@@ -30,6 +35,7 @@ find_pivot(struct request *req, enum qr_format f, struct qr_reader *in)
 
 	memset(&job, 0, sizeof(job));
 	job.limits = &req->limits;
+	job.geometry = geo;
 	qr_bounds_init(b);
 	/*
 	 * A pipe is spooled before the first pass, which may move on from
@@ -44,12 +50,18 @@ find_pivot(struct request *req, enum qr_format f, struct qr_reader *in)
 		}
 		st = qr_reader_rewind(in);
 	}
+	if (st == QR_OK && geo != NULL && qr_geometry_finish(geo) != QR_OK) {
+		say("%s: %s: preview: out of memory\n", progname,
+		    input_name(req));
+		return EXIT_INPUT;
+	}
 	if (st != QR_OK) {
 		say("%s: %s: cannot read it twice: %s\n", progname,
 		    input_name(req), strerror(in->error));
 		return EXIT_INPUT;
 	}
-	for (i = 0; i < 3 && b->count > 0; i++) {
+	for (i = 0; i < 3 && b->count > 0 && (req->pivot == PIVOT_CENTER ||
+	    req->pivot == PIVOT_CENTROID); i++) {
 		double v = req->pivot == PIVOT_CENTER ?
 		    b->min[i] / 2 + b->max[i] / 2 :
 		    (double)(b->sum[i] / (long double)b->count);
@@ -88,11 +100,13 @@ rotate_asset(struct request *req, struct qr_quat total)
 	struct qr_writer out;
 	struct qr_rotation rot;
 	struct qr_job job;
-	const char *target;
+	struct qr_geometry geo;
+	struct qr_writer png;
+	const char *target, *written[2];
 	enum qr_format from;
 	size_t have;
 	double started = seconds_now();
-	int err = 0, status;
+	int err = 0, status, i;
 	qr_status st;
 
 	if (req->output != NULL && qr_packing_of_path(req->output) != NULL) {
@@ -103,12 +117,15 @@ rotate_asset(struct request *req, struct qr_quat total)
 	}
 	/* An output that cannot be written fails before the input is read. */
 	target = req->in_place ? req->input : req->output;
-	if (target != NULL && !req->dry_run &&
-	    qr_output_check(target, &err) != QR_OK) {
-		say("%s: %s: cannot write: %s\n", progname, target,
-		    strerror(err));
-		return EXIT_INPUT;
-	}
+	written[0] = req->dry_run ? NULL : target;
+	written[1] = req->preview;
+	for (i = 0; i < 2; i++)
+		if (written[i] != NULL &&
+		    qr_output_check(written[i], &err) != QR_OK) {
+			say("%s: %s: cannot write: %s\n", progname,
+			    written[i], strerror(err));
+			return EXIT_INPUT;
+		}
 	if (qr_reader_open(req->input, 1u << 20, &in, &err) != QR_OK) {
 		say("%s: %s: %s\n", progname, input_name(req),
 		    strerror(err));
@@ -148,13 +165,18 @@ rotate_asset(struct request *req, struct qr_quat total)
 		usage_error("refusing to write binary PLY to a terminal; "
 		    "redirect it or use -o");
 
-	if (req->pivot == PIVOT_CENTER || req->pivot == PIVOT_CENTROID)
-		if ((status = find_pivot(req, from, &in)) != 0) {
+	qr_geometry_init(&geo);
+	if (req->pivot == PIVOT_CENTER || req->pivot == PIVOT_CENTROID ||
+	    req->preview != NULL)
+		if ((status = find_pivot(req, from, &in, req->preview != NULL ?
+		    &geo : NULL)) != 0) {
+			qr_geometry_free(&geo);
 			qr_reader_close(&in);
 			return status;
 		}
 	if (qr_rotation_init(total, req->pivot == PIVOT_ORIGIN ? NULL :
 	    &req->pivot_point, &rot) != QR_OK) {
+		qr_geometry_free(&geo);
 		qr_reader_close(&in);
 		return usage_status("the composed rotation is degenerate");
 	}
@@ -165,6 +187,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 	if (st != QR_OK) {
 		say("%s: %s: cannot write: %s\n", progname, target,
 		    strerror(err));
+		qr_geometry_free(&geo);
 		qr_reader_close(&in);
 		return EXIT_INPUT;
 	}
@@ -195,6 +218,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 		qr_writer_abort(&out);
 		qr_job_free(&job);
 		status = report(req, st, &job, &in);
+		qr_geometry_free(&geo);
 		qr_reader_close(&in);
 		return status;
 	}
@@ -208,13 +232,28 @@ rotate_asset(struct request *req, struct qr_quat total)
 		free(out_dir);
 	}
 	qr_job_free(&job);
+	/* The picture is made before the asset is committed, and kept
+	 * only if the asset is. */
+	if (req->preview != NULL &&
+	    (status = preview_open(req, &geo, &rot, &png)) != 0) {
+		qr_geometry_free(&geo);
+		qr_writer_abort(&out);
+		return status;
+	}
 	if (req->dry_run) {
 		qr_writer_abort(&out);
 	} else if (qr_writer_commit(&out) != QR_OK) {
 		say("%s: %s: %s\n", progname,
 		    target != NULL ? target : "stdout", strerror(out.error));
+		if (req->preview != NULL)
+			qr_writer_abort(&png);
+		qr_geometry_free(&geo);
 		return EXIT_INPUT;
 	}
+	status = req->preview != NULL ? preview_commit(req, &geo, &png) : 0;
+	qr_geometry_free(&geo);
+	if (status != 0)
+		return status;
 	if (job.points + job.directions == 0 && !req->quiet)
 		say("%s: %s: warning: no vertices: nothing was "
 		    "rotated\n", progname, input_name(req));

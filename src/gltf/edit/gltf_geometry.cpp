@@ -30,8 +30,8 @@ accessor_values(const qr_gltf *g, int64_t a, uint32_t n, const char *what,
 	    (acc.sparse_count > 0 && (acc.sparse_indices == nullptr ||
 	    acc.sparse_values == nullptr)))
 		return qrg::fail_at(diag, QR_ERR_UNSUPPORTED, "/accessors/" +
-		    std::to_string(a), "compressed %s cannot be read for a "
-		    "preview", what);
+		    std::to_string(a), "meshopt-compressed %s cannot be read "
+		    "for a preview", what);
 	out->assign(acc.count * n, 0.0);
 	for (uint64_t i = 0; acc.data != nullptr && i < acc.count; i++)
 		for (uint32_t k = 0; k < n; k++)
