@@ -414,6 +414,41 @@ test_triangle_pixels(void **state)
 }
 
 static void
+test_fill_rule(void **state)
+{
+	/*
+	 * A triangle whose edges run through pixel centres: at screen
+	 * (2.5, 2.5), (6.5, 2.5), (2.5, 6.5) (world (7.5, 7.5), (3.5, 7.5),
+	 * (7.5, 3.5) in the front view at (10 - x, 10 - y)).  Its top edge
+	 * (row 2) and left edge (column 2) keep their centres, its
+	 * hypotenuse (i + j = 8) does not: pixels i, j >= 2 with i + j <= 7,
+	 * 4 + 3 + 2 + 1 of them, in either winding.
+	 */
+	static const double v[9] = { 7.5, 7.5, 0, 3.5, 7.5, 0, 7.5, 3.5, 0 };
+	static const int t[2][3] = { { 0, 1, 2 }, { 0, 2, 1 } };
+	struct qr_frame f = { { 0, 0, 0 }, 1, 10, 10 };
+	struct qr_rect all = { 0, 0, 12, 12 };
+	unsigned char mask[144];
+	struct qr_image im;
+	struct qr_geometry g;
+	int k, x, y;
+
+	(void)state;
+	for (k = 0; k < 2; k++) {
+		make(&g, v, 3, t[k], 1);
+		assert_int_equal(qr_image_init(&im, 12, 12, black), QR_OK);
+		assert_int_equal(qr_render_view(&im, all, QR_VIEW_FRONT, &f,
+		    &g, qr_geometry_position(&g, 0), grey, mask), QR_OK);
+		for (y = 0; y < 12; y++)
+			for (x = 0; x < 12; x++)
+				assert_int_equal(mask[12 * y + x], x >= 2 &&
+				    y >= 2 && x + y <= 7);
+		qr_image_free(&im);
+		qr_geometry_free(&g);
+	}
+}
+
+static void
 test_zbuffer(void **state)
 {
 	/*
@@ -456,6 +491,39 @@ test_zbuffer(void **state)
 		qr_image_free(&im);
 		qr_geometry_free(&g);
 	}
+}
+
+static void
+test_edge_on_sheet(void **state)
+{
+	/*
+	 * A flat sheet seen exactly edge on, the quad y = 0.25, x from -3.5
+	 * to 1.5, z from 0 to 2, in the front view at (10 - x, 10 - y): no
+	 * area, so it is drawn as its edges, the segment from (8.5, 9.75)
+	 * to (13.5, 9.75): pixels 8 to 13 of row 9, and nothing else.
+	 */
+	static const double v[12] = {
+		1.5, 0.25, 0, -3.5, 0.25, 0, -3.5, 0.25, 2, 1.5, 0.25, 2
+	};
+	static const int t[6] = { 0, 1, 2, 0, 2, 3 };
+	struct qr_frame f = { { 0, 0, 0 }, 1, 10, 10 };
+	struct qr_rect all = { 0, 0, 20, 20 };
+	unsigned char mask[400];
+	struct qr_image im;
+	struct qr_geometry g;
+	int x, y;
+
+	(void)state;
+	make(&g, v, 4, t, 2);
+	assert_int_equal(qr_image_init(&im, 20, 20, black), QR_OK);
+	assert_int_equal(qr_render_view(&im, all, QR_VIEW_FRONT, &f, &g,
+	    qr_geometry_position(&g, 0), grey, mask), QR_OK);
+	for (y = 0; y < 20; y++)
+		for (x = 0; x < 20; x++)
+			assert_int_equal(mask[20 * y + x], y == 9 && x >= 8 &&
+			    x <= 13);
+	qr_image_free(&im);
+	qr_geometry_free(&g);
 }
 
 /* Renders view v of the n vertices at pos (of g's topology) into a 64 x 64
@@ -510,6 +578,43 @@ l_shape(struct qr_geometry *g)
 	assert_int_equal(qr_geometry_finish(g), QR_OK);
 }
 
+/*
+ * An L-shaped plate facing view v, 1.5 from the origin along the axis
+ * the view looks along: the rectangles [0.25, 5.25] x [-1.75, 0.25] and
+ * [0.25, 1.25] x [0.25, 3.25] of the plane's (u, v), as four triangles.
+ * (Faces seen exactly edge on are drawn as lines, which a quarter-turn
+ * in pixel space does not map exactly, so the plate has none.)
+ */
+static void
+l_plate(struct qr_geometry *g, enum qr_view v)
+{
+	static const double rect[2][4] = {
+		{ 0.25, -1.75, 5.25, 0.25 }, { 0.25, 0.25, 1.25, 3.25 }
+	};
+	int r, c;
+
+	qr_geometry_init(g);
+	for (r = 0; r < 2; r++) {
+		int first = (int)qr_geometry_vertices(g);
+
+		for (c = 0; c < 4; c++) {
+			double u = rect[r][c == 1 || c == 2 ? 2 : 0];
+			double w = rect[r][c >= 2 ? 3 : 1];
+			double p[3] = { u, w, 1.5 };
+
+			if (v == QR_VIEW_SIDE) {
+				p[0] = 1.5, p[1] = w, p[2] = u;
+			} else if (v == QR_VIEW_TOP) {
+				p[0] = u, p[1] = 1.5, p[2] = w;
+			}
+			qr_geometry_vertex(g, p);
+		}
+		qr_geometry_triangle(g, first, first + 1, first + 2);
+		qr_geometry_triangle(g, first, first + 2, first + 3);
+	}
+	assert_int_equal(qr_geometry_finish(g), QR_OK);
+}
+
 static void
 test_silhouette_turns_with_the_asset(void **state)
 {
@@ -524,7 +629,8 @@ test_silhouette_turns_with_the_asset(void **state)
 	 *	top, +90 about y: (x, z) -> (z, -x), screen (32 - x, 32 - z)
 	 *	-> (32 - z, 32 + x), so pixel (i, j) -> (j, 63 - i).
 	 * The turned asset's silhouette must be the original's so turned;
-	 * the L has no symmetry that would hide a turn the wrong way.
+	 * the L has no symmetry that would hide a turn the wrong way, and
+	 * lies off the origin, so that a turn about another point shows.
 	 */
 	static const struct {
 		enum qr_view	v;
@@ -541,10 +647,6 @@ test_silhouette_turns_with_the_asset(void **state)
 	float *turned;
 
 	(void)state;
-	l_shape(&g);
-	n = qr_geometry_vertices(&g);
-	turned = malloc(3 * n * sizeof(float));
-	assert_non_null(turned);
 	for (k = 0; k < sizeof(cases) / sizeof(cases[0]); k++) {
 		struct qr_vec3 axis = { cases[k].axis[0], cases[k].axis[1],
 		    cases[k].axis[2] };
@@ -552,6 +654,10 @@ test_silhouette_turns_with_the_asset(void **state)
 		struct qr_rotation rot;
 		int i, j, ink = 0, moved = 0;
 
+		l_plate(&g, cases[k].v);
+		n = qr_geometry_vertices(&g);
+		turned = malloc(3 * n * sizeof(float));
+		assert_non_null(turned);
 		assert_int_equal(qr_quat_from_axis_angle_units(axis, 90,
 		    QR_DEGREES, &q), QR_OK);
 		assert_int_equal(qr_rotation_init(q, NULL, &rot), QR_OK);
@@ -574,9 +680,9 @@ test_silhouette_turns_with_the_asset(void **state)
 		/* Something was drawn, and the turn changed the picture. */
 		assert_true(ink > 50);
 		assert_true(moved > 50);
+		free(turned);
+		qr_geometry_free(&g);
 	}
-	free(turned);
-	qr_geometry_free(&g);
 }
 
 /*
@@ -726,7 +832,9 @@ main(void)
 		cmocka_unit_test(test_ply_ascii_faces_across_reads),
 		cmocka_unit_test(test_gltf_geometry),
 		cmocka_unit_test(test_triangle_pixels),
+		cmocka_unit_test(test_fill_rule),
 		cmocka_unit_test(test_zbuffer),
+		cmocka_unit_test(test_edge_on_sheet),
 		cmocka_unit_test(test_silhouette_turns_with_the_asset),
 		cmocka_unit_test(test_empty_says_no_geometry),
 		cmocka_unit_test(test_preview_colours),

@@ -155,14 +155,18 @@ covers(double w, const double a[2], const double b[2])
 	return w > 0 || (w == 0 && (dy < 0 || (dy == 0 && dx > 0)));
 }
 
-/* Fills the triangle of screen points a, b, d (x, y, depth). */
-static void
-triangle(struct canvas *c, const double *a, const double *b, const double *d,
-    const unsigned char rgb[3])
+/*
+ * Fills the triangle of screen points a, b, d (x, y, depth); returns how
+ * many pixel centres it covers (in the clip, hidden or not).
+ */
+static long
+fill_triangle(struct canvas *c, const double *a, const double *b,
+    const double *d, const unsigned char rgb[3])
 {
 	const struct qr_rect *r = &c->clip;
 	double area = edge(a, b, d);
 	int x0, x1, y0, y1, x, y;
+	long covered = 0;
 
 	if (area < 0) {
 		const double *t = b;
@@ -172,7 +176,7 @@ triangle(struct canvas *c, const double *a, const double *b, const double *d,
 		area = -area;
 	}
 	if (!(area > 0) || !isfinite(area))
-		return;
+		return 0;
 	x0 = clamp(floor(fmin(a[0], fmin(b[0], d[0]))), r->x, r->x + r->w);
 	x1 = clamp(ceil(fmax(a[0], fmax(b[0], d[0]))), r->x, r->x + r->w);
 	y0 = clamp(floor(fmin(a[1], fmin(b[1], d[1]))), r->y, r->y + r->h);
@@ -184,10 +188,13 @@ triangle(struct canvas *c, const double *a, const double *b, const double *d,
 			double wd = edge(a, b, p);
 
 			if (covers(wa, b, d) && covers(wb, d, a) &&
-			    covers(wd, a, b))
+			    covers(wd, a, b)) {
 				plot(c, x, y, (wa * a[2] + wb * b[2] +
 				    wd * d[2]) / area, rgb);
+				covered++;
+			}
 		}
+	return covered;
 }
 
 /*
@@ -312,7 +319,14 @@ qr_render_view(struct qr_image *im, struct qr_rect clip, enum qr_view v,
 		/* Two-sided: lit by a light at the eye. */
 		shade(rgb, 0.35 + 0.65 * (len > 0 ? fabs(dot(nrm, c.away)) /
 		    len : 0), lit);
-		triangle(&c, s[0], s[1], s[2], lit);
+		/*
+		 * A triangle that covers no pixel centre, seen edge on (a
+		 * flat sheet, a plane) or smaller than a pixel, shows as
+		 * its edges.
+		 */
+		if (fill_triangle(&c, s[0], s[1], s[2], lit) == 0)
+			for (k = 0; k < 3; k++)
+				segment(&c, s[k], s[(k + 1) % 3], 1, lit);
 	}
 	idx = g->lines.data;
 	for (i = 0; i < g->lines.count; i++) {

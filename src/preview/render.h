@@ -66,7 +66,8 @@ void		qr_view_axes(enum qr_view v, double right[3], double up[3],
  * Draws g in view v, the vertices at positions (x y z floats, one triple
  * per vertex of g), placed by f, clipped to clip, with a z-buffer of its
  * own: triangles flat-shaded in colour rgb (lighter the more they face
- * the eye), segments and points in a darker rgb.  A geometry of vertices
+ * the eye; one that covers no pixel centre, such as a face seen edge on,
+ * as its three edges), segments and points in a darker rgb.  A geometry of vertices
  * but no primitives draws each vertex as a point.  mask, if not NULL,
  * has clip.w x clip.h bytes and gets 1 where something was drawn, else
  * 0.  QR_ERR_NOMEM.
