@@ -358,6 +358,22 @@ make(struct qr_geometry *g, const double *v, size_t n, const int *t,
 	assert_int_equal(qr_geometry_finish(g), QR_OK);
 }
 
+/*
+ * Draws g into a new size x size picture im in the front view, at scale
+ * 1 about the origin, which lands at (x, y); mask as qr_render_view's.
+ */
+static void
+front(const struct qr_geometry *g, double x, double y, int size,
+    struct qr_image *im, unsigned char *mask)
+{
+	struct qr_frame f = { { 0, 0, 0 }, 1, x, y };
+	struct qr_rect all = { 0, 0, size, size };
+
+	assert_int_equal(qr_image_init(im, size, size, black), QR_OK);
+	assert_int_equal(qr_render_view(im, all, QR_VIEW_FRONT, &f, g,
+	    qr_geometry_position(g, 0), grey, mask), QR_OK);
+}
+
 static void
 test_triangle_pixels(void **state)
 {
@@ -389,8 +405,6 @@ test_triangle_pixels(void **state)
 	};
 	static const double v[9] = { 0, 0, 0, -8, 0, 0, 0, 9, 0 };
 	static const int t[3] = { 0, 1, 2 };
-	struct qr_frame f = { { 0, 0, 0 }, 1, 10.25, 10.25 };
-	struct qr_rect all = { 0, 0, 20, 20 };
 	unsigned char mask[400];
 	struct qr_image im;
 	struct qr_geometry g;
@@ -398,9 +412,7 @@ test_triangle_pixels(void **state)
 
 	(void)state;
 	make(&g, v, 3, t, 1);
-	assert_int_equal(qr_image_init(&im, 20, 20, black), QR_OK);
-	assert_int_equal(qr_render_view(&im, all, QR_VIEW_FRONT, &f, &g,
-	    qr_geometry_position(&g, 0), grey, mask), QR_OK);
+	front(&g, 10.25, 10.25, 20, &im, mask);
 	for (y = 0; y < 20; y++)
 		for (x = 0; x < 20; x++) {
 			int ink = want[y] != NULL && want[y][x] == '#';
@@ -426,8 +438,6 @@ test_fill_rule(void **state)
 	 */
 	static const double v[9] = { 7.5, 7.5, 0, 3.5, 7.5, 0, 7.5, 3.5, 0 };
 	static const int t[2][3] = { { 0, 1, 2 }, { 0, 2, 1 } };
-	struct qr_frame f = { { 0, 0, 0 }, 1, 10, 10 };
-	struct qr_rect all = { 0, 0, 12, 12 };
 	unsigned char mask[144];
 	struct qr_image im;
 	struct qr_geometry g;
@@ -436,9 +446,7 @@ test_fill_rule(void **state)
 	(void)state;
 	for (k = 0; k < 2; k++) {
 		make(&g, v, 3, t[k], 1);
-		assert_int_equal(qr_image_init(&im, 12, 12, black), QR_OK);
-		assert_int_equal(qr_render_view(&im, all, QR_VIEW_FRONT, &f,
-		    &g, qr_geometry_position(&g, 0), grey, mask), QR_OK);
+		front(&g, 10, 10, 12, &im, mask);
 		for (y = 0; y < 12; y++)
 			for (x = 0; x < 12; x++)
 				assert_int_equal(mask[12 * y + x], x >= 2 &&
@@ -466,8 +474,6 @@ test_zbuffer(void **state)
 		{ 0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7 },
 		{ 4, 5, 6, 4, 6, 7, 0, 1, 2, 0, 2, 3 }
 	};
-	struct qr_frame f = { { 0, 0, 0 }, 1, 2, 2 };
-	struct qr_rect all = { 0, 0, 12, 12 };
 	struct qr_image im;
 	struct qr_geometry g;
 	int k, x, y;
@@ -477,9 +483,7 @@ test_zbuffer(void **state)
 		unsigned char far_rgb, near_rgb;
 
 		make(&g, v, 8, order[k], 4);
-		assert_int_equal(qr_image_init(&im, 12, 12, black), QR_OK);
-		assert_int_equal(qr_render_view(&im, all, QR_VIEW_FRONT, &f,
-		    &g, qr_geometry_position(&g, 0), grey, NULL), QR_OK);
+		front(&g, 2, 2, 12, &im, NULL);
 		far_rgb = im.rgb[3 * (12 * 3 + 3)];
 		near_rgb = im.rgb[3 * (12 * 9 + 9)];
 		assert_int_equal(far_rgb, 128);
@@ -506,8 +510,6 @@ test_edge_on_sheet(void **state)
 		1.5, 0.25, 0, -3.5, 0.25, 0, -3.5, 0.25, 2, 1.5, 0.25, 2
 	};
 	static const int t[6] = { 0, 1, 2, 0, 2, 3 };
-	struct qr_frame f = { { 0, 0, 0 }, 1, 10, 10 };
-	struct qr_rect all = { 0, 0, 20, 20 };
 	unsigned char mask[400];
 	struct qr_image im;
 	struct qr_geometry g;
@@ -515,9 +517,7 @@ test_edge_on_sheet(void **state)
 
 	(void)state;
 	make(&g, v, 4, t, 2);
-	assert_int_equal(qr_image_init(&im, 20, 20, black), QR_OK);
-	assert_int_equal(qr_render_view(&im, all, QR_VIEW_FRONT, &f, &g,
-	    qr_geometry_position(&g, 0), grey, mask), QR_OK);
+	front(&g, 10, 10, 20, &im, mask);
 	for (y = 0; y < 20; y++)
 		for (x = 0; x < 20; x++)
 			assert_int_equal(mask[20 * y + x], y == 9 && x >= 8 &&
