@@ -4,7 +4,8 @@
 #	make check		unit and CLI tests: normal, ASan+UBSan, scalar-only
 #	make test-memcheck	CLI and corpus tests under valgrind (CI runs it)
 #	make bench		kernel throughput against memcpy
-#	make demo		run quatrot on the samples in data/
+#	make demo		run quatrot on the samples in data/ (and draw
+#				data/preview.png)
 #	make install		PREFIX (/usr/local) and DESTDIR honoured
 #	make uninstall, make clean
 #
@@ -63,7 +64,7 @@ CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o) \
 	   $(GLTF_SRC:src/%.cpp=$(OUT)/%.o)
 
 UNIT_TESTS = test_quat test_kernel test_parse test_formats test_json_splice \
-	     test_gltf_load
+	     test_gltf_load test_preview
 UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 
 # Debian packages the build and the tests need, each found by pkg-config

@@ -3,12 +3,13 @@
 
 # Every folder a source may include from, as -I options.
 QR_INCLUDES	 = -Iinclude -Isrc -Isrc/core -Isrc/kernel -Isrc/stream \
-		   -Isrc/gltf -Isrc/gltf/load -Isrc/gltf/edit -Isrc/gltf/write
+		   -Isrc/gltf -Isrc/gltf/load -Isrc/gltf/edit -Isrc/gltf/write \
+		   -Isrc/preview
 
 # The C core: quaternion maths, rotation preparation, command-line
-# numbers and rotations, statuses and limits.
+# numbers and rotations, statuses and limits, drawable geometry.
 QR_CORE_C	 = core/status.c core/limits.c core/quat.c core/rotation.c \
-		   core/parse.c core/rotspec.c
+		   core/parse.c core/rotspec.c core/geometry.c
 # The kernels: dispatch and the scalar reference; the SIMD kernels exist
 # for x86-64, each compiled with its own ISA flags (by file name) and
 # chosen at run time.
@@ -24,10 +25,13 @@ ISA_FLAGS_kernel_avx512	= -mavx512f -mavx512vl -mavx512dq
 QR_STREAM_C	 = stream/io.c stream/detect.c stream/format.c \
 		   stream/textrot.c stream/obj.c stream/ply.c
 QR_STREAM_CXX	 = stream/numtext.cpp
+# The --preview renderer: views with a z-buffer, its bitmap font, PNG
+# encoding (stb_image_write, header-only from Debian's libstb-dev).
+QR_PREVIEW_C	 = preview/render.c preview/font.c preview/png.c
 # The command-line program: the only code that prints or exits.
 QR_CLI_C	 = cli/main.c cli/options.c cli/messages.c cli/print.c \
 		   cli/stream_driver.c cli/gltf_driver.c cli/resources.c \
-		   cli/materials.c cli/batch.c cli/frames.c
+		   cli/materials.c cli/batch.c cli/frames.c cli/preview.c
 # The glTF adapter, C++ behind extern "C" (include/quatrot/gltf*.h):
 # loading, editing and writing.  tinygltf's implementation is compiled
 # from Debian's header into our own translation unit (gltf_tinygltf.cpp),
@@ -39,13 +43,13 @@ QR_GLTF_CXX	 = gltf/load/gltf_container.cpp gltf/load/gltf_json.cpp \
 		   gltf/edit/gltf_edit.cpp gltf/edit/gltf_bake.cpp \
 		   gltf/edit/gltf_root.cpp gltf/edit/gltf_local.cpp \
 		   gltf/edit/gltf_draco.cpp gltf/edit/gltf_meshopt.cpp \
-		   gltf/edit/gltf_rotate.cpp gltf/edit/gltf_spin.cpp \
-		   gltf/write/json_splice.cpp \
+		   gltf/edit/gltf_geometry.cpp gltf/edit/gltf_rotate.cpp \
+		   gltf/edit/gltf_spin.cpp gltf/write/json_splice.cpp \
 		   gltf/write/gltf_output.cpp
 # Libraries besides libc: Draco and meshoptimizer for the adapter.
 QR_LIBS		 = -ldraco -lmeshoptimizer -lm -pthread
 
 # The library, as the program, the unit tests and the fuzz harnesses
 # link it: C, the ISA kernels where the Makefile adds them, and C++.
-QR_CORE_ALL_C	 = $(QR_CORE_C) $(QR_KERNEL_C) $(QR_STREAM_C)
+QR_CORE_ALL_C	 = $(QR_CORE_C) $(QR_KERNEL_C) $(QR_STREAM_C) $(QR_PREVIEW_C)
 QR_CORE_CXX	 = $(QR_STREAM_CXX)

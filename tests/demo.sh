@@ -72,3 +72,7 @@ for a in doc["animations"]:
         t["min"][0], t["max"][0]))' "$out/tower_spin.gltf"
 run --frames 4 -r y:360 -o "$out/cube-turn-%d.obj" cube.obj
 ls "$out" | grep cube-turn | sed "s/^/  /"
+echo
+echo "# --preview draws the tower before and after, from the front, the side and"
+echo "# the top; with -n nothing else is written (data/preview.png):"
+run -v -n --align z:y --preview preview.png tower_zup.gltf 2>&1 | grep preview
