@@ -123,141 +123,171 @@ check_preview(struct request *req, int several, const char *input)
 	}
 }
 
-int
-main(int argc, char *argv[])
-{
-	struct qr_quat total = qr_quat_identity(), step;
-	struct qr_rotation rot;
-	struct request req;
-	struct batch batch;
-	const char *kernel_name = NULL, *env;
-	char why[512], note[512], option[3] = "-?";
-	struct qr_buf notes = { NULL, 0, 0, 0 };
-	const char *single_rotate = NULL;
-	int c, print = 0, rotations = 0, frames = 0;
+/* What the command line says, as parse_options() reads it. */
+struct command {
+	struct request	 req;
+	struct batch	 batch;
+	struct qr_quat	 total;		/* the rotations composed */
+	const char	*single_rotate;	/* the only rotation, if it is -r */
+	const char	*kernel_name;	/* --kernel */
+	int		 print, rotations, frames;
+	struct qr_buf	 notes;		/* warnings held until --quiet is
+					   known */
+};
 
-	memset(&req, 0, sizeof(req));
-	memset(&batch, 0, sizeof(batch));
-	limits_from_environment(&req.limits);
-	handle_signals();
+/*
+ * Reads the options into cmd, composing the rotations in the order given
+ * (q = qn ... q1), or exits with a usage error; optind is then the first
+ * input.
+ */
+/* Applies option c (not a rotation) to cmd, or exits. */
+static void
+setting_option(int c, struct command *cmd, char *argv[])
+{
+	switch (c) {
+	case OPT_PRINT:
+		cmd->print = 1;
+		return;
+	case OPT_KERNEL:
+		cmd->kernel_name = optarg;
+		return;
+	case 'p':
+		parse_pivot(optarg, &cmd->req);
+		return;
+	case 'm':
+		if (strcmp(optarg, "bake") != 0 &&
+		    strcmp(optarg, "root") != 0 &&
+		    strcmp(optarg, "local") != 0)
+			usage_error("option -m: unknown mode '%s' (use "
+			    "bake, root or local)", optarg);
+		cmd->req.mode = optarg;
+		return;
+	case OPT_ALLOW_UNKNOWN:
+		cmd->req.allow_unknown = 1;
+		return;
+	case 'f':
+		cmd->req.from = parse_format(optarg, "-f");
+		return;
+	case 't':
+		cmd->req.to = parse_format(optarg, "-t");
+		return;
+	case 'o':
+		cmd->req.output = strcmp(optarg, "-") == 0 ? NULL : optarg;
+		return;
+	case 'i':
+		cmd->req.in_place = 1;
+		return;
+	case 'O':
+		cmd->batch.dir = optarg;
+		return;
+	case 'j':
+		cmd->batch.jobs = parse_whole(optarg, "-j", 1, 1024);
+		return;
+	case OPT_FAIL_FAST:
+		cmd->batch.fail_fast = 1;
+		return;
+	case OPT_KEEP_GOING:
+		cmd->batch.fail_fast = 0;
+		return;
+	case OPT_DIGITS:
+		cmd->req.digits = parse_whole(optarg, "--digits", 1, 17);
+		return;
+	case OPT_LIMIT:
+		limit_option(&cmd->req.limits, optarg);
+		return;
+	case OPT_FRAMES:
+		cmd->frames = parse_whole(optarg, "--frames", 1, 100000);
+		return;
+	case OPT_SPIN:
+		cmd->req.spin = optarg;
+		return;
+	case OPT_DURATION:
+		cmd->req.duration = parse_seconds(optarg, "--duration");
+		return;
+	case OPT_PREVIEW:
+		cmd->req.preview = optarg;
+		return;
+	case OPT_PREVIEW_SIZE:
+		parse_preview_size(optarg, &cmd->req);
+		return;
+	case 'n':
+		cmd->req.dry_run = 1;
+		return;
+	case 'v':
+		cmd->req.verbose = 1;
+		return;
+	case OPT_QUIET:
+		cmd->req.quiet = 1;
+		return;
+	case 'h':
+		usage(stdout);
+		close_stdout();
+		exit(0);
+	case 'V':
+		printf("quatrot %s\n", QUATROT_VERSION);
+		close_stdout();
+		exit(0);
+	case ':':
+		usage_error("option %s needs an argument",
+		    option_word(argv[optind - 1], optopt));
+	default:
+		if (strncmp(argv[optind - 1], "--", 2) == 0)
+			bad_long_option(argv[optind - 1], optopt != 0);
+		usage_error("unknown option %s",
+		    option_word(argv[optind - 1], optopt));
+	}
+}
+
+/*
+ * Whether option c is a rotation; if so *kind says which, and *name is
+ * its name for messages when it is a long option only.
+ */
+static int
+rotation_option(int c, enum qr_rotspec *kind, const char **name)
+{
+	switch (c) {
+	case 'r':
+		*kind = QR_SPEC_ROTATE;
+		return 1;
+	case 'q':
+		*kind = QR_SPEC_QUAT;
+		return 1;
+	case 'e':
+		*kind = QR_SPEC_EULER;
+		return 1;
+	case OPT_QUAT_XYZW:
+		*kind = QR_SPEC_QUAT_XYZW;
+		*name = "--quat-xyzw";
+		return 1;
+	case OPT_ALIGN:
+		*kind = QR_SPEC_ALIGN;
+		*name = "--align";
+		return 1;
+	case OPT_MATRIX:
+		*kind = QR_SPEC_MATRIX;
+		*name = "--matrix";
+		return 1;
+	default:
+		return 0;
+	}
+}
+
+static void
+parse_options(int argc, char *argv[], struct command *cmd)
+{
+	struct qr_quat step;
+	char why[512], note[512], option[3] = "-?";
+	int c;
+
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, ":r:q:e:p:m:f:t:o:O:j:inhVv",
 	    long_options, NULL)) != -1) {
 		enum qr_rotspec kind;
 		const char *name = option;
 
-		switch (c) {
-		case 'r':
-			kind = QR_SPEC_ROTATE;
-			break;
-		case 'q':
-			kind = QR_SPEC_QUAT;
-			break;
-		case 'e':
-			kind = QR_SPEC_EULER;
-			break;
-		case OPT_QUAT_XYZW:
-			kind = QR_SPEC_QUAT_XYZW;
-			name = "--quat-xyzw";
-			break;
-		case OPT_ALIGN:
-			kind = QR_SPEC_ALIGN;
-			name = "--align";
-			break;
-		case OPT_MATRIX:
-			kind = QR_SPEC_MATRIX;
-			name = "--matrix";
-			break;
-		case OPT_PRINT:
-			print = 1;
+		if (!rotation_option(c, &kind, &name)) {
+			setting_option(c, cmd, argv);
 			continue;
-		case OPT_KERNEL:
-			kernel_name = optarg;
-			continue;
-		case 'p':
-			parse_pivot(optarg, &req);
-			continue;
-		case 'm':
-			if (strcmp(optarg, "bake") != 0 &&
-			    strcmp(optarg, "root") != 0 &&
-			    strcmp(optarg, "local") != 0)
-				usage_error("option -m: unknown mode '%s' (use "
-				    "bake, root or local)", optarg);
-			req.mode = optarg;
-			continue;
-		case OPT_ALLOW_UNKNOWN:
-			req.allow_unknown = 1;
-			continue;
-		case 'f':
-			req.from = parse_format(optarg, "-f");
-			continue;
-		case 't':
-			req.to = parse_format(optarg, "-t");
-			continue;
-		case 'o':
-			req.output = strcmp(optarg, "-") == 0 ? NULL : optarg;
-			continue;
-		case 'i':
-			req.in_place = 1;
-			continue;
-		case 'O':
-			batch.dir = optarg;
-			continue;
-		case 'j':
-			batch.jobs = parse_whole(optarg, "-j", 1, 1024);
-			continue;
-		case OPT_FAIL_FAST:
-			batch.fail_fast = 1;
-			continue;
-		case OPT_KEEP_GOING:
-			batch.fail_fast = 0;
-			continue;
-		case OPT_DIGITS:
-			req.digits = parse_whole(optarg, "--digits", 1, 17);
-			continue;
-		case OPT_LIMIT:
-			limit_option(&req.limits, optarg);
-			continue;
-		case OPT_FRAMES:
-			frames = parse_whole(optarg, "--frames", 1, 100000);
-			continue;
-		case OPT_SPIN:
-			req.spin = optarg;
-			continue;
-		case OPT_DURATION:
-			req.duration = parse_seconds(optarg, "--duration");
-			continue;
-		case OPT_PREVIEW:
-			req.preview = optarg;
-			continue;
-		case OPT_PREVIEW_SIZE:
-			parse_preview_size(optarg, &req);
-			continue;
-		case 'n':
-			req.dry_run = 1;
-			continue;
-		case 'v':
-			req.verbose = 1;
-			continue;
-		case OPT_QUIET:
-			req.quiet = 1;
-			continue;
-		case 'h':
-			usage(stdout);
-			close_stdout();
-			return 0;
-		case 'V':
-			printf("quatrot %s\n", QUATROT_VERSION);
-			close_stdout();
-			return 0;
-		case ':':
-			usage_error("option %s needs an argument",
-			    option_word(argv[optind - 1], optopt));
-		default:
-			if (strncmp(argv[optind - 1], "--", 2) == 0)
-				bad_long_option(argv[optind - 1], optopt != 0);
-			usage_error("unknown option %s",
-			    option_word(argv[optind - 1], optopt));
 		}
 		option[1] = (char)c;
 		if (qr_rotspec_parse_noting(kind, optarg, &step, why,
@@ -267,29 +297,66 @@ main(int argc, char *argv[])
 		if (note[0] != '\0') {
 			snprintf(why, sizeof(why), "%s: warning: option %s: ",
 			    progname, name);
-			qr_buf_put(&notes, why, strlen(why));
-			qr_buf_put(&notes, note, strlen(note));
-			qr_buf_put(&notes, "\n", 1);
+			qr_buf_put(&cmd->notes, why, strlen(why));
+			qr_buf_put(&cmd->notes, note, strlen(note));
+			qr_buf_put(&cmd->notes, "\n", 1);
 		}
 		/* The first rotation given is applied first: q = qn ... q1. */
-		total = qr_quat_mul(step, total);
-		single_rotate = rotations == 0 && c == 'r' ? optarg : NULL;
-		rotations++;
+		cmd->total = qr_quat_mul(step, cmd->total);
+		cmd->single_rotate = cmd->rotations == 0 && c == 'r' ? optarg : NULL;
+		cmd->rotations++;
 	}
+}
 
-	if (!req.quiet && notes.len > 0)
-		fwrite(notes.data, 1, notes.len, stderr);
-	qr_buf_free(&notes);
+/* The usage errors of options that cannot go together, or exits. */
+static void
+check_combinations(struct command *cmd, int argc, char *argv[])
+{
+	if (cmd->rotations == 0 && cmd->req.spin == NULL)
+		usage_error("no rotation given (use -r, -q, --quat-xyzw, -e, "
+		    "--align or --matrix)");
+	if (cmd->req.output != NULL && cmd->batch.dir != NULL)
+		usage_error("-O and -o cannot be used together");
+	if (cmd->req.in_place && cmd->batch.dir != NULL)
+		usage_error("-O and -i cannot be used together");
+	if (cmd->req.in_place && cmd->req.output != NULL)
+		usage_error("-i and -o cannot be used together");
+	if (cmd->frames > 0 && cmd->req.spin != NULL)
+		usage_error("--frames and --spin cannot be used together");
+	if (cmd->req.duration > 0 && cmd->req.spin == NULL)
+		usage_error("--duration is the length of a --spin, and none "
+		    "was given");
+	if (cmd->frames > 0 && (cmd->req.in_place || cmd->batch.dir != NULL))
+		usage_error("--frames writes its own files: not with %s",
+		    cmd->req.in_place ? "-i" : "-O");
+	check_preview(&cmd->req, cmd->frames > 0 || cmd->req.in_place || cmd->batch.dir != NULL,
+	    optind < argc ? argv[optind] : NULL);
+}
+
+int
+main(int argc, char *argv[])
+{
+	struct command cmd;
+	struct qr_rotation rot;
+	const char *env;
+
+	memset(&cmd, 0, sizeof(cmd));
+	cmd.total = qr_quat_identity();
+	limits_from_environment(&cmd.req.limits);
+	handle_signals();
+	parse_options(argc, argv, &cmd);
+	if (!cmd.req.quiet && cmd.notes.len > 0)
+		fwrite(cmd.notes.data, 1, cmd.notes.len, stderr);
+	qr_buf_free(&cmd.notes);
 	if ((env = getenv("QUATROT_KERNEL")) != NULL && *env != '\0' &&
-	    kernel_name == NULL)
+	    cmd.kernel_name == NULL)
 		select_kernel(env, "QUATROT_KERNEL");
-	if (kernel_name != NULL)
-		select_kernel(kernel_name, "option --kernel");
+	if (cmd.kernel_name != NULL)
+		select_kernel(cmd.kernel_name, "option --kernel");
 
-	if (qr_rotation_init(total, NULL, &rot) != QR_OK)
+	if (qr_rotation_init(cmd.total, NULL, &rot) != QR_OK)
 		usage_error("the composed rotation is degenerate");
-
-	if (print) {
+	if (cmd.print) {
 		if (optind < argc)
 			usage_error("--print reads no input, but '%s' was "
 			    "given", argv[optind]);
@@ -297,44 +364,27 @@ main(int argc, char *argv[])
 		close_stdout();
 		return 0;
 	}
-	if (rotations == 0 && req.spin == NULL)
-		usage_error("no rotation given (use -r, -q, --quat-xyzw, -e, "
-		    "--align or --matrix)");
-	if (req.output != NULL && batch.dir != NULL)
-		usage_error("-O and -o cannot be used together");
-	if (req.in_place && batch.dir != NULL)
-		usage_error("-O and -i cannot be used together");
-	if (req.in_place && req.output != NULL)
-		usage_error("-i and -o cannot be used together");
-	if (frames > 0 && req.spin != NULL)
-		usage_error("--frames and --spin cannot be used together");
-	if (req.duration > 0 && req.spin == NULL)
-		usage_error("--duration is the length of a --spin, and none "
-		    "was given");
-	if (frames > 0 && (req.in_place || batch.dir != NULL))
-		usage_error("--frames writes its own files: not with %s",
-		    req.in_place ? "-i" : "-O");
-	check_preview(&req, frames > 0 || req.in_place || batch.dir != NULL,
-	    optind < argc ? argv[optind] : NULL);
-	if (req.in_place || batch.dir != NULL)
-		return run_batch(&batch, &req, total, argv + optind,
+	check_combinations(&cmd, argc, argv);
+	if (cmd.req.in_place || cmd.batch.dir != NULL)
+		return run_batch(&cmd.batch, &cmd.req, cmd.total, argv + optind,
 		    (size_t)(argc - optind));
 	if (optind + 1 < argc)
 		usage_error("more than one input given: '%s' and '%s' (use -i "
 		    "to rewrite each in place, or -O DIR to write them into "
 		    "DIR)", argv[optind], argv[optind + 1]);
 	if (optind < argc && strcmp(argv[optind], "-") != 0)
-		req.input = argv[optind];
-	if (frames > 0) {
-		if (req.output == NULL || !frames_pattern_check(req.output))
+		cmd.req.input = argv[optind];
+	if (cmd.frames > 0) {
+		if (cmd.req.output == NULL ||
+		    !frames_pattern_check(cmd.req.output))
 			usage_error("--frames needs -o naming each frame with "
 			    "one %%d (such as -o turn-%%03d.obj)");
-		if (req.input == NULL)
+		if (cmd.req.input == NULL)
 			usage_error("--frames reads its input once for each "
 			    "frame: give a file, not standard input");
-		return run_frames(&req, total, single_rotate,
-		    (unsigned long)frames);
+		return run_frames(&cmd.req, cmd.total, cmd.single_rotate,
+		    (unsigned long)cmd.frames);
 	}
-	plan_output(&req);
-	return rotate_asset(&req, total);
+	plan_output(&cmd.req);
+	return rotate_asset(&cmd.req, cmd.total);
 }
