@@ -303,7 +303,8 @@ parse_options(int argc, char *argv[], struct command *cmd)
 		}
 		/* The first rotation given is applied first: q = qn ... q1. */
 		cmd->total = qr_quat_mul(step, cmd->total);
-		cmd->single_rotate = cmd->rotations == 0 && c == 'r' ? optarg : NULL;
+		cmd->single_rotate = cmd->rotations == 0 && c == 'r' ? optarg :
+		    NULL;
 		cmd->rotations++;
 	}
 }
@@ -329,7 +330,8 @@ check_combinations(struct command *cmd, int argc, char *argv[])
 	if (cmd->frames > 0 && (cmd->req.in_place || cmd->batch.dir != NULL))
 		usage_error("--frames writes its own files: not with %s",
 		    cmd->req.in_place ? "-i" : "-O");
-	check_preview(&cmd->req, cmd->frames > 0 || cmd->req.in_place || cmd->batch.dir != NULL,
+	check_preview(&cmd->req, cmd->frames > 0 || cmd->req.in_place ||
+	    cmd->batch.dir != NULL,
 	    optind < argc ? argv[optind] : NULL);
 }
 

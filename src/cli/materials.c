@@ -1,5 +1,6 @@
 /*
- * quatrot: OBJ material libraries and the textures they name, copied beside the output.
+ * quatrot: OBJ material libraries and the textures they name, copied
+ * beside the output.
  */
 #include <errno.h>
 #include <stdio.h>

@@ -1,5 +1,6 @@
 /*
- * quatrot: messages on stderr, one whole line at a time, and statuses mapped to exit codes.
+ * quatrot: messages on stderr, one whole line at a time, and statuses
+ * mapped to exit codes.
  */
 #include <errno.h>
 #include <stdarg.h>

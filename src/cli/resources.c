@@ -1,5 +1,6 @@
 /*
- * quatrot: the files a glTF output needs beside it, and the names a batch claims.
+ * quatrot: the files a glTF output needs beside it, and the names a
+ * batch claims.
  */
 #include <errno.h>
 #include <stdio.h>
