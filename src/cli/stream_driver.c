@@ -93,20 +93,16 @@ input_size(const struct qr_reader *in)
 }
 
 /* Rotates one asset file as the request says; returns the exit status. */
-int
-rotate_asset(struct request *req, struct qr_quat total)
+/*
+ * Checks that the outputs can be written, then opens the input and reads
+ * its first bytes into in (*have of them).  Returns an exit status, 0
+ * when the input is open.
+ */
+static int
+open_stream(const struct request *req, struct qr_reader *in, size_t *have)
 {
-	struct qr_reader in;
-	struct qr_writer out;
-	struct qr_rotation rot;
-	struct qr_job job;
-	struct qr_geometry geo;
-	struct qr_writer png;
 	const char *target, *written[2];
-	enum qr_format from;
-	size_t have;
-	double started = seconds_now();
-	int err = 0, status, i;
+	int err = 0, i;
 	qr_status st;
 
 	if (req->output != NULL && qr_packing_of_path(req->output) != NULL) {
@@ -126,18 +122,123 @@ rotate_asset(struct request *req, struct qr_quat total)
 			    written[i], strerror(err));
 			return EXIT_INPUT;
 		}
-	if (qr_reader_open(req->input, 1u << 20, &in, &err) != QR_OK) {
+	if (qr_reader_open(req->input, 1u << 20, in, &err) != QR_OK) {
 		say("%s: %s: %s\n", progname, input_name(req),
 		    strerror(err));
 		return EXIT_INPUT;
 	}
-	have = qr_reader_fill(&in, 4096, &st);
+	*have = qr_reader_fill(in, 4096, &st);
 	if (st != QR_OK) {
 		say("%s: %s: %s\n", progname, input_name(req),
-		    strerror(in.error));
-		qr_reader_close(&in);
+		    strerror(in->error));
+		qr_reader_close(in);
 		return EXIT_INPUT;
 	}
+	return 0;
+}
+
+/*
+ * What an OBJ or PLY input cannot be asked for: another format, a glTF
+ * mode, --spin, binary PLY to a terminal.  Returns an exit status (the
+ * reader closed), or 0.
+ */
+static int
+refuse_stream(const struct request *req, enum qr_format from,
+    struct qr_reader *in, size_t have, const char *target)
+{
+	if (req->to != QR_FORMAT_UNKNOWN && req->to != from) {
+		say("%s: %s: converting %s to %s is not supported "
+		    "by this version; nothing was written\n", progname,
+		    input_name(req), qr_format_name(from),
+		    qr_format_name(req->to));
+		qr_reader_close(in);
+		return EXIT_LOSSY;
+	}
+	if (req->mode != NULL && strcmp(req->mode, "bake") != 0) {
+		qr_reader_close(in);
+		return usage_status("option --mode %s is for glTF; '%s' is %s",
+		    req->mode, input_name(req), qr_format_name(from));
+	}
+	if (req->spin != NULL) {
+		qr_reader_close(in);
+		return usage_status("option --spin adds a glTF animation; '%s' "
+		    "is %s (--frames writes turntable frames of any format)",
+		    input_name(req), qr_format_name(from));
+	}
+	if (target == NULL && !req->dry_run && isatty(STDOUT_FILENO) &&
+	    from == QR_FORMAT_PLY &&
+	    qr_ply_head_is_binary(in->buf + in->start, have))
+		usage_error("refusing to write binary PLY to a terminal; "
+		    "redirect it or use -o");
+	return 0;
+}
+
+/*
+ * The rotating pass of job over in into out.  Status 3 is for valid input
+ * only: if the rest of the file is malformed, that is the error reported.
+ */
+static qr_status
+rotate_stream(const struct request *req, enum qr_format from,
+    struct qr_reader *in, struct qr_writer *out, struct qr_job *job)
+{
+	qr_status st;
+
+	st = process(from, in, out, job);
+	print_warnings(req, job);
+	if (st == QR_ERR_UNSUPPORTED && qr_reader_rewind(in) == QR_OK) {
+		struct qr_job check;
+
+		memset(&check, 0, sizeof(check));
+		check.limits = &req->limits;
+		qr_bounds_init(&check.bounds);
+		if ((st = process(from, in, NULL, &check)) != QR_OK &&
+		    st != QR_ERR_UNSUPPORTED)
+			job->diag = check.diag;
+		else
+			st = QR_ERR_UNSUPPORTED;
+	}
+	return st;
+}
+
+/* After a pass: no vertices is a warning; with -v, what was done. */
+static void
+report_stream(const struct request *req, enum qr_format from,
+    const struct qr_job *job, double started)
+{
+	if (job->points + job->directions == 0 && !req->quiet)
+		say("%s: %s: warning: no vertices: nothing was "
+		    "rotated\n", progname, input_name(req));
+	if (req->verbose)
+		say("%s: %s: %s, %llu points, %llu normals, "
+		    "%llu numbers moved exactly, kernel %s, %.3f s%s\n",
+		    progname, input_name(req), qr_format_name(from),
+		    (unsigned long long)job->points,
+		    (unsigned long long)job->directions,
+		    (unsigned long long)job->exact,
+		    qr_kernel_name(qr_kernel_active()),
+		    seconds_now() - started, req->dry_run ?
+		    " (dry run, nothing written)" : "");
+}
+
+int
+rotate_asset(struct request *req, struct qr_quat total)
+{
+	struct qr_reader in;
+	struct qr_writer out;
+	struct qr_rotation rot;
+	struct qr_job job;
+	struct qr_geometry geo;
+	struct qr_writer png;
+	const char *target;
+	enum qr_format from;
+	size_t have;
+	double started = seconds_now();
+	int err = 0, status;
+	qr_status st;
+
+	if ((status = open_stream(req, &in, &have)) != 0)
+		return status;
+	target = req->in_place ? req->input : req->output;
 	memset(&job, 0, sizeof(job));
 	if ((st = qr_detect(req->input, req->from, in.buf + in.start, have,
 	    input_size(&in), &from, &job.diag)) != QR_OK) {
@@ -146,30 +247,8 @@ rotate_asset(struct request *req, struct qr_quat total)
 	}
 	if (from == QR_FORMAT_GLTF || from == QR_FORMAT_GLB)
 		return rotate_gltf(req, total, from, &in);
-	if (req->to != QR_FORMAT_UNKNOWN && req->to != from) {
-		say("%s: %s: converting %s to %s is not supported "
-		    "by this version; nothing was written\n", progname,
-		    input_name(req), qr_format_name(from),
-		    qr_format_name(req->to));
-		qr_reader_close(&in);
-		return EXIT_LOSSY;
-	}
-	if (req->mode != NULL && strcmp(req->mode, "bake") != 0) {
-		qr_reader_close(&in);
-		return usage_status("option --mode %s is for glTF; '%s' is %s",
-		    req->mode, input_name(req), qr_format_name(from));
-	}
-	if (req->spin != NULL) {
-		qr_reader_close(&in);
-		return usage_status("option --spin adds a glTF animation; '%s' "
-		    "is %s (--frames writes turntable frames of any format)",
-		    input_name(req), qr_format_name(from));
-	}
-	if (target == NULL && !req->dry_run && isatty(STDOUT_FILENO) &&
-	    from == QR_FORMAT_PLY &&
-	    qr_ply_head_is_binary(in.buf + in.start, have))
-		usage_error("refusing to write binary PLY to a terminal; "
-		    "redirect it or use -o");
+	if ((status = refuse_stream(req, from, &in, have, target)) != 0)
+		return status;
 
 	qr_geometry_init(&geo);
 	if (req->pivot == PIVOT_CENTER || req->pivot == PIVOT_CENTROID ||
@@ -202,24 +281,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 	job.rot = &rot;
 	job.limits = &req->limits;
 	job.digits = req->digits;
-	st = process(from, &in, &out, &job);
-	print_warnings(req, &job);
-	if (st == QR_ERR_UNSUPPORTED && qr_reader_rewind(&in) == QR_OK) {
-		/*
-		 * Status 3 is for valid input only: if the rest of the file
-		 * is malformed, that is the error to report.
-		 */
-		struct qr_job check;
-
-		memset(&check, 0, sizeof(check));
-		check.limits = &req->limits;
-		qr_bounds_init(&check.bounds);
-		if ((st = process(from, &in, NULL, &check)) != QR_OK &&
-		    st != QR_ERR_UNSUPPORTED)
-			job.diag = check.diag;
-		else
-			st = QR_ERR_UNSUPPORTED;
-	}
+	st = rotate_stream(req, from, &in, &out, &job);
 	if (st != QR_OK) {
 		qr_writer_abort(&out);
 		qr_job_free(&job);
@@ -260,18 +322,6 @@ rotate_asset(struct request *req, struct qr_quat total)
 	qr_geometry_free(&geo);
 	if (status != 0)
 		return status;
-	if (job.points + job.directions == 0 && !req->quiet)
-		say("%s: %s: warning: no vertices: nothing was "
-		    "rotated\n", progname, input_name(req));
-	if (req->verbose)
-		say("%s: %s: %s, %llu points, %llu normals, "
-		    "%llu numbers moved exactly, kernel %s, %.3f s%s\n",
-		    progname, input_name(req), qr_format_name(from),
-		    (unsigned long long)job.points,
-		    (unsigned long long)job.directions,
-		    (unsigned long long)job.exact,
-		    qr_kernel_name(qr_kernel_active()),
-		    seconds_now() - started, req->dry_run ?
-		    " (dry run, nothing written)" : "");
+	report_stream(req, from, &job, started);
 	return 0;
 }
