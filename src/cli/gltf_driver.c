@@ -194,6 +194,93 @@ spin_keys(const char *arg, struct spin *out)
  * Rotates a glTF or GLB asset: the whole file is read into memory,
  * loaded and checked, then edited in the mode asked for.
  */
+/*
+ * Reads the whole asset into in (*have bytes), but never more than one
+ * byte over the limit input.  Returns an exit status (the reader closed),
+ * or 0.
+ */
+static int
+read_whole(const struct request *req, struct qr_reader *in, size_t *have)
+{
+	struct qr_gltf_diag diag;
+	uint64_t max = qr_limit_get(&req->limits, QR_LIMIT_INPUT);
+	qr_status st;
+
+	do {
+		uint64_t want = (in->end - in->start) * 2 + 65536;
+
+		*have = qr_reader_fill(in, (size_t)(want < max ? want :
+		    max + 1), &st);
+	} while (st == QR_OK && !in->eof && *have <= max);
+	if (st == QR_OK && *have > max) {
+		memset(&diag, 0, sizeof(diag));
+		qr_limit_message(diag.msg, sizeof(diag.msg), QR_LIMIT_INPUT, max,
+		    "the file");
+		diag.limit = QR_LIMIT_INPUT;
+		qr_reader_close(in);
+		return report_gltf(req, QR_ERR_UNSUPPORTED, &diag);
+	}
+	if (st != QR_OK) {
+		say("%s: %s: %s\n", progname, input_name(req),
+		    strerror(in->error != 0 ? in->error : ENOMEM));
+		qr_reader_close(in);
+		return EXIT_INPUT;
+	}
+	return 0;
+}
+
+/*
+ * Exit status 3 for an asset that requires an extension quatrot does not
+ * know, unless --allow-unknown; else 0.
+ */
+static int
+refuse_unknown(const struct request *req, const struct qr_gltf *g)
+{
+	const char *w;
+	size_t index;
+	struct line l;
+
+	if ((w = qr_gltf_unknown_required(g, &index)) == NULL ||
+	    req->allow_unknown)
+		return 0;
+	l.len = 0;
+	line_add(&l, "%s: %s: /extensionsRequired/%zu: requires the "
+	    "unknown extension ", progname, input_name(req), index);
+	line_escaped(&l, w, strlen(w));
+	line_add(&l, " (--allow-unknown rotates anyway); nothing "
+	    "was written");
+	line_send(&l);
+	return EXIT_LOSSY;
+}
+
+/*
+ * The pivot of req: in local mode, centre and centroid are each mesh's
+ * own (how says so, and the rotation is about the origin); otherwise
+ * those of the default scene.  Returns an exit status, 0 on success.
+ */
+static int
+resolve_pivot(struct request *req, const struct qr_gltf *g, int local,
+    struct qr_gltf_request *how, struct qr_gltf_diag *diag)
+{
+	qr_status st;
+
+	if (local && (req->pivot == PIVOT_CENTER ||
+	    req->pivot == PIVOT_CENTROID)) {
+		/* Each mesh's own centre or centroid. */
+		how->local_pivot = req->pivot == PIVOT_CENTER ? 1 : 2;
+		req->pivot = PIVOT_ORIGIN;
+	} else if (req->pivot == PIVOT_CENTER || req->pivot == PIVOT_CENTROID) {
+		struct qr_vec3 center, centroid;
+
+		if ((st = qr_gltf_scene_pivots(g, &center, &centroid,
+		    diag)) != QR_OK)
+			return report_gltf(req, st, diag);
+		req->pivot_point = req->pivot == PIVOT_CENTER ? center :
+		    centroid;
+	}
+	return 0;
+}
+
 int
 rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
     struct qr_reader *in)
@@ -209,9 +296,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	const char *target = req->in_place ? req->input : req->output;
 	const char *mode = req->mode != NULL ? req->mode : "bake";
 	char *in_dir = NULL, *out_dir = NULL, *stem = NULL;
-	const char *w;
-	size_t have, index;
-	uint64_t max;
+	size_t have;
 	int status = 0, local = strcmp(mode, "local") == 0, drawn = 0;
 	double started = seconds_now();
 	qr_status st;
@@ -234,31 +319,8 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		qr_reader_close(in);
 		return EXIT_LOSSY;
 	}
-	/*
-	 * The whole asset, for the loader, but never more than one byte
-	 * over the limit input.
-	 */
-	max = qr_limit_get(&req->limits, QR_LIMIT_INPUT);
-	do {
-		uint64_t want = (in->end - in->start) * 2 + 65536;
-
-		have = qr_reader_fill(in, (size_t)(want < max ? want : max + 1),
-		    &st);
-	} while (st == QR_OK && !in->eof && have <= max);
-	if (st == QR_OK && have > max) {
-		memset(&diag, 0, sizeof(diag));
-		qr_limit_message(diag.msg, sizeof(diag.msg), QR_LIMIT_INPUT, max,
-		    "the file");
-		diag.limit = QR_LIMIT_INPUT;
-		qr_reader_close(in);
-		return report_gltf(req, QR_ERR_UNSUPPORTED, &diag);
-	}
-	if (st != QR_OK) {
-		say("%s: %s: %s\n", progname, input_name(req),
-		    strerror(in->error != 0 ? in->error : ENOMEM));
-		qr_reader_close(in);
-		return EXIT_INPUT;
-	}
+	if ((status = read_whole(req, in, &have)) != 0)
+		return status;
 	if (req->input != NULL)
 		in_dir = folder_of(req->input);
 	if (target != NULL) {
@@ -279,36 +341,10 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		status = report_gltf(req, st, &diag);
 		goto done;
 	}
-	if ((w = qr_gltf_unknown_required(g, &index)) != NULL &&
-	    !req->allow_unknown) {
-		struct line l;
-
-		l.len = 0;
-		line_add(&l, "%s: %s: /extensionsRequired/%zu: requires the "
-		    "unknown extension ", progname, input_name(req), index);
-		line_escaped(&l, w, strlen(w));
-		line_add(&l, " (--allow-unknown rotates anyway); nothing "
-		    "was written");
-		line_send(&l);
-		status = EXIT_LOSSY;
+	if ((status = refuse_unknown(req, g)) != 0)
 		goto done;
-	}
-	if (local && (req->pivot == PIVOT_CENTER ||
-	    req->pivot == PIVOT_CENTROID)) {
-		/* Each mesh's own centre or centroid. */
-		how.local_pivot = req->pivot == PIVOT_CENTER ? 1 : 2;
-		req->pivot = PIVOT_ORIGIN;
-	} else if (req->pivot == PIVOT_CENTER || req->pivot == PIVOT_CENTROID) {
-		struct qr_vec3 center, centroid;
-
-		if ((st = qr_gltf_scene_pivots(g, &center, &centroid,
-		    &diag)) != QR_OK) {
-			status = report_gltf(req, st, &diag);
-			goto done;
-		}
-		req->pivot_point = req->pivot == PIVOT_CENTER ? center :
-		    centroid;
-	}
+	if ((status = resolve_pivot(req, g, local, &how, &diag)) != 0)
+		goto done;
 	if (qr_rotation_init(total, req->pivot == PIVOT_ORIGIN ? NULL :
 	    &req->pivot_point, &rot) != QR_OK) {
 		status = usage_status("the composed rotation is degenerate");
