@@ -12,10 +12,11 @@
 // index values, sparse indices, non-finite floats, joint indices and
 // inverse bind matrices.
 //
-// The line between refused and accepted follows DESIGN.md section 7 and
-// the corpus rules (../shared/corpus/SOURCES.md): what quatrot reads,
-// writes or walks must be sound; materials, textures, images, samplers,
-// cameras' parameters, asset and min/max values are not checked.
+// The line between refused and accepted: what quatrot reads, writes or
+// walks must be sound, and is refused with its place named when it is
+// not; what it only passes through (materials, textures, images,
+// samplers, cameras' parameters, asset, min/max values) is not checked,
+// so a file with validator errors there is rotated and keeps them.
 // KHR_draco_mesh_compression and EXT_meshopt_compression are checked as
 // structure only (their data is decoded elsewhere).
 #include <cmath>
