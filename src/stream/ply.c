@@ -1287,6 +1287,157 @@ ascii_value(const struct ascii_token *t, enum ply_type type,
 	return 1;
 }
 
+/* QR_ERR_UNSUPPORTED for a rotated value that its property cannot hold. */
+static int
+does_not_fit(struct qr_job *job, uint64_t line, qr_status *status)
+{
+	*status = qr_diag_set(&job->diag, QR_ERR_UNSUPPORTED, line, "a rotated "
+	    "coordinate does not fit its type");
+	return -1;
+}
+
+/*
+ * The count entries of list property q of element e at *p (to faces when
+ * it is e's face list and faces is not NULL).  Returns 1, 0 if the
+ * buffer ended first, or -1 with job->diag set.
+ */
+static int
+ascii_list(const struct ply_element *e, const struct ply_property *q,
+    size_t count, const char **p, const char *end, int at_eof,
+    uint64_t *lines, struct qr_geometry *faces, struct qr_job *job,
+    qr_status *status)
+{
+	struct ascii_token t;
+	struct qr_num num;
+	char quoted[160];
+	size_t k;
+	int got;
+
+	if (faces != NULL)
+		qr_geometry_face_begin(faces);
+	for (k = 0; k < count; k++) {
+		if ((got = next_token(p, end, at_eof, &t, lines)) != 1) {
+			if (got == 0)
+				return 0;
+			*status = qr_diag_set(&job->diag, QR_ERR_PARSE, *lines,
+			    "file ends inside element '%s'", e->name);
+			return -1;
+		}
+		if (!ascii_value(&t, q->type, &num)) {
+			*status = qr_diag_set(&job->diag, QR_ERR_PARSE, *lines,
+			    "%s is not a %s", quote_token(&t, quoted,
+			    sizeof(quoted)), types[q->type].name);
+			return -1;
+		}
+		if (faces != NULL)
+			qr_geometry_face(faces, vertex_index(num.value));
+	}
+	if (faces != NULL)
+		qr_geometry_face_end(faces);
+	return 1;
+}
+
+/*
+ * Rotates vertex group g (its three tokens in vec) into rotated, or, in a
+ * collecting pass, adds its position to the bounds.  Returns 0, or -1
+ * with job->diag set.
+ */
+static int
+ascii_group(const struct ply_element *e, const struct vertex_plan *plan,
+    int g, const struct qr_text_vec *vec, struct qr_text_out *rotated,
+    uint64_t lines, struct qr_job *job, qr_status *status)
+{
+	int j, exact;
+
+	if (job->rot == NULL) {
+		double v[3] = { vec->num[0].value, vec->num[1].value,
+		    vec->num[2].value };
+
+		if (plan->kind[g] == QR_POINTS)
+			qr_job_position(job, v);
+		return 0;
+	}
+	if (plan->integer[g] && !rot_is_textual(job->rot, plan->kind[g])) {
+		/* Shifted integers: computed exactly. */
+		double v[3];
+		enum ply_type t[3];
+
+		for (j = 0; j < 3; j++) {
+			v[j] = vec->num[j].value;
+			t[j] = e->props[plan->idx[g][j]].type;
+		}
+		if (!rotate_values(job->rot, plan, g, v, t))
+			return does_not_fit(job, lines, status);
+		for (j = 0; j < 3; j++) {
+			char *b = rotated->buf[j];
+
+			rotated->len[j] = format_as(v[j], t[j], job->digits, b);
+			rotated->ptr[j] = b;
+		}
+		return 0;
+	}
+	exact = qr_text_rotate(job->rot, plan->kind[g],
+	    plan->widest[g] == T_FLOAT64 ? QR_TEXT_F64 : QR_TEXT_F32,
+	    job->digits, vec, rotated);
+	/*
+	 * Computed in the widest type of the three; each is written in its
+	 * own property's type, and must fit.
+	 */
+	for (j = 0; j < 3 && exact >= 0; j++) {
+		enum ply_type t = e->props[plan->idx[g][j]].type;
+
+		if (!rotated->computed[j])
+			continue;
+		if (!fits(rotated->value[j], t))
+			exact = -1;
+		else if (t != plan->widest[g])
+			rotated->len[j] = format_as(rotated->value[j], t,
+			    job->digits, rotated->buf[j]);
+	}
+	if (exact < 0)
+		return does_not_fit(job, lines, status);
+	job->exact += (uint64_t)exact;
+	/* An integer property: a negated unsigned or minimum value. */
+	for (j = 0; j < 3 && plan->integer[g]; j++) {
+		struct qr_num check;
+		struct ascii_token r = { rotated->ptr[j], rotated->len[j] };
+
+		if (!ascii_value(&r, e->props[plan->idx[g][j]].type, &check))
+			return does_not_fit(job, lines, status);
+	}
+	return 0;
+}
+
+/*
+ * Writes the record [start, end) with each vertex token (toks[prop_tok[i]]
+ * for property i) replaced by its rotated text, in order.
+ */
+static void
+ascii_write(const struct ply_element *e, const struct vertex_plan *plan,
+    const int *prop_tok, const struct ascii_token *toks,
+    const struct qr_text_out *rotated, const char *start, const char *end,
+    struct qr_writer *out)
+{
+	const char *from = start;
+	size_t i;
+	int g, j;
+
+	for (i = 0; i < e->nprops; i++)
+		for (g = 0; g < plan->groups; g++)
+			for (j = 0; j < 3; j++) {
+				const struct ascii_token *t;
+
+				if (plan->idx[g][j] != (int)i)
+					continue;
+				t = &toks[prop_tok[i]];
+				qr_writer_put(out, from, (size_t)(t->p - from));
+				qr_writer_put(out, rotated[g].ptr[j],
+				    rotated[g].len[j]);
+				from = t->p + t->len;
+			}
+	qr_writer_put(out, from, (size_t)(end - from));
+}
+
 /*
  * Processes one ascii record at *at.  Returns 1 when done, 0 if the buffer
  * ended first (the caller reads more and retries), or -1 with job->diag set.
@@ -1300,9 +1451,9 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 	struct ascii_token toks[64];
 	struct qr_num nums[64];
 	char quoted[160];
-	size_t i, k, ntok = 0;
+	size_t i, ntok = 0;
 	uint64_t lines = *line;
-	int g, j, got, exact, rotate = plan != NULL && plan->e == e;
+	int g, j, got, rotate = plan != NULL && plan->e == e;
 	int prop_tok[64];
 	struct qr_geometry *faces = job->geometry != NULL && e->faces >= 0 ?
 	    job->geometry : NULL;
@@ -1337,32 +1488,11 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 				return -1;
 			}
 			count = num.value;
-			if (faces != NULL && (int)i == e->faces)
-				qr_geometry_face_begin(faces);
-			for (k = 0; k < (size_t)count; k++) {
-				if ((got = next_token(&p, end, at_eof, &t,
-				    &lines)) != 1) {
-					if (got == 0)
-						return 0;
-					*status = qr_diag_set(&job->diag,
-					    QR_ERR_PARSE, lines, "file ends "
-					    "inside element '%s'", e->name);
-					return -1;
-				}
-				if (!ascii_value(&t, q->type, &num)) {
-					*status = qr_diag_set(&job->diag,
-					    QR_ERR_PARSE, lines, "%s is not a "
-					    "%s", quote_token(&t, quoted,
-					    sizeof(quoted)),
-					    types[q->type].name);
-					return -1;
-				}
-				if (faces != NULL && (int)i == e->faces)
-					qr_geometry_face(faces,
-					    vertex_index(num.value));
-			}
-			if (faces != NULL && (int)i == e->faces)
-				qr_geometry_face_end(faces);
+			got = ascii_list(e, q, (size_t)count, &p, end, at_eof,
+			    &lines, (int)i == e->faces ? faces : NULL, job,
+			    status);
+			if (got != 1)
+				return got;
 			prop_tok[i < 64 ? i : 63] = -1;
 			continue;
 		}
@@ -1381,7 +1511,6 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 	if (rotate) {
 		struct qr_text_out rotated[2];
 		struct qr_text_vec vec[2];
-		const char *from = start;
 
 		for (g = 0; g < plan->groups; g++) {
 			for (j = 0; j < 3; j++) {
@@ -1399,108 +1528,13 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 					return -1;
 				}
 			}
-			if (job->rot == NULL) {
-				double v[3] = { vec[g].num[0].value,
-				    vec[g].num[1].value, vec[g].num[2].value };
-
-				if (plan->kind[g] == QR_POINTS)
-					qr_job_position(job, v);
-				continue;
-			}
-			if (plan->integer[g] &&
-			    !rot_is_textual(job->rot, plan->kind[g])) {
-				/* Shifted integers: computed exactly. */
-				double v[3];
-				enum ply_type t[3];
-
-				for (j = 0; j < 3; j++) {
-					v[j] = vec[g].num[j].value;
-					t[j] = e->props[plan->idx[g][j]].type;
-				}
-				if (!rotate_values(job->rot, plan, g, v, t)) {
-					*status = qr_diag_set(&job->diag,
-					    QR_ERR_UNSUPPORTED, lines, "a "
-					    "rotated coordinate does not fit "
-					    "its type");
-					return -1;
-				}
-				for (j = 0; j < 3; j++) {
-					char *b = rotated[g].buf[j];
-
-					rotated[g].len[j] = format_as(v[j], t[j],
-					    job->digits, b);
-					rotated[g].ptr[j] = b;
-				}
-				continue;
-			}
-			exact = qr_text_rotate(job->rot, plan->kind[g],
-			    plan->widest[g] == T_FLOAT64 ? QR_TEXT_F64 :
-			    QR_TEXT_F32, job->digits, &vec[g], &rotated[g]);
-			/*
-			 * Computed in the widest type of the three; each is
-			 * written in its own property's type, and must fit.
-			 */
-			for (j = 0; j < 3 && exact >= 0; j++) {
-				enum ply_type t = e->props[plan->idx[g][j]].type;
-
-				if (!rotated[g].computed[j])
-					continue;
-				if (!fits(rotated[g].value[j], t))
-					exact = -1;
-				else if (t != plan->widest[g])
-					rotated[g].len[j] = format_as(
-					    rotated[g].value[j], t,
-					    job->digits, rotated[g].buf[j]);
-			}
-			if (exact < 0) {
-				*status = qr_diag_set(&job->diag,
-				    QR_ERR_UNSUPPORTED, lines, "a rotated "
-				    "coordinate does not fit its type");
+			if (ascii_group(e, plan, g, &vec[g], &rotated[g], lines,
+			    job, status) < 0)
 				return -1;
-			}
-			job->exact += (uint64_t)exact;
-			if (plan->integer[g]) {
-				/* A negated unsigned or minimum value. */
-				for (j = 0; j < 3; j++) {
-					struct qr_num check;
-					struct ascii_token r = {
-					    rotated[g].ptr[j],
-					    rotated[g].len[j] };
-					enum ply_type t = e->props[
-					    plan->idx[g][j]].type;
-
-					if (!ascii_value(&r, t, &check)) {
-						*status = qr_diag_set(
-						    &job->diag,
-						    QR_ERR_UNSUPPORTED, lines,
-						    "a rotated coordinate does "
-						    "not fit its type");
-						return -1;
-					}
-				}
-			}
 		}
 		if (job->rot != NULL) {
-			/* Write the record with the tokens replaced in order. */
-			for (i = 0; i < e->nprops; i++) {
-				for (g = 0; g < plan->groups; g++)
-					for (j = 0; j < 3; j++) {
-						int ti;
-
-						if (plan->idx[g][j] != (int)i)
-							continue;
-						ti = prop_tok[i];
-						qr_writer_put(out, from,
-						    (size_t)(toks[ti].p -
-						    from));
-						qr_writer_put(out,
-						    rotated[g].ptr[j],
-						    rotated[g].len[j]);
-						from = toks[ti].p +
-						    toks[ti].len;
-					}
-			}
-			qr_writer_put(out, from, (size_t)(p - from));
+			ascii_write(e, plan, prop_tok, toks, rotated, start, p,
+			    out);
 			job->points += plan->kind[0] == QR_POINTS;
 			job->directions += plan->groups == 2 ||
 			    plan->kind[0] == QR_DIRECTIONS;
