@@ -243,6 +243,81 @@ layout(struct ply_element *e, struct qr_diag *d, uint64_t line)
 	return QR_OK;
 }
 
+/* An "element NAME COUNT" line (n words w, wl) of the header h. */
+static qr_status
+header_element(struct ply_header *h, const char **w, const size_t *wl,
+    size_t n, int have_format, uint64_t line, struct qr_diag *d)
+{
+	uint64_t count;
+
+	if (!have_format)
+		return qr_diag_set(d, QR_ERR_PARSE, line,
+		    "'element' before 'format'");
+	if (n != 3)
+		return qr_diag_set(d, QR_ERR_PARSE, line,
+		    "expected 'element NAME COUNT'");
+	if (!parse_count(w[2], wl[2], &count))
+		return qr_diag_set(d, QR_ERR_PARSE, line,
+		    "element count '%.*s' is not a whole "
+		    "number below 2^32", (int)wl[2], w[2]);
+	if (wl[1] >= NAME_MAX_LEN)
+		return qr_diag_set(d, QR_ERR_PARSE, line,
+		    "element name too long");
+	if (add_element(h, w[1], wl[1], count) != QR_OK)
+		return QR_ERR_NOMEM;
+	return QR_OK;
+}
+
+/* A "property ..." line (n words w, wl) of the header h. */
+static qr_status
+header_property(struct ply_header *h, const char **w, const size_t *wl,
+    size_t n, uint64_t line, struct qr_diag *d)
+{
+	struct ply_property prop;
+	size_t name_word;
+
+	memset(&prop, 0, sizeof(prop));
+	if (h->nelems == 0)
+		return qr_diag_set(d, QR_ERR_PARSE, line,
+		    "'property' before any 'element'");
+	if (n >= 2 && word_is(w[1], wl[1], "list")) {
+		if (n != 5)
+			return qr_diag_set(d, QR_ERR_PARSE,
+			    line, "expected 'property list "
+			    "COUNT_TYPE TYPE NAME'");
+		prop.is_list = 1;
+		prop.count_type = type_named(w[2], wl[2]);
+		prop.type = type_named(w[3], wl[3]);
+		if (prop.count_type == T_NONE ||
+		    prop.type == T_NONE ||
+		    !is_integer(prop.count_type))
+			return qr_diag_set(d, QR_ERR_PARSE,
+			    line, "bad list types '%.*s %.*s'",
+			    (int)wl[2], w[2], (int)wl[3],
+			    w[3]);
+		name_word = 4;
+	} else {
+		if (n != 3)
+			return qr_diag_set(d, QR_ERR_PARSE,
+			    line, "expected 'property TYPE "
+			    "NAME'");
+		prop.type = type_named(w[1], wl[1]);
+		if (prop.type == T_NONE)
+			return qr_diag_set(d, QR_ERR_PARSE,
+			    line, "unknown type '%.*s'",
+			    (int)wl[1], w[1]);
+		name_word = 2;
+	}
+	if (wl[name_word] >= NAME_MAX_LEN)
+		return qr_diag_set(d, QR_ERR_PARSE, line,
+		    "property name too long");
+	memcpy(prop.name, w[name_word], wl[name_word]);
+	if (add_property(&h->elems[h->nelems - 1], &prop) !=
+	    QR_OK)
+		return QR_ERR_NOMEM;
+	return QR_OK;
+}
+
 /*
  * Reads and checks the header, which must end with "end_header" within
  * the limit ply-header.  Lines end with LF, CR LF or a lone CR.  A line whose
@@ -317,66 +392,13 @@ parse_header(struct qr_reader *in, struct ply_header *h, struct qr_job *job)
 				    "unknown format '%.*s'", (int)wl[1], w[1]);
 			have_format = 1;
 		} else if (word_is(w[0], wl[0], "element")) {
-			uint64_t count;
-
-			if (!have_format)
-				return qr_diag_set(d, QR_ERR_PARSE, line,
-				    "'element' before 'format'");
-			if (n != 3)
-				return qr_diag_set(d, QR_ERR_PARSE, line,
-				    "expected 'element NAME COUNT'");
-			if (!parse_count(w[2], wl[2], &count))
-				return qr_diag_set(d, QR_ERR_PARSE, line,
-				    "element count '%.*s' is not a whole "
-				    "number below 2^32", (int)wl[2], w[2]);
-			if (wl[1] >= NAME_MAX_LEN)
-				return qr_diag_set(d, QR_ERR_PARSE, line,
-				    "element name too long");
-			if (add_element(h, w[1], wl[1], count) != QR_OK)
-				return QR_ERR_NOMEM;
+			if ((st = header_element(h, w, wl, n, have_format, line,
+			    d)) != QR_OK)
+				return st;
 		} else if (word_is(w[0], wl[0], "property")) {
-			struct ply_property prop;
-			size_t name_word;
-
-			memset(&prop, 0, sizeof(prop));
-			if (h->nelems == 0)
-				return qr_diag_set(d, QR_ERR_PARSE, line,
-				    "'property' before any 'element'");
-			if (n >= 2 && word_is(w[1], wl[1], "list")) {
-				if (n != 5)
-					return qr_diag_set(d, QR_ERR_PARSE,
-					    line, "expected 'property list "
-					    "COUNT_TYPE TYPE NAME'");
-				prop.is_list = 1;
-				prop.count_type = type_named(w[2], wl[2]);
-				prop.type = type_named(w[3], wl[3]);
-				if (prop.count_type == T_NONE ||
-				    prop.type == T_NONE ||
-				    !is_integer(prop.count_type))
-					return qr_diag_set(d, QR_ERR_PARSE,
-					    line, "bad list types '%.*s %.*s'",
-					    (int)wl[2], w[2], (int)wl[3],
-					    w[3]);
-				name_word = 4;
-			} else {
-				if (n != 3)
-					return qr_diag_set(d, QR_ERR_PARSE,
-					    line, "expected 'property TYPE "
-					    "NAME'");
-				prop.type = type_named(w[1], wl[1]);
-				if (prop.type == T_NONE)
-					return qr_diag_set(d, QR_ERR_PARSE,
-					    line, "unknown type '%.*s'",
-					    (int)wl[1], w[1]);
-				name_word = 2;
-			}
-			if (wl[name_word] >= NAME_MAX_LEN)
-				return qr_diag_set(d, QR_ERR_PARSE, line,
-				    "property name too long");
-			memcpy(prop.name, w[name_word], wl[name_word]);
-			if (add_property(&h->elems[h->nelems - 1], &prop) !=
+			if ((st = header_property(h, w, wl, n, line, d)) !=
 			    QR_OK)
-				return QR_ERR_NOMEM;
+				return st;
 		} else if (word_is(w[0], wl[0], "end_header")) {
 			if (n != 1)
 				return qr_diag_set(d, QR_ERR_PARSE, line,
