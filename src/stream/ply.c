@@ -1022,6 +1022,106 @@ record_too_long(struct qr_job *job, const struct qr_reader *in, uint64_t line,
 }
 
 /*
+ * The vertex element of fixed-size records: the triples the kernel can
+ * take (packed[g], at offsets off[g]) rotated in place a block at a
+ * time, the others one record at a time; each block checked finite
+ * before and, near a type's limit, after.
+ */
+static qr_status
+fixed_vertices(struct qr_reader *in, struct qr_writer *out,
+    struct qr_job *job, const struct vertex_plan *plan, int swap,
+    size_t off[2][3], const int packed[2])
+{
+	const struct ply_element *e = plan->e;
+	uint64_t left = e->count;
+	int g;
+	qr_status st;
+	size_t size = e->record_size, per = BLOCK / size + 1;
+	struct vertex_plan rest = *plan;
+	size_t rest_off[2][3];
+	/* A translation this small cannot make a coordinate below
+	 * check_finite()'s "large" overflow. */
+	int large = 0, far = job->rot != NULL &&
+	    (fabs(job->rot->t[0]) >= 0x1p100 ||
+	    fabs(job->rot->t[1]) >= 0x1p100 ||
+	    fabs(job->rot->t[2]) >= 0x1p100);
+
+	/* The triples the kernel does not take go one by one. */
+	rest.groups = 0;
+	for (g = 0; g < plan->groups; g++) {
+		if (packed[g] && job->rot != NULL)
+			continue;
+		rest.idx[rest.groups] = plan->idx[g];
+		rest.kind[rest.groups] = plan->kind[g];
+		rest.integer[rest.groups] = plan->integer[g];
+		rest.widest[rest.groups] = plan->widest[g];
+		memcpy(rest_off[rest.groups], off[g],
+		    sizeof(rest_off[0]));
+		rest.groups++;
+	}
+
+	while (left > 0) {
+		size_t n = left < per ? (size_t)left : per, i;
+		size_t buffered = (in->end - in->start) / size;
+		unsigned char *p;
+
+		/* Whole records already buffered go first, so that a
+		 * refill moves at most a partial record to the
+		 * front of the buffer, not half a block. */
+		if (buffered < n / 2 + 1 && (st = need(in, n * size,
+		    job, "the vertex element")) != QR_OK)
+			return st;
+		buffered = (in->end - in->start) / size;
+		n = n < buffered ? n : buffered;
+		p = (unsigned char *)in->buf + in->start;
+		if ((st = check_finite(plan, p, n, size, off, swap,
+		    in->offset + in->start, job, &large)) != QR_OK)
+			return st;
+		for (g = 0; g < plan->groups; g++) {
+			enum ply_type t =
+			    e->props[plan->idx[g][0]].type;
+			enum qr_scalar sc = t == T_FLOAT64 ?
+			    (swap ? QR_F64_SWAPPED : QR_F64) :
+			    (swap ? QR_F32_SWAPPED : QR_F32);
+
+			if (job->rot == NULL || !packed[g])
+				continue;
+			qr_rotate(job->rot, plan->kind[g], sc,
+			    p + off[g][0], n, size);
+		}
+		/* Near a type's limit a rotated value can overflow. */
+		if (job->rot != NULL && (large || far) &&
+		    (st = check_finite(plan, p, n, size, off, swap,
+		    in->offset + in->start, job, NULL)) != QR_OK) {
+			snprintf(job->diag.msg, sizeof(job->diag.msg),
+			    "a rotated coordinate does not fit its "
+			    "type");
+			return QR_ERR_UNSUPPORTED;
+		}
+		for (i = 0; i < n && rest.groups > 0; i++)
+			if (!rotate_record(job->rot, &rest,
+			    p + i * size, rest_off, swap, job))
+				return qr_diag_offset(&job->diag,
+				    QR_ERR_UNSUPPORTED, in->offset +
+				    in->start + i * size, "a rotated "
+				    "coordinate does not fit its "
+				    "type");
+		if (job->rot != NULL) {
+			qr_writer_put(out, p, n * size);
+			job->exact += exact_components(job->rot, plan) *
+			    n;
+			job->points += plan->kind[0] == QR_POINTS ? n :
+			    0;
+			job->directions += plan->groups == 2 ||
+			    plan->kind[0] == QR_DIRECTIONS ? n : 0;
+		}
+		in->start += n * size;
+		left -= n;
+	}
+	return QR_OK;
+}
+
+/*
  * The binary vertex element.  Fixed-size records go through the kernel a
  * block at a time when a triple is three consecutive floats or doubles;
  * other layouts, and records with lists, are rotated one by one.
@@ -1048,91 +1148,8 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 		    off[g][1] == off[g][0] + types[t0].size &&
 		    off[g][2] == off[g][1] + types[t0].size;
 	}
-	if (e->fixed) {
-		size_t size = e->record_size, per = BLOCK / size + 1;
-		struct vertex_plan rest = *plan;
-		size_t rest_off[2][3];
-		/* A translation this small cannot make a coordinate below
-		 * check_finite()'s "large" overflow. */
-		int large = 0, far = job->rot != NULL &&
-		    (fabs(job->rot->t[0]) >= 0x1p100 ||
-		    fabs(job->rot->t[1]) >= 0x1p100 ||
-		    fabs(job->rot->t[2]) >= 0x1p100);
-
-		/* The triples the kernel does not take go one by one. */
-		rest.groups = 0;
-		for (g = 0; g < plan->groups; g++) {
-			if (packed[g] && job->rot != NULL)
-				continue;
-			rest.idx[rest.groups] = plan->idx[g];
-			rest.kind[rest.groups] = plan->kind[g];
-			rest.integer[rest.groups] = plan->integer[g];
-			rest.widest[rest.groups] = plan->widest[g];
-			memcpy(rest_off[rest.groups], off[g],
-			    sizeof(rest_off[0]));
-			rest.groups++;
-		}
-
-		while (left > 0) {
-			size_t n = left < per ? (size_t)left : per, i;
-			size_t buffered = (in->end - in->start) / size;
-			unsigned char *p;
-
-			/* Whole records already buffered go first, so that a
-			 * refill moves at most a partial record to the
-			 * front of the buffer, not half a block. */
-			if (buffered < n / 2 + 1 && (st = need(in, n * size,
-			    job, "the vertex element")) != QR_OK)
-				return st;
-			buffered = (in->end - in->start) / size;
-			n = n < buffered ? n : buffered;
-			p = (unsigned char *)in->buf + in->start;
-			if ((st = check_finite(plan, p, n, size, off, swap,
-			    in->offset + in->start, job, &large)) != QR_OK)
-				return st;
-			for (g = 0; g < plan->groups; g++) {
-				enum ply_type t =
-				    e->props[plan->idx[g][0]].type;
-				enum qr_scalar sc = t == T_FLOAT64 ?
-				    (swap ? QR_F64_SWAPPED : QR_F64) :
-				    (swap ? QR_F32_SWAPPED : QR_F32);
-
-				if (job->rot == NULL || !packed[g])
-					continue;
-				qr_rotate(job->rot, plan->kind[g], sc,
-				    p + off[g][0], n, size);
-			}
-			/* Near a type's limit a rotated value can overflow. */
-			if (job->rot != NULL && (large || far) &&
-			    (st = check_finite(plan, p, n, size, off, swap,
-			    in->offset + in->start, job, NULL)) != QR_OK) {
-				snprintf(job->diag.msg, sizeof(job->diag.msg),
-				    "a rotated coordinate does not fit its "
-				    "type");
-				return QR_ERR_UNSUPPORTED;
-			}
-			for (i = 0; i < n && rest.groups > 0; i++)
-				if (!rotate_record(job->rot, &rest,
-				    p + i * size, rest_off, swap, job))
-					return qr_diag_offset(&job->diag,
-					    QR_ERR_UNSUPPORTED, in->offset +
-					    in->start + i * size, "a rotated "
-					    "coordinate does not fit its "
-					    "type");
-			if (job->rot != NULL) {
-				qr_writer_put(out, p, n * size);
-				job->exact += exact_components(job->rot, plan) *
-				    n;
-				job->points += plan->kind[0] == QR_POINTS ? n :
-				    0;
-				job->directions += plan->groups == 2 ||
-				    plan->kind[0] == QR_DIRECTIONS ? n : 0;
-			}
-			in->start += n * size;
-			left -= n;
-		}
-		return QR_OK;
-	}
+	if (e->fixed)
+		return fixed_vertices(in, out, job, plan, swap, off, packed);
 	/* Records with lists: find each one's size, then its offsets. */
 	while (left > 0) {
 		size_t avail = qr_reader_fill(in, 4096, &st), size, o[2][3];
