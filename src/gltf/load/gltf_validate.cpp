@@ -447,6 +447,7 @@ private:
 	    AttrList *out);
 	bool check_attribute(const std::string &ptr, const std::string &sem,
 	    uint32_t acc, bool morph);
+	bool node_extensions(const json &o, const std::string &ptr);
 	bool nodes();
 	bool scenes();
 	bool skins();
@@ -1554,63 +1555,73 @@ Structure::nodes()
 			return err(ptr_key(ptr, "weights"), "given without a "
 			    "mesh");
 
-		const json *ext = member(o, "extensions");
-		if (ext == nullptr)
-			continue;
-		const json *lp = member(*ext, "KHR_lights_punctual");
-		if (lp != nullptr) {
-			std::string lptr = ptr_key(ptr_key(ptr, "extensions"),
-			    "KHR_lights_punctual");
-			int64_t light;
-			if (!lp->is_object())
-				return err(lptr, "must be an object");
-			if (!get_index(*lp, lptr, "light", true, lights_,
-			    "light", &light))
+		if (!node_extensions(o, ptr))
+			return false;
+	}
+	return true;
+}
+
+// The extensions of node o (at ptr) that quatrot reads:
+// KHR_lights_punctual's light, EXT_mesh_gpu_instancing's attributes.
+bool
+Structure::node_extensions(const json &o, const std::string &ptr)
+{
+	const json *ext = member(o, "extensions");
+	if (ext == nullptr)
+		return true;
+	const json *lp = member(*ext, "KHR_lights_punctual");
+	if (lp != nullptr) {
+		std::string lptr = ptr_key(ptr_key(ptr, "extensions"),
+		    "KHR_lights_punctual");
+		int64_t light;
+		if (!lp->is_object())
+			return err(lptr, "must be an object");
+		if (!get_index(*lp, lptr, "light", true, lights_,
+		    "light", &light))
+			return false;
+	}
+	const json *gi = member(*ext, "EXT_mesh_gpu_instancing");
+	if (gi != nullptr) {
+		std::string gptr = ptr_key(ptr_key(ptr, "extensions"),
+		    "EXT_mesh_gpu_instancing");
+		const json *ga;
+		if (!gi->is_object())
+			return err(gptr, "must be an object");
+		if (!get_object(*gi, gptr, "attributes", true, &ga))
+			return false;
+		std::string aptr = ptr_key(gptr, "attributes");
+		uint64_t count = 0;
+		for (auto it = ga->begin(); it != ga->end(); ++it) {
+			std::string ap = ptr_key(aptr, it.key());
+			uint32_t acc;
+			if (!index_value(it.value(), ap,
+			    lay_.accessors.size(), "accessor", &acc))
 				return false;
-		}
-		const json *gi = member(*ext, "EXT_mesh_gpu_instancing");
-		if (gi != nullptr) {
-			std::string gptr = ptr_key(ptr_key(ptr, "extensions"),
-			    "EXT_mesh_gpu_instancing");
-			const json *ga;
-			if (!gi->is_object())
-				return err(gptr, "must be an object");
-			if (!get_object(*gi, gptr, "attributes", true, &ga))
+			const LAccessor &a = lay_.accessors[acc];
+			bool ok = true;
+			if (it.key() == "TRANSLATION" ||
+			    it.key() == "SCALE")
+				ok = a.type == "VEC3" &&
+				    a.ctype == GL_FLOAT;
+			else if (it.key() == "ROTATION")
+				ok = a.type == "VEC4" &&
+				    (a.ctype == GL_FLOAT ||
+				    a.normalized);
+			if (!ok)
+				return err(ap, "accessor %u has format "
+				    "%s, not valid for %s", acc,
+				    format_text(a).c_str(),
+				    it.key().c_str());
+			if (count != 0 && a.count != count)
+				return err(ap, "accessor %u has %llu "
+				    "elements, the other instancing "
+				    "attributes %llu", acc,
+				    (unsigned long long)a.count,
+				    (unsigned long long)count);
+			count = a.count;
+			if (!set_acc_usage(acc, AccUsage::INSTANCING,
+			    ap))
 				return false;
-			std::string aptr = ptr_key(gptr, "attributes");
-			uint64_t count = 0;
-			for (auto it = ga->begin(); it != ga->end(); ++it) {
-				std::string ap = ptr_key(aptr, it.key());
-				uint32_t acc;
-				if (!index_value(it.value(), ap,
-				    lay_.accessors.size(), "accessor", &acc))
-					return false;
-				const LAccessor &a = lay_.accessors[acc];
-				bool ok = true;
-				if (it.key() == "TRANSLATION" ||
-				    it.key() == "SCALE")
-					ok = a.type == "VEC3" &&
-					    a.ctype == GL_FLOAT;
-				else if (it.key() == "ROTATION")
-					ok = a.type == "VEC4" &&
-					    (a.ctype == GL_FLOAT ||
-					    a.normalized);
-				if (!ok)
-					return err(ap, "accessor %u has format "
-					    "%s, not valid for %s", acc,
-					    format_text(a).c_str(),
-					    it.key().c_str());
-				if (count != 0 && a.count != count)
-					return err(ap, "accessor %u has %llu "
-					    "elements, the other instancing "
-					    "attributes %llu", acc,
-					    (unsigned long long)a.count,
-					    (unsigned long long)count);
-				count = a.count;
-				if (!set_acc_usage(acc, AccUsage::INSTANCING,
-				    ap))
-					return false;
-			}
 		}
 	}
 	return true;
