@@ -76,6 +76,7 @@ private:
 	qr_status	read();
 	qr_status	scale_is_uniform(uint32_t accessor, bool *out);
 	int64_t		json_int(const std::string &pointer) const;
+	qr_status	read_channels();
 	qr_status	classify();
 	void		settle_meshes();
 	qr_status	carriers();
@@ -204,6 +205,38 @@ Bake::read()
 		// Point lights too: their frame is part of the scene.
 		oriented_light_[n] = light >= 0;
 	}
+	qr_status st = read_channels();
+
+	if (st != QR_OK)
+		return st;
+	if (c_->rot->is_permutation)
+		return QR_OK;
+	for (size_t n = 0; n < nnodes_; n++) {
+		const qr_gltf_node_info &i = info_[n];
+		bool u = true;
+
+		if (i.has_matrix && !conformal(i.matrix))
+			fallback_[n] = true;
+		if (!i.has_matrix && !uniform(i.scale))
+			fallback_[n] = true;
+		if (instancing_[n][2] >= 0) {
+			st = scale_is_uniform((uint32_t)instancing_[n][2], &u);
+			if (st != QR_OK)
+				return st;
+			if (!u)
+				fallback_[n] = true;
+		}
+	}
+	return QR_OK;
+}
+
+// The animation channels that target nodes (KHR_animation_pointer ones
+// included), into channels_; a node animated other than by weights is
+// marked, and one with non-uniform animated scales falls back.
+qr_status
+Bake::read_channels()
+{
+	const qr_gltf *g = c_->g;
 	size_t nanim = qr_gltf_count(g, QR_GLTF_ANIMATIONS);
 
 	for (size_t a = 0; a < nanim; a++) {
@@ -261,26 +294,6 @@ Bake::read()
 				if (!u)
 					fallback_[(size_t)node] = true;
 			}
-		}
-	}
-	if (c_->rot->is_permutation)
-		return QR_OK;
-	for (size_t n = 0; n < nnodes_; n++) {
-		const qr_gltf_node_info &i = info_[n];
-		bool u = true;
-
-		if (i.has_matrix && !conformal(i.matrix))
-			fallback_[n] = true;
-		if (!i.has_matrix && !uniform(i.scale))
-			fallback_[n] = true;
-		if (instancing_[n][2] >= 0) {
-			qr_status st = scale_is_uniform(
-			    (uint32_t)instancing_[n][2], &u);
-
-			if (st != QR_OK)
-				return st;
-			if (!u)
-				fallback_[n] = true;
 		}
 	}
 	return QR_OK;
