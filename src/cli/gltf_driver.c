@@ -281,6 +281,52 @@ resolve_pivot(struct request *req, const struct qr_gltf *g, int local,
 	return 0;
 }
 
+/*
+ * The mode and container of how, from req: exit status 3 for a
+ * conversion between glTF and another format, else 0.
+ */
+static int
+plan_request(const struct request *req, enum qr_format from,
+    struct qr_gltf_request *how)
+{
+	const char *mode = req->mode != NULL ? req->mode : "bake";
+
+	how->mode = strcmp(mode, "root") == 0 ? QR_GLTF_ROOT :
+	    strcmp(mode, "local") == 0 ? QR_GLTF_LOCAL : QR_GLTF_BAKE;
+	how->container = req->to == QR_FORMAT_GLB && from == QR_FORMAT_GLTF ?
+	    QR_GLTF_TO_GLB : req->to == QR_FORMAT_GLTF &&
+	    from == QR_FORMAT_GLB ? QR_GLTF_TO_GLTF : QR_GLTF_KEEP;
+	if (req->to != QR_FORMAT_UNKNOWN && req->to != from &&
+	    how->container == QR_GLTF_KEEP) {
+		say("%s: %s: converting %s to %s is not supported "
+		    "by this version; nothing was written\n", progname,
+		    input_name(req), qr_format_name(from),
+		    qr_format_name(req->to));
+		return EXIT_LOSSY;
+	}
+	return 0;
+}
+
+/*
+ * --spin into how: its keys (in *spin, to be freed), duration and pivot.
+ * Returns an exit status, 0 on success.
+ */
+static int
+spin_request(const struct request *req, struct spin *spin,
+    struct qr_gltf_request *how)
+{
+	int status;
+
+	if ((status = spin_keys(req->spin, spin)) != 0)
+		return status;
+	how->spin_keys = spin->keys;
+	how->spin_count = spin->count;
+	how->spin_duration = req->duration > 0 ? req->duration : 4;
+	if (req->pivot != PIVOT_ORIGIN)
+		how->spin_pivot = req->pivot_point;
+	return 0;
+}
+
 int
 rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
     struct qr_reader *in)
@@ -305,19 +351,9 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	memset(&result, 0, sizeof(result));
 	memset(&how, 0, sizeof(how));
 	qr_geometry_init(&geo);
-	how.mode = strcmp(mode, "root") == 0 ? QR_GLTF_ROOT :
-	    local ? QR_GLTF_LOCAL : QR_GLTF_BAKE;
-	how.container = req->to == QR_FORMAT_GLB && from == QR_FORMAT_GLTF ?
-	    QR_GLTF_TO_GLB : req->to == QR_FORMAT_GLTF &&
-	    from == QR_FORMAT_GLB ? QR_GLTF_TO_GLTF : QR_GLTF_KEEP;
-	if (req->to != QR_FORMAT_UNKNOWN && req->to != from &&
-	    how.container == QR_GLTF_KEEP) {
-		say("%s: %s: converting %s to %s is not supported "
-		    "by this version; nothing was written\n", progname,
-		    input_name(req), qr_format_name(from),
-		    qr_format_name(req->to));
+	if ((status = plan_request(req, from, &how)) != 0) {
 		qr_reader_close(in);
-		return EXIT_LOSSY;
+		return status;
 	}
 	if ((status = read_whole(req, in, &have)) != 0)
 		return status;
@@ -350,15 +386,9 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		status = usage_status("the composed rotation is degenerate");
 		goto done;
 	}
-	if (req->spin != NULL) {
-		if ((status = spin_keys(req->spin, &spin)) != 0)
-			goto done;
-		how.spin_keys = spin.keys;
-		how.spin_count = spin.count;
-		how.spin_duration = req->duration > 0 ? req->duration : 4;
-		if (req->pivot != PIVOT_ORIGIN)
-			how.spin_pivot = req->pivot_point;
-	}
+	if (req->spin != NULL && (status = spin_request(req, &spin,
+	    &how)) != 0)
+		goto done;
 	/* Read before the rotation, which edits the buffers in place. */
 	if (req->preview != NULL && ((st = qr_gltf_scene_geometry(g, &geo,
 	    &diag)) != QR_OK || (st = qr_geometry_finish(&geo)) != QR_OK)) {
