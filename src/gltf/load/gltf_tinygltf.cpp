@@ -205,6 +205,9 @@ public:
 	qr_status run();
 
 private:
+	bool counts();
+	bool data();
+	bool graph();
 	bool differ(const std::string &ptr, const char *what)
 	{
 		st_ = fail_at(d_, QR_ERR_UNSUPPORTED, ptr, "tinygltf 2.7.0 "
@@ -236,8 +239,9 @@ private:
 	qr_status		 st_ = QR_OK;
 };
 
-qr_status
-Check::run()
+// The arrays have the same lengths, and the default scene is the same.
+bool
+Check::counts()
 {
 	if (!same(m_.buffers.size() == lay_.buffers.size(), "/buffers",
 	    "the buffers") ||
@@ -257,8 +261,14 @@ Check::run()
 	    "/animations", "the animations") ||
 	    !same(index_eq(lay_.scene, m_.defaultScene), "/scene",
 	    "the default scene"))
-		return st_;
+		return false;
+	return true;
+}
 
+// Each bufferView and accessor (sparse parts too) reads the same.
+bool
+Check::data()
+{
 	for (size_t i = 0; i < lay_.views.size(); i++) {
 		const LView &v = lay_.views[i];
 		const tg::BufferView &t = m_.bufferViews[i];
@@ -266,7 +276,7 @@ Check::run()
 		    t.byteOffset == v.offset && t.byteLength == v.length &&
 		    t.byteStride == v.stride, ptr_idx("/bufferViews", i),
 		    "this bufferView"))
-			return st_;
+			return false;
 	}
 	for (size_t i = 0; i < lay_.accessors.size(); i++) {
 		const LAccessor &a = lay_.accessors[i];
@@ -278,9 +288,9 @@ Check::run()
 		    t.normalized == a.normalized &&
 		    tg::GetNumComponentsInType((uint32_t)t.type) ==
 		    (int32_t)a.ncomp, p, "this accessor"))
-			return st_;
+			return false;
 		if (!same(t.sparse.isSparse == (a.scount > 0), p, "sparse"))
-			return st_;
+			return false;
 		if (a.scount > 0 && !same((uint64_t)(int64_t)t.sparse.count ==
 		    a.scount && index_eq(a.sidx_view,
 		    t.sparse.indices.bufferView) &&
@@ -291,15 +301,22 @@ Check::run()
 		    (int64_t)t.sparse.values.byteOffset ==
 		    (int64_t)a.sval_offset, ptr_key(p, "sparse"),
 		    "this sparse accessor (offsets above 2^31?)"))
-			return st_;
+			return false;
 	}
+	return true;
+}
+
+// Each mesh, node, scene, skin and animation reads the same.
+bool
+Check::graph()
+{
 	for (size_t i = 0; i < lay_.meshes.size(); i++) {
 		const LMesh &mesh = lay_.meshes[i];
 		const tg::Mesh &t = m_.meshes[i];
 		std::string p = ptr_key(ptr_idx("/meshes", i), "primitives");
 		if (!same(t.primitives.size() == mesh.primitives.size(), p,
 		    "the primitives"))
-			return st_;
+			return false;
 		for (size_t k = 0; k < mesh.primitives.size(); k++) {
 			const LPrimitive &lp = mesh.primitives[k];
 			const tg::Primitive &tp = t.primitives[k];
@@ -311,7 +328,7 @@ Check::run()
 			for (size_t n = 0; ok && n < lp.targets.size(); n++)
 				ok = attrs_equal(lp.targets[n], tp.targets[n]);
 			if (!same(ok, pp, "this primitive"))
-				return st_;
+				return false;
 		}
 	}
 	for (size_t i = 0; i < lay_.nodes.size(); i++) {
@@ -327,14 +344,14 @@ Check::run()
 				ok = t.matrix.size() == 16 &&
 				    t.matrix[k] == n.matrix[k];
 		if (!same(ok, ptr_idx("/nodes", i), "this node"))
-			return st_;
+			return false;
 	}
 	for (size_t i = 0; i < lay_.scenes.size(); i++) {
 		bool ok = m_.scenes[i].nodes.size() == lay_.scenes[i].size();
 		for (size_t k = 0; ok && k < lay_.scenes[i].size(); k++)
 			ok = index_eq(lay_.scenes[i][k], m_.scenes[i].nodes[k]);
 		if (!same(ok, ptr_idx("/scenes", i), "this scene"))
-			return st_;
+			return false;
 	}
 	for (size_t i = 0; i < lay_.skins.size(); i++) {
 		const LSkin &s = lay_.skins[i];
@@ -345,7 +362,7 @@ Check::run()
 		for (size_t k = 0; ok && k < s.joints.size(); k++)
 			ok = index_eq(s.joints[k], t.joints[k]);
 		if (!same(ok, ptr_idx("/skins", i), "this skin"))
-			return st_;
+			return false;
 	}
 	for (size_t i = 0; i < lay_.animations.size(); i++) {
 		const LAnimation &a = lay_.animations[i];
@@ -359,7 +376,7 @@ Check::run()
 			    t.samplers[k].interpolation ==
 			    a.samplers[k].interpolation;
 		if (!same(ok, ptr_key(p, "samplers"), "the samplers"))
-			return st_;
+			return false;
 		// 2.7.0 drops channels without target.node (ignored ones,
 		// KHR_animation_pointer): compare those it kept, in order.
 		size_t k = 0;
@@ -376,8 +393,16 @@ Check::run()
 		}
 		if (!same(ok && k == t.channels.size(), ptr_key(p,
 		    "channels"), "the channels"))
-			return st_;
+			return false;
 	}
+	return true;
+}
+
+qr_status
+Check::run()
+{
+	if (!counts() || !data() || !graph())
+		return st_;
 	return QR_OK;
 }
 
