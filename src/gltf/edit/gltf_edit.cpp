@@ -244,6 +244,16 @@ store_value(uint32_t type, double v, unsigned char *p)
 	}
 }
 
+// The bytes one accessor part reads or writes: its job (SIZE_MAX: only
+// read), where, and how (stride, element size, type, components).
+struct Footprint {
+	size_t		 job;
+	uint32_t	 buffer;
+	uint64_t	 start, end, stride, elem;
+	uint32_t	 ctype, comps;
+	uint64_t	 count;
+};
+
 namespace {
 
 // The rotation matrix applied to xyz of v.
@@ -298,14 +308,6 @@ apply_op(const qr_rotation *rot, const Xform &x, size_t k, const double *in,
 	}
 	}
 }
-
-struct Footprint {
-	size_t		 job;
-	uint32_t	 buffer;
-	uint64_t	 start, end, stride, elem;
-	uint32_t	 ctype, comps;
-	uint64_t	 count;
-};
 
 // Matrix components with column padding: offsets of the n logical
 // components of an element.
@@ -536,9 +538,9 @@ same_footprint(const Footprint &a, const Footprint &b)
 // job may write in place only bytes that nothing else reads in another
 // way.
 qr_status
-AccessorEdits::resolve_sharing()
+AccessorEdits::footprints(std::vector<Footprint> *out)
 {
-	std::vector<Footprint> fp;
+	std::vector<Footprint> &fp = *out;
 	size_t naccessors = qr_gltf_count(c_->g, QR_GLTF_ACCESSORS);
 	std::vector<size_t> job_of(naccessors, SIZE_MAX);
 
@@ -639,6 +641,17 @@ AccessorEdits::resolve_sharing()
 		add(j, info, base, info.count);
 		add(j, info, values, info.sparse_count);
 	}
+	return QR_OK;
+}
+
+qr_status
+AccessorEdits::resolve_sharing()
+{
+	std::vector<Footprint> fp;
+	qr_status st = footprints(&fp);
+
+	if (st != QR_OK)
+		return st;
 	std::sort(fp.begin(), fp.end(), [](const Footprint &a,
 	    const Footprint &b) {
 		return a.buffer != b.buffer ? a.buffer < b.buffer :

@@ -156,6 +156,8 @@ struct Context {
 };
 
 // Accessor transforms: ask for each consumer's, then apply() once.
+struct Footprint;
+
 class AccessorEdits {
 public:
 	// Where an accessor part's elements are.
@@ -201,6 +203,8 @@ private:
 	};
 	Part		located(const Job &j, const qr_gltf_accessor_info &info,
 			    Part p, int which) const;
+	// Every byte range an accessor part or a view reads or writes.
+	qr_status	footprints(std::vector<Footprint> *out);
 	qr_status	resolve_sharing();
 	qr_status	check_fit(Job *j);
 	// Whether the part of job j in compressed view `view` may take that
