@@ -425,17 +425,24 @@ AccessorEdits::want(uint32_t a, const Xform &x, const std::string &consumer)
 }
 
 size_t
+add_float_accessor(Context *c, size_t buffer, const std::vector<float> &v,
+    size_t count, const char *type, const std::string &bounds)
+{
+	size_t at = c->buffers[buffer].append(v.data(), v.size() *
+	    sizeof(float));
+	size_t view = c->views.add("{\"buffer\":" + std::to_string(buffer) +
+	    ",\"byteOffset\":" + std::to_string(at) + ",\"byteLength\":" +
+	    std::to_string(v.size() * sizeof(float)) + "}");
+
+	return c->accessors.add("{\"bufferView\":" + std::to_string(view) +
+	    ",\"componentType\":5126,\"count\":" + std::to_string(count) +
+	    ",\"type\":\"" + type + "\"" + bounds + "}");
+}
+
+size_t
 AccessorEdits::add_matrices(const std::vector<float> &m, uint32_t buffer)
 {
-	size_t count = m.size() / 16;
-	size_t at = c_->buffers[buffer].append(m.data(), m.size() * 4);
-	size_t view = c_->views.add("{\"buffer\":" + std::to_string(buffer) +
-	    ",\"byteOffset\":" + std::to_string(at) + ",\"byteLength\":" +
-	    std::to_string(m.size() * 4) + "}");
-
-	return c_->accessors.add("{\"bufferView\":" + std::to_string(view) +
-	    ",\"componentType\":5126,\"count\":" + std::to_string(count) +
-	    ",\"type\":\"MAT4\"}");
+	return add_float_accessor(c_, buffer, m, m.size() / 16, "MAT4", "");
 }
 
 namespace {

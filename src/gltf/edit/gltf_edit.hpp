@@ -269,6 +269,13 @@ using Wrapper = std::function<size_t(const uint32_t *children,
 qr_status	wrap_scenes(Context *c, const Wrapper &wrap, size_t *wrapped);
 // The wrapper of --mode root, for c's rotation.
 Wrapper		root_wrapper(Context *c);
+// A new accessor of count elements of type (SCALAR, VEC4, MAT4...) holding
+// the floats v, appended to buffer with a view of its own; bounds is
+// JSON added after its type (",\"min\":[..],\"max\":[..]" or "").
+// Returns its index.
+size_t		add_float_accessor(Context *c, size_t buffer,
+		    const std::vector<float> &v, size_t count,
+		    const char *type, const std::string &bounds);
 // --spin: an animation "quatrot-spin" turning every scene as req says,
 // over what the mode made; see gltf_rotate.h.
 qr_status	edit_spin(Context *c, const qr_gltf_request *req);

@@ -29,21 +29,6 @@ spin_node(const char *name, const uint32_t *children, size_t count,
 	return node + "}";
 }
 
-// A new accessor of float data in buffer b: its index.
-size_t
-float_accessor(Context *c, size_t b, const std::vector<float> &v,
-    size_t count, const char *type, const std::string &bounds)
-{
-	size_t at = c->buffers[b].append(v.data(), v.size() * sizeof(float));
-	size_t view = c->views.add("{\"buffer\":" + std::to_string(b) +
-	    ",\"byteOffset\":" + std::to_string(at) + ",\"byteLength\":" +
-	    std::to_string(v.size() * sizeof(float)) + "}");
-
-	return c->accessors.add("{\"bufferView\":" + std::to_string(view) +
-	    ",\"componentType\":5126,\"count\":" + std::to_string(count) +
-	    ",\"type\":\"" + type + "\"" + bounds + "}");
-}
-
 } // namespace
 
 qr_status
@@ -107,9 +92,10 @@ edit_spin(Context *c, const qr_gltf_request *req)
 	double lo = times[0], hi = times[n - 1];
 	size_t b = !c->buffers.empty() && !c->buffers[0].no_data ? 0 :
 	    c->add_buffer();
-	size_t input = float_accessor(c, b, times, n, "SCALAR", ",\"min\":" +
-	    number_list(&lo, 1) + ",\"max\":" + number_list(&hi, 1));
-	size_t output = float_accessor(c, b, keys, n, "VEC4", "");
+	size_t input = add_float_accessor(c, b, times, n, "SCALAR",
+	    ",\"min\":" + number_list(&lo, 1) + ",\"max\":" +
+	    number_list(&hi, 1));
+	size_t output = add_float_accessor(c, b, keys, n, "VEC4", "");
 	std::string channels;
 
 	for (size_t node : spinning)
