@@ -388,6 +388,46 @@ test_obj_errors(void **state)
 	    QR_ERR_PARSE, 1, "too long");
 }
 
+/*
+ * The longest token a reader takes, negated by a half-turn, gains a sign
+ * and must still be read again: the limit does not count the sign, so two
+ * half-turns give the input back (a fuzz finding).  OBJ and ascii PLY.
+ */
+static void
+test_longest_token_turns_twice(void **state)
+{
+	static const char ply_head[] = "ply\nformat ascii 1.0\n"
+	    "element vertex 1\nproperty double x\nproperty double y\n"
+	    "property double z\nend_header\n";
+	char token[QR_TOKEN_MAX + 1], in[2 * QR_TOKEN_MAX], neg[2 * QR_TOKEN_MAX];
+	struct result once, twice;
+	int f;
+
+	(void)state;
+	memset(token, '0', QR_TOKEN_MAX);
+	memcpy(token, "1.", 2);
+	token[QR_TOKEN_MAX - 1] = '7';
+	token[QR_TOKEN_MAX] = '\0';
+	for (f = OBJ; f <= PLY; f++) {
+		snprintf(in, sizeof(in), "%s%s 2 3\n", f == OBJ ? "v " :
+		    ply_head, token);
+		snprintf(neg, sizeof(neg), "%s-%s -2 3\n", f == OBJ ? "v " :
+		    ply_head, token);
+		once = run((enum fmt)f, in, strlen(in), deg(0, 0, 1, 180), NULL, 0);
+		assert_int_equal(once.status, QR_OK);
+		assert_string_equal(once.out, neg);
+		twice = run((enum fmt)f, once.out, once.len, deg(0, 0, 1, 180), NULL, 0);
+		assert_int_equal(twice.status, QR_OK);
+		assert_string_equal(twice.out, in);
+		free(once.out);
+		free(twice.out);
+	}
+	/* One digit more is refused, with or without a sign. */
+	snprintf(in, sizeof(in), "v 2 -%s0 3\n", token);
+	expect_error(OBJ, in, strlen(in), deg(0, 0, 1, 90), QR_ERR_PARSE, 1,
+	    "too long");
+}
+
 /* --- PLY. --- */
 
 static const char ply_ascii_header[] =
@@ -994,6 +1034,7 @@ main(void)
 		cmocka_unit_test(test_obj_long_lines),
 		cmocka_unit_test(test_obj_many_lines),
 		cmocka_unit_test(test_obj_errors),
+		cmocka_unit_test(test_longest_token_turns_twice),
 		cmocka_unit_test(test_ply_ascii_quarter_turn),
 		cmocka_unit_test(test_ply_ascii_precision),
 		cmocka_unit_test(test_ply_binary_layouts),

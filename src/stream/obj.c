@@ -172,7 +172,7 @@ vector_statement(const char *line, const char *end, enum statement kind,
 			return qr_diag_set(&job->diag, QR_ERR_PARSE,
 			    line_no + lines, "'%s' needs three coordinates, "
 			    "found %d", names[kind], i);
-		if ((size_t)(stop - p) > QR_TOKEN_MAX)
+		if (!qr_token_fits(p, (size_t)(stop - p)))
 			return qr_diag_set(&job->diag, QR_ERR_PARSE,
 			    line_no + lines, "a coordinate of %zu characters "
 			    "is too long", (size_t)(stop - p));

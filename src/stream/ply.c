@@ -1311,7 +1311,7 @@ static int
 ascii_value(const struct ascii_token *t, enum ply_type type,
     struct qr_num *num)
 {
-	if (t->len > QR_TOKEN_MAX ||
+	if (!qr_token_fits(t->p, t->len) ||
 	    !qr_num_scan(t->p, t->p + t->len, type != T_FLOAT32, num) ||
 	    num->length != t->len)
 		return 0;

@@ -16,8 +16,21 @@
 #include "numtext.h"
 #include "quatrot/kernel.h"
 
-/* The longest number token quatrot rewrites. */
+/*
+ * The longest number token quatrot rewrites, its sign not counted: a
+ * negation adds or removes a sign, so the output of any rotation can be
+ * read again.
+ */
 #define QR_TOKEN_MAX	256
+
+/* Whether the len bytes at p, a leading sign not counted, are few enough. */
+static inline int
+qr_token_fits(const char *p, size_t len)
+{
+	if (len > 0 && (*p == '-' || *p == '+'))
+		len--;
+	return len <= QR_TOKEN_MAX;
+}
 
 enum qr_text_precision {
 	QR_TEXT_BY_DIGITS,	/* double if a token has > 9 digits, else float */
@@ -27,7 +40,7 @@ enum qr_text_precision {
 
 struct qr_text_vec {
 	const char	*tok[3];	/* the three tokens, as written */
-	size_t		 len[3];	/* each at most QR_TOKEN_MAX */
+	size_t		 len[3];	/* each fits qr_token_fits */
 	struct qr_num	 num[3];	/* each finite; has_double set for
 					   QR_TEXT_F64 and for any token of
 					   more than 9 digits */
