@@ -9,7 +9,8 @@ QR_INCLUDES	 = -Iinclude -Isrc -Isrc/core -Isrc/kernel -Isrc/stream \
 # The C core: quaternion maths, rotation preparation, command-line
 # numbers and rotations, statuses and limits, drawable geometry.
 QR_CORE_C	 = core/status.c core/limits.c core/quat.c core/rotation.c \
-		   core/parse.c core/rotspec.c core/geometry.c
+		   core/parse.c core/rotspec.c core/geometry.c \
+		   core/verify.c
 # The kernels: dispatch and the scalar reference; the SIMD kernels exist
 # for x86-64, each compiled with its own ISA flags (by file name) and
 # chosen at run time.
@@ -23,7 +24,8 @@ ISA_FLAGS_kernel_avx512	= -mavx512f -mavx512vl -mavx512dq
 # OBJ and PLY edits, exact number moves; number text behind a C
 # interface in C++.
 QR_STREAM_C	 = stream/io.c stream/detect.c stream/format.c \
-		   stream/textrot.c stream/obj.c stream/ply.c
+		   stream/textrot.c stream/obj.c stream/ply.c \
+		   stream/verify_stream.c
 QR_STREAM_CXX	 = stream/numtext.cpp
 # The --preview renderer: views with a z-buffer, its bitmap font, PNG
 # encoding (stb_image_write, header-only from Debian's libstb-dev).
@@ -31,7 +33,8 @@ QR_PREVIEW_C	 = preview/render.c preview/font.c preview/png.c
 # The command-line program: the only code that prints or exits.
 QR_CLI_C	 = cli/main.c cli/options.c cli/messages.c cli/print.c \
 		   cli/stream_driver.c cli/gltf_driver.c cli/resources.c \
-		   cli/materials.c cli/batch.c cli/frames.c cli/preview.c
+		   cli/materials.c cli/batch.c cli/frames.c cli/preview.c \
+		   cli/verify.c
 # The glTF adapter, C++ behind extern "C" (include/quatrot/gltf*.h):
 # loading, editing and writing.  tinygltf's implementation is compiled
 # from Debian's header into our own translation unit (gltf_tinygltf.cpp),

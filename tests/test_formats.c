@@ -23,6 +23,7 @@
 #include "numtext.h"
 #include "quatrot/kernel.h"
 #include "textrot.h"
+#include "verify_stream.h"
 
 enum fmt { OBJ, PLY };
 
@@ -426,6 +427,127 @@ test_longest_token_turns_twice(void **state)
 	snprintf(in, sizeof(in), "v 2 -%s0 3\n", token);
 	expect_error(OBJ, in, strlen(in), deg(0, 0, 1, 90), QR_ERR_PARSE, 1,
 	    "too long");
+}
+
+/* --- --verify: the output read back and compared with the input. --- */
+
+/*
+ * Verifies output (len bytes) against input, both of format f, for the
+ * rotation q about the origin, into *v.
+ */
+static void
+verify_pair(enum fmt f, const char *input, size_t in_len, const char *output,
+    size_t out_len, struct qr_quat q, struct qr_verify *v)
+{
+	struct qr_rotation rot;
+	struct qr_diag diag;
+	char *a = temp_file(input, in_len), *b = temp_file(output, out_len);
+
+	assert_int_equal(qr_rotation_init(q, NULL, &rot), QR_OK);
+	qr_verify_init(v, &rot, NULL);
+	memset(&diag, 0, sizeof(diag));
+	assert_int_equal(qr_verify_stream(f == OBJ ? QR_FORMAT_OBJ :
+	    QR_FORMAT_PLY, a, b, NULL, v, &diag), QR_OK);
+	unlink(a);
+	unlink(b);
+	free(a);
+	free(b);
+}
+
+/*
+ * A right output passes; one value a float ulp of |p| off, one comment
+ * byte, a lost vertex and a flipped binary bit each fail, the first by
+ * its bound and the others as changes.  The reference is independent of
+ * the output: x:37 of (1, 2, 3) worked out here in long double.
+ */
+static void
+test_verify_stream(void **state)
+{
+	static const char obj[] = "v 1 2 3 # a\nvn 0 0 1\nf 1 1 1\n";
+	struct qr_quat q = deg(1, 0, 0, 37);
+	long double c = cosl(37 * 3.14159265358979323846264338327950288L /
+	    180), s = sinl(37 * 3.14159265358979323846264338327950288L / 180);
+	char good[128], off[128], *p;
+	struct result r;
+	struct qr_verify v;
+	float y = (float)(2 * c - 3 * s), z = (float)(2 * s + 3 * c);
+	float up = nextafterf(z, INFINITY);
+
+	(void)state;
+	r = run(OBJ, obj, strlen(obj), q, NULL, 0);
+	assert_int_equal(r.status, QR_OK);
+	verify_pair(OBJ, obj, strlen(obj), r.out, r.len, q, &v);
+	assert_true(qr_verify_passed(&v));
+	assert_int_equal(v.values, 6);
+	assert_true(v.worst_ulp <= 1);
+	/* The same numbers written independently pass too. */
+	snprintf(good, sizeof(good), "v 1 %.9g %.9g # a\nvn 0 %.9g %.9g\n"
+	    "f 1 1 1\n", (double)y, (double)z, (double)(float)-s,
+	    (double)(float)c);
+	verify_pair(OBJ, obj, strlen(obj), good, strlen(good), q, &v);
+	assert_true(qr_verify_passed(&v));
+	/* z two float steps up: 2 ulp of |p|, as z = 3.6 and |p| = sqrt(14)
+	 * are in the same binade (a step of y = -0.21 is far less). */
+	up = nextafterf(up, INFINITY);
+	snprintf(off, sizeof(off), "v 1 %.9g %.9g # a\nvn 0 %.9g %.9g\n"
+	    "f 1 1 1\n", (double)y, (double)up, (double)(float)-s,
+	    (double)(float)c);
+	verify_pair(OBJ, obj, strlen(obj), off, strlen(off), q, &v);
+	assert_false(qr_verify_passed(&v));
+	assert_int_equal(v.over, 1);
+	assert_non_null(strstr(v.problem, "z is"));
+	/* A comment byte. */
+	memcpy(off, good, sizeof(good));
+	*strchr(off, 'a') = 'b';
+	verify_pair(OBJ, obj, strlen(obj), off, strlen(off), q, &v);
+	assert_false(qr_verify_passed(&v));
+	assert_int_equal(v.over, 0);
+	assert_true(v.changed >= 1);
+	/* A vertex lost. */
+	p = strchr(good, '\n') + 1;
+	verify_pair(OBJ, obj, strlen(obj), p, strlen(p), q, &v);
+	assert_false(qr_verify_passed(&v));
+	free(r.out);
+}
+
+/* Binary PLY: the right output passes, one flipped bit of x fails. */
+static void
+test_verify_binary(void **state)
+{
+	static const char head[] = "ply\nformat binary_little_endian 1.0\n"
+	    "element vertex 2\nproperty float x\nproperty uchar c\n"
+	    "property float y\nproperty float z\nend_header\n";
+	float v3[2][3] = { { 1, 2, 3 }, { -0.5f, 0.25f, 8 } };
+	unsigned char in[256];
+	size_t n = strlen(head), i;
+	struct qr_quat q = deg(0, 1, 0, 50);
+	struct result r;
+	struct qr_verify v;
+
+	(void)state;
+	memcpy(in, head, n);
+	for (i = 0; i < 2; i++) {
+		memcpy(in + n, &v3[i][0], 4);
+		in[n + 4] = (unsigned char)(7 + i);
+		memcpy(in + n + 5, &v3[i][1], 8);
+		n += 13;
+	}
+	r = run(PLY, in, n, q, NULL, 0);
+	assert_int_equal(r.status, QR_OK);
+	verify_pair(PLY, (const char *)in, n, r.out, r.len, q, &v);
+	assert_true(qr_verify_passed(&v));
+	assert_int_equal(v.values, 6);
+	r.out[r.len - 13] ^= 0x10;	/* a low bit of the second x */
+	verify_pair(PLY, (const char *)in, n, r.out, r.len, q, &v);
+	assert_false(qr_verify_passed(&v));
+	assert_int_equal(v.over, 1);
+	r.out[r.len - 13] ^= 0x10;
+	r.out[r.len - 9] ^= 1;		/* the colour byte */
+	verify_pair(PLY, (const char *)in, n, r.out, r.len, q, &v);
+	assert_false(qr_verify_passed(&v));
+	assert_int_equal(v.over, 0);
+	assert_int_equal(v.changed, 1);
+	free(r.out);
 }
 
 /* --- PLY. --- */
@@ -1035,6 +1157,8 @@ main(void)
 		cmocka_unit_test(test_obj_many_lines),
 		cmocka_unit_test(test_obj_errors),
 		cmocka_unit_test(test_longest_token_turns_twice),
+		cmocka_unit_test(test_verify_stream),
+		cmocka_unit_test(test_verify_binary),
 		cmocka_unit_test(test_ply_ascii_quarter_turn),
 		cmocka_unit_test(test_ply_ascii_precision),
 		cmocka_unit_test(test_ply_binary_layouts),

@@ -21,6 +21,7 @@
 #include "quatrot/gltf_rotate.h"
 #include "quatrot/limits.h"
 #include "quatrot/quat.h"
+#include "quatrot/verify.h"
 
 #define EXIT_INPUT	1
 #define EXIT_USAGE	2
@@ -53,6 +54,7 @@ struct request {
 	struct qr_limits limits;	/* defaults, QUATROT_MAX_*, --limit */
 	const char	*preview;	/* --preview FILE.png, or NULL */
 	int		 preview_w, preview_h;	/* --preview-size */
+	int		 verify;	/* --verify */
 };
 
 /* The program's name in messages. */
@@ -74,7 +76,8 @@ enum long_only {
 	OPT_SPIN,
 	OPT_DURATION,
 	OPT_PREVIEW,
-	OPT_PREVIEW_SIZE
+	OPT_PREVIEW_SIZE,
+	OPT_VERIFY
 };
 
 /* The long options, for getopt_long and for suggestions. */
@@ -205,6 +208,33 @@ int		preview_open(const struct request *req,
 /* Renames the preview into place; returns the exit status. */
 int		preview_commit(const struct request *req,
 		    const struct qr_geometry *geo, struct qr_writer *png);
+
+/* batch.c */
+/* verify.c */
+/*
+ * The output of an OBJ or PLY input of format f, at output, read back and
+ * compared with the input, open as input_fd: prints the certificate line
+ * and returns the exit status (1 if the check failed; the output stays).
+ */
+int		verify_stream_output(const struct request *req,
+		    enum qr_format f, int input_fd, const char *output,
+		    const struct qr_rotation *rot);
+/*
+ * The glTF written to output (its buffers in out_dir) loaded afresh, and
+ * its default scene in world space compared with before, the input's
+ * (qr_gltf_scene_points), each vertex turned by rot: prints the line and
+ * returns the exit status.
+ */
+struct qr_gltf_points;
+int		verify_gltf_output(const struct request *req,
+		    const struct qr_gltf_points *before, const char *output,
+		    const char *out_dir, const struct qr_rotation *rot);
+/*
+ * Prints what v found for output (scope saying over what, bytes whether
+ * the other bytes were compared) and returns the exit status.
+ */
+int		verify_report(const struct request *req, const char *output,
+		    const struct qr_verify *v, const char *scope, int bytes);
 
 /* batch.c */
 int		run_batch(struct batch *b, const struct request *req,

@@ -339,6 +339,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	struct spin spin = { NULL, 0 };
 	struct qr_geometry geo;
 	struct qr_writer png;
+	struct qr_gltf_points *before = NULL;
 	const char *target = req->in_place ? req->input : req->output;
 	const char *mode = req->mode != NULL ? req->mode : "bake";
 	char *in_dir = NULL, *out_dir = NULL, *stem = NULL;
@@ -390,6 +391,11 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	    &how)) != 0)
 		goto done;
 	/* Read before the rotation, which edits the buffers in place. */
+	if (req->verify && (st = qr_gltf_scene_points(g, &before,
+	    &diag)) != QR_OK) {
+		status = report_gltf(req, st, &diag);
+		goto done;
+	}
 	if (req->preview != NULL && ((st = qr_gltf_scene_geometry(g, &geo,
 	    &diag)) != QR_OK || (st = qr_geometry_finish(&geo)) != QR_OK)) {
 		snprintf(diag.msg + strlen(diag.msg), sizeof(diag.msg) -
@@ -424,6 +430,8 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	    how.container != QR_GLTF_TO_GLB)) != 0)
 		goto done;
 	verbose_gltf(req, from, mode, g, &result, started);
+	if (req->verify)
+		status = verify_gltf_output(req, before, target, out_dir, &rot);
 done:
 	if (drawn && status == 0)
 		status = preview_commit(req, &geo, &png);
@@ -432,6 +440,7 @@ done:
 	qr_geometry_free(&geo);
 	qr_gltf_output_free(&result);
 	qr_gltf_free(g);
+	qr_gltf_points_free(before);
 	free(spin.keys);
 	free(in_dir);
 	free(out_dir);

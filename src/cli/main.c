@@ -136,6 +136,31 @@ struct command {
 };
 
 /*
+ * The usage errors of --verify: it reads back a written file (not with
+ * -n or standard output) whose numbers are the shortest (not --digits).
+ */
+static void
+check_verify(const struct command *cmd)
+{
+	const struct request *req = &cmd->req;
+
+	if (!req->verify)
+		return;
+	if (req->dry_run)
+		usage_error("--verify reads the output back, and -n writes "
+		    "none");
+	if (req->digits > 0)
+		usage_error("--verify checks the bounds of shortest numbers: "
+		    "not with --digits");
+	if (req->output == NULL && !req->in_place && cmd->batch.dir == NULL)
+		usage_error("--verify reads the output back: name it with -o, "
+		    "-i or -O, not standard output");
+	if (req->mode != NULL && strcmp(req->mode, "local") == 0)
+		usage_error("--verify checks the scene turned as a whole: not "
+		    "with --mode local");
+}
+
+/*
  * Reads the options into cmd, composing the rotations in the order given
  * (q = qn ... q1), or exits with a usage error; optind is then the first
  * input.
@@ -209,6 +234,9 @@ setting_option(int c, struct command *cmd, char *argv[])
 		return;
 	case OPT_PREVIEW_SIZE:
 		parse_preview_size(optarg, &cmd->req);
+		return;
+	case OPT_VERIFY:
+		cmd->req.verify = 1;
 		return;
 	case 'n':
 		cmd->req.dry_run = 1;
@@ -333,6 +361,7 @@ check_combinations(struct command *cmd, int argc, char *argv[])
 	check_preview(&cmd->req, cmd->frames > 0 || cmd->req.in_place ||
 	    cmd->batch.dir != NULL,
 	    optind < argc ? argv[optind] : NULL);
+	check_verify(cmd);
 }
 
 int

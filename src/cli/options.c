@@ -34,6 +34,7 @@ const struct option long_options[] = {
 	{ "duration",	required_argument,	NULL, OPT_DURATION },
 	{ "preview",	required_argument,	NULL, OPT_PREVIEW },
 	{ "preview-size", required_argument,	NULL, OPT_PREVIEW_SIZE },
+	{ "verify",	no_argument,		NULL, OPT_VERIFY },
 	{ "digits",	required_argument,	NULL, OPT_DIGITS },
 	{ "dry-run",	no_argument,		NULL, 'n' },
 	{ "verbose",	no_argument,		NULL, 'v' },
@@ -51,7 +52,7 @@ usage(FILE *f)
 	    "               [-t format] [--allow-unknown] [--digits n]\n"
 	    "               [--duration seconds] [--kernel name]\n"
 	    "               [--limit name=value] [--quiet] [--spin axis:angle]\n"
-	    "               [--preview file.png [--preview-size WxH]]\n"
+	    "               [--preview file.png [--preview-size WxH]] [--verify]\n"
 	    "               rotation ... [input]\n"
 	    "       quatrot -i [options] [-j n] [--fail-fast | --keep-going]\n"
 	    "               rotation ... input ...\n"
@@ -101,6 +102,8 @@ usage(FILE *f)
 	    " side, top)\n"
 	    "      --preview-size WxH    the picture's size (default:"
 	    " 1200x800)\n"
+	    "      --verify              read the output back and check every"
+	    " value and byte\n"
 	    "  -n, --dry-run             read, rotate and check; write"
 	    " nothing but --preview\n"
 	    "  -v, --verbose             report what was done on standard"

@@ -1,6 +1,7 @@
 /*
  * quatrot: one input file: its format, and the OBJ and PLY passes.
  */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -233,7 +234,7 @@ rotate_asset(struct request *req, struct qr_quat total)
 	enum qr_format from;
 	size_t have;
 	double started = seconds_now();
-	int err = 0, status;
+	int err = 0, status, kept = -1;
 	qr_status st;
 
 	if ((status = open_stream(req, &in, &have)) != 0)
@@ -250,6 +251,13 @@ rotate_asset(struct request *req, struct qr_quat total)
 	if ((status = refuse_stream(req, from, &in, have, target)) != 0)
 		return status;
 
+	/* --verify reads the input again: a pipe is kept in a file. */
+	if (req->verify && qr_reader_spool(&in) != QR_OK) {
+		say("%s: %s: cannot keep it for --verify: %s\n", progname,
+		    input_name(req), strerror(in.error));
+		qr_reader_close(&in);
+		return EXIT_INPUT;
+	}
 	qr_geometry_init(&geo);
 	if (req->pivot == PIVOT_CENTER || req->pivot == PIVOT_CENTROID ||
 	    req->preview != NULL)
@@ -290,6 +298,16 @@ rotate_asset(struct request *req, struct qr_quat total)
 		qr_reader_close(&in);
 		return status;
 	}
+	/* The input stays open for --verify, also when -i replaces it. */
+	if (req->verify && (kept = dup(in.fd)) < 0) {
+		say("%s: %s: cannot keep it for --verify: %s\n", progname,
+		    input_name(req), strerror(errno));
+		qr_writer_abort(&out);
+		qr_job_free(&job);
+		qr_geometry_free(&geo);
+		qr_reader_close(&in);
+		return EXIT_INPUT;
+	}
 	qr_reader_close(&in);
 	if (!req->dry_run && from == QR_FORMAT_OBJ && target != NULL) {
 		char *in_dir = folder_of(req->input);
@@ -316,12 +334,17 @@ rotate_asset(struct request *req, struct qr_quat total)
 		if (req->preview != NULL)
 			qr_writer_abort(&png);
 		qr_geometry_free(&geo);
+		if (kept >= 0)
+			close(kept);
 		return EXIT_INPUT;
 	}
 	status = req->preview != NULL ? preview_commit(req, &geo, &png) : 0;
 	qr_geometry_free(&geo);
-	if (status != 0)
-		return status;
-	report_stream(req, from, &job, started);
-	return 0;
+	if (status == 0)
+		report_stream(req, from, &job, started);
+	if (status == 0 && kept >= 0)
+		status = verify_stream_output(req, from, kept, target, &rot);
+	if (kept >= 0)
+		close(kept);
+	return status;
 }

@@ -90,6 +90,31 @@ qr_job_position(struct qr_job *job, const double p[3])
 }
 
 void
+qr_job_tap(struct qr_job *job, const void *record, enum qr_vector_kind kind,
+    const enum qr_tap_type type[3], const double value[3], const float *f32,
+    const void *const at[3], const size_t len[3])
+{
+	const struct qr_reader *in;
+	struct qr_tapped v;
+	int i;
+
+	if (job->tap == NULL)
+		return;
+	in = job->tap->in;
+	v.record = in->offset + (uint64_t)((const char *)record - in->buf);
+	v.kind = kind;
+	for (i = 0; i < 3; i++) {
+		v.type[i] = type[i];
+		v.value[i] = value[i];
+		v.value_f32[i] = f32 != NULL ? f32[i] : (float)value[i];
+		v.offset[i] = in->offset +
+		    (uint64_t)((const char *)at[i] - in->buf);
+		v.length[i] = (uint32_t)len[i];
+	}
+	job->tap->vector(job->tap->ctx, &v);
+}
+
+void
 qr_bounds_init(struct qr_bounds *b)
 {
 	int i;

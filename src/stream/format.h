@@ -37,6 +37,41 @@ struct qr_bounds {
 	uint64_t	count;
 };
 
+/* How one component of a vector is stored, for --verify. */
+enum qr_tap_type {
+	QR_TAP_F32,		/* float32: text of at most 9 digits in OBJ */
+	QR_TAP_F64,		/* double */
+	QR_TAP_INTEGER		/* an integer PLY property */
+};
+
+/*
+ * One vector a collecting pass read: the statement or record it is in
+ * (the input offset of its first byte, the same for every vector of a PLY
+ * record), each component's storage as the rotating pass takes it, its
+ * value as the nearest double and as the nearest float (the same value
+ * for binary data), and its bytes in the file.
+ */
+struct qr_tapped {
+	uint64_t		record;
+	enum qr_vector_kind	kind;
+	enum qr_tap_type	type[3];
+	double			value[3];
+	float			value_f32[3];
+	uint64_t		offset[3];
+	uint32_t		length[3];
+};
+
+/*
+ * A collecting pass with a tap hands every position and direction to
+ * vector(ctx, v), in file order, on one thread.  Pointers handed to
+ * qr_job_tap() point into in's buffer, which gives their offsets.
+ */
+struct qr_tap {
+	void		(*vector)(void *ctx, const struct qr_tapped *v);
+	void		*ctx;
+	const struct qr_reader *in;
+};
+
 struct qr_job {
 	const struct qr_rotation *rot;	/* NULL: collect bounds only */
 	const struct qr_limits *limits;	/* NULL: the defaults */
@@ -44,6 +79,8 @@ struct qr_job {
 	struct qr_bounds bounds;	/* filled by a collecting pass */
 	/* Collecting pass: NULL, or where the geometry goes. */
 	struct qr_geometry *geometry;
+	/* Collecting pass: NULL, or where every vector goes. */
+	const struct qr_tap *tap;
 	uint64_t	 points;	/* positions rotated */
 	uint64_t	 directions;	/* normals rotated */
 	uint64_t	 exact;		/* numbers moved exactly as text */
@@ -88,6 +125,16 @@ void		qr_job_free(struct qr_job *job);
  * a sink, to job->geometry.
  */
 void		qr_job_position(struct qr_job *job, const double p[3]);
+
+/*
+ * A collecting pass read a vector of kind, in the record starting at
+ * record: hands it to job->tap, if any.  at[i] and len[i] are the bytes
+ * of component i in the reader's buffer; f32 is NULL for binary values.
+ */
+void		qr_job_tap(struct qr_job *job, const void *record,
+		    enum qr_vector_kind kind, const enum qr_tap_type type[3],
+		    const double value[3], const float *f32,
+		    const void *const at[3], const size_t len[3]);
 
 /* Starts empty bounds, adds one finite position, or adds other bounds. */
 void		qr_bounds_init(struct qr_bounds *b);

@@ -149,6 +149,32 @@ statement_end(const char *p, const char *end, int at_eof)
 }
 
 /*
+ * Hands the vector of a v or vn statement at line to the job's tap: double
+ * where a token has more than 9 significant digits, else float32, as the
+ * rotating pass takes it.
+ */
+static void
+tap_statement(const char *line, enum statement kind,
+    const struct qr_text_vec *vec, struct qr_job *job)
+{
+	int wide = vec->num[0].digits > 9 || vec->num[1].digits > 9 ||
+	    vec->num[2].digits > 9, i;
+	enum qr_tap_type type[3];
+	double value[3];
+	float f32[3];
+	const void *at[3];
+
+	for (i = 0; i < 3; i++) {
+		type[i] = wide ? QR_TAP_F64 : QR_TAP_F32;
+		value[i] = vec->num[i].value;
+		f32[i] = vec->num[i].value_f32;
+		at[i] = vec->tok[i];
+	}
+	qr_job_tap(job, line, kind == VERTEX ? QR_POINTS : QR_DIRECTIONS,
+	    type, value, f32, at, vec->len);
+}
+
+/*
  * Rotates (or, collecting, measures) the v or vn statement in
  * [line, end), writing it to out.  line_no is its first line.
  */
@@ -203,6 +229,8 @@ vector_statement(const char *line, const char *end, enum statement kind,
 
 			qr_job_position(job, pos);
 		}
+		if (job->tap != NULL)
+			tap_statement(line, kind, &vec, job);
 		return QR_OK;
 	}
 	exact = qr_text_rotate(job->rot, kind == VERTEX ? QR_POINTS :
@@ -445,8 +473,10 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 
 	if ((size_t)(end - p) >= SPLIT_MIN)
 		mid = last_statement_end(p, p + (end - p) / 2);
-	/* A geometry sink counts vertices in order: one thread. */
-	if (mid != NULL && mid > p && mid < end && job->geometry == NULL)
+	/* A geometry sink counts vertices in order, a tap sees them in
+	 * order: one thread. */
+	if (mid != NULL && mid > p && mid < end && job->geometry == NULL &&
+	    job->tap == NULL)
 		n = 2;
 	for (i = 0; i < n; i++) {
 		memset(&runs[i], 0, sizeof(runs[i]));

@@ -804,6 +804,24 @@ binary_face(const struct ply_element *e, const unsigned char *p, int swap,
 }
 
 /*
+ * Hands one vertex group of the record at record to the job's tap, each
+ * component as its property's type stores it.
+ */
+static void
+tap_group(struct qr_job *job, const void *record, enum qr_vector_kind kind,
+    const enum ply_type t[3], const double v[3], const float *f32,
+    const void *const at[3], const size_t len[3])
+{
+	enum qr_tap_type type[3];
+	int j;
+
+	for (j = 0; j < 3; j++)
+		type[j] = t[j] == T_FLOAT32 ? QR_TAP_F32 : t[j] == T_FLOAT64 ?
+		    QR_TAP_F64 : QR_TAP_INTEGER;
+	qr_job_tap(job, record, kind, type, v, f32, at, len);
+}
+
+/*
  * Rotates the triples of one binary record at p (offsets off[g][j]), or,
  * when rot is NULL, hands its position to job.
  */
@@ -824,6 +842,17 @@ rotate_record(const struct qr_rotation *rot, const struct vertex_plan *plan,
 		if (rot == NULL) {
 			if (plan->kind[g] == QR_POINTS)
 				qr_job_position(job, v);
+			if (job->tap != NULL) {
+				const void *at[3];
+				size_t len[3];
+
+				for (j = 0; j < 3; j++) {
+					at[j] = p + off[g][j];
+					len[j] = types[t[j]].size;
+				}
+				tap_group(job, p, plan->kind[g], t, v, NULL,
+				    at, len);
+			}
 			continue;
 		}
 		if (!rotate_values(rot, plan, g, v, t))
@@ -1383,8 +1412,9 @@ ascii_list(const struct ply_element *e, const struct ply_property *q,
  */
 static int
 ascii_group(const struct ply_element *e, const struct vertex_plan *plan,
-    int g, const struct qr_text_vec *vec, struct qr_text_out *rotated,
-    uint64_t lines, struct qr_job *job, qr_status *status)
+    int g, const char *record, const struct qr_text_vec *vec,
+    struct qr_text_out *rotated, uint64_t lines, struct qr_job *job,
+    qr_status *status)
 {
 	int j, exact;
 
@@ -1394,6 +1424,19 @@ ascii_group(const struct ply_element *e, const struct vertex_plan *plan,
 
 		if (plan->kind[g] == QR_POINTS)
 			qr_job_position(job, v);
+		if (job->tap != NULL) {
+			enum ply_type t[3];
+			const void *at[3];
+			float f32[3];
+
+			for (j = 0; j < 3; j++) {
+				t[j] = e->props[plan->idx[g][j]].type;
+				at[j] = vec->tok[j];
+				f32[j] = vec->num[j].value_f32;
+			}
+			tap_group(job, record, plan->kind[g], t, v, f32, at,
+			    vec->len);
+		}
 		return 0;
 	}
 	if (plan->integer[g] && !rot_is_textual(job->rot, plan->kind[g])) {
@@ -1567,8 +1610,8 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 					return -1;
 				}
 			}
-			if (ascii_group(e, plan, g, &vec[g], &rotated[g], lines,
-			    job, status) < 0)
+			if (ascii_group(e, plan, g, start, &vec[g], &rotated[g],
+			    lines, job, status) < 0)
 				return -1;
 		}
 		if (job->rot != NULL) {
