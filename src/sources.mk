@@ -47,7 +47,8 @@ QR_GLTF_CXX	 = gltf/load/gltf_container.cpp gltf/load/gltf_json.cpp \
 		   gltf/edit/gltf_root.cpp gltf/edit/gltf_local.cpp \
 		   gltf/edit/gltf_draco.cpp gltf/edit/gltf_meshopt.cpp \
 		   gltf/edit/gltf_geometry.cpp gltf/edit/gltf_rotate.cpp \
-		   gltf/edit/gltf_spin.cpp gltf/write/json_splice.cpp \
+		   gltf/edit/gltf_spin.cpp gltf/edit/gltf_verify.cpp \
+		   gltf/write/json_splice.cpp \
 		   gltf/write/gltf_output.cpp
 # Libraries besides libc: Draco and meshoptimizer for the adapter.
 QR_LIBS		 = -ldraco -lmeshoptimizer -lm -pthread

@@ -76,3 +76,7 @@ echo
 echo "# --preview draws the tower before and after, from the front, the side and"
 echo "# the top; with -n nothing else is written (data/preview.png):"
 run -v -n --align z:y --preview preview.png tower_zup.gltf 2>&1 | grep preview
+echo
+echo "# --verify reads each output back and certifies it:"
+run -r 1,2,3:37 --verify -o "$out/cube_verified.ply" cube_be.ply
+run --align z:y --verify -o "$out/tower_verified.glb" tower_zup.gltf

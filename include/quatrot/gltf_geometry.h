@@ -29,28 +29,59 @@ qr_status	qr_gltf_scene_geometry(const struct qr_gltf *g,
 
 /*
  * The same positions in double, in the same order (node rotations read
- * as unit quaternions; skinned mesh instances, which their joints place,
- * counted and left out), each with how far
- * its stored value may be from exact once placed in the world: the
- * Frobenius norm of the node's world matrix times sqrt(3) times one
- * step of storage (a float's ulp at the vector's norm, a normalized
- * code's 1 / scale, an integer's 1), widened by the weights of the morph
- * targets added.  Compressed primitives are counted, not read.  *out is
- * freed by qr_gltf_points_free(); it stays valid after g is rotated or
- * freed.  QR_ERR_NOMEM; QR_ERR_INTERNAL.
+ * as unit quaternions; a skinned mesh placed by its joints, world matrix
+ * times inverse bind matrix, by weights scaled to add up to 1, as glTF
+ * skins at rest), each with
+ * how far its stored value may be from exact once placed in the world:
+ * the Frobenius norm of the node's world matrix (of each joint matrix,
+ * weighted, plus what float storage of the inverse bind matrices moves)
+ * times sqrt(3) times one step of storage (a float's ulp at the vector's
+ * norm, a normalized code's 1 / scale, an integer's 1), widened by the
+ * weights of the morph targets added.  Draco streams and meshopt views
+ * are decoded, a Draco quantization step widening the tolerance.  *out
+ * is freed by qr_gltf_points_free(); it stays valid after g is rotated
+ * or freed.  QR_ERR_NOMEM; QR_ERR_INTERNAL, and the errors of a Draco
+ * stream or meshopt view that does not decode.
  */
 struct qr_gltf_points;
 qr_status	qr_gltf_scene_points(const struct qr_gltf *g,
 		    struct qr_gltf_points **out, struct qr_gltf_diag *diag);
-size_t		qr_gltf_points_count(const struct qr_gltf_points *p);
-/* Point i's world position (three doubles) and its *tolerance. */
-const double	*qr_gltf_points_world(const struct qr_gltf_points *p,
-		    size_t i, double *tolerance);
-/* Primitives left out: their positions are Draco or meshopt data. */
-size_t		qr_gltf_points_compressed(const struct qr_gltf_points *p);
-/* Skinned mesh instances left out. */
-size_t		qr_gltf_points_skinned(const struct qr_gltf_points *p);
+
+/*
+ * Judges after, the points of a rotated asset, against before, the
+ * input's, into v (qr_verify_init() called for the rotation): point by
+ * point by qr_verify_point() with after's tolerances, and the points of
+ * a compressed primitive, which a Draco stream orders as it likes, as
+ * sorted columns.  Different counts are one difference.  QR_ERR_NOMEM.
+ */
+struct qr_verify;
+qr_status	qr_gltf_points_compare(const struct qr_gltf_points *before,
+		    const struct qr_gltf_points *after, struct qr_verify *v);
 void		qr_gltf_points_free(struct qr_gltf_points *p);
+
+/*
+ * Digests of what no rotation changes (gltf_verify.cpp): every attribute
+ * of every primitive and morph target but positions, normals and
+ * tangents, indices, animation key times and morph weight values, by
+ * where the asset holds them (accessors are followed, not numbered, so a
+ * copy made for a rotation still matches), and every image's bytes (of
+ * a bufferView, a data: URI or a file).  A
+ * Draco primitive's attributes, in its stream, are left out.  *out is
+ * freed by qr_gltf_digest_free().  QR_ERR_NOMEM, QR_ERR_INTERNAL, or the
+ * error of a meshopt view that does not decode.
+ */
+struct qr_gltf_digest;
+qr_status	qr_gltf_data_digest(const struct qr_gltf *g,
+		    struct qr_gltf_digest **out, struct qr_gltf_diag *diag);
+/*
+ * Records in v each of before's pieces that after lacks or changed
+ * (after may hold more).  QR_ERR_NOMEM.
+ */
+qr_status	qr_gltf_digest_compare(const struct qr_gltf_digest *before,
+		    const struct qr_gltf_digest *after, struct qr_verify *v);
+/* How many pieces d holds. */
+size_t		qr_gltf_digest_count(const struct qr_gltf_digest *d);
+void		qr_gltf_digest_free(struct qr_gltf_digest *d);
 
 #ifdef __cplusplus
 }

@@ -72,6 +72,15 @@ int	qr_verify_point(struct qr_verify *v, const double in[3],
 	    const double out[3], double tolerance, const char *where);
 
 /*
+ * One component (axis 0, 1 or 2) of such a point: out against the exact
+ * ref, within tolerance and the reference's own error; scale is the
+ * point's magnitude, for counting the error in float32 ulp of |p|.
+ */
+int	qr_verify_component(struct qr_verify *v, long double ref, double out,
+	    long double tolerance, long double scale, int axis,
+	    const char *where);
+
+/*
  * Records a difference other than a value's (a byte, a count); the first
  * one becomes v->problem if there is none yet.  what is printf-like.
  */

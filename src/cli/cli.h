@@ -22,6 +22,7 @@
 #include "quatrot/limits.h"
 #include "quatrot/quat.h"
 #include "quatrot/verify.h"
+#include "quatrot/gltf_geometry.h"
 
 #define EXIT_INPUT	1
 #define EXIT_USAGE	2
@@ -219,22 +220,30 @@ int		preview_commit(const struct request *req,
 int		verify_stream_output(const struct request *req,
 		    enum qr_format f, int input_fd, const char *output,
 		    const struct qr_rotation *rot);
+/* What --verify keeps of a glTF input before it is rotated in place. */
+struct gltf_snapshot {
+	struct qr_gltf_points	*points;	/* the placed vertices */
+	struct qr_gltf_digest	*data;		/* what no rotation changes */
+};
+qr_status	gltf_snapshot_take(const struct qr_gltf *g,
+		    struct gltf_snapshot *snap, struct qr_gltf_diag *diag);
+void		gltf_snapshot_free(struct gltf_snapshot *snap);
 /*
  * The glTF written to output (its buffers in out_dir) loaded afresh, and
- * its default scene in world space compared with before, the input's
- * (qr_gltf_scene_points), each vertex turned by rot: prints the line and
- * returns the exit status.
+ * compared with before, the input's: its default scene in world space,
+ * each vertex turned by rot, and the data no rotation changes.  Prints
+ * the line and returns the exit status.
  */
-struct qr_gltf_points;
 int		verify_gltf_output(const struct request *req,
-		    const struct qr_gltf_points *before, const char *output,
+		    const struct gltf_snapshot *before, const char *output,
 		    const char *out_dir, const struct qr_rotation *rot);
 /*
- * Prints what v found for output (scope saying over what, bytes whether
- * the other bytes were compared) and returns the exit status.
+ * Prints what v found for output (scope saying over what, others what
+ * else was found the same) and returns the exit status.
  */
 int		verify_report(const struct request *req, const char *output,
-		    const struct qr_verify *v, const char *scope, int bytes);
+		    const struct qr_verify *v, const char *scope,
+		    const char *others);
 
 /* batch.c */
 int		run_batch(struct batch *b, const struct request *req,

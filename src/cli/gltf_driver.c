@@ -339,7 +339,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	struct spin spin = { NULL, 0 };
 	struct qr_geometry geo;
 	struct qr_writer png;
-	struct qr_gltf_points *before = NULL;
+	struct gltf_snapshot before;
 	const char *target = req->in_place ? req->input : req->output;
 	const char *mode = req->mode != NULL ? req->mode : "bake";
 	char *in_dir = NULL, *out_dir = NULL, *stem = NULL;
@@ -349,6 +349,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	qr_status st;
 
 	memset(&diag, 0, sizeof(diag));
+	memset(&before, 0, sizeof(before));
 	memset(&result, 0, sizeof(result));
 	memset(&how, 0, sizeof(how));
 	qr_geometry_init(&geo);
@@ -391,8 +392,8 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	    &how)) != 0)
 		goto done;
 	/* Read before the rotation, which edits the buffers in place. */
-	if (req->verify && (st = qr_gltf_scene_points(g, &before,
-	    &diag)) != QR_OK) {
+	if (req->verify && (st = gltf_snapshot_take(g, &before, &diag)) !=
+	    QR_OK) {
 		status = report_gltf(req, st, &diag);
 		goto done;
 	}
@@ -431,7 +432,8 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		goto done;
 	verbose_gltf(req, from, mode, g, &result, started);
 	if (req->verify)
-		status = verify_gltf_output(req, before, target, out_dir, &rot);
+		status = verify_gltf_output(req, &before, target, out_dir,
+		    &rot);
 done:
 	if (drawn && status == 0)
 		status = preview_commit(req, &geo, &png);
@@ -440,7 +442,7 @@ done:
 	qr_geometry_free(&geo);
 	qr_gltf_output_free(&result);
 	qr_gltf_free(g);
-	qr_gltf_points_free(before);
+	gltf_snapshot_free(&before);
 	free(spin.keys);
 	free(in_dir);
 	free(out_dir);

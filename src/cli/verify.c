@@ -13,16 +13,15 @@
 
 int
 verify_report(const struct request *req, const char *output,
-    const struct qr_verify *v, const char *scope, int bytes)
+    const struct qr_verify *v, const char *scope, const char *others)
 {
 	int passed = qr_verify_passed(v);
 
 	/* One call, so that lines of files verified side by side never mix. */
-	printf("verify %s: %llu values%s, %llu exact, worst %.3g ulp of |p|%s; "
+	printf("verify %s: %llu values%s, %llu exact, worst %.3g ulp of |p|%s%s; "
 	    "%s\n", output, (unsigned long long)v->values, scope,
-	    (unsigned long long)v->exact, v->worst_ulp, bytes && passed ?
-	    "; every other byte as in the input" : "", passed ? "passed" :
-	    "FAILED");
+	    (unsigned long long)v->exact, v->worst_ulp, passed ? "; " : "",
+	    passed ? others : "", passed ? "passed" : "FAILED");
 	if (passed)
 		return 0;
 	say("%s: %s: verify failed: %s (%llu value%s outside the bound, "
@@ -55,7 +54,8 @@ verify_stream_output(const struct request *req, enum qr_format f,
 		    diag.msg);
 		return EXIT_INPUT;
 	}
-	return verify_report(req, output, &v, "", 1);
+	return verify_report(req, output, &v, "", "every other byte as in "
+	    "the input");
 }
 
 /*
@@ -89,28 +89,50 @@ load_written(const struct request *req, const char *path, const char *out_dir,
 	    g, diag);
 }
 
+qr_status
+gltf_snapshot_take(const struct qr_gltf *g, struct gltf_snapshot *snap,
+    struct qr_gltf_diag *diag)
+{
+	qr_status st;
+
+	memset(snap, 0, sizeof(*snap));
+	if ((st = qr_gltf_scene_points(g, &snap->points, diag)) == QR_OK)
+		st = qr_gltf_data_digest(g, &snap->data, diag);
+	if (st != QR_OK)
+		gltf_snapshot_free(snap);
+	return st;
+}
+
+void
+gltf_snapshot_free(struct gltf_snapshot *snap)
+{
+	qr_gltf_points_free(snap->points);
+	qr_gltf_digest_free(snap->data);
+	memset(snap, 0, sizeof(*snap));
+}
+
 int
 verify_gltf_output(const struct request *req,
-    const struct qr_gltf_points *before, const char *output,
+    const struct gltf_snapshot *before, const char *output,
     const char *out_dir, const struct qr_rotation *rot)
 {
-	struct qr_gltf_points *after = NULL;
+	struct gltf_snapshot after;
 	struct qr_gltf *g = NULL;
 	struct qr_reader in;
 	struct qr_gltf_diag diag;
 	struct qr_verify v;
-	char scope[160];
-	size_t i, n;
+	char others[96];
 	qr_status st;
 
 	memset(&diag, 0, sizeof(diag));
+	memset(&after, 0, sizeof(after));
 	qr_verify_init(&v, rot, req->pivot == PIVOT_ORIGIN ? NULL :
 	    &req->pivot_point);
 	memset(&in, 0, sizeof(in));
 	in.fd = -1;
 	st = load_written(req, output, out_dir, &in, &g, &diag);
 	if (st == QR_OK)
-		st = qr_gltf_scene_points(g, &after, &diag);
+		st = gltf_snapshot_take(g, &after, &diag);
 	qr_gltf_free(g);
 	qr_reader_close(&in);
 	if (st == QR_ERR_IO || st == QR_ERR_NOMEM) {
@@ -122,31 +144,21 @@ verify_gltf_output(const struct request *req,
 		qr_verify_changed(&v, "the output cannot be read again: %s%s%s",
 		    diag.pointer, diag.pointer[0] != '\0' ? ": " : "",
 		    diag.msg);
-	} else if ((n = qr_gltf_points_count(after)) !=
-	    qr_gltf_points_count(before) ||
-	    qr_gltf_points_compressed(after) !=
-	    qr_gltf_points_compressed(before)) {
-		qr_verify_changed(&v, "the default scene has %zu vertices "
-		    "placed, the input's %zu", n,
-		    qr_gltf_points_count(before));
-	} else {
-		for (i = 0; i < n; i++) {
-			double tol_in, tol_out;
-			const double *a = qr_gltf_points_world(before, i,
-			    &tol_in);
-			const double *b = qr_gltf_points_world(after, i,
-			    &tol_out);
-			char where[48];
-
-			snprintf(where, sizeof(where), "placed vertex %zu", i);
-			qr_verify_point(&v, a, b, tol_out, where);
-		}
+	} else if (qr_gltf_points_compare(before->points, after.points, &v) !=
+	    QR_OK || qr_gltf_digest_compare(before->data, after.data, &v) !=
+	    QR_OK) {
+		say("%s: %s: verify: out of memory; the output was written and "
+		    "is kept\n", progname, output);
+		gltf_snapshot_free(&after);
+		return EXIT_INPUT;
 	}
-	snprintf(scope, sizeof(scope), " in world space (default scene%s%s)",
-	    qr_gltf_points_compressed(before) > 0 ?
-	    "; compressed primitives not compared" : "",
-	    qr_gltf_points_skinned(before) > 0 ?
-	    "; skinned meshes not compared" : "");
-	qr_gltf_points_free(after);
-	return verify_report(req, output, &v, scope, 0);
+	gltf_snapshot_free(&after);
+	if (qr_gltf_digest_count(before->data) == 0)
+		snprintf(others, sizeof(others), "no other data to compare");
+	else
+		snprintf(others, sizeof(others), "%zu piece%s of other data "
+		    "as in the input", qr_gltf_digest_count(before->data),
+		    plural(qr_gltf_digest_count(before->data)));
+	return verify_report(req, output, &v, " in world space (default "
+	    "scene)", others);
 }

@@ -137,40 +137,59 @@ qr_verify_vector(struct qr_verify *v, enum qr_vector_kind kind,
 }
 
 int
+qr_verify_component(struct qr_verify *v, long double ref, double out,
+    long double tolerance, long double scale, int axis, const char *where)
+{
+	long double unit = ulp_at(QR_STORE_F32, scale);
+	long double err = fabsl((long double)out - ref);
+	/* Both sides were placed in double: a few of its ulp. */
+	long double bound = tolerance + ldexpl(scale, -48);
+	double ulps = (double)(err / unit);
+
+	v->values++;
+	if ((long double)out == rounded(QR_STORE_F64, ref))
+		v->exact++;
+	if (ulps > v->worst_ulp)
+		v->worst_ulp = ulps;
+	if (err <= bound)
+		return 1;
+	v->over++;
+	if (v->problem[0] == '\0')
+		snprintf(v->problem, sizeof(v->problem), "%s: %c is %.17g, the "
+		    "exact rotation %.17Lg (%.3g float ulp of |p| off, %.3g "
+		    "allowed)", where, "xyz"[axis], out, ref, ulps,
+		    (double)(bound / unit));
+	return 0;
+}
+
+/* The magnitude of a point p turned into ref about v's pivot. */
+static long double
+point_scale(const struct qr_verify *v, const long double p[3],
+    const long double ref[3])
+{
+	long double d[3];
+	int i;
+
+	for (i = 0; i < 3; i++)
+		d[i] = p[i] - v->c[i];
+	return fmaxl(fmaxl(norm3(p), norm3(ref)), fmaxl(norm3(v->c),
+	    norm3(d)));
+}
+
+int
 qr_verify_point(struct qr_verify *v, const double in[3], const double out[3],
     double tolerance, const char *where)
 {
-	long double p[3], ref[3], d[3], s;
+	long double p[3], ref[3], s;
 	int i, ok = 1;
 
-	for (i = 0; i < 3; i++) {
+	for (i = 0; i < 3; i++)
 		p[i] = in[i];
-		d[i] = p[i] - v->c[i];
-	}
 	qr_verify_reference(v, QR_POINTS, p, ref);
-	s = fmaxl(fmaxl(norm3(p), norm3(ref)), fmaxl(norm3(v->c), norm3(d)));
-	for (i = 0; i < 3; i++) {
-		long double unit = ulp_at(QR_STORE_F32, s);
-		long double err = fabsl((long double)out[i] - ref[i]);
-		/* Both sides were placed in double: a few of its ulp. */
-		long double bound = tolerance + ldexpl(s, -48);
-		double ulps = (double)(err / unit);
-
-		v->values++;
-		if ((long double)out[i] == rounded(QR_STORE_F64, ref[i]))
-			v->exact++;
-		if (ulps > v->worst_ulp)
-			v->worst_ulp = ulps;
-		if (err <= bound)
-			continue;
-		v->over++;
-		if (ok && v->problem[0] == '\0')
-			snprintf(v->problem, sizeof(v->problem), "%s: %c is "
-			    "%.17g, the exact rotation %.17Lg (%.3g float ulp "
-			    "of |p| off, %.3g allowed)", where, "xyz"[i],
-			    out[i], ref[i], ulps, (double)(bound / unit));
-		ok = 0;
-	}
+	s = point_scale(v, p, ref);
+	for (i = 0; i < 3; i++)
+		ok &= qr_verify_component(v, ref[i], out[i], tolerance, s, i,
+		    where);
 	return ok;
 }
 

@@ -190,6 +190,13 @@ struct LView {
 	uint32_t		stride = 0;	// 0: not given
 	uint32_t		target = 0;	// 0: not given
 	bool			meshopt = false;
+	// EXT_meshopt_compression, when meshopt: the compressed range and
+	// what it decodes to, as the loader checked them.
+	struct {
+		uint32_t	buffer = 0;
+		uint64_t	offset = 0, length = 0, stride = 0, count = 0;
+		std::string	mode, filter;
+	} compressed;
 	Usage			usage = Usage::NONE;
 	const unsigned char	*data = nullptr;
 };

@@ -19,7 +19,10 @@ For each valid file:
   quarter    -r x:90                exact: components moved and negated (text:
                                     the tokens themselves); exit 3 where a
                                     negated integer leaves its type's range
-Every run: no signal, no sanitizer report, nothing on stdout, and no file
+  --verify   general and pivot again, where they passed here: exit 0 and
+             the one line of --verify on stdout saying passed
+Every run: no signal, no sanitizer report, nothing on stdout (but the
+--verify line), and no file
 left in the output folder but the output itself (none at all on failure).
 A file with no vertices whose coordinates are integer-typed, or whose vertex
 element has only some of x/y/z or nx/ny/nz, may either be left as it is
@@ -390,10 +393,10 @@ class Runner:
         self.binary, self.scratch, self.timeout = binary, scratch, timeout
 
     def run(self, rot: Rotation, path: str, ext: str,
-            fmt: str | None = None) -> Run:
+            fmt: str | None = None, extra: tuple = ()) -> Run:
         folder = tempfile.mkdtemp(dir=self.scratch)
         out = os.path.join(folder, "out" + ext)
-        cmd = [self.binary, *rot.args, "-o", out]
+        cmd = [self.binary, *rot.args, *extra, "-o", out]
         if fmt:
             cmd += ["-f", fmt]
         cmd.append(path)
@@ -440,6 +443,22 @@ def expect_success(r: Run) -> list[str]:
     if r.leftovers:
         problems.append(f"left files next to the output: {r.leftovers}")
     return problems
+
+
+def expect_verified(r: Run) -> list[str]:
+    """--verify: exit 0 and its one line on stdout saying passed (the
+    line is the product's own judgement; the values were checked above by
+    this checker's reference)."""
+    problems = [p for p in _process_problems(r) if not p.startswith("wrote ")]
+    if problems:
+        return problems
+    if r.rc != 0:
+        return [f"--verify: exit {r.rc}: {r.first_stderr_line()}"]
+    lines = r.stdout.decode("utf-8", "replace").splitlines()
+    if len(lines) != 1 or not lines[0].startswith("verify ") or \
+            not lines[0].endswith("; every other byte as in the input; passed"):
+        return [f"--verify printed {lines!r}"]
+    return []
 
 
 def expect_refusal(r: Run, path: str, status: int) -> list[str]:
@@ -574,6 +593,10 @@ def check_valid(runner: Runner, corpus: str, rel: str,
             problems = _compare_output(data, mesh, r.output, ext,
                                        lambda a, b: compare_rotated(a, b, rot))
         note(rot.name, problems)
+        # (e) what passed here passes --verify too.
+        if not problems:
+            note(rot.name + " --verify", expect_verified(
+                runner.run(rot, path, ext, extra=("--verify",))))
 
     # (d) quarter turn: exact.
     r = runner.run(QUARTER, path, ext)

@@ -462,11 +462,15 @@ class TestComparisons(unittest.TestCase):
 FAKE = textwrap.dedent("""\
     #!{python}
     # A stand-in for quatrot: mode "cp" copies the input; mode "ref" does what
-    # DESIGN.md asks, using the checker's reader and reference writer.
+    # DESIGN.md asks, using the checker's reader and reference writer, and
+    # says a --verify passed.
     import sys
     sys.path[:0] = [{here!r}]
     import check, objply, test_objply
     args = sys.argv[1:]
+    verify = "--verify" in args
+    if verify:
+        args.remove("--verify")
     out = args[args.index("-o") + 1]
     path = args[-1]
     data = open(path, "rb").read()
@@ -488,6 +492,8 @@ FAKE = textwrap.dedent("""\
     else:
         result = test_objply.write_reference(data, mesh, rot)
     open(out, "wb").write(result)
+    if verify:
+        print(f"verify {{out}}: ...; every other byte as in the input; passed")
     """)
 
 

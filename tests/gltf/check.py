@@ -44,6 +44,10 @@ is then judged by tools that share nothing with quatrot:
   bounds     bake and local: POSITION min/max equal to the smallest and
              largest stored values, recomputed here (not only by the
              validator: --no-validator keeps this check)
+  verify     bake and root, where everything above passed and compared
+             something: the same run
+             with --verify exits 0 and prints its one line ending "passed"
+             (quatrot's own certificate must agree with these checks)
 
 A case that compares nothing in world space or mesh data (an asset without
 meshes, cameras or lights) is a visible skip, "compared nothing", never a
@@ -314,7 +318,8 @@ def run_case(binary, corpus, case: Case, work: str, timeout: float) -> Outcome:
         return oc
     if rc == 3 and not case.bad and in_doc.get("extensionsRequired"):
         oc.notes.append("refused with exit 3; rerun with --allow-unknown")
-        rc, so, se = run_quatrot(binary, args + ["--allow-unknown"], timeout)
+        args = args + ["--allow-unknown"]
+        rc, so, se = run_quatrot(binary, args, timeout)
         err = se.decode("utf-8", "replace")
     after = folder_state(os.path.dirname(src))
     if before != after:
@@ -392,6 +397,8 @@ def run_case(binary, corpus, case: Case, work: str, timeout: float) -> Outcome:
     check_json(oc, src, out, ia, oa, case)
     check_bytes(oc, ia, oa, case)
     compared = check_world(oc, ia, oa, case)
+    if not oc.problems and compared and case.mode != "local":
+        check_verify(oc, binary, args, out, work, timeout)
     oc.output = out
     if oc.problems:
         oc.status = "fail"
@@ -404,6 +411,22 @@ def run_case(binary, corpus, case: Case, work: str, timeout: float) -> Outcome:
     else:
         oc.status = "ok"
     return oc
+
+
+def check_verify(oc, binary, args, out, work, timeout):
+    """What passed the checks above passes quatrot's own --verify: the same
+    run again into another folder, exit 0 and one line saying passed."""
+    outdir = tempfile.mkdtemp(prefix="verify-", dir=work)
+    again = os.path.join(outdir, os.path.basename(out))
+    vargs = [again if a == out else a for a in args] + ["--verify"]
+    rc, so, se = run_quatrot(binary, vargs, timeout)
+    lines = so.decode("utf-8", "replace").splitlines()
+    if rc != 0 or len(lines) != 1 or not lines[0].startswith("verify ") or \
+            not lines[0].endswith("; passed"):
+        first = se.decode("utf-8", "replace").strip().splitlines()
+        oc.problems.append(f"--verify: exit {rc}, printed {lines!r}"
+                           + (f": {first[0]}" if first else ""))
+    shutil.rmtree(outdir, ignore_errors=True)
 
 
 def check_json(oc, src, out, ia, oa, case):

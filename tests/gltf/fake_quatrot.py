@@ -2,11 +2,14 @@
 """A stand-in for quatrot used only by test_harness.py to exercise check.py.
 
 usage: fake_quatrot.py INPUT ROTATION-OPTIONS [-p X,Y,Z] [-m MODE] [-t glb] -o OUT
+                       [--verify]
 
 -m root: the reference root mode of test_harness.py (a new root node per
 scene), buffers and images copied (.gltf) or embedded (-t glb).  Any other
 mode writes the input unchanged (so check.py must fail it).  Inputs that
-worldspace.py cannot read are refused with exit 1.
+worldspace.py cannot read are refused with exit 1.  --verify prints the
+line of a --verify that passed (the harness runs it only where its own
+checks passed).
 """
 
 import json
@@ -26,6 +29,8 @@ import worldspace as ws  # noqa: E402
 
 
 def main(argv):
+    verify = "--verify" in argv
+    argv = [a for a in argv if a != "--verify"]
     src, out, mode, to = argv[0], None, "bake", None
     i = 1
     while i < len(argv):
@@ -93,6 +98,8 @@ def main(argv):
     with open(tmp, "wb") as f:
         f.write(data)
     os.rename(tmp, out)
+    if verify:
+        print(f"verify {out}: ...; passed")
     return 0
 
 

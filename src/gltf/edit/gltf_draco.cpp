@@ -403,7 +403,8 @@ const uint64_t DRACO_VALUES_FREE = (uint64_t)1 << 20;
 // claims.  The decoded mesh is compared with the accessors again after.
 // What it read is left in *dc.
 qr_status
-check_counts(Context *c, const qr_gltf_primitive_info &pi, size_t m,
+check_counts(const qr_gltf *g, qr_gltf_diag *diag,
+    const qr_gltf_primitive_info &pi, size_t m,
     size_t p, const qr_gltf_buffer_view_info &v, const std::string &ext,
     DracoCounts *out)
 {
@@ -412,29 +413,29 @@ check_counts(Context *c, const qr_gltf_primitive_info &pi, size_t m,
 	qr_gltf_accessor_info ai;
 
 	if (!read_counts(v.data, v.byte_length, &dc, &why))
-		return fail_at(c->diag, QR_ERR_PARSE, ext + "/bufferView",
+		return fail_at(diag, QR_ERR_PARSE, ext + "/bufferView",
 		    "%s", why.c_str());
 	uint64_t values = 3 * dc.faces + dc.points;
-	uint64_t ratio = c->g->lim.draco_ratio;
+	uint64_t ratio = g->lim.draco_ratio;
 	if (values > DRACO_VALUES_FREE + ratio * v.byte_length)
-		return fail_limit(c->diag, QR_LIMIT_DRACO_RATIO, ratio, ext +
+		return fail_limit(diag, QR_LIMIT_DRACO_RATIO, ratio, ext +
 		    "/bufferView", "the Draco stream of %llu bytes claims "
 		    "%llu faces and %llu points, too many values for its "
 		    "size", (unsigned long long)v.byte_length,
 		    (unsigned long long)dc.faces,
 		    (unsigned long long)dc.points);
 	if (pi.indices >= 0 && pi.mode == 4 &&
-	    qr_gltf_accessor(c->g, (size_t)pi.indices, &ai) == QR_OK &&
+	    qr_gltf_accessor(g, (size_t)pi.indices, &ai) == QR_OK &&
 	    ai.count != 3 * dc.faces)
-		return fail_at(c->diag, QR_ERR_PARSE, "/accessors/" +
+		return fail_at(diag, QR_ERR_PARSE, "/accessors/" +
 		    std::to_string(pi.indices) + "/count", "%llu indices, "
 		    "but the Draco stream of /meshes/%zu/primitives/%zu has "
 		    "%llu faces", (unsigned long long)ai.count, m, p,
 		    (unsigned long long)dc.faces);
-	int64_t pos = qr_gltf_find_attribute(c->g, m, p, -1, "POSITION");
-	if (pos >= 0 && qr_gltf_accessor(c->g, (size_t)pos, &ai) == QR_OK &&
+	int64_t pos = qr_gltf_find_attribute(g, m, p, -1, "POSITION");
+	if (pos >= 0 && qr_gltf_accessor(g, (size_t)pos, &ai) == QR_OK &&
 	    (dc.points_exact ? ai.count != dc.points : ai.count < dc.points))
-		return fail_at(c->diag, QR_ERR_PARSE, "/accessors/" +
+		return fail_at(diag, QR_ERR_PARSE, "/accessors/" +
 		    std::to_string(pos) + "/count", "%llu positions, but the "
 		    "Draco stream of /meshes/%zu/primitives/%zu has %s%llu "
 		    "points", (unsigned long long)ai.count, m, p,
@@ -658,42 +659,68 @@ place_stream(Context *c, const qr_gltf_primitive_info &pi,
 	return QR_OK;
 }
 
+// A Draco primitive's stream, checked and decoded twice: as Draco
+// gives it, and raw (without dequantization, for the quantization).
+struct OpenStream {
+	qr_gltf_primitive_info	pi;
+	qr_gltf_buffer_view_info v;
+	DracoCounts		header;
+	std::string		ext;	// the extension's JSON pointer
+	std::unique_ptr<draco::PointCloud> mesh, raw;
+};
+
+// Opens the stream of primitive (m, p) of g into *out: its view there
+// and long enough, its counts within the draco-ratio limit and agreeing
+// with the accessors, then decoded.
+qr_status
+open_stream(const qr_gltf *g, qr_gltf_diag *diag, size_t m, size_t p,
+    OpenStream *out)
+{
+	std::string why;
+	qr_status st;
+
+	out->ext = "/meshes/" + std::to_string(m) + "/primitives/" +
+	    std::to_string(p) + "/extensions/KHR_draco_mesh_compression";
+	if (qr_gltf_primitive(g, m, p, &out->pi) != QR_OK ||
+	    qr_gltf_buffer_view(g, (size_t)out->pi.draco_buffer_view,
+	    &out->v) != QR_OK)
+		return QR_ERR_INTERNAL;
+	if (out->v.data == nullptr || out->v.byte_length < 9)
+		return fail_at(diag, QR_ERR_PARSE, out->ext + "/bufferView",
+		    "the Draco stream is missing or too short");
+	if ((st = check_counts(g, diag, out->pi, m, p, out->v, out->ext,
+	    &out->header)) != QR_OK)
+		return st;
+	out->mesh = decode(out->v.data, out->v.byte_length, false, &why);
+	if (out->mesh != nullptr)
+		out->raw = decode(out->v.data, out->v.byte_length, true, &why);
+	if (out->mesh == nullptr || out->raw == nullptr)
+		return fail_at(diag, QR_ERR_PARSE, out->ext + "/bufferView",
+		    "Draco cannot decode the stream: %s", why.c_str());
+	return QR_OK;
+}
+
 } // namespace
 
 qr_status
 rotate_draco(Context *c, size_t m, size_t p, const double *t)
 {
 	qr_gltf_primitive_info pi;
-	qr_gltf_buffer_view_info v;
-	std::string pp = "/meshes/" + std::to_string(m) + "/primitives/" +
-	    std::to_string(p);
-	std::string ext = pp + "/extensions/KHR_draco_mesh_compression";
-	std::string why;
+	OpenStream os;
 	qr_status st;
 
-	if (qr_gltf_primitive(c->g, m, p, &pi) != QR_OK ||
-	    qr_gltf_buffer_view(c->g, (size_t)pi.draco_buffer_view, &v) !=
-	    QR_OK)
+	if (qr_gltf_primitive(c->g, m, p, &pi) != QR_OK)
 		return QR_ERR_INTERNAL;
 	if (pi.target_count > 0)
-		return fail_at(c->diag, QR_ERR_UNSUPPORTED, pp + "/targets",
-		    "morph targets on a Draco-compressed primitive cannot be "
-		    "rotated by this version; nothing was written");
-	if (v.data == nullptr || v.byte_length < 9)
-		return fail_at(c->diag, QR_ERR_PARSE, ext + "/bufferView",
-		    "the Draco stream is missing or too short");
-	DracoCounts header;
-
-	if ((st = check_counts(c, pi, m, p, v, ext, &header)) != QR_OK)
+		return fail_at(c->diag, QR_ERR_UNSUPPORTED, "/meshes/" +
+		    std::to_string(m) + "/primitives/" + std::to_string(p) +
+		    "/targets", "morph targets on a Draco-compressed primitive "
+		    "cannot be rotated by this version; nothing was written");
+	if ((st = open_stream(c->g, c->diag, m, p, &os)) != QR_OK)
 		return st;
-	std::unique_ptr<draco::PointCloud> mesh = decode(v.data,
-	    v.byte_length, false, &why), raw;
-
-	if (mesh != nullptr)
-		raw = decode(v.data, v.byte_length, true, &why);
-	if (mesh == nullptr || raw == nullptr)
-		return fail_at(c->diag, QR_ERR_PARSE, ext + "/bufferView",
-		    "Draco cannot decode the stream: %s", why.c_str());
+	const std::string &ext = os.ext;
+	const DracoCounts &header = os.header;
+	std::unique_ptr<draco::PointCloud> &mesh = os.mesh, &raw = os.raw;
 	// Draco decodes a mesh stream to a draco::Mesh.
 	const draco::Mesh *faces = header.mesh ?
 	    static_cast<const draco::Mesh *>(mesh.get()) : nullptr;
@@ -719,7 +746,55 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 	    header, want, &out, &back)) != QR_OK ||
 	    (st = position_bounds(c, m, p, ext, *back)) != QR_OK)
 		return st;
-	return place_stream(c, pi, v, ext, out);
+	return place_stream(c, pi, os.v, ext, out);
+}
+
+qr_status
+draco_positions(const qr_gltf *g, size_t m, size_t p, std::vector<double> *pos,
+    double *step, qr_gltf_diag *diag)
+{
+	qr_gltf_accessor_info ai;
+	OpenStream os;
+	qr_status st;
+
+	if ((st = open_stream(g, diag, m, p, &os)) != QR_OK)
+		return st;
+	const std::string &ext = os.ext;
+	std::unique_ptr<draco::PointCloud> &mesh = os.mesh, &raw = os.raw;
+	int64_t uid = qr_gltf_draco_attribute(g, m, p, "POSITION");
+	int64_t acc = qr_gltf_find_attribute(g, m, p, -1, "POSITION");
+	int id = uid >= 0 ? mesh->GetAttributeIdByUniqueId((uint32_t)uid) : -1;
+	const draco::PointAttribute *att = id >= 0 ? mesh->attribute(id) :
+	    nullptr;
+
+	if (att == nullptr || acc < 0 ||
+	    qr_gltf_accessor(g, (size_t)acc, &ai) != QR_OK ||
+	    ai.count != mesh->num_points() || att->num_components() < 3)
+		return fail_at(diag, QR_ERR_PARSE, ptr_key(ext + "/attributes",
+		    "POSITION"), "the Draco attribute does not match its "
+		    "accessor (id, count or components)");
+	double scale = ai.component_type != GL_FLOAT && ai.normalized ?
+	    norm_scale(ai.component_type) : 1;
+	draco::AttributeQuantizationTransform q;
+
+	pos->clear();
+	pos->reserve(3 * mesh->num_points());
+	for (draco::PointIndex i(0); i < mesh->num_points(); i++) {
+		double val[4] = { 0, 0, 0, 0 };
+
+		att->ConvertValue<double>(att->mapped_index(i),
+		    (int8_t)att->num_components(), val);
+		for (int k = 0; k < 3; k++)
+			pos->push_back(scale != 1 ? std::fmax(val[k] / scale,
+			    -1) : val[k]);
+	}
+	// A quantized attribute is one step of its range off at most; codes
+	// of integer data are a code apart.
+	*step = raw->attribute(id) != nullptr &&
+	    q.InitFromAttribute(*raw->attribute(id)) ? q.range() /
+	    (double)((1 << q.quantization_bits()) - 1) / scale :
+	    scale != 1 || ai.component_type != GL_FLOAT ? 1 / scale : 0;
+	return QR_OK;
 }
 
 } // namespace qrg

@@ -288,8 +288,13 @@ qr_status	edit_local(Context *c, const qr_gltf_request *req);
 qr_status	want_mesh(Context *c, AccessorEdits *e, size_t m,
 		    const double *t);
 
-// The decoded bytes of an EXT_meshopt_compression view (ATTRIBUTES mode,
-// filters undone), kept in c->decoded (gltf_meshopt.cpp).
+// The decoded bytes of EXT_meshopt_compression view `view` of g (any
+// mode, filters undone) into *out, under the meshopt-ratio limit
+// (gltf_meshopt.cpp).
+qr_status	meshopt_decode(const qr_gltf *g, size_t view,
+		    std::vector<unsigned char> *out, qr_gltf_diag *diag);
+// The same, kept in c->decoded, for ATTRIBUTES data only (what is
+// rotated).
 qr_status	meshopt_decoded(Context *c, size_t view,
 		    const unsigned char **out);
 // Encodes count elements of stride bytes at data, the rotated contents
@@ -311,6 +316,24 @@ bool		meshopt_round_trip(const unsigned char *stream, size_t n,
 // view that nothing else names is pointed at the new stream (c->moved),
 // else a new view is added.
 qr_status	rotate_draco(Context *c, size_t m, size_t p, const double *t);
+
+// The values of accessor a as glTF defines them, as doubles: count
+// elements of n components each (the first n of the element), sparse
+// values in place of the base, zeros without a view.  A view compressed
+// by meshopt is decoded when decode is set, else QR_ERR_UNSUPPORTED
+// "meshopt-compressed WHAT cannot be read for a preview" (so are
+// compressed sparse data); gltf_geometry.cpp.
+qr_status	accessor_values(const qr_gltf *g, int64_t a, uint32_t n,
+		    const char *what, std::vector<double> *out,
+		    qr_gltf_diag *diag, bool decode = false);
+
+// The POSITION values of Draco primitive (m, p), decoded (integer codes
+// as its accessor maps them), in the stream's point order, three a point,
+// and *step, how far a value may be from what was encoded: the
+// quantization step, a code of integer data, or 0 (float data).
+qr_status	draco_positions(const qr_gltf *g, size_t m, size_t p,
+		    std::vector<double> *pos, double *step,
+		    qr_gltf_diag *diag);
 
 // Whether every name in extensionsUsed is an extension quatrot knows
 // (one it does not know may name byte ranges quatrot cannot see).

@@ -2,7 +2,9 @@
 // see include/quatrot/gltf_geometry.h.  It walks the default scene as
 // qr_gltf_scene_pivots() does (gltf_root.cpp): world matrices at rest,
 // default morph weights.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <new>
 #include <string>
@@ -11,40 +13,51 @@
 #include "gltf_edit.hpp"
 #include "gltf_internal.hpp"
 #include "quatrot/gltf_geometry.h"
+#include "quatrot/verify.h"
 
 // The world-space points of --verify.
 struct qr_gltf_points {
 	std::vector<double> world;	// three per point
 	std::vector<double> tolerance;	// one per point
-	size_t compressed = 0;		// primitives not read
-	size_t skinned = 0;		// skinned mesh instances not read
+	// Runs of points [first, first + count) in an order of their own.
+	struct Run {
+		size_t first, count;
+	};
+	std::vector<Run> unordered;
 };
 
-namespace {
-
-// The values of accessor a as glTF defines them: count elements of n
-// components each (the first n of the element), sparse values in place of
-// the base, zeros without a view; QR_ERR_UNSUPPORTED where the bytes are
-// compressed (meshopt), what naming it.
+// See gltf_edit.hpp.
 qr_status
-accessor_values(const qr_gltf *g, int64_t a, uint32_t n, const char *what,
-    std::vector<double> *out, qr_gltf_diag *diag)
+qrg::accessor_values(const qr_gltf *g, int64_t a, uint32_t n,
+    const char *what, std::vector<double> *out, qr_gltf_diag *diag,
+    bool decode)
 {
 	qr_gltf_accessor_info acc;
+	std::vector<unsigned char> decoded;
+	qr_status st;
 
 	if (qr_gltf_accessor(g, (size_t)a, &acc) != QR_OK ||
 	    acc.components < n)
 		return QR_ERR_INTERNAL;
+	if (acc.data == nullptr && acc.buffer_view >= 0 && decode) {
+		if ((st = meshopt_decode(g, (size_t)acc.buffer_view,
+		    &decoded, diag)) != QR_OK)
+			return st;
+		if (acc.byte_offset + (acc.count - 1) * acc.stride +
+		    acc.element_size > decoded.size())
+			return QR_ERR_INTERNAL;
+		acc.data = decoded.data() + acc.byte_offset;
+	}
 	if ((acc.data == nullptr && acc.buffer_view >= 0) ||
 	    (acc.sparse_count > 0 && (acc.sparse_indices == nullptr ||
 	    acc.sparse_values == nullptr)))
-		return qrg::fail_at(diag, QR_ERR_UNSUPPORTED, "/accessors/" +
+		return fail_at(diag, QR_ERR_UNSUPPORTED, "/accessors/" +
 		    std::to_string(a), "meshopt-compressed %s cannot be read "
 		    "for a preview", what);
 	out->assign(acc.count * n, 0.0);
 	for (uint64_t i = 0; acc.data != nullptr && i < acc.count; i++)
 		for (uint32_t k = 0; k < n; k++)
-			(*out)[i * n + k] = qrg::component(acc.data +
+			(*out)[i * n + k] = component(acc.data +
 			    i * acc.stride + k * acc.component_size,
 			    acc.component_type, acc.normalized);
 	uint32_t isize = acc.sparse_index_type == 5121 ? 1 :
@@ -57,12 +70,14 @@ accessor_values(const qr_gltf *g, int64_t a, uint32_t n, const char *what,
 		    s * acc.element_size;
 
 		for (uint32_t k = 0; k < n && i < acc.count; k++)
-			(*out)[i * n + k] = qrg::component(e +
+			(*out)[i * n + k] = component(e +
 			    k * acc.component_size, acc.component_type,
 			    acc.normalized);
 	}
 	return QR_OK;
 }
+
+namespace {
 
 // Adds the primitive's topology over its vertices first .. first+count-1
 // (through idx when it has indices): glTF's modes 0 to 6.
@@ -127,6 +142,25 @@ struct Placed {
 	// The sum of |weight| over the targets added (their storage matters
 	// as the base's does).
 	double weight_sum;
+	// A skinned instance (for --verify only): its joints' matrices, and
+	// each vertex's joints and weights, four a set, sets one after the
+	// other (sets values per vertex); nullptr without a skin.
+	const struct Skin *skin = nullptr;
+	const std::vector<double> *joints = nullptr, *weights = nullptr;
+	size_t sets = 0;
+	// The points come in an order of their own (a Draco stream's), so
+	// that only the primitive's points as a whole can be compared.
+	bool unordered = false;
+};
+
+// The joint matrices of a skin at rest: world(joint) times its inverse
+// bind matrix, with the Frobenius norm of each and the bound of what
+// storing the inverse bind matrix as float may move a point by, per unit
+// of its norm plus one.
+struct Skin {
+	std::vector<double> mats;	// 16 a joint, column-major
+	std::vector<double> norm;
+	std::vector<double> ibm_tol;
 };
 
 // What the walk hands each primitive to; compressed positions (Draco,
@@ -137,11 +171,24 @@ struct Visitor {
 	virtual qr_status compressed(const std::string &where,
 	    const char *what, qr_gltf_diag *diag) = 0;
 	// Whether node rotations are read as unit quaternions (as the
-	// rotation writes them) and skinned meshes, which skinning places
-	// and not their node, are left out (counted by skinned()).
+	// rotation writes them) and skinned meshes placed by their joints
+	// (glTF's skinning at rest) rather than by their node.
 	virtual bool as_written() const { return false; }
-	virtual void skinned() {}
+	// Whether the indices are wanted (what is drawn), or the vertices
+	// alone.
+	virtual bool wants_topology() const { return true; }
 };
+
+// Reads node n's rotation as the unit quaternion it stands for.
+void
+unit_rotation(qr_gltf_node_info *n)
+{
+	double *q = n->rotation, norm = std::sqrt(q[0] * q[0] + q[1] * q[1] +
+	    q[2] * q[2] + q[3] * q[3]);
+
+	for (int k = 0; k < 4 && n->has_rotation && norm > 0; k++)
+		q[k] /= norm;
+}
 
 double
 code_step(const qr_gltf_accessor_info &acc)
@@ -151,11 +198,74 @@ code_step(const qr_gltf_accessor_info &acc)
 	return acc.normalized ? 1 / qrg::norm_scale(acc.component_type) : 1;
 }
 
+// The world matrix of node n at rest, through its parents.
+qr_status
+node_world(const qr_gltf *g, uint32_t n, double world[16])
+{
+	double m[16], w[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+	int64_t at = n;
+
+	for (size_t depth = 0; at >= 0; depth++) {
+		qr_gltf_node_info info;
+		double t[16];
+
+		if (depth > g->lim.node_depth ||
+		    qr_gltf_node(g, (size_t)at, &info) != QR_OK)
+			return QR_ERR_INTERNAL;
+		unit_rotation(&info);
+		qrg::local_matrix(info, m);
+		qrg::mat4_mul(m, w, t);
+		std::memcpy(w, t, sizeof(t));
+		at = info.parent;
+	}
+	std::memcpy(world, w, sizeof(w));
+	return QR_OK;
+}
+
+// Skin s's joint matrices at rest.
+qr_status
+make_skin(const qr_gltf *g, size_t s, Skin *out, qr_gltf_diag *diag)
+{
+	qr_gltf_skin_info si;
+	std::vector<double> ibm;
+	qr_status st;
+
+	if (qr_gltf_skin(g, s, &si) != QR_OK)
+		return QR_ERR_INTERNAL;
+	if (si.inverse_bind_matrices >= 0 && (st = qrg::accessor_values(g,
+	    si.inverse_bind_matrices, 16, "inverse bind matrices", &ibm,
+	    diag, true)) != QR_OK)
+		return st;
+	for (size_t j = 0; j < si.joint_count; j++) {
+		double w[16], jm[16], inv[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0,
+		    1, 0, 0, 0, 0, 1 }, n = 0, wn = 0, big = 0;
+
+		if ((st = node_world(g, si.joints[j], w)) != QR_OK)
+			return st;
+		if (16 * j + 16 <= ibm.size())
+			std::memcpy(inv, ibm.data() + 16 * j, sizeof(inv));
+		qrg::mat4_mul(w, inv, jm);
+		for (int k = 0; k < 16; k++) {
+			n += jm[k] * jm[k];
+			wn += w[k] * w[k];
+			big = std::fmax(big, std::fabs(inv[k]));
+		}
+		out->mats.insert(out->mats.end(), jm, jm + 16);
+		out->norm.push_back(std::sqrt(n));
+		// Each entry within a float ulp of the largest: |dM|_F <= 4 ulp.
+		out->ibm_tol.push_back(std::sqrt(wn) * 4 *
+		    std::ldexp(1.0, std::ilogb(big > 0 ? big : 1) - 23));
+	}
+	return QR_OK;
+}
+
 // Visits the primitives of mesh m placed by world, morph targets at
-// weights w (the node's or the mesh's defaults).
+// weights w (the node's or the mesh's defaults), skinned by skin when not
+// nullptr.
 qr_status
 visit_mesh(const qr_gltf *g, size_t m, const double world[16],
-    const std::vector<double> &w, Visitor *visit, qr_gltf_diag *diag)
+    const std::vector<double> &w, const Skin *skin, Visitor *visit,
+    qr_gltf_diag *diag)
 {
 	for (size_t p = 0; p < qr_gltf_primitive_count(g, m); p++) {
 		std::string where = "/meshes/" + std::to_string(m) +
@@ -172,8 +282,25 @@ visit_mesh(const qr_gltf *g, size_t m, const double world[16],
 		if (qr_gltf_primitive(g, m, p, &prim) != QR_OK ||
 		    qr_gltf_accessor(g, (size_t)a, &acc) != QR_OK)
 			return QR_ERR_INTERNAL;
+		bool decode = visit->as_written();
+
+		if (prim.draco_buffer_view >= 0 && decode) {
+			if ((st = qrg::draco_positions(g, m, p, &pos,
+			    &pl.code_step, diag)) != QR_OK)
+				return st;
+			pl.prim = &prim;
+			pl.pos = &pos;
+			pl.idx = nullptr;
+			pl.world = world;
+			pl.is_float = acc.component_type == 5126;
+			pl.weight_sum = 0;
+			pl.unordered = true;
+			if ((st = visit->placed(pl)) != QR_OK)
+				return st;
+			continue;
+		}
 		if (prim.draco_buffer_view >= 0 || (acc.data == nullptr &&
-		    acc.buffer_view >= 0)) {
+		    acc.buffer_view >= 0 && !decode)) {
 			bool draco = prim.draco_buffer_view >= 0;
 
 			if ((st = visit->compressed(draco ? where :
@@ -182,8 +309,8 @@ visit_mesh(const qr_gltf *g, size_t m, const double world[16],
 				return st;
 			continue;
 		}
-		if ((st = accessor_values(g, a, 3, "positions", &pos,
-		    diag)) != QR_OK)
+		if ((st = qrg::accessor_values(g, a, 3, "positions", &pos,
+		    diag, decode)) != QR_OK)
 			return st;
 		pl.code_step = code_step(acc);
 		pl.is_float = acc.component_type == 5126;
@@ -194,20 +321,51 @@ visit_mesh(const qr_gltf *g, size_t m, const double world[16],
 
 			if (d < 0 || w[t] == 0)
 				continue;
-			if ((st = accessor_values(g, d, 3, "morph targets",
-			    &delta, diag)) != QR_OK)
+			if ((st = qrg::accessor_values(g, d, 3, "morph targets",
+			    &delta, diag, decode)) != QR_OK)
 				return st;
 			for (size_t i = 0; i < pos.size() && i < delta.size();
 			    i++)
 				pos[i] += w[t] * delta[i];
 			pl.weight_sum += std::fabs(w[t]);
 		}
-		if (prim.indices >= 0 && (st = accessor_values(g, prim.indices,
-		    1, "indices", &idx, diag)) != QR_OK)
+		if (prim.indices >= 0 && visit->wants_topology() &&
+		    (st = qrg::accessor_values(g, prim.indices, 1, "indices",
+		    &idx, diag)) != QR_OK)
 			return st;
+		std::vector<double> joints, weights, set;
+
+		for (size_t k = 0; skin != nullptr; k++) {
+			std::string jn = "JOINTS_" + std::to_string(k);
+			std::string wn = "WEIGHTS_" + std::to_string(k);
+			int64_t ja = qr_gltf_find_attribute(g, m, p, -1,
+			    jn.c_str());
+			int64_t wa = qr_gltf_find_attribute(g, m, p, -1,
+			    wn.c_str());
+
+			if (ja < 0 || wa < 0)
+				break;
+			if ((st = qrg::accessor_values(g, ja, 4, "joints", &set,
+			    diag, true)) != QR_OK)
+				return st;
+			if (set.size() != pos.size() / 3 * 4)
+				return QR_ERR_INTERNAL;
+			joints.insert(joints.end(), set.begin(), set.end());
+			if ((st = qrg::accessor_values(g, wa, 4, "weights", &set,
+			    diag, true)) != QR_OK)
+				return st;
+			if (set.size() != pos.size() / 3 * 4)
+				return QR_ERR_INTERNAL;
+			weights.insert(weights.end(), set.begin(), set.end());
+			pl.sets++;
+		}
+		pl.skin = skin;
+		pl.joints = &joints;
+		pl.weights = &weights;
 		pl.prim = &prim;
 		pl.pos = &pos;
-		pl.idx = prim.indices >= 0 ? &idx : nullptr;
+		pl.idx = prim.indices >= 0 && visit->wants_topology() ? &idx :
+		    nullptr;
 		pl.world = world;
 		if ((st = visit->placed(pl)) != QR_OK)
 			return st;
@@ -227,23 +385,21 @@ visit_node(const qr_gltf *g, uint32_t n, const double parent[16],
 
 	if (depth > g->lim.node_depth || qr_gltf_node(g, n, &info) != QR_OK)
 		return QR_ERR_INTERNAL;
-	if (visit->as_written() && info.has_rotation) {
-		double *q = info.rotation, norm = std::sqrt(q[0] * q[0] +
-		    q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-
-		for (int k = 0; k < 4 && norm > 0; k++)
-			q[k] /= norm;
-	}
+	if (visit->as_written())
+		unit_rotation(&info);
 	qrg::local_matrix(info, local);
 	qrg::mat4_mul(parent, local, world);
 	const qrg::LNode &ln = qr_gltf_layout(g).nodes[n];
+	Skin skin;
+	bool skinned = info.mesh >= 0 && info.skin >= 0 && visit->as_written();
 
-	if (info.mesh >= 0 && info.skin >= 0 && visit->as_written())
-		visit->skinned();
-	else if (info.mesh >= 0 && (st = visit_mesh(g, (size_t)info.mesh, world,
+	if (skinned && (st = make_skin(g, (size_t)info.skin, &skin, diag)) !=
+	    QR_OK)
+		return st;
+	if (info.mesh >= 0 && (st = visit_mesh(g, (size_t)info.mesh, world,
 	    ln.has_weights ? ln.weight_values :
-	    qr_gltf_layout(g).meshes[(size_t)info.mesh].weight_values, visit,
-	    diag)) != QR_OK)
+	    qr_gltf_layout(g).meshes[(size_t)info.mesh].weight_values,
+	    skinned ? &skin : nullptr, visit, diag)) != QR_OK)
 		return st;
 	for (size_t c = 0; c < info.child_count; c++)
 		if ((st = visit_node(g, info.children[c], world, visit, diag,
@@ -314,6 +470,39 @@ struct GeometrySink : Visitor {
 	}
 };
 
+// Vertex i of a skinned primitive at p (norm n) placed by its joints:
+// sum of (normalized) weight times joint matrix times p, into v; *tol bounds what
+// storage moves it: step (the vertex's own) through each joint matrix,
+// and each inverse bind matrix's.
+void
+skin_vertex(const Placed &pl, size_t i, const double *p, double n,
+    double step, double v[3], double *tol)
+{
+	size_t count = pl.pos->size() / 3;
+	double sum = 0;
+
+	// Weights that do not add up to 1 (glTF requires it) are scaled
+	// to, as viewers do: else a turn's translation would count once per
+	// unit of their sum.
+	for (size_t k = 0; k < 4 * pl.sets; k++)
+		sum += (*pl.weights)[(k / 4) * count * 4 + 4 * i + k % 4];
+	v[0] = v[1] = v[2] = 0;
+	*tol = 0;
+	for (size_t k = 0; k < 4 * pl.sets; k++) {
+		size_t at = (k / 4) * count * 4 + 4 * i + k % 4;
+		double w = (*pl.weights)[at] / (sum > 0 ? sum : 1), u[3];
+		size_t j = (size_t)(*pl.joints)[at];
+
+		if (w == 0 || j >= pl.skin->norm.size())
+			continue;
+		place(pl.skin->mats.data() + 16 * j, p, u);
+		for (int r = 0; r < 3; r++)
+			v[r] += w * u[r];
+		*tol += std::fabs(w) * (pl.skin->norm[j] * step +
+		    pl.skin->ibm_tol[j] * (n + 1));
+	}
+}
+
 // --verify: world positions, each with the error its storage allows.
 struct PointsSink : Visitor {
 	qr_gltf_points *out;
@@ -323,6 +512,10 @@ struct PointsSink : Visitor {
 	{
 		// |A x| <= |A|_F |x|, A the world matrix's linear part.
 		double a = 0;
+
+		if (pl.unordered)
+			out->unordered.push_back({ out->tolerance.size(),
+			    pl.pos->size() / 3 });
 
 		for (int c = 0; c < 3; c++)
 			for (int r = 0; r < 3; r++)
@@ -335,27 +528,33 @@ struct PointsSink : Visitor {
 			double v[3];
 
 			// A float's ulp at the norm, the morph targets' at
-			// the same scale.
+			// the same scale, beside any quantization step.
 			if (pl.is_float)
-				step = n > 0 ? std::ldexp(1.0, std::ilogb(n) -
+				step += n > 0 ? std::ldexp(1.0, std::ilogb(n) -
 				    23) : 0x1p-149;
-			place(pl.world, p, v);
+			double tol = a * std::sqrt(3.0) * step *
+			    (1 + pl.weight_sum);
+
+			if (pl.skin != nullptr)
+				skin_vertex(pl, i / 3, p, n, std::sqrt(3.0) *
+				    step * (1 + pl.weight_sum), v, &tol);
+			else
+				place(pl.world, p, v);
 			out->world.insert(out->world.end(), v, v + 3);
-			out->tolerance.push_back(a * std::sqrt(3.0) * step *
-			    (1 + pl.weight_sum));
+			out->tolerance.push_back(tol);
 		}
 		return QR_OK;
 	}
 
+	// Never called: as_written() has compressed data decoded.
 	qr_status
 	compressed(const std::string &, const char *, qr_gltf_diag *) override
 	{
-		out->compressed++;
-		return QR_OK;
+		return QR_ERR_INTERNAL;
 	}
 
 	bool as_written() const override { return true; }
-	void skinned() override { out->skinned++; }
+	bool wants_topology() const override { return false; }
 };
 
 } // namespace
@@ -400,29 +599,90 @@ qr_gltf_scene_points(const qr_gltf *g, qr_gltf_points **out,
 	}
 }
 
-extern "C" size_t
-qr_gltf_points_count(const qr_gltf_points *p)
+namespace {
+
+// Run r of the points, in an order of their own in each asset: each
+// world axis of the rotated input's points, sorted, against the same of
+// the output's, within the run's largest tolerance.
+void
+compare_run(const qr_gltf_points *before, const qr_gltf_points *after,
+    const qr_gltf_points::Run &r, qr_verify *v)
 {
-	return p->tolerance.size();
+	std::vector<long double> want[3], got[3];
+	long double scale = 0, tol = 0;
+	char where[64];
+
+	for (size_t i = r.first; i < r.first + r.count; i++) {
+		long double p[3], ref[3], d[3];
+
+		for (int k = 0; k < 3; k++) {
+			p[k] = before->world[3 * i + k];
+			d[k] = p[k] - v->c[k];
+		}
+		qr_verify_reference(v, QR_POINTS, p, ref);
+		for (int k = 0; k < 3; k++) {
+			want[k].push_back(ref[k]);
+			got[k].push_back(after->world[3 * i + k]);
+		}
+		scale = std::fmax(scale, std::fmax(std::sqrt(p[0] * p[0] +
+		    p[1] * p[1] + p[2] * p[2]), std::sqrt(d[0] * d[0] +
+		    d[1] * d[1] + d[2] * d[2])));
+		tol = std::fmax(tol, (long double)after->tolerance[i]);
+	}
+	std::snprintf(where, sizeof(where), "placed vertices %zu to %zu "
+	    "(compressed, sorted by axis)", r.first, r.first + r.count - 1);
+	for (int k = 0; k < 3; k++) {
+		std::sort(want[k].begin(), want[k].end());
+		std::sort(got[k].begin(), got[k].end());
+		for (size_t i = 0; i < r.count; i++)
+			qr_verify_component(v, want[k][i], (double)got[k][i],
+			    tol, scale, k, where);
+	}
 }
 
-extern "C" const double *
-qr_gltf_points_world(const qr_gltf_points *p, size_t i, double *tolerance)
-{
-	*tolerance = p->tolerance[i];
-	return p->world.data() + 3 * i;
-}
+} // namespace
 
-extern "C" size_t
-qr_gltf_points_compressed(const qr_gltf_points *p)
+extern "C" qr_status
+qr_gltf_points_compare(const qr_gltf_points *before,
+    const qr_gltf_points *after, qr_verify *v)
 {
-	return p->compressed;
-}
+	try {
+		size_t n = before->tolerance.size(), run = 0;
+		bool same = n == after->tolerance.size() &&
+		    before->unordered.size() == after->unordered.size();
 
-extern "C" size_t
-qr_gltf_points_skinned(const qr_gltf_points *p)
-{
-	return p->skinned;
+		for (size_t r = 0; same && r < before->unordered.size(); r++)
+			same = before->unordered[r].first ==
+			    after->unordered[r].first &&
+			    before->unordered[r].count ==
+			    after->unordered[r].count;
+		if (!same) {
+			qr_verify_changed(v, "the default scene has %zu "
+			    "vertices placed, the input's %zu",
+			    after->tolerance.size(), n);
+			return QR_OK;
+		}
+		for (size_t i = 0; i < n;) {
+			char where[48];
+
+			if (run < before->unordered.size() &&
+			    before->unordered[run].first == i) {
+				compare_run(before, after,
+				    before->unordered[run], v);
+				i += before->unordered[run++].count;
+				continue;
+			}
+			std::snprintf(where, sizeof(where), "placed vertex %zu",
+			    i);
+			qr_verify_point(v, before->world.data() + 3 * i,
+			    after->world.data() + 3 * i, after->tolerance[i],
+			    where);
+			i++;
+		}
+		return QR_OK;
+	} catch (const std::bad_alloc &) {
+		return QR_ERR_NOMEM;
+	}
 }
 
 extern "C" void

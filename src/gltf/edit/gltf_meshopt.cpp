@@ -12,86 +12,79 @@
 
 namespace qrg {
 
-namespace {
-
-// The text of a member of the view's extension object, or "".
-std::string
-ext_text(const Context *c, size_t view, const char *key)
+qr_status
+meshopt_decode(const qr_gltf *g, size_t view, std::vector<unsigned char> *d,
+    qr_gltf_diag *diag)
 {
-	const qrj::Value *v = c->doc.at("/bufferViews/" + std::to_string(view) +
-	    "/extensions/EXT_meshopt_compression/" + key);
+	const LView &v = qr_gltf_layout(g).views.at(view);
+	const auto &m = v.compressed;
+	std::string p = "/bufferViews/" + std::to_string(view) +
+	    "/extensions/EXT_meshopt_compression";
+	qr_gltf_buffer_info b;
 
-	return v != nullptr ? std::string(c->doc.text(*v)) : "";
+	// The loader checked the extension's fields, its range in its
+	// buffer, and count * byteStride = the view's byteLength.
+	if (!v.meshopt || qr_gltf_buffer(g, m.buffer, &b) != QR_OK ||
+	    b.data == nullptr)
+		return QR_ERR_INTERNAL;
+
+	// Refuse decompression bombs before allocating: a view may decode
+	// to 1 MiB, and to meshopt-ratio bytes for each compressed byte
+	// beyond that.
+	uint64_t ratio = g->lim.meshopt_ratio;
+	if (m.count * m.stride > ratio * m.length + ((uint64_t)1 << 20))
+		return fail_limit(diag, QR_LIMIT_MESHOPT_RATIO, ratio,
+		    p + "/count", "%llu bytes from %llu compressed ones, "
+		    "too many for their size",
+		    (unsigned long long)(m.count * m.stride),
+		    (unsigned long long)m.length);
+	size_t count = (size_t)m.count, stride = (size_t)m.stride;
+
+	const unsigned char *z = b.data + m.offset;
+	size_t zn = (size_t)m.length;
+	int bad;
+
+	d->resize(count * stride);
+	bad = m.mode == "TRIANGLES" ? meshopt_decodeIndexBuffer(d->data(),
+	    count, stride, z, zn) : m.mode == "INDICES" ?
+	    meshopt_decodeIndexSequence(d->data(), count, stride, z, zn) :
+	    meshopt_decodeVertexBuffer(d->data(), count, stride, z, zn);
+	if (bad != 0)
+		return fail_at(diag, QR_ERR_PARSE, p, "the compressed data "
+		    "does not decode");
+	if (m.filter == "OCTAHEDRAL" && (stride == 4 || stride == 8))
+		meshopt_decodeFilterOct(d->data(), count, stride);
+	else if (m.filter == "QUATERNION" && stride == 8)
+		meshopt_decodeFilterQuat(d->data(), count, stride);
+	else if (m.filter == "EXPONENTIAL")
+		meshopt_decodeFilterExp(d->data(), count, stride);
+	else if (m.filter != "NONE")
+		return fail_at(diag, QR_ERR_PARSE, p + "/filter",
+		    "filter \"%s\" does not fit byteStride %zu",
+		    m.filter.c_str(), stride);
+	return QR_OK;
 }
-
-uint64_t
-ext_uint(const Context *c, size_t view, const char *key)
-{
-	std::string t = ext_text(c, view, key);
-
-	return t.empty() ? 0 : std::stoull(t);
-}
-
-} // namespace
 
 qr_status
 meshopt_decoded(Context *c, size_t view, const unsigned char **out)
 {
 	auto it = c->decoded.find(view);
 
-	if (it != c->decoded.end()) {
-		*out = it->second.data();
-		return QR_OK;
-	}
-	std::string p = "/bufferViews/" + std::to_string(view) +
-	    "/extensions/EXT_meshopt_compression";
-	std::string mode = ext_text(c, view, "mode");
-	std::string filter = ext_text(c, view, "filter");
-	uint64_t buffer = ext_uint(c, view, "buffer");
-	uint64_t offset = ext_uint(c, view, "byteOffset");
-	uint64_t length = ext_uint(c, view, "byteLength");
-	uint64_t stride = ext_uint(c, view, "byteStride");
-	uint64_t count = ext_uint(c, view, "count");
-	qr_gltf_buffer_info b;
+	if (qr_gltf_layout(c->g).views.at(view).compressed.mode !=
+	    "ATTRIBUTES")
+		return fail_at(c->diag, QR_ERR_UNSUPPORTED, "/bufferViews/" +
+		    std::to_string(view) + "/extensions/"
+		    "EXT_meshopt_compression/mode", "only ATTRIBUTES data is "
+		    "rotated; nothing was written");
+	if (it == c->decoded.end()) {
+		std::vector<unsigned char> d;
+		qr_status st = meshopt_decode(c->g, view, &d, c->diag);
 
-	// The loader checked the extension's fields, its range in its
-	// buffer, and count * byteStride = the view's byteLength.
-	if (qr_gltf_buffer(c->g, (size_t)buffer, &b) != QR_OK ||
-	    b.data == nullptr)
-		return QR_ERR_INTERNAL;
-	if (mode != "\"ATTRIBUTES\"")
-		return fail_at(c->diag, QR_ERR_UNSUPPORTED, p + "/mode",
-		    "only ATTRIBUTES data is rotated; nothing was written");
-	// Refuse decompression bombs before allocating: a view may decode
-	// to 1 MiB, and to meshopt-ratio bytes for each compressed byte
-	// beyond that.
-	uint64_t ratio = c->g->lim.meshopt_ratio;
-	if (count * stride > ratio * length + ((uint64_t)1 << 20))
-		return fail_limit(c->diag, QR_LIMIT_MESHOPT_RATIO, ratio,
-		    p + "/count", "%llu bytes from %llu compressed ones, "
-		    "too many for their size",
-		    (unsigned long long)(count * stride),
-		    (unsigned long long)length);
-	std::vector<unsigned char> &d = c->decoded[view];
-
-	d.resize((size_t)(count * stride));
-	if (meshopt_decodeVertexBuffer(d.data(), (size_t)count, (size_t)stride,
-	    b.data + offset, (size_t)length) != 0) {
-		c->decoded.erase(view);
-		return fail_at(c->diag, QR_ERR_PARSE, p, "the compressed data "
-		    "does not decode");
+		if (st != QR_OK)
+			return st;
+		it = c->decoded.emplace(view, std::move(d)).first;
 	}
-	if (filter == "\"OCTAHEDRAL\"" && (stride == 4 || stride == 8))
-		meshopt_decodeFilterOct(d.data(), (size_t)count, (size_t)stride);
-	else if (filter == "\"QUATERNION\"" && stride == 8)
-		meshopt_decodeFilterQuat(d.data(), (size_t)count, (size_t)stride);
-	else if (filter == "\"EXPONENTIAL\"")
-		meshopt_decodeFilterExp(d.data(), (size_t)count, (size_t)stride);
-	else if (!filter.empty() && filter != "\"NONE\"")
-		return fail_at(c->diag, QR_ERR_PARSE, p + "/filter",
-		    "filter %s does not fit byteStride %llu", filter.c_str(),
-		    (unsigned long long)stride);
-	*out = d.data();
+	*out = it->second.data();
 	return QR_OK;
 }
 
@@ -110,7 +103,7 @@ qr_status
 meshopt_encoded(Context *c, size_t view, const unsigned char *data,
     size_t count, size_t stride, bool in_place, std::string *ext)
 {
-	uint32_t buffer = (uint32_t)ext_uint(c, view, "buffer");
+	uint32_t buffer = qr_gltf_layout(c->g).views.at(view).compressed.buffer;
 	std::vector<unsigned char> out(meshopt_encodeVertexBufferBound(count,
 	    stride));
 	size_t n = meshopt_encodeVertexBuffer(out.data(), out.size(), data,

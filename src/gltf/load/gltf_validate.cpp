@@ -931,6 +931,13 @@ Structure::meshopt_view(const json &ext, const std::string &ptr, LView &v)
 		    "equal the bufferView's byteLength (%llu)",
 		    (unsigned long long)v.length);
 	v.meshopt = true;
+	v.compressed.buffer = (uint32_t)buffer;
+	v.compressed.offset = offset;
+	v.compressed.length = length;
+	v.compressed.stride = stride;
+	v.compressed.count = count;
+	v.compressed.mode = mode;
+	v.compressed.filter = filter;
 	return true;
 }
 

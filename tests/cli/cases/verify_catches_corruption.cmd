@@ -4,10 +4,12 @@
 # kept.  Each case changes one byte: a digit of a rotated OBJ value, the
 # digit of a comment, a middle bit of a float of a binary PLY
 # and of a byte outside its values (the header ends at 340; a record is
-# x y z, then nx ny nz, as floats), and the byte of a GLB's second
-# position that holds its sign and exponent.
+# x y z, then nx ny nz, as floats), the byte of a GLB's second position
+# that holds its sign and exponent, and a byte of a custom attribute
+# (_REST, which no rotation changes) of another GLB.
 D=$(cd ../../../data && pwd)
 T=$(cd ../tools && pwd)
+G=$(cd ../../gltf && pwd)
 cd "$SCRATCH" || exit 9
 cc -shared -fPIC -o corrupt.so "$T/corrupt_write.c" -ldl ||
     exit 9
@@ -35,4 +37,17 @@ v = j["bufferViews"][a["bufferView"]]
 print(20 + n + 8 + v.get("byteOffset", 0) + a.get("byteOffset", 0))
 ' "plain.glb") || exit 9
 run $((at + 15)) -r x:37 --verify $D/triangle.glb -o "o5.glb"
-ls "$SCRATCH" | grep -c '^o[1-5]\.'
+# The first _REST value of aliased.glb (tests/gltf/synthetic.py).
+python3 "$G/synthetic.py" syn aliased.glb || exit 9
+"$QUATROT" -r x:37 syn/gltf/aliased.glb -o plain6.glb || exit 9
+at=$(python3 -c '
+import json, struct, sys
+b = open(sys.argv[1], "rb").read()
+n = struct.unpack_from("<I", b, 12)[0]
+j = json.loads(b[20:20 + n])
+a = j["accessors"][j["meshes"][0]["primitives"][0]["attributes"]["_REST"]]
+v = j["bufferViews"][a["bufferView"]]
+print(20 + n + 8 + v.get("byteOffset", 0) + a.get("byteOffset", 0))
+' plain6.glb) || exit 9
+run $((at + 3)) -r x:37 --verify syn/gltf/aliased.glb -o o6.glb
+ls "$SCRATCH" | grep -c '^o[1-6]\.'
