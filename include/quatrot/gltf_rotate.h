@@ -145,8 +145,9 @@ qr_status	qr_gltf_rotate(const struct qr_gltf *g, void *bytes, size_t len,
 /*
  * The world-space bounding-box centre and the mean of all POSITION values
  * of the default scene ("scene", else scene 0) at rest with default morph
- * weights, for pivots "center" and "centroid".  QR_ERR_UNSUPPORTED when a
- * position cannot be read here (Draco or meshopt compressed).
+ * weights, for pivots "center" and "centroid", Draco streams and meshopt
+ * views decoded.  QR_ERR_NOMEM, QR_ERR_INTERNAL, and the errors of
+ * compressed data that does not decode or is over its limit.
  */
 qr_status	qr_gltf_scene_pivots(const struct qr_gltf *g,
 		    struct qr_vec3 *center, struct qr_vec3 *centroid,

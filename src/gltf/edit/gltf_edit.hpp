@@ -361,8 +361,8 @@ struct Pivots {
 };
 
 // Adds the POSITION values of mesh m's primitives, placed by world, with
-// morph targets at weights (the node's; NULL: the mesh's defaults);
-// QR_ERR_UNSUPPORTED for compressed positions.
+// morph targets at weights (the node's; NULL: the mesh's defaults), Draco
+// and meshopt data decoded (gltf_geometry.cpp).
 qr_status	add_mesh_positions(const qr_gltf *g, size_t m,
 		    const double world[16], const std::vector<double> *weights,
 		    Pivots *pv, qr_gltf_diag *diag);

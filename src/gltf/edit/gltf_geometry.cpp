@@ -1,7 +1,7 @@
-// The world-space geometry of a glTF scene, for --preview and --verify;
-// see include/quatrot/gltf_geometry.h.  It walks the default scene as
-// qr_gltf_scene_pivots() does (gltf_root.cpp): world matrices at rest,
-// default morph weights.
+// The world-space geometry of a glTF scene: one walk of the default
+// scene at rest (world matrices, default morph weights) for --preview,
+// --verify and the pivots (qr_gltf_scene_pivots(), add_mesh_positions()).
+// See include/quatrot/gltf_geometry.h.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +13,7 @@
 #include "gltf_edit.hpp"
 #include "gltf_internal.hpp"
 #include "quatrot/gltf_geometry.h"
+#include "quatrot/gltf_rotate.h"
 #include "quatrot/verify.h"
 
 // The world-space points of --verify.
@@ -174,6 +175,9 @@ struct Visitor {
 	// rotation writes them) and skinned meshes placed by their joints
 	// (glTF's skinning at rest) rather than by their node.
 	virtual bool as_written() const { return false; }
+	// Whether Draco and meshopt compressed positions are decoded (else
+	// they go to compressed()).
+	virtual bool decodes() const { return as_written(); }
 	// Whether the indices are wanted (what is drawn), or the vertices
 	// alone.
 	virtual bool wants_topology() const { return true; }
@@ -282,7 +286,7 @@ visit_mesh(const qr_gltf *g, size_t m, const double world[16],
 		if (qr_gltf_primitive(g, m, p, &prim) != QR_OK ||
 		    qr_gltf_accessor(g, (size_t)a, &acc) != QR_OK)
 			return QR_ERR_INTERNAL;
-		bool decode = visit->as_written();
+		bool decode = visit->decodes();
 
 		if (prim.draco_buffer_view >= 0 && decode) {
 			if ((st = qrg::draco_positions(g, m, p, &pos,
@@ -557,7 +561,79 @@ struct PointsSink : Visitor {
 	bool wants_topology() const override { return false; }
 };
 
+// Pivots: the bounds and sum of the placed positions, compressed ones
+// decoded.
+struct PivotSink : Visitor {
+	qrg::Pivots *pv;
+
+	qr_status
+	placed(const Placed &pl) override
+	{
+		for (size_t i = 0; i + 2 < pl.pos->size(); i += 3) {
+			double v[3];
+
+			place(pl.world, pl.pos->data() + i, v);
+			for (int r = 0; r < 3; r++) {
+				pv->min[r] = std::fmin(pv->min[r], v[r]);
+				pv->max[r] = std::fmax(pv->max[r], v[r]);
+				pv->sum[r] += v[r];
+			}
+			pv->count++;
+		}
+		return QR_OK;
+	}
+
+	// Never called: decodes() has compressed data decoded.
+	qr_status
+	compressed(const std::string &, const char *, qr_gltf_diag *) override
+	{
+		return QR_ERR_INTERNAL;
+	}
+
+	bool decodes() const override { return true; }
+	bool wants_topology() const override { return false; }
+};
+
 } // namespace
+
+qr_status
+qrg::add_mesh_positions(const qr_gltf *g, size_t m, const double world[16],
+    const std::vector<double> *weights, Pivots *pv, qr_gltf_diag *diag)
+{
+	PivotSink sink;
+
+	sink.pv = pv;
+	return visit_mesh(g, m, world, weights != nullptr ? *weights :
+	    qr_gltf_layout(g).meshes[m].weight_values, nullptr, &sink, diag);
+}
+
+extern "C" qr_status
+qr_gltf_scene_pivots(const qr_gltf *g, qr_vec3 *center, qr_vec3 *centroid,
+    qr_gltf_diag *diag)
+{
+	try {
+		qrg::Pivots pv;
+		PivotSink sink;
+		qr_status st;
+		double c[3] = { 0, 0, 0 }, m[3] = { 0, 0, 0 };
+
+		sink.pv = &pv;
+		if ((st = visit_scene(g, &sink, diag)) != QR_OK)
+			return st;
+		for (int k = 0; k < 3 && pv.count > 0; k++) {
+			c[k] = pv.min[k] / 2 + pv.max[k] / 2;
+			m[k] = (double)(pv.sum[k] / (long double)pv.count);
+		}
+		*center = qr_vec3{ c[0], c[1], c[2] };
+		*centroid = qr_vec3{ m[0], m[1], m[2] };
+		return QR_OK;
+	} catch (const std::bad_alloc &) {
+		return QR_ERR_NOMEM;
+	} catch (...) {
+		return qrg::fail_at(diag, QR_ERR_INTERNAL, "",
+		    "unexpected exception");
+	}
+}
 
 extern "C" qr_status
 qr_gltf_scene_geometry(const qr_gltf *g, qr_geometry *out, qr_gltf_diag *diag)
