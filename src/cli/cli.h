@@ -47,7 +47,7 @@ struct request {
 	int		 allow_unknown;
 	enum { PIVOT_ORIGIN, PIVOT_POINT, PIVOT_CENTER, PIVOT_CENTROID } pivot;
 	struct qr_vec3	 pivot_point;
-	const char	*mode;
+	enum qr_gltf_mode mode;		/* -m; bake (0) when not given */
 	int		 quiet;
 	int		 own_buffers;	/* changed buffers named after -o */
 	const char	*spin;		/* --spin AXIS:ANGLE, or NULL */
@@ -110,6 +110,9 @@ void		parse_pivot(const char *arg, struct request *req);
 enum qr_format	parse_format(const char *arg, const char *option);
 int		parse_whole(const char *arg, const char *option, int lo,
 		    int hi);
+/* -m's argument as a mode, or exits; and a mode's name. */
+enum qr_gltf_mode parse_mode(const char *arg);
+const char *	mode_name(enum qr_gltf_mode mode);
 /* The argument of option: seconds, above 0 and at most 10^6, or exits. */
 double		parse_seconds(const char *arg, const char *option);
 void		limits_from_environment(struct qr_limits *limits);

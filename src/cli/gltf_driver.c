@@ -289,10 +289,7 @@ static int
 plan_request(const struct request *req, enum qr_format from,
     struct qr_gltf_request *how)
 {
-	const char *mode = req->mode != NULL ? req->mode : "bake";
-
-	how->mode = strcmp(mode, "root") == 0 ? QR_GLTF_ROOT :
-	    strcmp(mode, "local") == 0 ? QR_GLTF_LOCAL : QR_GLTF_BAKE;
+	how->mode = req->mode;
 	how->container = req->to == QR_FORMAT_GLB && from == QR_FORMAT_GLTF ?
 	    QR_GLTF_TO_GLB : req->to == QR_FORMAT_GLTF &&
 	    from == QR_FORMAT_GLB ? QR_GLTF_TO_GLTF : QR_GLTF_KEEP;
@@ -341,10 +338,10 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	struct qr_writer png;
 	struct gltf_snapshot before;
 	const char *target = req->in_place ? req->input : req->output;
-	const char *mode = req->mode != NULL ? req->mode : "bake";
+	const char *mode = mode_name(req->mode);
 	char *in_dir = NULL, *out_dir = NULL, *stem = NULL;
 	size_t have;
-	int status = 0, local = strcmp(mode, "local") == 0, drawn = 0;
+	int status = 0, local = req->mode == QR_GLTF_LOCAL, drawn = 0;
 	double started = seconds_now();
 	qr_status st;
 

@@ -109,7 +109,7 @@ check_preview(struct request *req, int several, const char *input)
 	if (several)
 		usage_error("--preview draws one file: not with -i, -O or "
 		    "--frames");
-	if (req->mode != NULL && strcmp(req->mode, "local") == 0)
+	if (req->mode == QR_GLTF_LOCAL)
 		usage_error("--preview draws the asset turned as a whole: not "
 		    "with --mode local");
 	if ((input != NULL && strcmp(req->preview, input) == 0) ||
@@ -155,7 +155,7 @@ check_verify(const struct command *cmd)
 	if (req->output == NULL && !req->in_place && cmd->batch.dir == NULL)
 		usage_error("--verify reads the output back: name it with -o, "
 		    "-i or -O, not standard output");
-	if (req->mode != NULL && strcmp(req->mode, "local") == 0)
+	if (req->mode == QR_GLTF_LOCAL)
 		usage_error("--verify checks the scene turned as a whole: not "
 		    "with --mode local");
 }
@@ -180,12 +180,7 @@ setting_option(int c, struct command *cmd, char *argv[])
 		parse_pivot(optarg, &cmd->req);
 		return;
 	case 'm':
-		if (strcmp(optarg, "bake") != 0 &&
-		    strcmp(optarg, "root") != 0 &&
-		    strcmp(optarg, "local") != 0)
-			usage_error("option -m: unknown mode '%s' (use "
-			    "bake, root or local)", optarg);
-		cmd->req.mode = optarg;
+		cmd->req.mode = parse_mode(optarg);
 		return;
 	case OPT_ALLOW_UNKNOWN:
 		cmd->req.allow_unknown = 1;

@@ -360,6 +360,30 @@ limit_option(struct qr_limits *limits, const char *arg)
 	set_limit(limits, id, eq + 1, source);
 }
 
+static const char *const mode_names[] = {
+	[QR_GLTF_BAKE] = "bake",
+	[QR_GLTF_ROOT] = "root",
+	[QR_GLTF_LOCAL] = "local"
+};
+
+enum qr_gltf_mode
+parse_mode(const char *arg)
+{
+	size_t i;
+
+	for (i = 0; i < sizeof(mode_names) / sizeof(mode_names[0]); i++)
+		if (strcmp(arg, mode_names[i]) == 0)
+			return (enum qr_gltf_mode)i;
+	usage_error("option -m: unknown mode '%s' (use bake, root or local)",
+	    arg);
+}
+
+const char *
+mode_name(enum qr_gltf_mode mode)
+{
+	return mode_names[mode];
+}
+
 /* --preview-size WxH: each a whole number from 64 to 4096, or exits. */
 void
 parse_preview_size(const char *arg, struct request *req)

@@ -155,10 +155,11 @@ refuse_stream(const struct request *req, enum qr_format from,
 		qr_reader_close(in);
 		return EXIT_LOSSY;
 	}
-	if (req->mode != NULL && strcmp(req->mode, "bake") != 0) {
+	if (req->mode != QR_GLTF_BAKE) {
 		qr_reader_close(in);
 		return usage_status("option --mode %s is for glTF; '%s' is %s",
-		    req->mode, input_name(req), qr_format_name(from));
+		    mode_name(req->mode), input_name(req),
+		    qr_format_name(from));
 	}
 	if (req->spin != NULL) {
 		qr_reader_close(in);

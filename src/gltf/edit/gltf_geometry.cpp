@@ -169,8 +169,13 @@ struct Skin {
 struct Visitor {
 	virtual ~Visitor() = default;
 	virtual qr_status placed(const Placed &pl) = 0;
-	virtual qr_status compressed(const std::string &where,
-	    const char *what, qr_gltf_diag *diag) = 0;
+	// Where compressed positions go when they are not decoded (a
+	// visitor that decodes never sees this).
+	virtual qr_status
+	compressed(const std::string &, const char *, qr_gltf_diag *)
+	{
+		return QR_ERR_INTERNAL;
+	}
 	// Whether node rotations are read as unit quaternions (as the
 	// rotation writes them) and skinned meshes placed by their joints
 	// (glTF's skinning at rest) rather than by their node.
@@ -550,13 +555,6 @@ struct PointsSink : Visitor {
 		return QR_OK;
 	}
 
-	// Never called: as_written() has compressed data decoded.
-	qr_status
-	compressed(const std::string &, const char *, qr_gltf_diag *) override
-	{
-		return QR_ERR_INTERNAL;
-	}
-
 	bool as_written() const override { return true; }
 	bool wants_topology() const override { return false; }
 };
@@ -581,13 +579,6 @@ struct PivotSink : Visitor {
 			pv->count++;
 		}
 		return QR_OK;
-	}
-
-	// Never called: decodes() has compressed data decoded.
-	qr_status
-	compressed(const std::string &, const char *, qr_gltf_diag *) override
-	{
-		return QR_ERR_INTERNAL;
 	}
 
 	bool decodes() const override { return true; }
