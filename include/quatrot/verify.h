@@ -55,11 +55,12 @@ void	qr_verify_init(struct qr_verify *v, const struct qr_rotation *rot,
  * Compares out, a vector of kind as written, with the rotation of in as
  * read, component i stored as type[i].  Returns 1 if every component is
  * within its bound, else 0, with the first problem described in
- * v->problem (where names the vector).
+ * v->problem, the vector named "WHAT AT" (such as "output byte 120";
+ * formatted only then).
  */
 int	qr_verify_vector(struct qr_verify *v, enum qr_vector_kind kind,
 	    const enum qr_storage type[3], const double in[3],
-	    const double out[3], const char *where);
+	    const double out[3], const char *what, uint64_t at);
 
 /*
  * Compares out, a point computed from stored values (a glTF vertex
@@ -69,7 +70,8 @@ int	qr_verify_vector(struct qr_verify *v, enum qr_vector_kind kind,
  * error is counted in float32 ulp of |p|.
  */
 int	qr_verify_point(struct qr_verify *v, const double in[3],
-	    const double out[3], double tolerance, const char *where);
+	    const double out[3], double tolerance, const char *what,
+	    uint64_t at);
 
 /*
  * One component (axis 0, 1 or 2) of such a point: out against the exact
@@ -78,7 +80,7 @@ int	qr_verify_point(struct qr_verify *v, const double in[3],
  */
 int	qr_verify_component(struct qr_verify *v, long double ref, double out,
 	    long double tolerance, long double scale, int axis,
-	    const char *where);
+	    const char *what, uint64_t at);
 
 /*
  * Records a difference other than a value's (a byte, a count); the first

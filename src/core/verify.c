@@ -95,7 +95,7 @@ rounded(enum qr_storage type, long double r)
 int
 qr_verify_vector(struct qr_verify *v, enum qr_vector_kind kind,
     const enum qr_storage type[3], const double in[3], const double out[3],
-    const char *where)
+    const char *what, uint64_t at)
 {
 	long double p[3], ref[3], d[3], s;
 	int i, ok = 1;
@@ -126,9 +126,10 @@ qr_verify_vector(struct qr_verify *v, enum qr_vector_kind kind,
 			continue;
 		v->over++;
 		if (ok && v->problem[0] == '\0')
-			snprintf(v->problem, sizeof(v->problem), "%s: %c is "
-			    "%.17g, the exact rotation %.17Lg (%.3g ulp of "
-			    "|p| off, %s)", where, "xyz"[i], out[i], ref[i],
+			snprintf(v->problem, sizeof(v->problem), "%s %llu: %c "
+			    "is %.17g, the exact rotation %.17Lg (%.3g ulp of "
+			    "|p| off, %s)", what, (unsigned long long)at,
+			    "xyz"[i], out[i], ref[i],
 			    ulps, type[i] == QR_STORE_F32 ? "float" :
 			    type[i] == QR_STORE_F64 ? "double" : "integer");
 		ok = 0;
@@ -138,7 +139,8 @@ qr_verify_vector(struct qr_verify *v, enum qr_vector_kind kind,
 
 int
 qr_verify_component(struct qr_verify *v, long double ref, double out,
-    long double tolerance, long double scale, int axis, const char *where)
+    long double tolerance, long double scale, int axis, const char *what,
+    uint64_t at)
 {
 	long double unit = ulp_at(QR_STORE_F32, scale);
 	long double err = fabsl((long double)out - ref);
@@ -155,9 +157,10 @@ qr_verify_component(struct qr_verify *v, long double ref, double out,
 		return 1;
 	v->over++;
 	if (v->problem[0] == '\0')
-		snprintf(v->problem, sizeof(v->problem), "%s: %c is %.17g, the "
-		    "exact rotation %.17Lg (%.3g float ulp of |p| off, %.3g "
-		    "allowed)", where, "xyz"[axis], out, ref, ulps,
+		snprintf(v->problem, sizeof(v->problem), "%s %llu: %c is %.17g, "
+		    "the exact rotation %.17Lg (%.3g float ulp of |p| off, "
+		    "%.3g allowed)", what, (unsigned long long)at, "xyz"[axis],
+		    out, ref, ulps,
 		    (double)(bound / unit));
 	return 0;
 }
@@ -178,7 +181,7 @@ point_scale(const struct qr_verify *v, const long double p[3],
 
 int
 qr_verify_point(struct qr_verify *v, const double in[3], const double out[3],
-    double tolerance, const char *where)
+    double tolerance, const char *what, uint64_t at)
 {
 	long double p[3], ref[3], s;
 	int i, ok = 1;
@@ -189,7 +192,7 @@ qr_verify_point(struct qr_verify *v, const double in[3], const double out[3],
 	s = point_scale(v, p, ref);
 	for (i = 0; i < 3; i++)
 		ok &= qr_verify_component(v, ref[i], out[i], tolerance, s, i,
-		    where);
+		    what, at);
 	return ok;
 }
 

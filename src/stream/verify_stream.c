@@ -15,16 +15,36 @@
 
 #include "verify_stream.h"
 
-/* Vectors of the input waiting for the output's, in a ring. */
-#define QUEUE_SIZE	4096
+/*
+ * Vectors of the input waiting for the output's: batches in a ring, so
+ * that the two threads meet once a batch, not once a vector.
+ */
+#define BATCH		512
+#define BATCHES		8
 
+struct batch {
+	size_t		 n;
+	struct qr_tapped v[BATCH];
+};
+
+/*
+ * BATCHES + 2 batches change hands by pointer: the one the input's
+ * thread fills, those waiting in the ring, the one the output's thread
+ * drains, and the free ones.
+ */
 struct queue {
 	pthread_mutex_t	 lock;
 	pthread_cond_t	 changed;
-	struct qr_tapped items[QUEUE_SIZE];
+	struct batch	 pool[BATCHES + 2];
+	struct batch	*ring[BATCHES];
 	size_t		 head, count;
+	struct batch	*free[BATCHES + 2];
+	size_t		 nfree;
 	int		 input_done;	/* no more will come */
 	int		 output_done;	/* no more are wanted */
+	struct batch	*fill;		/* the input's thread's own */
+	struct batch	*drain;		/* the output's thread's own, or NULL */
+	size_t		 at;		/* the next of drain */
 };
 
 /* A file's bytes, mapped. */
@@ -85,40 +105,70 @@ collect(enum qr_format f, const char *path, const struct qr_limits *limits,
 	return st;
 }
 
+/* Makes the batches free, one of them the input's to fill. */
+static void
+queue_init(struct queue *q)
+{
+	size_t i;
+
+	for (i = 0; i < BATCHES + 2; i++)
+		q->free[i] = &q->pool[i];
+	q->nfree = BATCHES + 1;
+	q->fill = &q->pool[BATCHES + 1];
+	q->fill->n = 0;
+}
+
+/* Hands the filled batch over (dropped once no more are wanted). */
+static void
+send(struct queue *q)
+{
+	pthread_mutex_lock(&q->lock);
+	while ((q->count == BATCHES || q->nfree == 0) && !q->output_done)
+		pthread_cond_wait(&q->changed, &q->lock);
+	if (!q->output_done) {
+		q->ring[(q->head + q->count) % BATCHES] = q->fill;
+		q->count++;
+		q->fill = q->free[--q->nfree];
+		pthread_cond_broadcast(&q->changed);
+	}
+	pthread_mutex_unlock(&q->lock);
+	q->fill->n = 0;
+}
+
 static void
 push(void *ctx, const struct qr_tapped *t)
 {
 	struct queue *q = ctx;
 
-	pthread_mutex_lock(&q->lock);
-	while (q->count == QUEUE_SIZE && !q->output_done)
-		pthread_cond_wait(&q->changed, &q->lock);
-	if (!q->output_done) {
-		q->items[(q->head + q->count) % QUEUE_SIZE] = *t;
-		if (q->count++ == 0)
-			pthread_cond_broadcast(&q->changed);
-	}
-	pthread_mutex_unlock(&q->lock);
+	q->fill->v[q->fill->n++] = *t;
+	if (q->fill->n == BATCH)
+		send(q);
 }
 
-/* The next vector of the input into *t; 0 when there is none. */
-static int
-pop(struct queue *q, struct qr_tapped *t)
+/* The next vector of the input; NULL when there is none. */
+static const struct qr_tapped *
+pop(struct queue *q)
 {
-	int got = 0;
-
-	pthread_mutex_lock(&q->lock);
-	while (q->count == 0 && !q->input_done)
-		pthread_cond_wait(&q->changed, &q->lock);
-	if (q->count > 0) {
-		*t = q->items[q->head];
-		q->head = (q->head + 1) % QUEUE_SIZE;
-		if (q->count-- == QUEUE_SIZE)
+	while (q->drain == NULL || q->at == q->drain->n) {
+		pthread_mutex_lock(&q->lock);
+		if (q->drain != NULL) {
+			q->free[q->nfree++] = q->drain;
+			q->drain = NULL;
 			pthread_cond_broadcast(&q->changed);
-		got = 1;
+		}
+		while (q->count == 0 && !q->input_done)
+			pthread_cond_wait(&q->changed, &q->lock);
+		if (q->count > 0) {
+			q->drain = q->ring[q->head];
+			q->head = (q->head + 1) % BATCHES;
+			q->count--;
+		}
+		pthread_mutex_unlock(&q->lock);
+		q->at = 0;
+		if (q->drain == NULL)
+			return NULL;
 	}
-	pthread_mutex_unlock(&q->lock);
-	return got;
+	return &q->drain->v[q->at++];
 }
 
 static void *
@@ -128,6 +178,8 @@ produce(void *arg)
 	struct qr_tap tap = { push, pr->q, NULL };
 
 	pr->status = collect(pr->f, pr->path, pr->limits, &tap, &pr->diag);
+	if (pr->q->fill->n > 0)
+		send(pr->q);
 	pthread_mutex_lock(&pr->q->lock);
 	pr->q->input_done = 1;
 	pthread_cond_broadcast(&pr->q->changed);
@@ -212,13 +264,13 @@ static void
 pair(void *ctx, const struct qr_tapped *out)
 {
 	struct pairing *pa = ctx;
+	const struct qr_tapped *next;
 	struct qr_tapped in;
 	enum qr_storage type[3];
 	double a[3], b[3];
-	char where[64];
 	int i;
 
-	if (pa->missing || !pop(pa->q, &in)) {
+	if (pa->missing || (next = pop(pa->q)) == NULL) {
 		if (!pa->missing)
 			qr_verify_changed(pa->v, "output byte %llu: a vector "
 			    "the input does not have",
@@ -226,6 +278,7 @@ pair(void *ctx, const struct qr_tapped *out)
 		pa->missing = 1;
 		return;
 	}
+	in = *next;
 	if (pa->rec_count > 0 && (in.record != pa->rec_in[0].record) !=
 	    (out->record != pa->rec_out[0].record))
 		qr_verify_changed(pa->v, "output byte %llu: the vectors are "
@@ -236,25 +289,26 @@ pair(void *ctx, const struct qr_tapped *out)
 		flush_record(pa);
 	pa->rec_in[pa->rec_count] = in;
 	pa->rec_out[pa->rec_count++] = *out;
-	snprintf(where, sizeof(where), "output byte %llu",
-	    (unsigned long long)out->offset[0]);
 	if (in.kind != out->kind) {
-		qr_verify_changed(pa->v, "%s: a %s where the input has a %s",
-		    where, out->kind == QR_POINTS ? "position" : "normal",
+		qr_verify_changed(pa->v, "output byte %llu: a %s where the "
+		    "input has a %s", (unsigned long long)out->offset[0],
+		    out->kind == QR_POINTS ? "position" : "normal",
 		    in.kind == QR_POINTS ? "position" : "normal");
 		return;
 	}
 	for (i = 0; i < 3; i++) {
 		type[i] = storage(in.type[i]);
 		if (in.type[i] != out->type[i] && in.type[i] != QR_TAP_F64)
-			qr_verify_changed(pa->v, "%s: %c is stored otherwise "
-			    "than in the input", where, "xyz"[i]);
+			qr_verify_changed(pa->v, "output byte %llu: %c is "
+			    "stored otherwise than in the input",
+			    (unsigned long long)out->offset[0], "xyz"[i]);
 		a[i] = type[i] == QR_STORE_F32 ? (double)in.value_f32[i] :
 		    in.value[i];
 		b[i] = type[i] == QR_STORE_F32 ? (double)out->value_f32[i] :
 		    out->value[i];
 	}
-	qr_verify_vector(pa->v, in.kind, type, a, b, where);
+	qr_verify_vector(pa->v, in.kind, type, a, b, "output byte",
+	    out->offset[0]);
 }
 
 static int
@@ -301,7 +355,7 @@ compare(struct pairing *pa, struct producer *pr, const char *output,
     struct qr_diag *diag)
 {
 	struct qr_tap tap = { pair, pa, NULL };
-	struct qr_tapped extra;
+	const struct qr_tapped *extra;
 	struct qr_diag out_diag;
 	sigset_t all, saved;
 	pthread_t thread;
@@ -319,10 +373,10 @@ compare(struct pairing *pa, struct producer *pr, const char *output,
 	memset(&out_diag, 0, sizeof(out_diag));
 	st = collect(pr->f, output, pr->limits, &tap, &out_diag);
 	/* What the output lacks: the input's remaining vectors. */
-	if (st == QR_OK && !pa->missing && pop(pa->q, &extra))
+	if (st == QR_OK && !pa->missing && (extra = pop(pa->q)) != NULL)
 		qr_verify_changed(pa->v, "the output ends before the input's "
 		    "vector at byte %llu", (unsigned long long)
-		    extra.offset[0]);
+		    extra->offset[0]);
 	pthread_mutex_lock(&pa->q->lock);
 	pa->q->output_done = 1;
 	pthread_cond_broadcast(&pa->q->changed);
@@ -372,6 +426,7 @@ qr_verify_stream(enum qr_format f, const char *input, const char *output,
 	}
 	pthread_mutex_init(&q->lock, NULL);
 	pthread_cond_init(&q->changed, NULL);
+	queue_init(q);
 	pa.q = q;
 	pa.v = v;
 	memset(&pr, 0, sizeof(pr));

@@ -677,7 +677,6 @@ compare_run(const qr_gltf_points *before, const qr_gltf_points *after,
 {
 	std::vector<long double> want[3], got[3];
 	long double scale = 0, tol = 0;
-	char where[64];
 
 	for (size_t i = r.first; i < r.first + r.count; i++) {
 		long double p[3], ref[3], d[3];
@@ -696,14 +695,13 @@ compare_run(const qr_gltf_points *before, const qr_gltf_points *after,
 		    d[1] * d[1] + d[2] * d[2])));
 		tol = std::fmax(tol, (long double)after->tolerance[i]);
 	}
-	std::snprintf(where, sizeof(where), "placed vertices %zu to %zu "
-	    "(compressed, sorted by axis)", r.first, r.first + r.count - 1);
 	for (int k = 0; k < 3; k++) {
 		std::sort(want[k].begin(), want[k].end());
 		std::sort(got[k].begin(), got[k].end());
 		for (size_t i = 0; i < r.count; i++)
 			qr_verify_component(v, want[k][i], (double)got[k][i],
-			    tol, scale, k, where);
+			    tol, scale, k, "a compressed primitive sorted by "
+			    "axis, from placed vertex", r.first);
 	}
 }
 
@@ -730,8 +728,6 @@ qr_gltf_points_compare(const qr_gltf_points *before,
 			return QR_OK;
 		}
 		for (size_t i = 0; i < n;) {
-			char where[48];
-
 			if (run < before->unordered.size() &&
 			    before->unordered[run].first == i) {
 				compare_run(before, after,
@@ -739,11 +735,9 @@ qr_gltf_points_compare(const qr_gltf_points *before,
 				i += before->unordered[run++].count;
 				continue;
 			}
-			std::snprintf(where, sizeof(where), "placed vertex %zu",
-			    i);
 			qr_verify_point(v, before->world.data() + 3 * i,
 			    after->world.data() + 3 * i, after->tolerance[i],
-			    where);
+			    "placed vertex", i);
 			i++;
 		}
 		return QR_OK;
