@@ -222,6 +222,46 @@ report_stream(const struct request *req, enum qr_format from,
 		    " (dry run, nothing written)" : "");
 }
 
+/*
+ * Finishes a rotating pass into out: the picture of --preview is made
+ * first and kept only if the asset is; then the asset is committed (or,
+ * with -n, dropped), reported, and with --verify compared with the input
+ * open as kept.  geo is freed.  Returns the exit status.
+ */
+static int
+commit_stream(const struct request *req, enum qr_format from,
+    const struct qr_job *job, struct qr_writer *out, struct qr_geometry *geo,
+    const struct qr_rotation *rot, int kept, double started)
+{
+	const char *target = req->in_place ? req->input : req->output;
+	struct qr_writer png;
+	int status;
+
+	if (req->preview != NULL &&
+	    (status = preview_open(req, geo, rot, &png)) != 0) {
+		qr_geometry_free(geo);
+		qr_writer_abort(out);
+		return status;
+	}
+	if (req->dry_run) {
+		qr_writer_abort(out);
+	} else if (qr_writer_commit(out) != QR_OK) {
+		say("%s: %s: %s\n", progname,
+		    target != NULL ? target : "stdout", strerror(out->error));
+		if (req->preview != NULL)
+			qr_writer_abort(&png);
+		qr_geometry_free(geo);
+		return EXIT_INPUT;
+	}
+	status = req->preview != NULL ? preview_commit(req, geo, &png) : 0;
+	qr_geometry_free(geo);
+	if (status == 0)
+		report_stream(req, from, job, started);
+	if (status == 0 && kept >= 0)
+		status = verify_stream_output(req, from, kept, target, rot);
+	return status;
+}
+
 int
 rotate_asset(struct request *req, struct qr_quat total)
 {
@@ -230,7 +270,6 @@ rotate_asset(struct request *req, struct qr_quat total)
 	struct qr_rotation rot;
 	struct qr_job job;
 	struct qr_geometry geo;
-	struct qr_writer png;
 	const char *target;
 	enum qr_format from;
 	size_t have;
@@ -319,32 +358,8 @@ rotate_asset(struct request *req, struct qr_quat total)
 		free(out_dir);
 	}
 	qr_job_free(&job);
-	/* The picture is made before the asset is committed, and kept
-	 * only if the asset is. */
-	if (req->preview != NULL &&
-	    (status = preview_open(req, &geo, &rot, &png)) != 0) {
-		qr_geometry_free(&geo);
-		qr_writer_abort(&out);
-		return status;
-	}
-	if (req->dry_run) {
-		qr_writer_abort(&out);
-	} else if (qr_writer_commit(&out) != QR_OK) {
-		say("%s: %s: %s\n", progname,
-		    target != NULL ? target : "stdout", strerror(out.error));
-		if (req->preview != NULL)
-			qr_writer_abort(&png);
-		qr_geometry_free(&geo);
-		if (kept >= 0)
-			close(kept);
-		return EXIT_INPUT;
-	}
-	status = req->preview != NULL ? preview_commit(req, &geo, &png) : 0;
-	qr_geometry_free(&geo);
-	if (status == 0)
-		report_stream(req, from, &job, started);
-	if (status == 0 && kept >= 0)
-		status = verify_stream_output(req, from, kept, target, &rot);
+	status = commit_stream(req, from, &job, &out, &geo, &rot, kept,
+	    started);
 	if (kept >= 0)
 		close(kept);
 	return status;
