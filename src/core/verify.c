@@ -92,22 +92,33 @@ rounded(enum qr_storage type, long double r)
 	return nearbyintl(r);
 }
 
+/* The magnitude of a point p turned into ref about v's pivot. */
+static long double
+point_scale(const struct qr_verify *v, const long double p[3],
+    const long double ref[3])
+{
+	long double d[3];
+	int i;
+
+	for (i = 0; i < 3; i++)
+		d[i] = p[i] - v->c[i];
+	return fmaxl(fmaxl(norm3(p), norm3(ref)), fmaxl(norm3(v->c),
+	    norm3(d)));
+}
+
 int
 qr_verify_vector(struct qr_verify *v, enum qr_vector_kind kind,
     const enum qr_storage type[3], const double in[3], const double out[3],
     const char *what, uint64_t at)
 {
-	long double p[3], ref[3], d[3], s;
+	long double p[3], ref[3], s;
 	int i, ok = 1;
 
-	for (i = 0; i < 3; i++) {
+	for (i = 0; i < 3; i++)
 		p[i] = in[i];
-		d[i] = kind == QR_POINTS ? p[i] - v->c[i] : p[i];
-	}
 	qr_verify_reference(v, kind, p, ref);
-	s = fmaxl(norm3(p), norm3(ref));
-	if (kind == QR_POINTS)
-		s = fmaxl(s, fmaxl(norm3(v->c), norm3(d)));
+	s = kind == QR_POINTS ? point_scale(v, p, ref) :
+	    fmaxl(norm3(p), norm3(ref));
 	for (i = 0; i < 3; i++) {
 		long double unit = ulp_at(type[i], s);
 		long double err = fabsl((long double)out[i] - ref[i]);
@@ -163,20 +174,6 @@ qr_verify_component(struct qr_verify *v, long double ref, double out,
 		    out, ref, ulps,
 		    (double)(bound / unit));
 	return 0;
-}
-
-/* The magnitude of a point p turned into ref about v's pivot. */
-static long double
-point_scale(const struct qr_verify *v, const long double p[3],
-    const long double ref[3])
-{
-	long double d[3];
-	int i;
-
-	for (i = 0; i < 3; i++)
-		d[i] = p[i] - v->c[i];
-	return fmaxl(fmaxl(norm3(p), norm3(ref)), fmaxl(norm3(v->c),
-	    norm3(d)));
 }
 
 int

@@ -18,6 +18,8 @@
 
 #include <cstdarg>
 #include <cstdint>
+#include <exception>
+#include <new>
 #include <string>
 #include <utility>
 #include <vector>
@@ -70,6 +72,24 @@ qr_status	fail_off(qr_gltf_diag *d, qr_status s, uint64_t off,
 qr_status	fail_limit(qr_gltf_diag *d, qr_limit id, uint64_t max,
 		    const std::string &ptr, const char *fmt, ...)
 		    __attribute__((format(printf, 5, 6)));
+
+// Runs f, a C entry point's body returning a qr_status, where no
+// exception may cross into C: std::bad_alloc is QR_ERR_NOMEM, any other
+// QR_ERR_INTERNAL with its what() in d.
+template <typename F>
+qr_status
+at_boundary(qr_gltf_diag *d, F f)
+{
+	try {
+		return f();
+	} catch (const std::bad_alloc &) {
+		return QR_ERR_NOMEM;
+	} catch (const std::exception &e) {
+		return fail_at(d, QR_ERR_INTERNAL, "", "%s", e.what());
+	} catch (...) {
+		return fail_at(d, QR_ERR_INTERNAL, "", "unexpected exception");
+	}
+}
 
 // One component of type ctype (5120 ... 5126) at p, as stored: integers
 // are not normalized.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <string>
 #include <vector>
@@ -602,7 +603,7 @@ extern "C" qr_status
 qr_gltf_scene_pivots(const qr_gltf *g, qr_vec3 *center, qr_vec3 *centroid,
     qr_gltf_diag *diag)
 {
-	try {
+	return qrg::at_boundary(diag, [&]() {
 		qrg::Pivots pv;
 		PivotSink sink;
 		qr_status st;
@@ -618,52 +619,35 @@ qr_gltf_scene_pivots(const qr_gltf *g, qr_vec3 *center, qr_vec3 *centroid,
 		*center = qr_vec3{ c[0], c[1], c[2] };
 		*centroid = qr_vec3{ m[0], m[1], m[2] };
 		return QR_OK;
-	} catch (const std::bad_alloc &) {
-		return QR_ERR_NOMEM;
-	} catch (...) {
-		return qrg::fail_at(diag, QR_ERR_INTERNAL, "",
-		    "unexpected exception");
-	}
+	});
 }
 
 extern "C" qr_status
 qr_gltf_scene_geometry(const qr_gltf *g, qr_geometry *out, qr_gltf_diag *diag)
 {
-	try {
+	return qrg::at_boundary(diag, [&]() {
 		GeometrySink sink;
 
 		sink.out = out;
 		return visit_scene(g, &sink, diag);
-	} catch (const std::bad_alloc &) {
-		return QR_ERR_NOMEM;
-	} catch (...) {
-		return qrg::fail_at(diag, QR_ERR_INTERNAL, "",
-		    "unexpected exception");
-	}
+	});
 }
 
 extern "C" qr_status
 qr_gltf_scene_points(const qr_gltf *g, qr_gltf_points **out,
     qr_gltf_diag *diag)
 {
-	try {
+	*out = nullptr;
+	return qrg::at_boundary(diag, [&]() {
+		std::unique_ptr<qr_gltf_points> points(new qr_gltf_points());
 		PointsSink sink;
 		qr_status st;
 
-		*out = nullptr;
-		sink.out = new qr_gltf_points();
-		if ((st = visit_scene(g, &sink, diag)) != QR_OK) {
-			delete sink.out;
-			return st;
-		}
-		*out = sink.out;
-		return QR_OK;
-	} catch (const std::bad_alloc &) {
-		return QR_ERR_NOMEM;
-	} catch (...) {
-		return qrg::fail_at(diag, QR_ERR_INTERNAL, "",
-		    "unexpected exception");
-	}
+		sink.out = points.get();
+		if ((st = visit_scene(g, &sink, diag)) == QR_OK)
+			*out = points.release();
+		return st;
+	});
 }
 
 namespace {
@@ -711,7 +695,7 @@ extern "C" qr_status
 qr_gltf_points_compare(const qr_gltf_points *before,
     const qr_gltf_points *after, qr_verify *v)
 {
-	try {
+	return qrg::at_boundary(nullptr, [&]() {
 		size_t n = before->tolerance.size(), run = 0;
 		bool same = n == after->tolerance.size() &&
 		    before->unordered.size() == after->unordered.size();
@@ -741,9 +725,7 @@ qr_gltf_points_compare(const qr_gltf_points *before,
 			i++;
 		}
 		return QR_OK;
-	} catch (const std::bad_alloc &) {
-		return QR_ERR_NOMEM;
-	}
+	});
 }
 
 extern "C" void

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <new>
 #include <string>
 #include <vector>
@@ -198,32 +199,24 @@ extern "C" qr_status
 qr_gltf_data_digest(const qr_gltf *g, qr_gltf_digest **out,
     qr_gltf_diag *diag)
 {
-	try {
-		qr_gltf_digest *d = new qr_gltf_digest();
+	*out = nullptr;
+	return qrg::at_boundary(diag, [&]() {
+		std::unique_ptr<qr_gltf_digest> d(new qr_gltf_digest());
 		qr_status st;
 
-		*out = nullptr;
-		if ((st = add_meshes(g, d, diag)) != QR_OK ||
-		    (st = add_animations(g, d, diag)) != QR_OK ||
-		    (st = add_images(g, d)) != QR_OK) {
-			delete d;
-			return st;
-		}
-		*out = d;
-		return QR_OK;
-	} catch (const std::bad_alloc &) {
-		return QR_ERR_NOMEM;
-	} catch (...) {
-		return qrg::fail_at(diag, QR_ERR_INTERNAL, "",
-		    "unexpected exception");
-	}
+		if ((st = add_meshes(g, d.get(), diag)) == QR_OK &&
+		    (st = add_animations(g, d.get(), diag)) == QR_OK &&
+		    (st = add_images(g, d.get())) == QR_OK)
+			*out = d.release();
+		return st;
+	});
 }
 
 extern "C" qr_status
 qr_gltf_digest_compare(const qr_gltf_digest *before,
     const qr_gltf_digest *after, qr_verify *v)
 {
-	try {
+	return qrg::at_boundary(nullptr, [&]() {
 		// The output may hold more (a --spin animation, new nodes).
 		std::map<std::string, const qr_gltf_digest::Entry *> out;
 
@@ -241,9 +234,7 @@ qr_gltf_digest_compare(const qr_gltf_digest *before,
 				    a.where.c_str());
 		}
 		return QR_OK;
-	} catch (const std::bad_alloc &) {
-		return QR_ERR_NOMEM;
-	}
+	});
 }
 
 extern "C" size_t

@@ -2,7 +2,8 @@
 # exact rotation of the input and, for OBJ and PLY, every other byte:
 # one line each on stdout, exit 0.  Quarter-turns are exact; 37 degrees
 # about a pivot stays within a float ulp of |p|.  -i keeps the input to
-# compare with though its name is replaced.
+# compare with though its name is replaced; standard input is spooled to
+# be read again; -O verifies each file of a batch.
 D=$(cd ../../../data && pwd)
 T=$(cd ../tools && pwd)
 cd "$SCRATCH" || exit 9
@@ -13,4 +14,7 @@ cd "$SCRATCH" || exit 9
 "$QUATROT" -r x:-90 --verify $D/tower_zup.gltf -o "v5.gltf" &&
 "$QUATROT" -r z:30 -m root --verify $D/triangle.glb -o "v6.glb" &&
 cp $D/cube_ascii.ply "v7.ply" &&
-cd "$SCRATCH" && "$QUATROT" -r z:45 -i --verify v7.ply
+cd "$SCRATCH" && "$QUATROT" -r z:45 -i --verify v7.ply &&
+cat "$D/cube.obj" | "$QUATROT" -r y:90 --verify -f obj -o v8.obj &&
+mkdir batch && "$QUATROT" -r x:90 --verify -j 1 -O batch "$D/cube.obj" \
+    "$D/cube_le.ply"
