@@ -37,7 +37,7 @@ endif
 QR_CPPFLAGS = $(QR_INCLUDES) -D_GNU_SOURCE
 QR_CFLAGS   = -std=c11 $(WARN) -ffp-contract=off -fno-math-errno
 QR_CXXFLAGS = -std=c++17 -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
-QR_LDLIBS   = $(QR_LIBS)
+QR_LDLIBS   = $(QR_LIBS) $(QR_MESH_LIBS)
 
 ifeq ($(VARIANT),asan)
 SANITIZE    = -O1 -g -fno-omit-frame-pointer \
@@ -59,7 +59,7 @@ endif
 
 CORE_SRC = $(addprefix src/,$(QR_CORE_ALL_C) $(ISA_C))
 CORE_CXX = $(addprefix src/,$(QR_CORE_CXX))
-GLTF_SRC = $(addprefix src/,$(QR_GLTF_CXX))
+GLTF_SRC = $(addprefix src/,$(QR_GLTF_CXX) $(QR_MESH_CXX))
 CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o) \
 	   $(GLTF_SRC:src/%.cpp=$(OUT)/%.o)
 
@@ -73,6 +73,7 @@ SUDO	:= $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps deps-python deps-node check test test-unit test-cli \
 	test-corpus test-gltf test-install test-faults test-memcheck \
+	test-convert \
 	deps-valgrind deps-clang fuzz-short \
 	lint-man bench demo install uninstall clean
 
@@ -87,6 +88,7 @@ deps:
 	pkg-config --exists tinygltf 2>/dev/null || missing="$$missing libtinygltf-dev"; \
 	pkg-config --exists nlohmann_json 2>/dev/null || missing="$$missing nlohmann-json3-dev"; \
 	pkg-config --exists draco 2>/dev/null || missing="$$missing libdraco-dev"; \
+	pkg-config --exists openmesh 2>/dev/null || missing="$$missing libopenmesh-dev"; \
 	pkg-config --exists stb 2>/dev/null || missing="$$missing libstb-dev"; \
 	[ -f /usr/include/meshoptimizer.h ] || missing="$$missing libmeshoptimizer-dev"; \
 	command -v mandoc >/dev/null || missing="$$missing mandoc"; \
@@ -117,6 +119,9 @@ deps-python: deps
 	@python3 -c 'import numpy' 2>/dev/null || { \
 		echo "make: installing numpy with pip"; \
 		python3 -m pip install -q numpy || exit 1; }
+	@python3 -c 'import trimesh, plyfile' 2>/dev/null || { \
+		echo "make: installing trimesh and plyfile with pip (the conversion check reads with them)"; \
+		python3 -m pip install -q trimesh plyfile || exit 1; }
 	@python3 -c 'import DracoPy' 2>/dev/null || { \
 		echo "make: installing DracoPy with pip (the glTF harness decodes Draco with it)"; \
 		python3 -m pip install -q DracoPy || exit 1; }
@@ -293,7 +298,7 @@ test-install: all
 	if [ $$status = 0 ]; then echo "install: 1 passed, 0 failed"; \
 	else echo "install: 0 passed, 1 failed"; fi; exit $$status
 
-test: test-unit test-cli test-corpus
+test: test-unit test-cli test-corpus test-convert
 
 test-unit: $(UNIT_BIN)
 	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; $$t; done
@@ -302,6 +307,14 @@ test-cli: $(OUT)/quatrot deps-python
 	@echo "== CLI tests ($(VARIANT))"
 	@QUATROT=$(OUT)/quatrot sh tests/cli/run.sh
 	@QUATROT=$(OUT)/quatrot sh tests/man_examples.sh man/quatrot.1
+
+# Conversions between OBJ, PLY, OFF, STL and GLB of the samples of data/
+# and of meshes trimesh writes, each output read back by plyfile, trimesh
+# or the checker's own parsing and compared with numpy's rotation; each GLB
+# through the Khronos validator.
+test-convert: $(OUT)/quatrot deps-python
+	@echo "== conversion check ($(VARIANT))"
+	@python3 tests/convert/check.py $(OUT)/quatrot
 
 # Every file of ../shared/corpus/obj and ply rotated and checked by an
 # independent reader, and every file of bad/ refused; skipped, with a

@@ -4,7 +4,7 @@
 # Every folder a source may include from, as -I options.
 QR_INCLUDES	 = -Iinclude -Isrc -Isrc/core -Isrc/kernel -Isrc/stream \
 		   -Isrc/gltf -Isrc/gltf/load -Isrc/gltf/edit -Isrc/gltf/write \
-		   -Isrc/preview
+		   -Isrc/preview -Isrc/mesh
 
 # The C core: quaternion maths, rotation preparation, command-line
 # numbers and rotations, statuses and limits, drawable geometry.
@@ -30,11 +30,18 @@ QR_STREAM_CXX	 = stream/numtext.cpp
 # The --preview renderer: views with a z-buffer, its bitmap font, PNG
 # encoding (stb_image_write, header-only from Debian's libstb-dev).
 QR_PREVIEW_C	 = preview/render.c preview/font.c preview/png.c
+# Conversion: the mesh the readers build, the OFF and STL readers, the OBJ
+# and GLB writers; the PLY, OFF and STL writers are OpenMesh's, behind a
+# C interface in C++ (linked by the program and the unit tests only).
+QR_MESH_C	 = mesh/mesh.c mesh/off.c mesh/stl.c mesh/mesh_obj.c \
+		   mesh/mesh_glb.c
+QR_MESH_CXX	 = mesh/mesh_openmesh.cpp
+QR_MESH_LIBS	 = -lOpenMeshCore
 # The command-line program: the only code that prints or exits.
 QR_CLI_C	 = cli/main.c cli/options.c cli/messages.c cli/print.c \
 		   cli/stream_driver.c cli/gltf_driver.c cli/resources.c \
 		   cli/materials.c cli/batch.c cli/frames.c cli/preview.c \
-		   cli/verify.c
+		   cli/verify.c cli/convert.c
 # The glTF adapter, C++ behind extern "C" (include/quatrot/gltf*.h):
 # loading, editing and writing.  tinygltf's implementation is compiled
 # from Debian's header into our own translation unit (gltf_tinygltf.cpp),
@@ -55,5 +62,6 @@ QR_LIBS		 = -ldraco -lmeshoptimizer -lm -pthread
 
 # The library, as the program, the unit tests and the fuzz harnesses
 # link it: C, the ISA kernels where the Makefile adds them, and C++.
-QR_CORE_ALL_C	 = $(QR_CORE_C) $(QR_KERNEL_C) $(QR_STREAM_C) $(QR_PREVIEW_C)
+QR_CORE_ALL_C	 = $(QR_CORE_C) $(QR_KERNEL_C) $(QR_STREAM_C) $(QR_PREVIEW_C) \
+		   $(QR_MESH_C)
 QR_CORE_CXX	 = $(QR_STREAM_CXX)

@@ -29,6 +29,13 @@ struct qr_array {
 	size_t	 count, cap;
 };
 
+/*
+ * Makes room for one more item of size bytes at the end of a and returns
+ * where it goes; NULL, with *failed set, when memory runs out, and at
+ * once when *failed is already set.
+ */
+void		*qr_array_grow(struct qr_array *a, size_t size, int *failed);
+
 struct qr_geometry {
 	struct qr_array	positions;	/* float x y z, one per vertex */
 	struct qr_array	triangles;	/* uint32_t a b c */

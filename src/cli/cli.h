@@ -56,7 +56,14 @@ struct request {
 	const char	*preview;	/* --preview FILE.png, or NULL */
 	int		 preview_w, preview_h;	/* --preview-size */
 	int		 verify;	/* --verify */
+	int		 strict;	/* --strict: a conversion's loss is exit 3 */
+	int		 ply_format;	/* --ply-format: 0 ascii, 1 binary, 2
+					   big-endian, -1 not given */
+	int		 stl_format;	/* --stl-format: 0 ascii, 1 binary, -1 */
 };
+
+/* The version that -V prints and that written files name. */
+#define QUATROT_VERSION	"0.1.0"
 
 /* The program's name in messages. */
 extern const char *progname;
@@ -78,7 +85,10 @@ enum long_only {
 	OPT_DURATION,
 	OPT_PREVIEW,
 	OPT_PREVIEW_SIZE,
-	OPT_VERIFY
+	OPT_VERIFY,
+	OPT_STRICT,
+	OPT_PLY_FORMAT,
+	OPT_STL_FORMAT
 };
 
 /* The long options, for getopt_long and for suggestions. */
@@ -108,6 +118,8 @@ void		bad_long_option(const char *arg, int known);
 void		select_kernel(const char *name, const char *source);
 void		parse_pivot(const char *arg, struct request *req);
 enum qr_format	parse_format(const char *arg, const char *option);
+/* ascii 0, binary (little-endian) 1, binary_big_endian 2, or exits. */
+int		parse_encoding(const char *arg, const char *option);
 int		parse_whole(const char *arg, const char *option, int lo,
 		    int hi);
 /* -m's argument as a mode, or exits; and a mode's name. */
@@ -158,6 +170,18 @@ void		quaternion_line(const struct qr_rotation *rot, char *buf,
 qr_status	process(enum qr_format f, struct qr_reader *in,
 		    struct qr_writer *out, struct qr_job *job);
 int		rotate_asset(struct request *req, struct qr_quat total);
+/*
+ * Converts the input open as in, of format from, to req->to while
+ * rotating it; closes in.  Returns the exit status.
+ */
+int		convert_asset(struct request *req, struct qr_quat total,
+		    enum qr_format from, struct qr_reader *in);
+/*
+ * Reads the whole input into in (*have bytes), within the limit input.
+ * Returns an exit status (the reader then closed), or 0.
+ */
+int		read_whole(const struct request *req, struct qr_reader *in,
+		    size_t *have);
 
 /* gltf_driver.c */
 int		rotate_gltf(struct request *req, struct qr_quat total,

@@ -194,12 +194,8 @@ spin_keys(const char *arg, struct spin *out)
  * Rotates a glTF or GLB asset: the whole file is read into memory,
  * loaded and checked, then edited in the mode asked for.
  */
-/*
- * Reads the whole asset into in (*have bytes), but never more than one
- * byte over the limit input.  Returns an exit status (the reader closed),
- * or 0.
- */
-static int
+/* Never more than one byte over the limit input is read. */
+int
 read_whole(const struct request *req, struct qr_reader *in, size_t *have)
 {
 	struct qr_gltf_diag diag;

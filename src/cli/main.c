@@ -19,7 +19,6 @@
 #include "cli.h"
 #include "rotspec.h"
 
-#define QUATROT_VERSION	"0.1.0"
 
 const char *progname = "quatrot";
 
@@ -233,6 +232,18 @@ setting_option(int c, struct command *cmd, char *argv[])
 	case OPT_VERIFY:
 		cmd->req.verify = 1;
 		return;
+	case OPT_STRICT:
+		cmd->req.strict = 1;
+		return;
+	case OPT_PLY_FORMAT:
+		cmd->req.ply_format = parse_encoding(optarg, "--ply-format");
+		return;
+	case OPT_STL_FORMAT:
+		cmd->req.stl_format = parse_encoding(optarg, "--stl-format");
+		if (cmd->req.stl_format == 2)
+			usage_error("--stl-format: STL is little-endian; use "
+			    "ascii or binary");
+		return;
 	case 'n':
 		cmd->req.dry_run = 1;
 		return;
@@ -369,6 +380,7 @@ main(int argc, char *argv[])
 	memset(&cmd, 0, sizeof(cmd));
 	cmd.total = qr_quat_identity();
 	limits_from_environment(&cmd.req.limits);
+	cmd.req.ply_format = cmd.req.stl_format = -1;
 	handle_signals();
 	parse_options(argc, argv, &cmd);
 	if (!cmd.req.quiet && cmd.notes.len > 0)

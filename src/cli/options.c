@@ -35,6 +35,9 @@ const struct option long_options[] = {
 	{ "preview",	required_argument,	NULL, OPT_PREVIEW },
 	{ "preview-size", required_argument,	NULL, OPT_PREVIEW_SIZE },
 	{ "verify",	no_argument,		NULL, OPT_VERIFY },
+	{ "strict",	no_argument,		NULL, OPT_STRICT },
+	{ "ply-format",	required_argument,	NULL, OPT_PLY_FORMAT },
+	{ "stl-format",	required_argument,	NULL, OPT_STL_FORMAT },
 	{ "digits",	required_argument,	NULL, OPT_DIGITS },
 	{ "dry-run",	no_argument,		NULL, 'n' },
 	{ "verbose",	no_argument,		NULL, 'v' },
@@ -53,7 +56,8 @@ usage(FILE *f)
 	    "               [--duration seconds] [--kernel name]\n"
 	    "               [--limit name=value] [--quiet] [--spin axis:angle]\n"
 	    "               [--preview file.png [--preview-size WxH]] [--verify]\n"
-	    "               rotation ... [input]\n"
+	    "               [--strict] [--ply-format encoding]\n"
+	    "               [--stl-format encoding] rotation ... [input]\n"
 	    "       quatrot -i [options] [-j n] [--fail-fast | --keep-going]\n"
 	    "               rotation ... input ...\n"
 	    "       quatrot -O dir [options] [-j n] [--fail-fast | --keep-going]\n"
@@ -79,10 +83,14 @@ usage(FILE *f)
 	    "      --fail-fast           start no file after one failed\n"
 	    "      --keep-going          rotate every file whatever fails"
 	    " (default)\n"
-	    "  -f, --from FORMAT         obj, ply, gltf or glb (default: from"
-	    " the name, then the content)\n"
+	    "  -f, --from FORMAT         obj, ply, off, stl, gltf or glb"
+	    " (default: from the name, then the content)\n"
 	    "  -t, --to FORMAT           output format (default: from the -o"
 	    " name, else the input's)\n"
+	    "      --strict              a conversion that loses data exits 3"
+	    "\n"
+	    "      --ply-format ENC      ascii, binary or binary_big_endian\n"
+	    "      --stl-format ENC      ascii or binary\n"
 	    "  -p, --pivot PIVOT         origin (default), center, centroid or"
 	    " X,Y,Z\n"
 	    "  -m, --mode MODE           glTF: bake (default), root or local\n"
@@ -271,8 +279,23 @@ parse_format(const char *arg, const char *option)
 
 	if (f == QR_FORMAT_UNKNOWN)
 		usage_error("option %s: unknown format '%s' (use obj, ply, "
-		    "gltf or glb)", option, arg);
+		    "off, stl, gltf or glb)", option, arg);
 	return f;
+}
+
+int
+parse_encoding(const char *arg, const char *option)
+{
+	if (strcmp(arg, "ascii") == 0)
+		return 0;
+	if (strcmp(arg, "binary") == 0 ||
+	    strcmp(arg, "binary_little_endian") == 0)
+		return 1;
+	if (strcmp(arg, "binary_big_endian") == 0)
+		return 2;
+	usage_error("option %s: unknown encoding '%s' (use ascii, binary or "
+	    "binary_big_endian)", option, arg);
+	return -1;
 }
 
 /* The argument of option: a whole number from lo to hi. */

@@ -139,6 +139,47 @@ open_stream(const struct request *req, struct qr_reader *in, size_t *have)
 }
 
 /*
+ * Whether the request converts the input (of format from, its first
+ * bytes in in): to another format, from OFF or STL (which have no stream
+ * pass), or between PLY encodings.
+ */
+static int
+converting(const struct request *req, enum qr_format from,
+    const struct qr_reader *in, size_t have)
+{
+	const char *head = in->buf + in->start;
+	int encoding;
+
+	if (req->to != QR_FORMAT_UNKNOWN && req->to != from)
+		return 1;
+	if (from != QR_FORMAT_OBJ && from != QR_FORMAT_PLY)
+		return 1;
+	if (from != QR_FORMAT_PLY || req->ply_format < 0)
+		return 0;
+	encoding = !qr_ply_head_is_binary(head, have) ? 0 :
+	    qr_ply_head_is_big_endian(head, have) ? 2 : 1;
+	return encoding != req->ply_format;
+}
+
+/*
+ * What a conversion cannot be asked for (yet): a glTF mode or --spin,
+ * --verify, --preview.  Returns an exit status (the reader closed), or 0.
+ */
+static int
+refuse_conversion(const struct request *req, struct qr_reader *in)
+{
+	const char *what = req->mode != QR_GLTF_BAKE ? "--mode" :
+	    req->spin != NULL ? "--spin" : req->verify ? "--verify" :
+	    req->preview != NULL ? "--preview" : NULL;
+
+	if (what == NULL)
+		return 0;
+	qr_reader_close(in);
+	return usage_status("option %s does not go with a conversion ('%s' "
+	    "to another format)", what, input_name(req));
+}
+
+/*
  * What an OBJ or PLY input cannot be asked for: another format, a glTF
  * mode, --spin, binary PLY to a terminal.  Returns an exit status (the
  * reader closed), or 0.
@@ -288,6 +329,11 @@ rotate_asset(struct request *req, struct qr_quat total)
 	}
 	if (from == QR_FORMAT_GLTF || from == QR_FORMAT_GLB)
 		return rotate_gltf(req, total, from, &in);
+	if (converting(req, from, &in, have)) {
+		if ((status = refuse_conversion(req, &in)) != 0)
+			return status;
+		return convert_asset(req, total, from, &in);
+	}
 	if ((status = refuse_stream(req, from, &in, have, target)) != 0)
 		return status;
 

@@ -4,14 +4,10 @@
 
 #include "quatrot/geometry.h"
 
-/*
- * Makes room for one more item of size bytes in a and returns where it
- * goes, or NULL (g->failed set) when memory runs out.
- */
-static void *
-grow(struct qr_geometry *g, struct qr_array *a, size_t size)
+void *
+qr_array_grow(struct qr_array *a, size_t size, int *failed)
 {
-	if (g->failed)
+	if (*failed)
 		return NULL;
 	if (a->count == a->cap) {
 		size_t cap = a->cap > 0 ? a->cap * 2 : 1024;
@@ -19,13 +15,20 @@ grow(struct qr_geometry *g, struct qr_array *a, size_t size)
 
 		if (cap > SIZE_MAX / size ||
 		    (data = realloc(a->data, cap * size)) == NULL) {
-			g->failed = 1;
+			*failed = 1;
 			return NULL;
 		}
 		a->data = data;
 		a->cap = cap;
 	}
 	return (char *)a->data + a->count++ * size;
+}
+
+/* Makes room for one more item in a, or sets g->failed. */
+static void *
+grow(struct qr_geometry *g, struct qr_array *a, size_t size)
+{
+	return qr_array_grow(a, size, &g->failed);
 }
 
 void

@@ -299,6 +299,10 @@ qr_detect(const char *path, enum qr_format forced, const char *head,
 		*f = qr_format_of_path(path);
 	if (what == NULL && *f == QR_FORMAT_UNKNOWN) {
 		*f = format_of_content(head, len, size, &what);
+		/* OFF and STL are read (for a conversion); what was only
+		 * an STL's kind. */
+		if (*f == QR_FORMAT_STL)
+			what = NULL;
 		if (*f == QR_FORMAT_UNKNOWN) {
 			at = first_binary(head, len);
 			if (head[at] == '\0')
@@ -310,7 +314,7 @@ qr_detect(const char *path, enum qr_format forced, const char *head,
 			    "format quatrot reads", (unsigned char)head[at]);
 		}
 	}
-	if (what == NULL && *f > QR_FORMAT_GLB)
+	if (what == NULL && *f == QR_FORMAT_DRC)
 		what = titles[*f];
 	if (what != NULL)
 		return qr_diag_set(d, QR_ERR_UNSUPPORTED, 0, "%s is not "
@@ -318,16 +322,29 @@ qr_detect(const char *path, enum qr_format forced, const char *head,
 	return QR_OK;
 }
 
-int
-qr_ply_head_is_binary(const char *head, size_t len)
+/* Whether the PLY header in head[0, len) holds line before end_header. */
+static int
+head_holds(const char *head, size_t len, const char *line)
 {
-	size_t i;
+	size_t i, n = strlen(line);
 
-	for (i = 0; i + 13 <= len; i++) {
-		if (memcmp(head + i, "format binary", 13) == 0)
+	for (i = 0; i + n <= len; i++) {
+		if (memcmp(head + i, line, n) == 0)
 			return 1;
-		if (memcmp(head + i, "end_header", 10) == 0)
+		if (i + 10 <= len && memcmp(head + i, "end_header", 10) == 0)
 			break;
 	}
 	return 0;
+}
+
+int
+qr_ply_head_is_big_endian(const char *head, size_t len)
+{
+	return head_holds(head, len, "format binary_big_endian");
+}
+
+int
+qr_ply_head_is_binary(const char *head, size_t len)
+{
+	return head_holds(head, len, "format binary");
 }

@@ -29,7 +29,7 @@ enum qr_format {
 
 /*
  * The format named by -f or -t ("obj", "ply", "gltf", "glb", and "off",
- * "stl", "drc", which this version names but does not handle), or UNKNOWN.
+ * "stl", and "drc", which this version names but does not read), or UNKNOWN.
  */
 enum qr_format	 qr_format_named(const char *name);
 /*
@@ -50,7 +50,7 @@ const char	*qr_format_name(enum qr_format f);
  * QR_SIZE_UNKNOWN): forced (from -f) unless UNKNOWN, else the name's
  * extension, else the content.  Compressed data and a UTF-16 or UTF-32
  * byte order mark are refused whatever the format.  Returns QR_OK with *f
- * set to OBJ, PLY, GLTF or GLB; QR_ERR_UNSUPPORTED with d's message naming
+ * set to OBJ, PLY, GLTF, GLB, OFF or STL; QR_ERR_UNSUPPORTED with d's message naming
  * what the input is (exit status 3); or QR_ERR_FORMAT for binary data of
  * no known format, with d naming the first byte that is not text and its
  * offset.  Text of no other format is OBJ, whatever else it holds.
@@ -63,5 +63,7 @@ qr_status	 qr_detect(const char *path, enum qr_format forced,
  * header's first lines (for refusing binary output to a terminal).
  */
 int		 qr_ply_head_is_binary(const char *head, size_t len);
+/* Whether it says binary_big_endian. */
+int		 qr_ply_head_is_big_endian(const char *head, size_t len);
 
 #endif /* !QUATROT_DETECT_H */

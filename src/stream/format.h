@@ -7,9 +7,10 @@
  * (job->rot == NULL) it only gathers the positions' bounds and sum, for a
  * pivot at the centre or the centroid, and, when job->geometry is set,
  * what --preview draws: every position, and the faces, lines and points
- * that index them (a collecting pass with a geometry sink reads OBJ on
- * one thread, as negative OBJ indices count back from the vertices read
- * so far).  It never prints: what went wrong
+ * that index them, and, when job->mesh is set, the mesh a conversion
+ * writes in another format (a collecting pass with either sink reads OBJ
+ * on one thread, as negative OBJ indices count back from the vertices
+ * read so far).  It never prints: what went wrong
  * and where is left in job->diag for src/cli.
  */
 #ifndef QUATROT_FORMAT_H
@@ -21,6 +22,7 @@
 #include "quatrot/geometry.h"
 #include "quatrot/kernel.h"
 #include "quatrot/limits.h"
+#include "quatrot/mesh.h"
 #include "quatrot/status.h"
 
 struct qr_diag {
@@ -81,6 +83,8 @@ struct qr_job {
 	struct qr_geometry *geometry;
 	/* Collecting pass: NULL, or where every vector goes. */
 	const struct qr_tap *tap;
+	/* Collecting pass: NULL, or the mesh a conversion builds. */
+	struct qr_mesh	*mesh;
 	uint64_t	 points;	/* positions rotated */
 	uint64_t	 directions;	/* normals rotated */
 	uint64_t	 exact;		/* numbers moved exactly as text */

@@ -175,6 +175,65 @@ tap_statement(const char *line, enum statement kind,
 }
 
 /*
+ * For a collecting pass with a mesh sink: hands the v or vn statement
+ * whose three numbers are vec to the mesh, with a v statement's colour
+ * (three more numbers from p on).  A fourth number alone is the weight w,
+ * which no other format holds: it is counted.
+ */
+static qr_status
+mesh_vector(const char *p, const char *end, enum statement kind,
+    uint64_t line_no, const struct qr_text_vec *vec, struct qr_job *job)
+{
+	double v[3] = { vec->num[0].value, vec->num[1].value,
+	    vec->num[2].value };
+	float rgba[4] = { 0, 0, 0, 1 };
+	struct qr_num extra;
+	uint64_t lines = 0;
+	const char *stop;
+	int i, n = 0;
+
+	if (vec->num[0].digits > 9 || vec->num[1].digits > 9 ||
+	    vec->num[2].digits > 9)
+		job->mesh->wide = 1;
+	if (kind == NORMAL) {
+		qr_mesh_normal(job->mesh, v);
+		return QR_OK;
+	}
+	qr_mesh_position(job->mesh, v);
+	for (;; n++) {
+		p = skip_space(p, end, &lines);
+		if ((stop = token_end(p, end)) == p || *p == '#')
+			break;
+		if (!qr_num_scan(p, stop, 0, &extra) ||
+		    extra.length != (size_t)(stop - p) || !extra.finite)
+			return qr_diag_set(&job->diag, QR_ERR_PARSE,
+			    line_no + lines, "'%.*s' is not a number",
+			    (int)(stop - p), p);
+		if (n < 3)
+			rgba[n] = extra.value_f32;
+		p = stop;
+	}
+	if (n == 3) {
+		for (i = 0; i < 3; i++)
+			if (!(rgba[i] >= 0 && rgba[i] <= 1))
+				return qr_diag_set(&job->diag, QR_ERR_PARSE,
+				    line_no, "a vertex colour component %g is "
+				    "outside [0, 1]", (double)rgba[i]);
+		if (job->mesh->colors.count + 1 < job->mesh->positions.count)
+			return qr_diag_set(&job->diag, QR_ERR_UNSUPPORTED,
+			    line_no, "this vertex has a colour and an earlier "
+			    "one has none");
+		qr_mesh_color(job->mesh, rgba);
+	} else if (job->mesh->colors.count > 0) {
+		return qr_diag_set(&job->diag, QR_ERR_UNSUPPORTED, line_no,
+		    "this vertex has no colour and an earlier one has");
+	} else if (n > 0) {
+		job->mesh->extra.weights++;
+	}
+	return QR_OK;
+}
+
+/*
  * Rotates (or, collecting, measures) the v or vn statement in
  * [line, end), writing it to out.  line_no is its first line.
  */
@@ -231,6 +290,8 @@ vector_statement(const char *line, const char *end, enum statement kind,
 		}
 		if (job->tap != NULL)
 			tap_statement(line, kind, &vec, job);
+		if (job->mesh != NULL)
+			return mesh_vector(p, end, kind, line_no, &vec, job);
 		return QR_OK;
 	}
 	exact = qr_text_rotate(job->rot, kind == VERTEX ? QR_POINTS :
@@ -351,6 +412,130 @@ geometry_statement(const char *p, const char *end, struct qr_geometry *g)
 		qr_geometry_face_end(g);
 }
 
+/*
+ * One part of a face corner reference at *p (before stop): a 1-based
+ * index, or a negative one counting back from count, made 0-based; -1 if
+ * the part is empty.  Moves *p past the part and its '/'.  Returns 0 for
+ * a part that is not a whole number.
+ */
+static int
+corner_part(const char **p, const char *stop, size_t count, int64_t *out)
+{
+	const char *q = *p;
+	int negative = q < stop && *q == '-', digits = 0;
+	int64_t v = 0;
+
+	if (negative || (q < stop && *q == '+'))
+		q++;
+	for (; q < stop && *q >= '0' && *q <= '9'; q++, digits++)
+		if (v < INT64_MAX / 16)
+			v = v * 10 + (*q - '0');
+	if (q < stop && *q != '/')
+		return 0;
+	if (digits == 0) {
+		if (q != *p)
+			return 0;
+		*out = -1;
+	} else if (v == 0) {
+		return 0;
+	} else {
+		/* Out of range stays out of range, for qr_mesh_finish(). */
+		*out = negative ? (v <= (int64_t)count ?
+		    (int64_t)count - v : INT64_MAX) : v - 1;
+	}
+	*p = q < stop ? q + 1 : q;
+	return 1;
+}
+
+/*
+ * For a collecting pass with a mesh sink: the statement [p, end) at
+ * line_no other than v, vn and mtllib.  vt and f go to the mesh; groups,
+ * materials, smoothing groups, lines, points and statements of other
+ * kinds are counted for the loss report.
+ */
+static qr_status
+mesh_statement(const char *p, const char *end, uint64_t line_no,
+    struct qr_job *job)
+{
+	struct qr_mesh *m = job->mesh;
+	uint64_t lines = 0;
+	const char *stop, *word;
+	size_t len;
+
+	p = skip_space(p, end, &lines);
+	word = p;
+	stop = token_end(p, end);
+	len = (size_t)(stop - word);
+	if (len == 0 || *word == '#')
+		return QR_OK;
+	if (len == 2 && memcmp(word, "vt", 2) == 0) {
+		double uv[2] = { 0, 0 };
+		struct qr_num num;
+		int i;
+
+		p = stop;
+		for (i = 0; i < 3; i++) {
+			p = skip_space(p, end, &lines);
+			if ((stop = token_end(p, end)) == p || *p == '#')
+				break;
+			if (!qr_num_scan(p, stop, 1, &num) ||
+			    num.length != (size_t)(stop - p) || !num.finite)
+				return qr_diag_set(&job->diag, QR_ERR_PARSE,
+				    line_no + lines, "'%.*s' is not a number",
+				    (int)(stop - p), p);
+			if (i < 2)
+				uv[i] = num.value;
+			if (num.digits > 9)
+				m->wide = 1;
+			p = stop;
+		}
+		if (i == 0)
+			return qr_diag_set(&job->diag, QR_ERR_PARSE,
+			    line_no, "'vt' needs a texture coordinate");
+		qr_mesh_texcoord(m, uv);
+		return QR_OK;
+	}
+	if (len == 1 && *word == 'f') {
+		p = stop;
+		qr_mesh_face_begin(m);
+		for (;;) {
+			int64_t v, t = -1, n = -1;
+			const char *q;
+
+			p = skip_space(p, end, &lines);
+			if ((stop = token_end(p, end)) == p || *p == '#')
+				break;
+			q = p;
+			if (!corner_part(&q, stop, qr_mesh_vertices(m), &v) ||
+			    v == -1 || (q < stop && !corner_part(&q, stop,
+			    m->texcoords.count, &t)) || (q < stop &&
+			    !corner_part(&q, stop, m->normals.count, &n)) ||
+			    q != stop)
+				return qr_diag_set(&job->diag, QR_ERR_PARSE,
+				    line_no + lines, "'%.*s' is not a face "
+				    "corner (v, v/vt, v//vn or v/vt/vn)",
+				    (int)(stop - p), p);
+			qr_mesh_face_corner(m, v, t, n);
+			p = stop;
+		}
+		qr_mesh_face_end(m);
+		return QR_OK;
+	}
+	if (len == 1 && (*word == 'o' || *word == 'g'))
+		m->extra.groups++;
+	else if (len == 6 && memcmp(word, "usemtl", 6) == 0)
+		m->extra.materials++;
+	else if (len == 1 && *word == 's')
+		m->extra.smoothing++;
+	else if (len == 1 && *word == 'l')
+		m->extra.lines++;
+	else if (len == 1 && *word == 'p')
+		m->extra.point_statements++;
+	else
+		m->extra.other_statements++;
+	return QR_OK;
+}
+
 /* Counts the newlines in [p, end). */
 static uint64_t
 count_lines(const char *p, const char *end)
@@ -395,10 +580,15 @@ process_run(void *arg)
 			const char *q = next;
 
 			r->lines += lines;
-			/* A geometry sink sees each statement. */
+			/* A geometry or mesh sink sees each statement. */
 			if (r->job.geometry != NULL)
 				geometry_statement(p, next, r->job.geometry);
-			while (r->job.geometry == NULL && q < r->end &&
+			if (r->job.mesh != NULL && (r->status =
+			    mesh_statement(p, next, r->lines - lines + 1,
+			    &r->job)) != QR_OK)
+				return NULL;
+			while (r->job.geometry == NULL &&
+			    r->job.mesh == NULL && q < r->end &&
 			    classify(q, r->end) == OTHER) {
 				q = statement_end_counting(q, r->end, 1,
 				    &lines);
@@ -410,6 +600,8 @@ process_run(void *arg)
 			continue;
 		}
 		if (kind == LIBRARY) {
+			if (r->job.mesh != NULL)
+				r->job.mesh->extra.materials++;
 			if (r->job.rot != NULL) {
 				library_statement(p, next, &r->job.libs);
 				qr_buf_put(&r->out, p, (size_t)(next - p));
@@ -476,7 +668,7 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 	/* A geometry sink counts vertices in order, a tap sees them in
 	 * order: one thread. */
 	if (mid != NULL && mid > p && mid < end && job->geometry == NULL &&
-	    job->tap == NULL)
+	    job->tap == NULL && job->mesh == NULL)
 		n = 2;
 	for (i = 0; i < n; i++) {
 		memset(&runs[i], 0, sizeof(runs[i]));

@@ -65,6 +65,9 @@ struct ply_element {
 	size_t			 record_size;	/* if fixed */
 	int			 pos[3];	/* property index of x y z, or -1 */
 	int			 nrm[3];	/* of nx ny nz, or -1 */
+	int			 tex[2];	/* of u v (or s t), or -1 */
+	int			 col[4];	/* of red green blue alpha, or
+						   -1 */
 	int			 faces;		/* "face": the property index of
 						   its vertex_indices list, or
 						   -1 */
@@ -161,6 +164,8 @@ add_element(struct ply_header *h, const char *name, size_t n, uint64_t count)
 	e->fixed = 1;
 	e->pos[0] = e->pos[1] = e->pos[2] = -1;
 	e->nrm[0] = e->nrm[1] = e->nrm[2] = -1;
+	e->tex[0] = e->tex[1] = -1;
+	e->col[0] = e->col[1] = e->col[2] = e->col[3] = -1;
 	e->faces = -1;
 	return QR_OK;
 }
@@ -196,6 +201,32 @@ parse_count(const char *w, size_t n, uint64_t *out)
 		return 0;
 	*out = v;
 	return 1;
+}
+
+/*
+ * Where the vertex property name at index i goes in a conversion's mesh:
+ * a texture coordinate or a colour component (of the names exporters
+ * use), or nowhere.
+ */
+static void
+mesh_slot(struct ply_element *e, const char *name, int i)
+{
+	static const char *const tex[][2] = { { "u", "v" }, { "s", "t" },
+	    { "texture_u", "texture_v" }, { "texture_s", "texture_t" } };
+	static const char *const col[][4] = {
+	    { "red", "green", "blue", "alpha" },
+	    { "diffuse_red", "diffuse_green", "diffuse_blue",
+	    "diffuse_alpha" }, { "r", "g", "b", "a" } };
+	size_t k, j;
+
+	for (k = 0; k < sizeof(tex) / sizeof(tex[0]); k++)
+		for (j = 0; j < 2; j++)
+			if (strcmp(name, tex[k][j]) == 0 && e->tex[j] < 0)
+				e->tex[j] = i;
+	for (k = 0; k < sizeof(col) / sizeof(col[0]); k++)
+		for (j = 0; j < 4; j++)
+			if (strcmp(name, col[k][j]) == 0 && e->col[j] < 0)
+				e->col[j] = i;
 }
 
 /* Finds x y z and the normals in the vertex element, and its layout. */
@@ -239,6 +270,7 @@ layout(struct ply_element *e, struct qr_diag *d, uint64_t line)
 			if (slot != NULL)
 				*slot = (int)i;
 		}
+		mesh_slot(e, p->name, (int)i);
 	}
 	return QR_OK;
 }
@@ -786,21 +818,133 @@ vertex_index(double v)
 
 /*
  * Hands the vertex_indices list of the binary face record at p (measured
- * by record_size()) to g as a polygon.
+ * by record_size()) as a polygon to g and to m, each if not NULL.
  */
 static void
 binary_face(const struct ply_element *e, const unsigned char *p, int swap,
-    struct qr_geometry *g)
+    struct qr_geometry *g, struct qr_mesh *m)
 {
 	const struct ply_property *q = &e->props[e->faces];
 	size_t at = property_offset(e, p, (size_t)e->faces, swap), n, k;
 
 	n = (size_t)load(p + at, q->count_type, swap);
 	at += types[q->count_type].size;
-	qr_geometry_face_begin(g);
-	for (k = 0; k < n; k++, at += types[q->type].size)
-		qr_geometry_face(g, vertex_index(load(p + at, q->type, swap)));
-	qr_geometry_face_end(g);
+	if (g != NULL)
+		qr_geometry_face_begin(g);
+	if (m != NULL)
+		qr_mesh_face_begin(m);
+	for (k = 0; k < n; k++, at += types[q->type].size) {
+		int64_t v = vertex_index(load(p + at, q->type, swap));
+
+		if (g != NULL)
+			qr_geometry_face(g, v);
+		if (m != NULL)
+			qr_mesh_face_corner(m, v, -1, -1);
+	}
+	if (g != NULL)
+		qr_geometry_face_end(g);
+	if (m != NULL)
+		qr_mesh_face_end(m);
+}
+
+/* --- The mesh a conversion builds (job->mesh). --- */
+
+/* The property indices of the mesh's slots: x y z, nx ny nz, u v, r g b a. */
+static void
+mesh_slots(const struct ply_element *e, int idx[12])
+{
+	memcpy(idx, e->pos, 3 * sizeof(int));
+	memcpy(idx + 3, e->nrm, 3 * sizeof(int));
+	memcpy(idx + 6, e->tex, 2 * sizeof(int));
+	memcpy(idx + 8, e->col, 4 * sizeof(int));
+}
+
+/* A colour component stored as type t, as a fraction in [0, 1]. */
+static float
+color_fraction(double v, enum ply_type t)
+{
+	double lo, hi;
+
+	if (!is_integer(t))
+		return (float)v;
+	int_range(t, &lo, &hi);
+	return v <= 0 ? 0 : (float)(v / hi);
+}
+
+/*
+ * What the header says a conversion loses: vertex properties the mesh has
+ * no slot for, face properties besides the vertex indices, and elements
+ * other than vertex and face.  Whether a value needs double precision.
+ */
+static void
+mesh_header(struct qr_mesh *m, const struct ply_header *h)
+{
+	size_t i, k;
+	int idx[12], j;
+
+	for (i = 0; i < h->nelems; i++) {
+		const struct ply_element *e = &h->elems[i];
+
+		if (strcmp(e->name, "vertex") != 0 &&
+		    strcmp(e->name, "face") != 0) {
+			m->extra.elements++;
+			continue;
+		}
+		mesh_slots(e, idx);
+		for (k = 0; k < e->nprops; k++) {
+			/* The slot property k fills, 12 for none. */
+			for (j = 0; j < 12 && (idx[j] != (int)k ||
+			    strcmp(e->name, "vertex") != 0); j++)
+				;
+			if (j == 12 && (int)k != e->faces)
+				m->extra.custom++;
+			/* Colours are fractions: a float holds them. */
+			if (j < 8 && e->props[k].type == T_FLOAT64)
+				m->wide = 1;
+		}
+	}
+}
+
+/*
+ * Hands one vertex to the mesh: val[j] is the value of slot j (see
+ * mesh_slots()), where the element has that property.
+ */
+static void
+mesh_vertex(struct qr_mesh *m, const struct ply_element *e,
+    const double val[12])
+{
+	float rgba[4] = { 0, 0, 0, 1 };
+	int j;
+
+	qr_mesh_position(m, val);
+	if (e->nrm[0] >= 0 && e->nrm[1] >= 0 && e->nrm[2] >= 0)
+		qr_mesh_normal(m, val + 3);
+	if (e->tex[0] >= 0 && e->tex[1] >= 0)
+		qr_mesh_texcoord(m, val + 6);
+	if (e->col[0] >= 0 && e->col[1] >= 0 && e->col[2] >= 0) {
+		for (j = 0; j < 4; j++)
+			if (e->col[j] >= 0)
+				rgba[j] = color_fraction(val[8 + j],
+				    e->props[e->col[j]].type);
+		m->has_alpha |= e->col[3] >= 0;
+		qr_mesh_color(m, rgba);
+	}
+}
+
+/* Hands the binary vertex record at p to the mesh. */
+static void
+mesh_binary_vertex(struct qr_mesh *m, const struct ply_element *e,
+    const unsigned char *p, int swap)
+{
+	double val[12] = { 0 };
+	int idx[12], j;
+
+	mesh_slots(e, idx);
+	for (j = 0; j < 12; j++)
+		if (idx[j] >= 0)
+			val[j] = load(p + property_offset(e, p,
+			    (size_t)idx[j], swap), e->props[idx[j]].type, swap);
+	mesh_vertex(m, e, val);
 }
 
 /*
@@ -1106,6 +1250,8 @@ fixed_vertices(struct qr_reader *in, struct qr_writer *out,
 		if ((st = check_finite(plan, p, n, size, off, swap,
 		    in->offset + in->start, job, &large)) != QR_OK)
 			return st;
+		for (i = 0; i < n && job->mesh != NULL; i++)
+			mesh_binary_vertex(job->mesh, e, p + i * size, swap);
 		for (g = 0; g < plan->groups; g++) {
 			enum ply_type t =
 			    e->props[plan->idx[g][0]].type;
@@ -1210,6 +1356,8 @@ binary_vertices(struct qr_reader *in, struct qr_writer *out,
 			return qr_diag_offset(&job->diag, QR_ERR_UNSUPPORTED,
 			    in->offset + in->start, "a rotated coordinate "
 			    "does not fit its type");
+		if (job->mesh != NULL)
+			mesh_binary_vertex(job->mesh, e, p, swap);
 		if (job->rot != NULL) {
 			qr_writer_put(out, p, size);
 			job->exact += exact_components(job->rot, plan);
@@ -1246,8 +1394,10 @@ copy_lists(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 
 			if (size == 0)
 				break;
-			if (job->geometry != NULL && e->faces >= 0)
-				binary_face(e, p + used, swap, job->geometry);
+			if ((job->geometry != NULL || job->mesh != NULL) &&
+			    e->faces >= 0)
+				binary_face(e, p + used, swap, job->geometry,
+				    job->mesh);
 			used += size;
 			left--;
 		}
@@ -1372,8 +1522,8 @@ does_not_fit(struct qr_job *job, uint64_t line, qr_status *status)
 static int
 ascii_list(const struct ply_element *e, const struct ply_property *q,
     size_t count, const char **p, const char *end, int at_eof,
-    uint64_t *lines, struct qr_geometry *faces, struct qr_job *job,
-    qr_status *status)
+    uint64_t *lines, struct qr_geometry *faces, struct qr_mesh *mesh,
+    struct qr_job *job, qr_status *status)
 {
 	struct ascii_token t;
 	struct qr_num num;
@@ -1383,6 +1533,8 @@ ascii_list(const struct ply_element *e, const struct ply_property *q,
 
 	if (faces != NULL)
 		qr_geometry_face_begin(faces);
+	if (mesh != NULL)
+		qr_mesh_face_begin(mesh);
 	for (k = 0; k < count; k++) {
 		if ((got = next_token(p, end, at_eof, &t, lines)) != 1) {
 			if (got == 0)
@@ -1399,9 +1551,13 @@ ascii_list(const struct ply_element *e, const struct ply_property *q,
 		}
 		if (faces != NULL)
 			qr_geometry_face(faces, vertex_index(num.value));
+		if (mesh != NULL)
+			qr_mesh_face_corner(mesh, vertex_index(num.value), -1, -1);
 	}
 	if (faces != NULL)
 		qr_geometry_face_end(faces);
+	if (mesh != NULL)
+		qr_mesh_face_end(mesh);
 	return 1;
 }
 
@@ -1571,7 +1727,8 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 			}
 			count = num.value;
 			got = ascii_list(e, q, (size_t)count, &p, end, at_eof,
-			    &lines, (int)i == e->faces ? faces : NULL, job,
+			    &lines, (int)i == e->faces ? faces : NULL,
+			    (int)i == e->faces ? job->mesh : NULL, job,
 			    status);
 			if (got != 1)
 				return got;
@@ -1614,6 +1771,16 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 			    lines, job, status) < 0)
 				return -1;
 		}
+		if (job->mesh != NULL) {
+			double val[12] = { 0 };
+			int idx[12];
+
+			mesh_slots(e, idx);
+			for (j = 0; j < 12; j++)
+				if (idx[j] >= 0)
+					val[j] = nums[prop_tok[idx[j]]].value;
+			mesh_vertex(job->mesh, e, val);
+		}
 		if (job->rot != NULL) {
 			ascii_write(e, plan, prop_tok, toks, rotated, start, p,
 			    out);
@@ -1638,6 +1805,7 @@ ascii_element(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 	uint64_t left = e->nprops == 0 ? 0 : e->count;
 	uint64_t record_max = qr_limit_get(job->limits, QR_LIMIT_PLY_RECORD);
 	struct qr_geometry_mark mark;
+	struct qr_mesh_mark mesh_mark;
 	qr_status st = QR_OK;
 
 	/* An element without properties has empty records: nothing to read. */
@@ -1651,14 +1819,20 @@ ascii_element(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 		/* A record read again from its start adds its face once. */
 		if (job->geometry != NULL)
 			qr_geometry_save(job->geometry, &mark);
+		if (job->mesh != NULL)
+			qr_mesh_save(job->mesh, &mesh_mark);
 		while (left > 0 && (r = ascii_record(e, plan, &p, end, in->eof,
 		    line, out, job, &st)) == 1) {
 			left--;
 			if (job->geometry != NULL)
 				qr_geometry_save(job->geometry, &mark);
+			if (job->mesh != NULL)
+				qr_mesh_save(job->mesh, &mesh_mark);
 		}
 		if (r == 0 && job->geometry != NULL)
 			qr_geometry_rewind(job->geometry, &mark);
+		if (r == 0 && job->mesh != NULL)
+			qr_mesh_rewind(job->mesh, &mesh_mark);
 		if (r < 0)
 			return st;
 		if (r == 0 && p == in->buf + in->start) {
@@ -1754,6 +1928,8 @@ qr_ply_process(struct qr_reader *in, struct qr_writer *out,
 	}
 	if (job->rot != NULL)
 		qr_writer_put(out, in->buf + in->start, h.length);
+	if (job->mesh != NULL)
+		mesh_header(job->mesh, &h);
 	in->start += h.length;
 	st = body(in, out, job, &h, &plan);
 done:

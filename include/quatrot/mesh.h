@@ -1,0 +1,144 @@
+/*
+ * A mesh held in memory for converting between formats: what a collecting
+ * pass of the OBJ and PLY readers, or the OFF and STL readers, hands over
+ * (struct qr_job's mesh sink), turned once by the rotation in double, and
+ * given to a writer of another format.
+ *
+ * The builder keeps what the reader read as it read it: OBJ's separate
+ * pools of normals and texture coordinates with a (v, vt, vn) triple per
+ * face corner; PLY's, OFF's and STL's values one per vertex.
+ * qr_mesh_finish() then gives every distinct corner triple its own vertex,
+ * so that each vertex has one position, normal, texture coordinate and
+ * colour, as PLY, OFF, STL and glTF need.  Arrays grow as the reader
+ * hands values over, so a header that claims a huge count allocates
+ * nothing.  An allocation failure is sticky: failed is set, the rest is
+ * dropped, and qr_mesh_finish() returns QR_ERR_NOMEM.
+ *
+ * What a target format cannot hold is counted in struct qr_mesh_kept and
+ * reported by the caller (see qr_mesh_losses()).
+ */
+#ifndef QUATROT_MESH_H
+#define QUATROT_MESH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "quatrot/geometry.h"
+#include "quatrot/kernel.h"
+#include "quatrot/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One corner of a face: 0-based indices, -1 for none. */
+struct qr_mesh_corner {
+	int64_t		v, t, n;
+};
+
+/* What the input held beside the mesh, counted for the loss report. */
+struct qr_mesh_extra {
+	uint64_t	groups;		/* OBJ o and g statements */
+	uint64_t	materials;	/* OBJ usemtl and mtllib statements */
+	uint64_t	smoothing;	/* OBJ s statements */
+	uint64_t	lines;		/* OBJ l statements, PLY edge records */
+	uint64_t	point_statements; /* OBJ p statements */
+	uint64_t	weights;	/* OBJ v with a fourth (w) value */
+	uint64_t	other_statements; /* OBJ statements of no other kind */
+	uint64_t	custom;		/* PLY properties besides those read */
+	uint64_t	elements;	/* PLY elements besides vertex, face */
+	uint64_t	face_normals;	/* STL facet normals */
+	uint64_t	face_colors;	/* OFF or PLY face colours */
+	/* OBJ corners naming a vt or vn that does not exist: left out. */
+	uint64_t	missing_refs;
+};
+
+struct qr_mesh {
+	struct qr_array	positions;	/* double x y z */
+	struct qr_array	normals;	/* double x y z */
+	struct qr_array	texcoords;	/* double u v */
+	struct qr_array	colors;		/* float r g b a, in [0, 1] */
+	struct qr_array	corners;	/* struct qr_mesh_corner */
+	struct qr_array	faces;		/* uint32_t corners in each face */
+	/*
+	 * Normals, texture coordinates and colours are one per vertex (PLY,
+	 * OFF, STL) rather than pools that corners index (OBJ).
+	 */
+	int		per_vertex;
+	int		has_alpha;	/* a colour had its own alpha */
+	int		wide;		/* a value needs double precision */
+	struct qr_mesh_extra extra;
+	int		failed;		/* an allocation failed */
+	/* Set by qr_mesh_finish(): every array one entry per vertex. */
+	int		finished;
+	uint64_t	split;		/* vertices added for corner triples */
+};
+
+/* Starts an empty mesh; frees one and starts it empty again. */
+void		qr_mesh_init(struct qr_mesh *m, int per_vertex);
+void		qr_mesh_free(struct qr_mesh *m);
+
+/* The number of vertices (after qr_mesh_finish(), of output vertices). */
+size_t		qr_mesh_vertices(const struct qr_mesh *m);
+size_t		qr_mesh_faces(const struct qr_mesh *m);
+
+/*
+ * Adds a position, a normal, a texture coordinate (u v) or a colour
+ * (r g b a in [0, 1]) to its array.
+ */
+void		qr_mesh_position(struct qr_mesh *m, const double p[3]);
+void		qr_mesh_normal(struct qr_mesh *m, const double n[3]);
+void		qr_mesh_texcoord(struct qr_mesh *m, const double uv[2]);
+void		qr_mesh_color(struct qr_mesh *m, const float rgba[4]);
+
+/*
+ * A face, one corner at a time between qr_mesh_face_begin() and
+ * qr_mesh_face_end().  Indices are 0-based (the reader resolves OBJ's
+ * negative ones); for a per-vertex mesh t and n are ignored.
+ */
+void		qr_mesh_face_begin(struct qr_mesh *m);
+void		qr_mesh_face_corner(struct qr_mesh *m, int64_t v, int64_t t,
+		    int64_t n);
+void		qr_mesh_face_end(struct qr_mesh *m);
+
+/*
+ * What m holds at one moment, and going back to it: a reader that reads
+ * a record again from its start forgets what it added of it.
+ */
+struct qr_mesh_mark {
+	size_t		positions, normals, texcoords, colors, corners, faces;
+};
+
+void		qr_mesh_save(const struct qr_mesh *m, struct qr_mesh_mark *k);
+void		qr_mesh_rewind(struct qr_mesh *m, const struct qr_mesh_mark *k);
+
+/*
+ * Checks every corner against the arrays, then gives each distinct
+ * corner triple its own vertex: afterwards positions, normals (if any),
+ * texcoords (if any) and colors (if any) have one entry per vertex, and
+ * every corner's v is a vertex index (t and n equal to v, or -1 where the
+ * mesh has no such array).  A vertex that no face names keeps its place.
+ * A corner's t or n naming no value is made -1 and counted in
+ * extra.missing_refs.  QR_ERR_NOMEM; QR_ERR_PARSE for a face of fewer
+ * than three corners or a corner naming a vertex that does not exist,
+ * with *bad_face set to the face's 0-based number.
+ */
+qr_status	qr_mesh_finish(struct qr_mesh *m, uint64_t *bad_face);
+
+/*
+ * Rotates a finished mesh: positions as points, normals as directions,
+ * in double through the kernel (signed axis permutations exactly).
+ */
+void		qr_mesh_rotate(struct qr_mesh *m, const struct qr_rotation *rot);
+
+/*
+ * Splits each face of more than three corners into a fan of triangles
+ * from its first corner, and returns how many faces were split.
+ * QR_ERR_NOMEM leaves the mesh as it was.
+ */
+qr_status	qr_mesh_triangulate(struct qr_mesh *m, uint64_t *split);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* !QUATROT_MESH_H */

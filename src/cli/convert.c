@@ -1,0 +1,357 @@
+/*
+ * quatrot: converting while rotating.  The input is read into a mesh in
+ * memory (OBJ and PLY by their collecting pass, OFF and STL by their
+ * readers), turned once in double, and written in the target format;
+ * what the target cannot hold is reported, one warning line each.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "mesh_read.h"
+#include "mesh_write.h"
+
+/* One kind of data the target format cannot hold, counted. */
+struct loss {
+	uint64_t	 count;
+	const char	*what;		/* plural noun phrase */
+	const char	*fate;		/* what became of them */
+};
+
+/* Whether the target format keeps colours, normals, texture coordinates. */
+static int
+keeps(enum qr_format to, char what)
+{
+	switch (what) {
+	case 'c':
+		return to == QR_FORMAT_OBJ || to == QR_FORMAT_PLY ||
+		    to == QR_FORMAT_OFF || to == QR_FORMAT_GLB;
+	case 'n':
+	case 't':
+		return to != QR_FORMAT_STL;
+	default:
+		return 0;
+	}
+}
+
+/* The vertices of m that no face names. */
+static uint64_t
+unused_vertices(const struct qr_mesh *m)
+{
+	const struct qr_mesh_corner *c = m->corners.data;
+	unsigned char *used = calloc(m->positions.count + 1, 1);
+	uint64_t n = 0;
+	size_t i;
+
+	if (used == NULL)
+		return 0;
+	for (i = 0; i < m->corners.count; i++)
+		used[c[i].v] = 1;
+	for (i = 0; i < m->positions.count; i++)
+		n += !used[i];
+	free(used);
+	return n;
+}
+
+/*
+ * Lists what converting m into to loses in l (at most 16); returns how
+ * many.
+ */
+static size_t
+losses(const struct qr_mesh *m, enum qr_format to,
+    const struct qr_mesh_written *w, struct loss l[16])
+{
+	const struct qr_mesh_extra *x = &m->extra;
+	size_t n = 0;
+
+#define FATE(c, text, end) do { if ((c) > 0) { l[n].count = (c); \
+	l[n].what = (text); l[n].fate = (end); n++; } } while (0)
+#define LOSS(c, text) FATE(c, text, "dropped")
+	LOSS(x->groups, "OBJ groups and objects (o, g)");
+	LOSS(x->materials, "OBJ material statements (mtllib, usemtl)");
+	LOSS(x->smoothing, "OBJ smoothing groups (s)");
+	LOSS(x->lines, "OBJ lines (l)");
+	LOSS(x->point_statements, "OBJ point statements (p)");
+	LOSS(x->weights, "OBJ vertex weights (the fourth value of v)");
+	LOSS(x->other_statements, "OBJ statements of other kinds");
+	LOSS(x->custom, "PLY properties besides position, normal, texture "
+	    "coordinate, colour and vertex indices");
+	LOSS(x->elements, "PLY elements besides vertex and face");
+	LOSS(x->face_normals, "STL facet normals");
+	LOSS(x->face_colors, "face colours");
+	FATE(x->missing_refs, "corner references to texture coordinates or "
+	    "normals that do not exist", "left out");
+	if (to == QR_FORMAT_STL)
+		LOSS(unused_vertices(m), "vertices in no face");
+	if (!keeps(to, 'n'))
+		LOSS(m->normals.count, "vertex normals");
+	if (!keeps(to, 't'))
+		LOSS(m->texcoords.count, "texture coordinates");
+	if (!keeps(to, 'c'))
+		LOSS(m->colors.count, "vertex colours");
+	if (to != QR_FORMAT_OBJ)
+		FATE((uint64_t)m->wide * m->positions.count,
+		    "vertices of double precision", "rounded to float");
+	LOSS(w->dropped, "faces naming one vertex twice");
+	FATE(w->zero_normals, "zero normals", "NORMAL left out");
+#undef LOSS
+#undef FATE
+	return n;
+}
+
+/*
+ * Reads the input into m: OBJ and PLY by their collecting pass, OFF and
+ * STL read whole.  Returns an exit status, 0 when m holds the mesh.
+ */
+static int
+read_mesh(struct request *req, enum qr_format from, struct qr_reader *in,
+    struct qr_mesh *m, int *encoding)
+{
+	struct qr_job job;
+	qr_status st;
+	size_t have;
+	int status;
+
+	memset(&job, 0, sizeof(job));
+	if (from == QR_FORMAT_PLY)
+		*encoding = !qr_ply_head_is_binary(in->buf + in->start,
+		    in->end - in->start) ? 0 : qr_ply_head_is_big_endian(
+		    in->buf + in->start, in->end - in->start) ? 2 : 1;
+	if (from == QR_FORMAT_OBJ || from == QR_FORMAT_PLY) {
+		job.limits = &req->limits;
+		job.mesh = m;
+		qr_bounds_init(&job.bounds);
+		st = process(from, in, NULL, &job);
+		print_warnings(req, &job);
+		qr_job_free(&job);
+		if (st != QR_OK)
+			return report(req, st, &job, in);
+		return 0;
+	}
+	/* read_whole() closes the reader (fd -1) when it fails. */
+	if ((status = read_whole(req, in, &have)) != 0)
+		return status;
+	*encoding = qr_stl_is_binary(in->buf + in->start, have);
+	st = from == QR_FORMAT_OFF ? qr_off_read(in->buf + in->start, have,
+	    m, &job.diag) : qr_stl_read(in->buf + in->start, have, m,
+	    &job.diag);
+	if (st != QR_OK)
+		return report_diag(req, st, &job.diag);
+	return 0;
+}
+
+/* The pivot of the request for the mesh's positions, into req. */
+static void
+mesh_pivot(struct request *req, const struct qr_mesh *m)
+{
+	const double *p = m->positions.data;
+	double lo[3], hi[3];
+	long double sum[3] = { 0, 0, 0 };
+	size_t i, n = m->positions.count;
+	int j;
+
+	if (n == 0 || (req->pivot != PIVOT_CENTER &&
+	    req->pivot != PIVOT_CENTROID))
+		return;
+	for (j = 0; j < 3; j++)
+		lo[j] = hi[j] = p[j];
+	for (i = 0; i < n; i++)
+		for (j = 0; j < 3; j++) {
+			double v = p[3 * i + j];
+
+			lo[j] = v < lo[j] ? v : lo[j];
+			hi[j] = v > hi[j] ? v : hi[j];
+			sum[j] += v;
+		}
+	for (j = 0; j < 3; j++) {
+		double v = req->pivot == PIVOT_CENTER ? lo[j] / 2 + hi[j] / 2 :
+		    (double)(sum[j] / (long double)n);
+
+		if (j == 0)
+			req->pivot_point.x = v;
+		else if (j == 1)
+			req->pivot_point.y = v;
+		else
+			req->pivot_point.z = v;
+	}
+}
+
+/*
+ * The PLY or STL encoding to write (0 ascii, 1 binary little-endian, 2
+ * big-endian): as asked, else the input's (input_encoding) where it is of
+ * the same format, else binary little-endian.
+ */
+static int
+target_encoding(const struct request *req, enum qr_format from,
+    enum qr_format to, int input_encoding)
+{
+	if (to == QR_FORMAT_PLY && req->ply_format >= 0)
+		return req->ply_format;
+	if (to == QR_FORMAT_STL && req->stl_format >= 0)
+		return req->stl_format;
+	return to == from ? input_encoding : 1;
+}
+
+/* Writes m in format to; returns a status with *w filled. */
+static qr_status
+write_mesh(const struct request *req, struct qr_mesh *m, enum qr_format to,
+    int encoding, struct qr_mesh_written *w, char *why, size_t whylen)
+{
+	static const char generator[] = "quatrot " QUATROT_VERSION;
+
+	if (to == QR_FORMAT_OBJ)
+		return qr_mesh_write_obj(m, req->digits, generator, w);
+	if (to == QR_FORMAT_GLB)
+		return qr_mesh_write_glb(m, generator, w);
+	return qr_mesh_write_openmesh(m, to == QR_FORMAT_PLY ? QR_MESH_PLY :
+	    to == QR_FORMAT_OFF ? QR_MESH_OFF : QR_MESH_STL,
+	    to == QR_FORMAT_OFF ? 0 : encoding, w, why, whylen);
+}
+
+/* Reports the losses of w in l; with --strict, exit 3. */
+static int
+report_losses(const struct request *req, const struct loss *l, size_t n,
+    enum qr_format to)
+{
+	size_t i;
+
+	for (i = 0; i < n && !(req->quiet && !req->strict); i++)
+		say("%s: %s: %s%s cannot hold %llu %s%s%s\n", progname,
+		    input_name(req), req->strict ? "" : "warning: ",
+		    qr_format_name(to), (unsigned long long)l[i].count,
+		    l[i].what, req->strict ? "" : ": ",
+		    req->strict ? "" : l[i].fate);
+	if (n > 0 && req->strict) {
+		say("%s: %s: --strict: nothing was written\n", progname,
+		    input_name(req));
+		return EXIT_LOSSY;
+	}
+	return 0;
+}
+
+/* Writes the bytes of w to the output (or drops them, -n). */
+static int
+commit_mesh(const struct request *req, const struct qr_mesh_written *w)
+{
+	const char *target = req->output;
+	struct qr_writer out;
+	int err = 0;
+	qr_status st;
+
+	st = req->dry_run ? qr_writer_open_discard(&out) :
+	    qr_writer_open(target, &out, &err);
+	if (st != QR_OK) {
+		say("%s: %s: cannot write: %s\n", progname,
+		    target != NULL ? target : "stdout", strerror(err));
+		return EXIT_INPUT;
+	}
+	qr_writer_put(&out, w->data, w->len);
+	if (req->dry_run) {
+		qr_writer_abort(&out);
+	} else if (qr_writer_commit(&out) != QR_OK) {
+		say("%s: %s: %s\n", progname, target != NULL ? target :
+		    "stdout", strerror(out.error));
+		return EXIT_INPUT;
+	}
+	return 0;
+}
+
+/*
+ * Turns the mesh m (read from from) by total about the request's pivot,
+ * shaped for to, and writes it.  Returns an exit status.
+ */
+static int
+turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
+    enum qr_format to, int encoding, struct qr_mesh *m, double started)
+{
+	struct qr_mesh_written w;
+	struct qr_rotation rot;
+	struct loss l[16];
+	uint64_t bad = 0, split = 0;
+	char why[256] = "";
+	size_t n;
+	int status;
+	qr_status st;
+
+	if ((st = qr_mesh_finish(m, &bad)) != QR_OK) {
+		if (st == QR_ERR_PARSE)
+			say("%s: %s: face %llu has fewer than three corners "
+			    "or names a vertex that does not exist\n", progname,
+			    input_name(req), (unsigned long long)bad + 1);
+		else
+			say("%s: %s: %s\n", progname, input_name(req),
+			    qr_strerror(st));
+		return EXIT_INPUT;
+	}
+	mesh_pivot(req, m);
+	if (qr_rotation_init(total, req->pivot == PIVOT_ORIGIN ? NULL :
+	    &req->pivot_point, &rot) != QR_OK)
+		return usage_status("the composed rotation is degenerate");
+	qr_mesh_rotate(m, &rot);
+	if ((to == QR_FORMAT_STL || to == QR_FORMAT_GLB) &&
+	    qr_mesh_triangulate(m, &split) != QR_OK) {
+		say("%s: %s: out of memory\n", progname, input_name(req));
+		return EXIT_INPUT;
+	}
+	if ((st = write_mesh(req, m, to, encoding, &w, why, sizeof(why))) !=
+	    QR_OK) {
+		say("%s: %s: %s\n", progname, input_name(req), why[0] != '\0' ?
+		    why : qr_strerror(st));
+		return EXIT_INPUT;
+	}
+	n = losses(m, to, &w, l);
+	if ((status = report_losses(req, l, n, to)) == 0)
+		status = commit_mesh(req, &w);
+	if (status == 0 && m->positions.count == 0 && !req->quiet)
+		say("%s: %s: warning: no vertices: nothing was rotated\n",
+		    progname, input_name(req));
+	if (status == 0 && req->verbose)
+		say("%s: %s: %s to %s, %zu vertices (%llu added for corners "
+		    "of their own), %zu faces (%llu split into triangles, "
+		    "%llu with vertices of their own), kernel %s, %.3f s%s\n",
+		    progname, input_name(req), qr_format_name(from),
+		    qr_format_name(to), qr_mesh_vertices(m),
+		    (unsigned long long)m->split, qr_mesh_faces(m),
+		    (unsigned long long)split,
+		    (unsigned long long)w.duplicated,
+		    qr_kernel_name(qr_kernel_active()),
+		    seconds_now() - started, req->dry_run ?
+		    " (dry run, nothing written)" : "");
+	qr_mesh_written_free(&w);
+	return status;
+}
+
+int
+convert_asset(struct request *req, struct qr_quat total, enum qr_format from,
+    struct qr_reader *in)
+{
+	enum qr_format to = req->to != QR_FORMAT_UNKNOWN ? req->to : from;
+	struct qr_mesh m;
+	double started = seconds_now();
+	int status, encoding = 1;
+
+	if (to == QR_FORMAT_GLTF || to == QR_FORMAT_DRC ||
+	    from == QR_FORMAT_DRC) {
+		say("%s: %s: converting %s to %s is not supported by this "
+		    "version%s; nothing was written\n", progname,
+		    input_name(req), qr_format_name(from), qr_format_name(to),
+		    to == QR_FORMAT_GLTF ? " (-t glb is)" : "");
+		qr_reader_close(in);
+		return EXIT_LOSSY;
+	}
+	qr_mesh_init(&m, from != QR_FORMAT_OBJ);
+	status = read_mesh(req, from, in, &m, &encoding);
+	if (in->fd < 0) {
+		qr_mesh_free(&m);
+		return status;
+	}
+	if (status == 0)
+		status = turn_and_write(req, total, from, to,
+		    target_encoding(req, from, to, encoding), &m, started);
+	qr_mesh_free(&m);
+	qr_reader_close(in);
+	return status;
+}

@@ -1,0 +1,395 @@
+/* A mesh held in memory for conversion; see include/quatrot/mesh.h. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "quatrot/mesh.h"
+
+/* Makes room for one more item in a, or sets m->failed. */
+static void *
+grow(struct qr_mesh *m, struct qr_array *a, size_t size)
+{
+	return qr_array_grow(a, size, &m->failed);
+}
+
+void
+qr_mesh_init(struct qr_mesh *m, int per_vertex)
+{
+	memset(m, 0, sizeof(*m));
+	m->per_vertex = per_vertex;
+}
+
+void
+qr_mesh_free(struct qr_mesh *m)
+{
+	free(m->positions.data);
+	free(m->normals.data);
+	free(m->texcoords.data);
+	free(m->colors.data);
+	free(m->corners.data);
+	free(m->faces.data);
+	qr_mesh_init(m, 0);
+}
+
+size_t
+qr_mesh_vertices(const struct qr_mesh *m)
+{
+	return m->positions.count;
+}
+
+size_t
+qr_mesh_faces(const struct qr_mesh *m)
+{
+	return m->faces.count;
+}
+
+void
+qr_mesh_position(struct qr_mesh *m, const double p[3])
+{
+	double *d = grow(m, &m->positions, 3 * sizeof(double));
+
+	if (d != NULL)
+		memcpy(d, p, 3 * sizeof(double));
+}
+
+void
+qr_mesh_normal(struct qr_mesh *m, const double n[3])
+{
+	double *d = grow(m, &m->normals, 3 * sizeof(double));
+
+	if (d != NULL)
+		memcpy(d, n, 3 * sizeof(double));
+}
+
+void
+qr_mesh_texcoord(struct qr_mesh *m, const double uv[2])
+{
+	double *d = grow(m, &m->texcoords, 2 * sizeof(double));
+
+	if (d != NULL)
+		memcpy(d, uv, 2 * sizeof(double));
+}
+
+void
+qr_mesh_color(struct qr_mesh *m, const float rgba[4])
+{
+	float *d = grow(m, &m->colors, 4 * sizeof(float));
+
+	if (d != NULL)
+		memcpy(d, rgba, 4 * sizeof(float));
+}
+
+void
+qr_mesh_face_begin(struct qr_mesh *m)
+{
+	uint32_t *n = grow(m, &m->faces, sizeof(uint32_t));
+
+	if (n != NULL)
+		*n = 0;
+}
+
+void
+qr_mesh_face_corner(struct qr_mesh *m, int64_t v, int64_t t, int64_t n)
+{
+	struct qr_mesh_corner *c;
+
+	if (m->faces.count == 0 ||
+	    (c = grow(m, &m->corners, sizeof(*c))) == NULL)
+		return;
+	c->v = v;
+	c->t = t;
+	c->n = n;
+	((uint32_t *)m->faces.data)[m->faces.count - 1]++;
+}
+
+void
+qr_mesh_face_end(struct qr_mesh *m)
+{
+	(void)m;
+}
+
+void
+qr_mesh_save(const struct qr_mesh *m, struct qr_mesh_mark *k)
+{
+	k->positions = m->positions.count;
+	k->normals = m->normals.count;
+	k->texcoords = m->texcoords.count;
+	k->colors = m->colors.count;
+	k->corners = m->corners.count;
+	k->faces = m->faces.count;
+}
+
+void
+qr_mesh_rewind(struct qr_mesh *m, const struct qr_mesh_mark *k)
+{
+	m->positions.count = k->positions;
+	m->normals.count = k->normals;
+	m->texcoords.count = k->texcoords;
+	m->colors.count = k->colors;
+	m->corners.count = k->corners;
+	m->faces.count = k->faces;
+}
+
+/* Whether index i names one of count values, or none (-1) at all. */
+static int
+names_value(int64_t i, size_t count)
+{
+	return i == -1 || (i >= 0 && (uint64_t)i < count);
+}
+
+/*
+ * Checks the corners of every face; a per-vertex mesh's t and n become
+ * its v.  Returns the number of the first bad face, or -1.
+ */
+static int64_t
+check_corners(struct qr_mesh *m)
+{
+	struct qr_mesh_corner *c = m->corners.data;
+	const uint32_t *faces = m->faces.data;
+	size_t f, k, at = 0, nv = m->positions.count;
+
+	for (f = 0; f < m->faces.count; f++) {
+		if (faces[f] < 3)
+			return (int64_t)f;
+		for (k = 0; k < faces[f]; k++, at++) {
+			if (c[at].v < 0 || (uint64_t)c[at].v >= nv)
+				return (int64_t)f;
+			if (m->per_vertex) {
+				c[at].t = m->texcoords.count > 0 ? c[at].v : -1;
+				c[at].n = m->normals.count > 0 ? c[at].v : -1;
+			} else {
+				/* As viewers do, a reference to a vt or vn
+				 * that does not exist is left out. */
+				if (!names_value(c[at].t, m->texcoords.count)) {
+					c[at].t = -1;
+					m->extra.missing_refs++;
+				}
+				if (!names_value(c[at].n, m->normals.count)) {
+					c[at].n = -1;
+					m->extra.missing_refs++;
+				}
+			}
+		}
+	}
+	return -1;
+}
+
+/* An open-addressed table from a corner triple to its output vertex. */
+struct triple_table {
+	struct qr_mesh_corner	*keys;
+	int64_t			*vertex;
+	size_t			 mask;
+};
+
+static uint64_t
+triple_hash(const struct qr_mesh_corner *c)
+{
+	uint64_t h = (uint64_t)c->v * 0x9e3779b97f4a7c15u;
+
+	h ^= ((uint64_t)c->t + 1) * 0xc2b2ae3d27d4eb4fu;
+	h ^= ((uint64_t)c->n + 1) * 0x165667b19e3779f9u;
+	return h ^ (h >> 29);
+}
+
+/*
+ * The slot of triple c in t: where it is, or the empty one (vertex -1)
+ * where it goes.
+ */
+static size_t
+triple_slot(const struct triple_table *t, const struct qr_mesh_corner *c)
+{
+	size_t i = (size_t)triple_hash(c) & t->mask;
+
+	while (t->vertex[i] >= 0 && (t->keys[i].v != c->v ||
+	    t->keys[i].t != c->t || t->keys[i].n != c->n))
+		i = (i + 1) & t->mask;
+	return i;
+}
+
+/* Copies item i of a (size bytes each) to the end of a. */
+static int
+repeat_item(struct qr_mesh *m, struct qr_array *a, size_t i, size_t size)
+{
+	void *d = grow(m, a, size);
+
+	if (d == NULL)
+		return 0;
+	memcpy(d, (char *)a->data + i * size, size);
+	return 1;
+}
+
+/* Builds a per-vertex array of count values from pool by each vertex's key. */
+static int
+gather(struct qr_mesh *m, struct qr_array *pool, const int64_t *key,
+    size_t count, size_t size)
+{
+	char *out;
+	size_t i;
+
+	if (pool->count == 0)
+		return 1;
+	if (count > SIZE_MAX / size || (out = calloc(count ? count : 1,
+	    size)) == NULL) {
+		m->failed = 1;
+		return 0;
+	}
+	for (i = 0; i < count; i++)
+		if (key[i] >= 0)
+			memcpy(out + i * size, (char *)pool->data +
+			    (size_t)key[i] * size, size);
+	free(pool->data);
+	pool->data = out;
+	pool->count = pool->cap = count;
+	return 1;
+}
+
+/*
+ * OBJ: gives each distinct (v, vt, vn) its own vertex.  A vertex keeps the
+ * triple of the first corner that names it; another triple of the same
+ * position gets a new vertex, a copy of the position (and colour).
+ */
+static qr_status
+split_corners(struct qr_mesh *m)
+{
+	struct qr_mesh_corner *c = m->corners.data;
+	size_t nc = m->corners.count, nv = m->positions.count, i, cap = 16;
+	int64_t *first_t = NULL, *first_n = NULL;
+	struct triple_table t = { NULL, NULL, 0 };
+	qr_status st = QR_ERR_NOMEM;
+
+	while (cap < 2 * nc)
+		cap *= 2;
+	first_t = malloc((nv + nc + 1) * sizeof(int64_t));
+	first_n = malloc((nv + nc + 1) * sizeof(int64_t));
+	t.keys = malloc(cap * sizeof(*t.keys));
+	t.vertex = malloc(cap * sizeof(*t.vertex));
+	if (first_t == NULL || first_n == NULL || t.keys == NULL ||
+	    t.vertex == NULL)
+		goto out;
+	t.mask = cap - 1;
+	for (i = 0; i < cap; i++)
+		t.vertex[i] = -1;
+	for (i = 0; i < nv; i++)
+		first_t[i] = first_n[i] = -2;
+	for (i = 0; i < nc; i++) {
+		size_t v = (size_t)c[i].v, slot;
+
+		if (first_t[v] == -2) {
+			first_t[v] = c[i].t;
+			first_n[v] = c[i].n;
+			continue;
+		}
+		if (first_t[v] == c[i].t && first_n[v] == c[i].n)
+			continue;
+		slot = triple_slot(&t, &c[i]);
+		if (t.vertex[slot] < 0) {
+			size_t nw = m->positions.count;
+
+			if (!repeat_item(m, &m->positions, v,
+			    3 * sizeof(double)) || (m->colors.count > 0 &&
+			    !repeat_item(m, &m->colors, v, 4 * sizeof(float))))
+				goto out;
+			t.keys[slot] = c[i];
+			t.vertex[slot] = (int64_t)nw;
+			first_t[nw] = c[i].t;
+			first_n[nw] = c[i].n;
+			m->split++;
+		}
+		c[i].v = t.vertex[slot];
+	}
+	nv = m->positions.count;
+	for (i = 0; i < nv; i++) {
+		if (first_t[i] == -2)
+			first_t[i] = first_n[i] = -1;
+	}
+	if (!gather(m, &m->texcoords, first_t, nv, 2 * sizeof(double)) ||
+	    !gather(m, &m->normals, first_n, nv, 3 * sizeof(double)))
+		goto out;
+	for (i = 0; i < nc; i++) {
+		c[i].t = m->texcoords.count > 0 ? c[i].v : -1;
+		c[i].n = m->normals.count > 0 ? c[i].v : -1;
+	}
+	st = QR_OK;
+out:
+	free(first_t);
+	free(first_n);
+	free(t.keys);
+	free(t.vertex);
+	return st;
+}
+
+qr_status
+qr_mesh_finish(struct qr_mesh *m, uint64_t *bad_face)
+{
+	int64_t bad;
+	qr_status st;
+
+	if (m->failed)
+		return QR_ERR_NOMEM;
+	if (m->finished)
+		return QR_OK;
+	if ((bad = check_corners(m)) >= 0) {
+		*bad_face = (uint64_t)bad;
+		return QR_ERR_PARSE;
+	}
+	if (m->per_vertex) {
+		if ((m->normals.count != 0 &&
+		    m->normals.count != m->positions.count) ||
+		    (m->texcoords.count != 0 &&
+		    m->texcoords.count != m->positions.count))
+			return QR_ERR_INTERNAL;
+	} else if ((st = split_corners(m)) != QR_OK)
+		return st;
+	if (m->colors.count != 0 && m->colors.count != m->positions.count)
+		return QR_ERR_INTERNAL;
+	m->finished = 1;
+	return QR_OK;
+}
+
+void
+qr_mesh_rotate(struct qr_mesh *m, const struct qr_rotation *rot)
+{
+	qr_rotate(rot, QR_POINTS, QR_F64, m->positions.data,
+	    m->positions.count, 3 * sizeof(double));
+	qr_rotate(rot, QR_DIRECTIONS, QR_F64, m->normals.data,
+	    m->normals.count, 3 * sizeof(double));
+}
+
+qr_status
+qr_mesh_triangulate(struct qr_mesh *m, uint64_t *split)
+{
+	const uint32_t *faces = m->faces.data;
+	const struct qr_mesh_corner *c = m->corners.data;
+	size_t f, k, at = 0, tris = 0;
+	struct qr_mesh_corner *nc;
+	uint32_t *nf;
+
+	*split = 0;
+	for (f = 0; f < m->faces.count; f++) {
+		tris += faces[f] - 2;
+		*split += faces[f] > 3;
+	}
+	if (*split == 0)
+		return QR_OK;
+	nc = malloc(3 * tris * sizeof(*nc) + 1);
+	nf = malloc(tris * sizeof(*nf) + 1);
+	if (nc == NULL || nf == NULL) {
+		free(nc);
+		free(nf);
+		return QR_ERR_NOMEM;
+	}
+	tris = 0;
+	for (f = 0; f < m->faces.count; at += faces[f], f++)
+		for (k = 1; k + 1 < faces[f]; k++, tris++) {
+			nc[3 * tris] = c[at];
+			nc[3 * tris + 1] = c[at + k];
+			nc[3 * tris + 2] = c[at + k + 1];
+			nf[tris] = 3;
+		}
+	free(m->corners.data);
+	free(m->faces.data);
+	m->corners.data = nc;
+	m->corners.count = m->corners.cap = 3 * tris;
+	m->faces.data = nf;
+	m->faces.count = m->faces.cap = tris;
+	return QR_OK;
+}

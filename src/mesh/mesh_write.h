@@ -1,0 +1,79 @@
+/*
+ * Writing a finished mesh (include/quatrot/mesh.h) in a format other than
+ * the input's: OBJ and glTF by quatrot, PLY, OFF and STL through
+ * OpenMesh's writers (mesh_openmesh.cpp).
+ */
+#ifndef QUATROT_MESH_WRITE_H
+#define QUATROT_MESH_WRITE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "quatrot/mesh.h"
+#include "quatrot/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum qr_mesh_format {
+	QR_MESH_OBJ,
+	QR_MESH_PLY,
+	QR_MESH_OFF,
+	QR_MESH_STL,
+	QR_MESH_GLB
+};
+
+/* How a mesh is written: the encoding, and what became of its faces. */
+struct qr_mesh_written {
+	unsigned char	*data;		/* malloc'd, the whole file */
+	size_t		 len;
+	/*
+	 * Faces a halfedge mesh cannot hold as they are (a non-manifold
+	 * edge or vertex): written with vertices of their own.
+	 */
+	uint64_t	 duplicated;
+	/* Faces that name one vertex twice: not written. */
+	uint64_t	 dropped;
+	/* Normals that were not of unit length, written normalized (glTF). */
+	uint64_t	 normalized;
+	/* Zero normals: glTF cannot hold them, so NORMAL is left out. */
+	uint64_t	 zero_normals;
+};
+
+/*
+ * Writes m (finished) as PLY (binary: 0 ascii, 1 little-endian, 2
+ * big-endian), OFF (ascii) or STL (binary 0 ascii, else binary; faces
+ * must be triangles) with OpenMesh's writer into out.  Floats are written
+ * with 9 significant digits, which reads back as the same float.
+ * QR_ERR_NOMEM, or QR_ERR_INTERNAL with why set (at most whylen bytes)
+ * when OpenMesh fails.
+ */
+qr_status	qr_mesh_write_openmesh(const struct qr_mesh *m,
+		    enum qr_mesh_format format, int binary,
+		    struct qr_mesh_written *out, char *why, size_t whylen);
+
+/*
+ * Writes m (finished) as OBJ text: v (with r g b where the mesh has
+ * colours), vt, vn and f statements, numbers in the shortest form that
+ * reads back as the double (digits 0) or with digits significant digits.
+ */
+qr_status	qr_mesh_write_obj(const struct qr_mesh *m, int digits,
+		    const char *generator, struct qr_mesh_written *out);
+
+/*
+ * Writes m (finished; faces triangles) as a GLB: one buffer, one mesh of
+ * one primitive (TRIANGLES, or POINTS when m has no faces) with POSITION
+ * and its bounds, NORMAL (normalized; left out if one is zero),
+ * TEXCOORD_0 (v flipped, as glTF's origin is the top left), COLOR_0 and
+ * indices, one node, one scene.  generator names the writer.
+ */
+qr_status	qr_mesh_write_glb(const struct qr_mesh *m,
+		    const char *generator, struct qr_mesh_written *out);
+
+void		qr_mesh_written_free(struct qr_mesh_written *w);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* !QUATROT_MESH_WRITE_H */

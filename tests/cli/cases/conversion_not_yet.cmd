@@ -1,1 +1,0 @@
-"$QUATROT" -r z:90 -t ply ../../../data/cube.obj
