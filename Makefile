@@ -64,7 +64,7 @@ CORE_OBJ = $(CORE_SRC:src/%.c=$(OUT)/%.o) $(CORE_CXX:src/%.cpp=$(OUT)/%.o) \
 	   $(GLTF_SRC:src/%.cpp=$(OUT)/%.o)
 
 UNIT_TESTS = test_quat test_kernel test_parse test_formats test_json_splice \
-	     test_gltf_load test_preview
+	     test_gltf_load test_preview test_mesh
 UNIT_BIN   = $(UNIT_TESTS:%=$(OUT)/%)
 
 # Debian packages the build and the tests need, each found by pkg-config
@@ -308,13 +308,14 @@ test-cli: $(OUT)/quatrot deps-python
 	@QUATROT=$(OUT)/quatrot sh tests/cli/run.sh
 	@QUATROT=$(OUT)/quatrot sh tests/man_examples.sh man/quatrot.1
 
-# Conversions between OBJ, PLY, OFF, STL and GLB of the samples of data/
-# and of meshes trimesh writes, each output read back by plyfile, trimesh
+# Conversions between OBJ, PLY, OFF, STL and GLB of the samples of data/,
+# of meshes trimesh writes and of the small OBJ and PLY files of the
+# corpus (skipped, with a message, where it is absent), each output read back by plyfile, trimesh
 # or the checker's own parsing and compared with numpy's rotation; each GLB
 # through the Khronos validator.
 test-convert: $(OUT)/quatrot deps-python
 	@echo "== conversion check ($(VARIANT))"
-	@python3 tests/convert/check.py $(OUT)/quatrot
+	@python3 tests/convert/check.py $(OUT)/quatrot $(CORPUS)
 
 # Every file of ../shared/corpus/obj and ply rotated and checked by an
 # independent reader, and every file of bad/ refused; skipped, with a

@@ -28,6 +28,35 @@ qr_status	qr_gltf_scene_geometry(const struct qr_gltf *g,
 		    struct qr_geometry *out, struct qr_gltf_diag *diag);
 
 /*
+ * What flattening a glTF asset into one mesh leaves behind, counted for
+ * the loss report of a conversion.
+ */
+struct qr_gltf_flat {
+	uint64_t	animations, skins, cameras, materials;
+	uint64_t	scenes;		/* besides the default one */
+	uint64_t	non_triangles;	/* primitives of points or lines */
+	/* Vertices of primitives without NORMAL (TEXCOORD_0) in a mesh
+	 * where others have them: zeros written. */
+	uint64_t	no_normal, no_texcoord;
+};
+
+/*
+ * Adds to out (per-vertex, empty) every mesh instance of the default
+ * scene at rest pose with default morph weights, in world space, as one
+ * mesh: positions placed as qr_gltf_scene_points() places them (skinned
+ * ones by their joints), NORMAL by the inverse transpose of the same
+ * matrix and made unit length, TEXCOORD_0 with v flipped to the bottom
+ * left origin of OBJ and PLY, COLOR_0 (alpha 1 where it has none), and
+ * the triangles of modes 4, 5 and 6; flat counts what is left out.
+ * Meshopt views are decoded.  QR_ERR_UNSUPPORTED for a Draco-compressed
+ * primitive; QR_ERR_NOMEM; QR_ERR_INTERNAL.
+ */
+struct qr_mesh;
+qr_status	qr_gltf_scene_mesh(const struct qr_gltf *g,
+		    struct qr_mesh *out, struct qr_gltf_flat *flat,
+		    struct qr_gltf_diag *diag);
+
+/*
  * The same positions in double, in the same order (node rotations read
  * as unit quaternions; a skinned mesh placed by its joints, world matrix
  * times inverse bind matrix, by weights scaled to add up to 1, as glTF

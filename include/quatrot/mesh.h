@@ -51,6 +51,11 @@ struct qr_mesh_extra {
 	uint64_t	face_colors;	/* OFF or PLY face colours */
 	/* OBJ corners naming a vt or vn that does not exist: left out. */
 	uint64_t	missing_refs;
+	/* Faces of fewer than three corners (OBJ "f 1 2"): left out. */
+	uint64_t	short_faces;
+	/* Vertices with no normal or no texture coordinate in a mesh that
+	 * has them: written with zeros. */
+	uint64_t	no_normal, no_texcoord;
 };
 
 struct qr_mesh {
@@ -119,9 +124,11 @@ void		qr_mesh_rewind(struct qr_mesh *m, const struct qr_mesh_mark *k);
  * every corner's v is a vertex index (t and n equal to v, or -1 where the
  * mesh has no such array).  A vertex that no face names keeps its place.
  * A corner's t or n naming no value is made -1 and counted in
- * extra.missing_refs.  QR_ERR_NOMEM; QR_ERR_PARSE for a face of fewer
- * than three corners or a corner naming a vertex that does not exist,
- * with *bad_face set to the face's 0-based number.
+ * extra.missing_refs; a face of fewer than three corners is dropped and
+ * counted in extra.short_faces; a vertex left with no normal or texture
+ * coordinate where the mesh has them gets zeros, counted.  QR_ERR_NOMEM;
+ * QR_ERR_PARSE for a corner naming a vertex that does not exist, with
+ * *bad_face set to the face's 0-based number.
  */
 qr_status	qr_mesh_finish(struct qr_mesh *m, uint64_t *bad_face);
 
@@ -130,6 +137,12 @@ qr_status	qr_mesh_finish(struct qr_mesh *m, uint64_t *bad_face);
  * in double through the kernel (signed axis permutations exactly).
  */
 void		qr_mesh_rotate(struct qr_mesh *m, const struct qr_rotation *rot);
+
+/*
+ * Whether every position, normal and texture coordinate of m is within
+ * the range of float, which every writer but OBJ's and OFF's stores.
+ */
+int		qr_mesh_fits_float(const struct qr_mesh *m);
 
 /*
  * Splits each face of more than three corners into a fan of triangles

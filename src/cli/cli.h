@@ -191,6 +191,8 @@ int		rotate_gltf(struct request *req, struct qr_quat total,
 char *		folder_of(const char *path);
 char *		output_folder(const char *target);
 char *		path_in(const char *out_dir, const char *rel);
+/* The output's file name without folder and extension, malloc'd. */
+char *		output_stem(const char *target);
 int		other_folder(const char *in_dir, const char *out_dir);
 int		claim(const char *path, const char *source, int copied);
 void		drop_claims(void);

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "quatrot/gltf_geometry.h"
 #include "mesh_read.h"
 #include "mesh_write.h"
 
@@ -28,7 +29,8 @@ keeps(enum qr_format to, char what)
 	switch (what) {
 	case 'c':
 		return to == QR_FORMAT_OBJ || to == QR_FORMAT_PLY ||
-		    to == QR_FORMAT_OFF || to == QR_FORMAT_GLB;
+		    to == QR_FORMAT_OFF || to == QR_FORMAT_GLB ||
+		    to == QR_FORMAT_GLTF;
 	case 'n':
 	case 't':
 		return to != QR_FORMAT_STL;
@@ -57,12 +59,13 @@ unused_vertices(const struct qr_mesh *m)
 }
 
 /*
- * Lists what converting m into to loses in l (at most 16); returns how
- * many.
+ * Lists what converting m (flattened from a glTF asset if flat is not
+ * NULL) into to loses in l; returns how many.
  */
 static size_t
 losses(const struct qr_mesh *m, enum qr_format to,
-    const struct qr_mesh_written *w, struct loss l[16])
+    const struct qr_mesh_written *w, const struct qr_gltf_flat *flat,
+    struct loss l[24])
 {
 	const struct qr_mesh_extra *x = &m->extra;
 	size_t n = 0;
@@ -84,6 +87,12 @@ losses(const struct qr_mesh *m, enum qr_format to,
 	LOSS(x->face_colors, "face colours");
 	FATE(x->missing_refs, "corner references to texture coordinates or "
 	    "normals that do not exist", "left out");
+	LOSS(x->short_faces, "faces of fewer than three corners");
+	if (keeps(to, 'n'))
+		FATE(x->no_normal, "vertices with no normal", "written as zero");
+	if (keeps(to, 't'))
+		FATE(x->no_texcoord, "vertices with no texture coordinate",
+		    "written as zero");
 	if (to == QR_FORMAT_STL)
 		LOSS(unused_vertices(m), "vertices in no face");
 	if (!keeps(to, 'n'))
@@ -96,6 +105,20 @@ losses(const struct qr_mesh *m, enum qr_format to,
 		FATE((uint64_t)m->wide * m->positions.count,
 		    "vertices of double precision", "rounded to float");
 	LOSS(w->dropped, "faces naming one vertex twice");
+	if (flat != NULL) {
+		LOSS(flat->animations, "glTF animations");
+		FATE(flat->skins, "glTF skins", "applied at rest");
+		LOSS(flat->cameras, "glTF cameras");
+		LOSS(flat->materials, "glTF materials");
+		LOSS(flat->scenes, "glTF scenes besides the default one");
+		LOSS(flat->non_triangles, "glTF primitives of points or lines");
+		if (keeps(to, 'n'))
+			FATE(flat->no_normal, "vertices with no normal",
+			    "written as zero");
+		if (keeps(to, 't'))
+			FATE(flat->no_texcoord, "vertices with no texture "
+			    "coordinate", "written as zero");
+	}
 	FATE(w->zero_normals, "zero normals", "NORMAL left out");
 #undef LOSS
 #undef FATE
@@ -195,10 +218,63 @@ target_encoding(const struct request *req, enum qr_format from,
 	return to == from ? input_encoding : 1;
 }
 
-/* Writes m in format to; returns a status with *w filled. */
+/*
+ * The .bin beside a .gltf output: its name (the output's stem) as a URI,
+ * every byte but letters, digits and "-._~" percent-encoded, malloc'd.
+ */
+static char *
+bin_uri(const char *target)
+{
+	static const char hex[] = "0123456789ABCDEF";
+	char *stem = output_stem(target), *uri, *w;
+	const unsigned char *p;
+
+	if (stem == NULL || (uri = malloc(3 * strlen(stem) + 5)) == NULL) {
+		free(stem);
+		return NULL;
+	}
+	for (w = uri, p = (const unsigned char *)stem; *p != '\0'; p++) {
+		if ((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
+		    (*p >= '0' && *p <= '9') || strchr("-._~", *p) != NULL) {
+			*w++ = (char)*p;
+			continue;
+		}
+		*w++ = '%';
+		*w++ = hex[*p >> 4];
+		*w++ = hex[*p & 15];
+	}
+	strcpy(w, ".bin");
+	free(stem);
+	return uri;
+}
+
+/*
+ * m as a .gltf into w, its buffer into bin to be written beside it as
+ * the output's stem .bin, or on standard output a data: URI.
+ */
+static qr_status
+write_gltf(const struct request *req, const struct qr_mesh *m,
+    const char *generator, struct qr_mesh_written *w,
+    struct qr_mesh_written *bin)
+{
+	char *uri = NULL;
+	qr_status st;
+
+	if (req->output != NULL && (uri = bin_uri(req->output)) == NULL)
+		return QR_ERR_NOMEM;
+	st = qr_mesh_write_gltf(m, generator, uri, w, bin);
+	free(uri);
+	return st;
+}
+
+/*
+ * Writes m in format to; returns a status with *w filled (and, for a
+ * .gltf, *bin with the file to write beside it).
+ */
 static qr_status
 write_mesh(const struct request *req, struct qr_mesh *m, enum qr_format to,
-    int encoding, struct qr_mesh_written *w, char *why, size_t whylen)
+    int encoding, struct qr_mesh_written *w, struct qr_mesh_written *bin,
+    char *why, size_t whylen)
 {
 	static const char generator[] = "quatrot " QUATROT_VERSION;
 
@@ -206,6 +282,8 @@ write_mesh(const struct request *req, struct qr_mesh *m, enum qr_format to,
 		return qr_mesh_write_obj(m, req->digits, generator, w);
 	if (to == QR_FORMAT_GLB)
 		return qr_mesh_write_glb(m, generator, w);
+	if (to == QR_FORMAT_GLTF)
+		return write_gltf(req, m, generator, w, bin);
 	return qr_mesh_write_openmesh(m, to == QR_FORMAT_PLY ? QR_MESH_PLY :
 	    to == QR_FORMAT_OFF ? QR_MESH_OFF : QR_MESH_STL,
 	    to == QR_FORMAT_OFF ? 0 : encoding, w, why, whylen);
@@ -232,15 +310,44 @@ report_losses(const struct request *req, const struct loss *l, size_t n,
 	return 0;
 }
 
-/* Writes the bytes of w to the output (or drops them, -n). */
+/*
+ * Writes the bytes of w to the output (or drops them, -n), after those of
+ * bin, if any, to the .bin beside it.
+ */
 static int
-commit_mesh(const struct request *req, const struct qr_mesh_written *w)
+commit_mesh(const struct request *req, const struct qr_mesh_written *w,
+    const struct qr_mesh_written *bin)
 {
 	const char *target = req->output;
 	struct qr_writer out;
 	int err = 0;
 	qr_status st;
 
+	if (bin->len > 0 && target != NULL && !req->dry_run) {
+		char *dir = output_folder(target);
+		char *stem = output_stem(target), *name = NULL, *path = NULL;
+
+		if (stem != NULL && (name = malloc(strlen(stem) + 5)) != NULL)
+			sprintf(name, "%s.bin", stem);
+		if (dir != NULL && name != NULL)
+			path = path_in(dir, name);
+		st = path == NULL ? QR_ERR_NOMEM : qr_writer_open(path, &out,
+		    &err);
+		if (st == QR_OK) {
+			qr_writer_put(&out, bin->data, bin->len);
+			st = qr_writer_commit(&out);
+			err = out.error;
+		}
+		if (st != QR_OK)
+			say("%s: %s: %s\n", progname, path != NULL ? path :
+			    target, strerror(err != 0 ? err : ENOMEM));
+		free(dir);
+		free(stem);
+		free(name);
+		free(path);
+		if (st != QR_OK)
+			return EXIT_INPUT;
+	}
 	st = req->dry_run ? qr_writer_open_discard(&out) :
 	    qr_writer_open(target, &out, &err);
 	if (st != QR_OK) {
@@ -265,11 +372,12 @@ commit_mesh(const struct request *req, const struct qr_mesh_written *w)
  */
 static int
 turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
-    enum qr_format to, int encoding, struct qr_mesh *m, double started)
+    enum qr_format to, int encoding, struct qr_mesh *m,
+    const struct qr_gltf_flat *flat, double started)
 {
-	struct qr_mesh_written w;
+	struct qr_mesh_written w, bin;
 	struct qr_rotation rot;
-	struct loss l[16];
+	struct loss l[24];
 	uint64_t bad = 0, split = 0;
 	char why[256] = "";
 	size_t n;
@@ -278,8 +386,8 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 
 	if ((st = qr_mesh_finish(m, &bad)) != QR_OK) {
 		if (st == QR_ERR_PARSE)
-			say("%s: %s: face %llu has fewer than three corners "
-			    "or names a vertex that does not exist\n", progname,
+			say("%s: %s: face %llu names a vertex that does not "
+			    "exist\n", progname,
 			    input_name(req), (unsigned long long)bad + 1);
 		else
 			say("%s: %s: %s\n", progname, input_name(req),
@@ -291,20 +399,28 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 	    &req->pivot_point, &rot) != QR_OK)
 		return usage_status("the composed rotation is degenerate");
 	qr_mesh_rotate(m, &rot);
-	if ((to == QR_FORMAT_STL || to == QR_FORMAT_GLB) &&
+	if (to != QR_FORMAT_OBJ && to != QR_FORMAT_OFF && !qr_mesh_fits_float(m)) {
+		say("%s: %s: a turned value is beyond the range of float, which "
+		    "%s stores; nothing was written\n", progname,
+		    input_name(req), qr_format_name(to));
+		return EXIT_LOSSY;
+	}
+	if ((to == QR_FORMAT_STL || to == QR_FORMAT_GLB ||
+	    to == QR_FORMAT_GLTF) &&
 	    qr_mesh_triangulate(m, &split) != QR_OK) {
 		say("%s: %s: out of memory\n", progname, input_name(req));
 		return EXIT_INPUT;
 	}
-	if ((st = write_mesh(req, m, to, encoding, &w, why, sizeof(why))) !=
-	    QR_OK) {
+	memset(&bin, 0, sizeof(bin));
+	if ((st = write_mesh(req, m, to, encoding, &w, &bin, why,
+	    sizeof(why))) != QR_OK) {
 		say("%s: %s: %s\n", progname, input_name(req), why[0] != '\0' ?
 		    why : qr_strerror(st));
 		return EXIT_INPUT;
 	}
-	n = losses(m, to, &w, l);
+	n = losses(m, to, &w, flat, l);
 	if ((status = report_losses(req, l, n, to)) == 0)
-		status = commit_mesh(req, &w);
+		status = commit_mesh(req, &w, &bin);
 	if (status == 0 && m->positions.count == 0 && !req->quiet)
 		say("%s: %s: warning: no vertices: nothing was rotated\n",
 		    progname, input_name(req));
@@ -321,6 +437,70 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 		    seconds_now() - started, req->dry_run ?
 		    " (dry run, nothing written)" : "");
 	qr_mesh_written_free(&w);
+	qr_mesh_written_free(&bin);
+	return status;
+}
+
+/*
+ * What a conversion cannot be asked for (yet): a glTF mode or --spin,
+ * --verify, --preview.  Returns an exit status (the reader closed), or 0.
+ */
+static int
+refuse_conversion(const struct request *req, struct qr_reader *in)
+{
+	const char *what = req->mode != QR_GLTF_BAKE ? "--mode" :
+	    req->spin != NULL ? "--spin" : req->verify ? "--verify" :
+	    req->preview != NULL ? "--preview" : NULL;
+
+	if (what == NULL)
+		return 0;
+	qr_reader_close(in);
+	return usage_status("option %s does not go with a conversion ('%s' "
+	    "to another format)", what, input_name(req));
+}
+
+/*
+ * A glTF asset into a mesh format: its default scene flattened at rest
+ * into one mesh in world space, then turned and written.
+ */
+static int
+convert_gltf(struct request *req, struct qr_quat total, enum qr_format from,
+    enum qr_format to, struct qr_reader *in)
+{
+	struct qr_gltf_diag diag;
+	struct qr_gltf *g = NULL;
+	struct qr_gltf_flat flat;
+	struct qr_mesh m;
+	char *in_dir = NULL;
+	size_t have;
+	double started = seconds_now();
+	int status;
+	qr_status st;
+
+	if (to == QR_FORMAT_DRC) {
+		say("%s: %s: converting %s to drc is not supported by this "
+		    "version; nothing was written\n", progname,
+		    input_name(req), qr_format_name(from));
+		qr_reader_close(in);
+		return EXIT_LOSSY;
+	}
+	if ((status = read_whole(req, in, &have)) != 0)
+		return status;
+	memset(&diag, 0, sizeof(diag));
+	if (req->input != NULL)
+		in_dir = folder_of(req->input);
+	qr_mesh_init(&m, 1);
+	st = qr_gltf_load(in->buf + in->start, have, in_dir, &req->limits, &g,
+	    &diag);
+	if (st == QR_OK)
+		st = qr_gltf_scene_mesh(g, &m, &flat, &diag);
+	status = st != QR_OK ? report_gltf(req, st, &diag) :
+	    turn_and_write(req, total, from, to, target_encoding(req, from,
+	    to, 1), &m, &flat, started);
+	qr_gltf_free(g);
+	qr_mesh_free(&m);
+	free(in_dir);
+	qr_reader_close(in);
 	return status;
 }
 
@@ -333,8 +513,11 @@ convert_asset(struct request *req, struct qr_quat total, enum qr_format from,
 	double started = seconds_now();
 	int status, encoding = 1;
 
-	if (to == QR_FORMAT_GLTF || to == QR_FORMAT_DRC ||
-	    from == QR_FORMAT_DRC) {
+	if ((status = refuse_conversion(req, in)) != 0)
+		return status;
+	if (from == QR_FORMAT_GLTF || from == QR_FORMAT_GLB)
+		return convert_gltf(req, total, from, to, in);
+	if (to == QR_FORMAT_DRC || from == QR_FORMAT_DRC) {
 		say("%s: %s: converting %s to %s is not supported by this "
 		    "version%s; nothing was written\n", progname,
 		    input_name(req), qr_format_name(from), qr_format_name(to),
@@ -350,7 +533,8 @@ convert_asset(struct request *req, struct qr_quat total, enum qr_format from,
 	}
 	if (status == 0)
 		status = turn_and_write(req, total, from, to,
-		    target_encoding(req, from, to, encoding), &m, started);
+		    target_encoding(req, from, to, encoding), &m, NULL,
+		    started);
 	qr_mesh_free(&m);
 	qr_reader_close(in);
 	return status;

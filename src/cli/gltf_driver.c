@@ -132,19 +132,6 @@ write_gltf(const struct request *req, const struct qr_gltf *g,
 	return status;
 }
 
-/* The output's file name without folder and extension, malloc'd. */
-static char *
-output_stem(const char *target)
-{
-	const char *base = strrchr(target, '/');
-	char *stem, *dot;
-
-	stem = strdup(base != NULL ? base + 1 : target);
-	if (stem != NULL && (dot = strrchr(stem, '.')) != NULL && dot != stem)
-		*dot = '\0';
-	return stem;
-}
-
 /* The keys of --spin: the identity, then one per step of at most 90. */
 struct spin {
 	struct qr_quat	*keys;
@@ -341,6 +328,11 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	double started = seconds_now();
 	qr_status st;
 
+	/* Into a mesh format: flattened, then converted. */
+	if (req->to == QR_FORMAT_OBJ || req->to == QR_FORMAT_PLY ||
+	    req->to == QR_FORMAT_OFF || req->to == QR_FORMAT_STL ||
+	    req->to == QR_FORMAT_DRC)
+		return convert_asset(req, total, from, in);
 	memset(&diag, 0, sizeof(diag));
 	memset(&before, 0, sizeof(before));
 	memset(&result, 0, sizeof(result));

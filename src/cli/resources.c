@@ -44,6 +44,19 @@ output_folder(const char *target)
 	return dir;
 }
 
+/* The output's file name without folder and extension, malloc'd. */
+char *
+output_stem(const char *target)
+{
+	const char *base = strrchr(target, '/');
+	char *stem, *dot;
+
+	stem = strdup(base != NULL ? base + 1 : target);
+	if (stem != NULL && (dot = strrchr(stem, '.')) != NULL && dot != stem)
+		*dot = '\0';
+	return stem;
+}
+
 /* out_dir + "/" + rel, malloc'd, or NULL. */
 char *
 path_in(const char *out_dir, const char *rel)

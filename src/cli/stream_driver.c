@@ -162,24 +162,6 @@ converting(const struct request *req, enum qr_format from,
 }
 
 /*
- * What a conversion cannot be asked for (yet): a glTF mode or --spin,
- * --verify, --preview.  Returns an exit status (the reader closed), or 0.
- */
-static int
-refuse_conversion(const struct request *req, struct qr_reader *in)
-{
-	const char *what = req->mode != QR_GLTF_BAKE ? "--mode" :
-	    req->spin != NULL ? "--spin" : req->verify ? "--verify" :
-	    req->preview != NULL ? "--preview" : NULL;
-
-	if (what == NULL)
-		return 0;
-	qr_reader_close(in);
-	return usage_status("option %s does not go with a conversion ('%s' "
-	    "to another format)", what, input_name(req));
-}
-
-/*
  * What an OBJ or PLY input cannot be asked for: another format, a glTF
  * mode, --spin, binary PLY to a terminal.  Returns an exit status (the
  * reader closed), or 0.
@@ -329,11 +311,8 @@ rotate_asset(struct request *req, struct qr_quat total)
 	}
 	if (from == QR_FORMAT_GLTF || from == QR_FORMAT_GLB)
 		return rotate_gltf(req, total, from, &in);
-	if (converting(req, from, &in, have)) {
-		if ((status = refuse_conversion(req, &in)) != 0)
-			return status;
+	if (converting(req, from, &in, have))
 		return convert_asset(req, total, from, &in);
-	}
 	if ((status = refuse_stream(req, from, &in, have, target)) != 0)
 		return status;
 

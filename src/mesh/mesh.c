@@ -1,7 +1,13 @@
-/* A mesh held in memory for conversion; see include/quatrot/mesh.h. */
+/*
+ * A mesh held in memory for conversion (include/quatrot/mesh.h), and the
+ * release of what its writers return (mesh_write.h).
+ */
+#include <float.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "mesh_write.h"
 #include "quatrot/mesh.h"
 
 /* Makes room for one more item in a, or sets m->failed. */
@@ -148,8 +154,6 @@ check_corners(struct qr_mesh *m)
 	size_t f, k, at = 0, nv = m->positions.count;
 
 	for (f = 0; f < m->faces.count; f++) {
-		if (faces[f] < 3)
-			return (int64_t)f;
 		for (k = 0; k < faces[f]; k++, at++) {
 			if (c[at].v < 0 || (uint64_t)c[at].v >= nv)
 				return (int64_t)f;
@@ -242,6 +246,20 @@ gather(struct qr_mesh *m, struct qr_array *pool, const int64_t *key,
 	return 1;
 }
 
+/* Counts the vertices left without a normal or texture coordinate. */
+static void
+count_missing(struct qr_mesh *m, const int64_t *first_t,
+    const int64_t *first_n, size_t nv)
+{
+	size_t i;
+
+	for (i = 0; i < nv; i++) {
+		m->extra.no_texcoord += m->texcoords.count > 0 &&
+		    first_t[i] < 0;
+		m->extra.no_normal += m->normals.count > 0 && first_n[i] < 0;
+	}
+}
+
 /*
  * OBJ: gives each distinct (v, vt, vn) its own vertex.  A vertex keeps the
  * triple of the first corner that names it; another triple of the same
@@ -301,6 +319,7 @@ split_corners(struct qr_mesh *m)
 		if (first_t[i] == -2)
 			first_t[i] = first_n[i] = -1;
 	}
+	count_missing(m, first_t, first_n, nv);
 	if (!gather(m, &m->texcoords, first_t, nv, 2 * sizeof(double)) ||
 	    !gather(m, &m->normals, first_n, nv, 3 * sizeof(double)))
 		goto out;
@@ -317,6 +336,27 @@ out:
 	return st;
 }
 
+/* Drops the faces of fewer than three corners, counting them. */
+static void
+drop_short_faces(struct qr_mesh *m)
+{
+	uint32_t *faces = m->faces.data;
+	struct qr_mesh_corner *c = m->corners.data;
+	size_t f, kept = 0, at = 0, to = 0;
+
+	for (f = 0; f < m->faces.count; at += faces[f], f++) {
+		if (faces[f] < 3) {
+			m->extra.short_faces++;
+			continue;
+		}
+		memmove(c + to, c + at, faces[f] * sizeof(*c));
+		to += faces[f];
+		faces[kept++] = faces[f];
+	}
+	m->faces.count = kept;
+	m->corners.count = to;
+}
+
 qr_status
 qr_mesh_finish(struct qr_mesh *m, uint64_t *bad_face)
 {
@@ -327,6 +367,7 @@ qr_mesh_finish(struct qr_mesh *m, uint64_t *bad_face)
 		return QR_ERR_NOMEM;
 	if (m->finished)
 		return QR_OK;
+	drop_short_faces(m);
 	if ((bad = check_corners(m)) >= 0) {
 		*bad_face = (uint64_t)bad;
 		return QR_ERR_PARSE;
@@ -352,6 +393,21 @@ qr_mesh_rotate(struct qr_mesh *m, const struct qr_rotation *rot)
 	    m->positions.count, 3 * sizeof(double));
 	qr_rotate(rot, QR_DIRECTIONS, QR_F64, m->normals.data,
 	    m->normals.count, 3 * sizeof(double));
+}
+
+int
+qr_mesh_fits_float(const struct qr_mesh *m)
+{
+	const struct qr_array *a[3] = { &m->positions, &m->normals,
+	    &m->texcoords };
+	size_t i, k, n[3] = { 3, 3, 2 };
+
+	for (k = 0; k < 3; k++)
+		for (i = 0; i < a[k]->count * n[k]; i++)
+			if (fabs(((const double *)a[k]->data)[i]) >
+			    (double)FLT_MAX)
+				return 0;
+	return 1;
 }
 
 qr_status
@@ -392,4 +448,11 @@ qr_mesh_triangulate(struct qr_mesh *m, uint64_t *split)
 	m->faces.data = nf;
 	m->faces.count = m->faces.cap = tris;
 	return QR_OK;
+}
+
+void
+qr_mesh_written_free(struct qr_mesh_written *w)
+{
+	free(w->data);
+	memset(w, 0, sizeof(*w));
 }

@@ -210,50 +210,104 @@ put_u32(struct qr_buf *b, uint32_t v)
 	qr_buf_put(b, le, 4);
 }
 
-qr_status
-qr_mesh_write_glb(const struct qr_mesh *m, const char *generator,
-    struct qr_mesh_written *out)
+/* Appends the base64 of data[0, n) to b. */
+static void
+put_base64(struct qr_buf *b, const unsigned char *data, size_t n)
 {
-	struct qr_buf bin = { NULL, 0, 0, 0 }, json = { NULL, 0, 0, 0 };
+	static const char digit[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+	    "abcdefghijklmnopqrstuvwxyz0123456789+/";
+	size_t i;
+
+	for (i = 0; i < n; i += 3) {
+		uint32_t v = (uint32_t)data[i] << 16 | (i + 1 < n ?
+		    (uint32_t)data[i + 1] << 8 : 0) | (i + 2 < n ?
+		    data[i + 2] : 0);
+		char q[4] = { digit[v >> 18], digit[(v >> 12) & 63],
+		    i + 1 < n ? digit[(v >> 6) & 63] : '=',
+		    i + 2 < n ? digit[v & 63] : '=' };
+
+		qr_buf_put(b, q, 4);
+	}
+}
+
+/*
+ * The JSON of m's document into json and its buffer into bin.  The buffer
+ * is the GLB's BIN chunk (uri NULL), the file uri names, or a data: URI
+ * (uri "").
+ */
+static void
+document(const struct qr_mesh *m, const char *generator, const char *uri,
+    struct qr_buf *json, struct qr_buf *bin, struct qr_mesh_written *out)
+{
 	struct qr_buf acc = { NULL, 0, 0, 0 }, views = { NULL, 0, 0, 0 };
-	struct qr_buf glb = { NULL, 0, 0, 0 };
 	struct section s[5];
 	size_t n = 0, k, attrs = 0;
 	char text[256];
 	int len;
-	qr_status st = QR_ERR_NOMEM;
 
-	memset(out, 0, sizeof(*out));
+	/* An empty mesh is a scene without nodes (an empty list is not
+	 * valid). */
 	len = snprintf(text, sizeof(text), "{\"asset\":{\"version\":\"2.0\","
-	    "\"generator\":\"%s\"},\"scene\":0,\"scenes\":[{\"nodes\":[%s]}]",
-	    generator, m->positions.count > 0 ? "0" : "");
-	qr_buf_put(&json, text, (size_t)len);
+	    "\"generator\":\"%s\"},\"scene\":0,\"scenes\":[{%s}]",
+	    generator, m->positions.count > 0 ? "\"nodes\":[0]" : "");
+	qr_buf_put(json, text, (size_t)len);
 	if (m->positions.count > 0) {
-		n = put_sections(&bin, m, s, out);
+		n = put_sections(bin, m, s, out);
 		for (k = 0; k < n; k++)
 			describe(&acc, &views, &s[k], k);
-		put_text(&json, ",\"nodes\":[{\"mesh\":0}],\"meshes\":[{"
+		put_text(json, ",\"nodes\":[{\"mesh\":0}],\"meshes\":[{"
 		    "\"primitives\":[{\"attributes\":{");
 		for (k = 0; k < n; k++) {
 			if (s[k].attribute == NULL)
 				continue;
 			len = snprintf(text, sizeof(text), "%s\"%s\":%zu",
 			    attrs++ > 0 ? "," : "", s[k].attribute, k);
-			qr_buf_put(&json, text, (size_t)len);
+			qr_buf_put(json, text, (size_t)len);
 		}
 		len = m->faces.count > 0 ? snprintf(text, sizeof(text),
 		    "},\"indices\":%zu,\"mode\":4}]}]", n - 1) :
 		    snprintf(text, sizeof(text), "},\"mode\":0}]}]");
-		qr_buf_put(&json, text, (size_t)len);
-		put_text(&json, ",\"accessors\":[");
-		qr_buf_put(&json, acc.data, acc.len);
-		put_text(&json, "],\"bufferViews\":[");
-		qr_buf_put(&json, views.data, views.len);
+		qr_buf_put(json, text, (size_t)len);
+		put_text(json, ",\"accessors\":[");
+		qr_buf_put(json, acc.data, acc.len);
+		put_text(json, "],\"bufferViews\":[");
+		qr_buf_put(json, views.data, views.len);
 		len = snprintf(text, sizeof(text), "],\"buffers\":[{"
-		    "\"byteLength\":%zu}]", bin.len);
-		qr_buf_put(&json, text, (size_t)len);
+		    "\"byteLength\":%zu", bin->len);
+		qr_buf_put(json, text, (size_t)len);
+		if (uri != NULL && uri[0] != '\0') {
+			/* The name is the output's, made of plain
+			 * characters by the caller. */
+			put_text(json, ",\"uri\":\"");
+			put_text(json, uri);
+			put_text(json, "\"");
+		} else if (uri != NULL) {
+			put_text(json, ",\"uri\":\"data:application/"
+			    "octet-stream;base64,");
+			put_base64(json, (const unsigned char *)bin->data,
+			    bin->len);
+			put_text(json, "\"");
+		}
+		put_text(json, "}]");
 	}
-	qr_buf_put(&json, "}", 1);
+	qr_buf_put(json, "}", 1);
+	json->failed |= acc.failed || views.failed;
+	qr_buf_free(&acc);
+	qr_buf_free(&views);
+}
+
+qr_status
+qr_mesh_write_glb(const struct qr_mesh *m, const char *generator,
+    struct qr_mesh_written *out)
+{
+	struct qr_buf bin = { NULL, 0, 0, 0 }, json = { NULL, 0, 0, 0 };
+	struct qr_buf glb = { NULL, 0, 0, 0 };
+	qr_status st = QR_ERR_NOMEM;
+
+	memset(out, 0, sizeof(*out));
+	if (!qr_mesh_fits_float(m))
+		return QR_ERR_UNSUPPORTED;
+	document(m, generator, NULL, &json, &bin, out);
 	pad(&json, ' ');
 	pad(&bin, 0);
 	qr_buf_put(&glb, "glTF", 4);
@@ -268,8 +322,8 @@ qr_mesh_write_glb(const struct qr_mesh *m, const char *generator,
 		qr_buf_put(&glb, "BIN\0", 4);
 		qr_buf_put(&glb, bin.data, bin.len);
 	}
-	if (!(glb.failed || json.failed || bin.failed || acc.failed ||
-	    views.failed) && bin.len < UINT32_MAX / 2) {
+	if (!(glb.failed || json.failed || bin.failed) &&
+	    bin.len < UINT32_MAX / 2) {
 		out->data = (unsigned char *)glb.data;
 		out->len = glb.len;
 		glb.data = NULL;
@@ -278,7 +332,35 @@ qr_mesh_write_glb(const struct qr_mesh *m, const char *generator,
 	qr_buf_free(&glb);
 	qr_buf_free(&json);
 	qr_buf_free(&bin);
-	qr_buf_free(&acc);
-	qr_buf_free(&views);
 	return st;
+}
+
+qr_status
+qr_mesh_write_gltf(const struct qr_mesh *m, const char *generator,
+    const char *bin_uri, struct qr_mesh_written *out,
+    struct qr_mesh_written *bin_out)
+{
+	struct qr_buf bin = { NULL, 0, 0, 0 }, json = { NULL, 0, 0, 0 };
+
+	memset(out, 0, sizeof(*out));
+	memset(bin_out, 0, sizeof(*bin_out));
+	if (!qr_mesh_fits_float(m))
+		return QR_ERR_UNSUPPORTED;
+	document(m, generator, bin_uri != NULL ? bin_uri : "", &json, &bin,
+	    out);
+	qr_buf_put(&json, "\n", 1);
+	if (json.failed || bin.failed) {
+		qr_buf_free(&json);
+		qr_buf_free(&bin);
+		return QR_ERR_NOMEM;
+	}
+	out->data = (unsigned char *)json.data;
+	out->len = json.len;
+	if (bin_uri != NULL) {
+		bin_out->data = (unsigned char *)bin.data;
+		bin_out->len = bin.len;
+	} else {
+		qr_buf_free(&bin);
+	}
+	return QR_OK;
 }

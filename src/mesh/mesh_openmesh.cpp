@@ -129,6 +129,11 @@ qr_mesh_write_openmesh(const struct qr_mesh *m, enum qr_mesh_format format,
     int binary, struct qr_mesh_written *out, char *why, size_t whylen)
 {
 	memset(out, 0, sizeof(*out));
+	/* PLY and STL store floats; OFF writes the doubles as text. */
+	if (format != QR_MESH_OFF && !qr_mesh_fits_float(m)) {
+		snprintf(why, whylen, "a value beyond the range of float");
+		return QR_ERR_UNSUPPORTED;
+	}
 	try {
 		namespace IO = OpenMesh::IO;
 		PolyMesh pm;
@@ -180,11 +185,4 @@ qr_mesh_write_openmesh(const struct qr_mesh *m, enum qr_mesh_format format,
 		snprintf(why, whylen, "OpenMesh: an unknown exception");
 		return QR_ERR_INTERNAL;
 	}
-}
-
-extern "C" void
-qr_mesh_written_free(struct qr_mesh_written *w)
-{
-	free(w->data);
-	memset(w, 0, sizeof(*w));
 }

@@ -21,7 +21,8 @@ enum qr_mesh_format {
 	QR_MESH_PLY,
 	QR_MESH_OFF,
 	QR_MESH_STL,
-	QR_MESH_GLB
+	QR_MESH_GLB,
+	QR_MESH_GLTF
 };
 
 /* How a mesh is written: the encoding, and what became of its faces. */
@@ -46,8 +47,9 @@ struct qr_mesh_written {
  * big-endian), OFF (ascii) or STL (binary 0 ascii, else binary; faces
  * must be triangles) with OpenMesh's writer into out.  Floats are written
  * with 9 significant digits, which reads back as the same float.
- * QR_ERR_NOMEM, or QR_ERR_INTERNAL with why set (at most whylen bytes)
- * when OpenMesh fails.
+ * QR_ERR_UNSUPPORTED (why set) for PLY or STL with a value beyond the
+ * range of float; QR_ERR_NOMEM, or QR_ERR_INTERNAL with why set (at most
+ * whylen bytes) when OpenMesh fails.
  */
 qr_status	qr_mesh_write_openmesh(const struct qr_mesh *m,
 		    enum qr_mesh_format format, int binary,
@@ -67,9 +69,21 @@ qr_status	qr_mesh_write_obj(const struct qr_mesh *m, int digits,
  * and its bounds, NORMAL (normalized; left out if one is zero),
  * TEXCOORD_0 (v flipped, as glTF's origin is the top left), COLOR_0 and
  * indices, one node, one scene.  generator names the writer.
+ * QR_ERR_UNSUPPORTED for a value beyond the range of float; QR_ERR_NOMEM.
  */
 qr_status	qr_mesh_write_glb(const struct qr_mesh *m,
 		    const char *generator, struct qr_mesh_written *out);
+
+/*
+ * The same document as a .gltf into out, its buffer as the file bin_uri
+ * names (the bytes in bin_out, for the caller to write beside it; bin_uri
+ * is written into the JSON as it is, so it must need no escaping) or,
+ * bin_uri NULL, as a data: URI inside the JSON.
+ */
+qr_status	qr_mesh_write_gltf(const struct qr_mesh *m,
+		    const char *generator, const char *bin_uri,
+		    struct qr_mesh_written *out,
+		    struct qr_mesh_written *bin_out);
 
 void		qr_mesh_written_free(struct qr_mesh_written *w);
 

@@ -1,5 +1,6 @@
 /* The OFF reader of a conversion; see mesh_read.h. */
 #include <ctype.h>
+#include <math.h>
 #include <string.h>
 
 #include "mesh_read.h"
@@ -19,7 +20,9 @@ skip_blanks(struct cursor *c)
 		if (*c->p == '#') {
 			while (c->p < c->end && *c->p != '\n')
 				c->p++;
-		} else if (*c->p == ' ' || *c->p == '\t' || *c->p == '\r') {
+		} else if (*c->p != '\n' && isspace((unsigned char)*c->p)) {
+			/* What ends a token is skipped, else a loop over
+			 * tokens would not move. */
 			c->p++;
 		} else {
 			return;
@@ -93,7 +96,10 @@ count(struct cursor *c, uint64_t max, uint64_t *out, struct qr_diag *d,
 
 	if (!number(c, &v, NULL, d, st, what))
 		return 0;
-	if (v < 0 || v != (double)(uint64_t)v || (uint64_t)v > max) {
+	/* Compared as a double first: a cast of one out of range is
+	 * undefined. */
+	if (!(v >= 0 && v <= (double)max) || v != floor(v) ||
+	    (uint64_t)v > max) {
 		*st = qr_diag_set(d, QR_ERR_PARSE, c->line, "%s %.17g: a "
 		    "file of this size cannot hold that many", what, v);
 		return 0;

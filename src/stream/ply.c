@@ -859,16 +859,21 @@ mesh_slots(const struct ply_element *e, int idx[12])
 	memcpy(idx + 8, e->col, 4 * sizeof(int));
 }
 
-/* A colour component stored as type t, as a fraction in [0, 1]. */
+/*
+ * A colour component stored as type t, as a fraction in [0, 1]: an
+ * integer over its type's largest value, a float or double as it is,
+ * either clamped to [0, 1] (NaN to 0).
+ */
 static float
 color_fraction(double v, enum ply_type t)
 {
 	double lo, hi;
 
-	if (!is_integer(t))
-		return (float)v;
-	int_range(t, &lo, &hi);
-	return v <= 0 ? 0 : (float)(v / hi);
+	if (is_integer(t)) {
+		int_range(t, &lo, &hi);
+		v /= hi;
+	}
+	return !(v > 0) ? 0 : v >= 1 ? 1 : (float)v;
 }
 
 /*

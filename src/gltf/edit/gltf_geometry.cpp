@@ -15,6 +15,7 @@
 #include "gltf_internal.hpp"
 #include "quatrot/gltf_geometry.h"
 #include "quatrot/gltf_rotate.h"
+#include "quatrot/mesh.h"
 #include "quatrot/verify.h"
 
 // The world-space points of --verify.
@@ -131,6 +132,9 @@ add_topology(qr_geometry *out, uint32_t mode, const std::vector<double> *idx,
 // the values with the default morph weights applied, its world matrix,
 // what stores them, and its indices (empty when it has none).
 struct Placed {
+	size_t mesh, primitive;
+	// The default morph weights applied (the node's, else the mesh's).
+	const std::vector<double> *morph;
 	const qr_gltf_primitive_info *prim;
 	const std::vector<double> *pos;
 	const std::vector<double> *idx;
@@ -287,6 +291,9 @@ visit_mesh(const qr_gltf *g, size_t m, const double world[16],
 		qr_status st;
 		Placed pl;
 
+		pl.mesh = m;
+		pl.primitive = p;
+		pl.morph = &w;
 		if (a < 0)
 			continue;
 		if (qr_gltf_primitive(g, m, p, &prim) != QR_OK ||
@@ -341,7 +348,7 @@ visit_mesh(const qr_gltf *g, size_t m, const double world[16],
 		}
 		if (prim.indices >= 0 && visit->wants_topology() &&
 		    (st = qrg::accessor_values(g, prim.indices, 1, "indices",
-		    &idx, diag)) != QR_OK)
+		    &idx, diag, decode)) != QR_OK)
 			return st;
 		std::vector<double> joints, weights, set;
 
@@ -560,6 +567,178 @@ struct PointsSink : Visitor {
 	bool wants_topology() const override { return false; }
 };
 
+// The linear part (3x3, column-major) of the matrix that places vertex i
+// of pl: its node's world matrix, or its joints' blend by weight.
+void
+vertex_matrix(const Placed &pl, size_t i, double a[9])
+{
+	size_t count = pl.pos->size() / 3;
+	double sum = 0;
+
+	if (pl.skin == nullptr) {
+		for (int c = 0; c < 3; c++)
+			for (int r = 0; r < 3; r++)
+				a[3 * c + r] = pl.world[4 * c + r];
+		return;
+	}
+	for (size_t k = 0; k < 4 * pl.sets; k++)
+		sum += (*pl.weights)[(k / 4) * count * 4 + 4 * i + k % 4];
+	std::fill(a, a + 9, 0.0);
+	for (size_t k = 0; k < 4 * pl.sets; k++) {
+		size_t at = (k / 4) * count * 4 + 4 * i + k % 4;
+		double w = (*pl.weights)[at] / (sum > 0 ? sum : 1);
+		size_t j = (size_t)(*pl.joints)[at];
+
+		for (int c = 0; c < 3 && w != 0 && j < pl.skin->norm.size(); c++)
+			for (int r = 0; r < 3; r++)
+				a[3 * c + r] += w * pl.skin->mats[16 * j +
+				    4 * c + r];
+	}
+}
+
+// The normal n placed by the linear part a: by a's cofactor matrix (the
+// inverse transpose times the determinant), then made unit length.
+void
+place_normal(const double a[9], const double *n, double out[3])
+{
+	auto e = [&](int r, int c) { return a[3 * c + r]; };
+	double len;
+
+	for (int r = 0; r < 3; r++) {
+		double v = 0;
+
+		for (int c = 0; c < 3; c++) {
+			int r1 = (r + 1) % 3, r2 = (r + 2) % 3;
+			int c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+
+			v += (e(r1, c1) * e(r2, c2) - e(r1, c2) * e(r2, c1)) *
+			    n[c];
+		}
+		out[r] = v;
+	}
+	len = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2]);
+	for (int r = 0; r < 3 && len > 0; r++)
+		out[r] /= len;
+}
+
+// A conversion: the default scene's triangles in world space at rest,
+// with their normals, first texture coordinates and first colours.
+struct MeshSink : Visitor {
+	const qr_gltf *g;
+	qr_gltf_flat *flat;
+	qr_gltf_diag *diag;
+	std::vector<double> pos, nrm, tex;
+	std::vector<float> col;
+	std::vector<int64_t> tri;
+	bool any_nrm = false, any_tex = false, any_col = false;
+
+	// The values of semantic in pl's primitive (n per vertex) with the
+	// default morph weights, or false if it has none.
+	qr_status
+	attribute(const Placed &pl, const char *semantic, uint32_t n,
+	    std::vector<double> *out, bool *found)
+	{
+		int64_t a = qr_gltf_find_attribute(g, pl.mesh, pl.primitive,
+		    -1, semantic);
+		std::vector<double> delta;
+		qr_status st;
+
+		*found = a >= 0;
+		if (a < 0)
+			return QR_OK;
+		if ((st = qrg::accessor_values(g, a, n, semantic, out, diag,
+		    true)) != QR_OK)
+			return st;
+		const std::vector<double> &w = *pl.morph;
+
+		for (size_t t = 0; t < pl.prim->target_count && t < w.size();
+		    t++) {
+			int64_t d = qr_gltf_find_attribute(g, pl.mesh,
+			    pl.primitive, (int64_t)t, semantic);
+
+			if (d < 0 || w[t] == 0)
+				continue;
+			if ((st = qrg::accessor_values(g, d, n, semantic,
+			    &delta, diag, true)) != QR_OK)
+				return st;
+			for (size_t i = 0; i < out->size() && i < delta.size();
+			    i++)
+				(*out)[i] += w[t] * delta[i];
+		}
+		return QR_OK;
+	}
+
+	qr_status
+	placed(const Placed &pl) override
+	{
+		size_t first = pos.size() / 3, count = pl.pos->size() / 3;
+		std::vector<double> n, t, c;
+		bool has_n, has_t, has_c;
+		qr_status st;
+		int64_t ca = qr_gltf_find_attribute(g, pl.mesh, pl.primitive,
+		    -1, "COLOR_0");
+		qr_gltf_accessor_info cacc;
+
+		if (pl.unordered)
+			return QR_ERR_UNSUPPORTED;
+		if ((st = attribute(pl, "NORMAL", 3, &n, &has_n)) != QR_OK ||
+		    (st = attribute(pl, "TEXCOORD_0", 2, &t, &has_t)) != QR_OK)
+			return st;
+		uint32_t cn = ca >= 0 && qr_gltf_accessor(g, (size_t)ca,
+		    &cacc) == QR_OK ? cacc.components : 3;
+		if ((st = attribute(pl, "COLOR_0", cn, &c, &has_c)) != QR_OK)
+			return st;
+		for (size_t i = 0; i < count; i++) {
+			const double *p = pl.pos->data() + 3 * i;
+			double v[3], a[9], tol;
+
+			if (pl.skin != nullptr)
+				skin_vertex(pl, i, p, 0, 0, v, &tol);
+			else
+				place(pl.world, p, v);
+			pos.insert(pos.end(), v, v + 3);
+			vertex_matrix(pl, i, a);
+			if (has_n)
+				place_normal(a, n.data() + 3 * i, v);
+			else
+				v[0] = v[1] = v[2] = 0;
+			nrm.insert(nrm.end(), v, v + 3);
+			flat->no_normal += !has_n;
+			tex.push_back(has_t ? t[2 * i] : 0);
+			// glTF's texture origin is the top left, the other
+			// formats' the bottom left.
+			tex.push_back(has_t ? 1 - t[2 * i + 1] : 0);
+			flat->no_texcoord += !has_t;
+			for (uint32_t k = 0; k < 4; k++)
+				col.push_back(has_c && k < cn ?
+				    (float)c[cn * i + k] : 1.0f);
+		}
+		any_nrm |= has_n;
+		any_tex |= has_t;
+		any_col |= has_c;
+		if (pl.prim->mode < 4) {
+			flat->non_triangles++;
+			return QR_OK;
+		}
+		qr_geometry tris;
+
+		qr_geometry_init(&tris);
+		add_topology(&tris, pl.prim->mode, pl.idx, (int64_t)first,
+		    count);
+		const uint32_t *v = static_cast<const uint32_t *>(
+		    tris.triangles.data);
+
+		for (size_t k = 0; k < 3 * tris.triangles.count; k++)
+			tri.push_back(v[k]);
+		st = tris.failed ? QR_ERR_NOMEM : QR_OK;
+		qr_geometry_free(&tris);
+		return st;
+	}
+
+	bool as_written() const override { return true; }
+	bool decodes() const override { return true; }
+};
+
 // Pivots: the bounds and sum of the placed positions, compressed ones
 // decoded.
 struct PivotSink : Visitor {
@@ -619,6 +798,57 @@ qr_gltf_scene_pivots(const qr_gltf *g, qr_vec3 *center, qr_vec3 *centroid,
 		*center = qr_vec3{ c[0], c[1], c[2] };
 		*centroid = qr_vec3{ m[0], m[1], m[2] };
 		return QR_OK;
+	});
+}
+
+extern "C" qr_status
+qr_gltf_scene_mesh(const qr_gltf *g, qr_mesh *out, qr_gltf_flat *flat,
+    qr_gltf_diag *diag)
+{
+	memset(flat, 0, sizeof(*flat));
+	return qrg::at_boundary(diag, [&]() {
+		MeshSink sink;
+		qr_status st;
+
+		sink.g = g;
+		sink.flat = flat;
+		sink.diag = diag;
+		if ((st = visit_scene(g, &sink, diag)) != QR_OK) {
+			if (st == QR_ERR_UNSUPPORTED && diag->msg[0] == '\0')
+				snprintf(diag->msg, sizeof(diag->msg), "a "
+				    "Draco-compressed primitive cannot be "
+				    "converted by this version");
+			return st;
+		}
+		size_t nv = sink.pos.size() / 3;
+
+		for (size_t i = 0; i < nv; i++) {
+			qr_mesh_position(out, sink.pos.data() + 3 * i);
+			if (sink.any_nrm)
+				qr_mesh_normal(out, sink.nrm.data() + 3 * i);
+			if (sink.any_tex)
+				qr_mesh_texcoord(out, sink.tex.data() + 2 * i);
+			if (sink.any_col)
+				qr_mesh_color(out, sink.col.data() + 4 * i);
+		}
+		if (!sink.any_nrm)
+			flat->no_normal = 0;
+		if (!sink.any_tex)
+			flat->no_texcoord = 0;
+		for (size_t k = 0; k + 2 < sink.tri.size(); k += 3) {
+			qr_mesh_face_begin(out);
+			for (size_t j = 0; j < 3; j++)
+				qr_mesh_face_corner(out, sink.tri[k + j], -1,
+				    -1);
+			qr_mesh_face_end(out);
+		}
+		flat->animations = qr_gltf_count(g, QR_GLTF_ANIMATIONS);
+		flat->skins = qr_gltf_count(g, QR_GLTF_SKINS);
+		flat->cameras = qr_gltf_count(g, QR_GLTF_CAMERAS);
+		flat->materials = qr_gltf_count(g, QR_GLTF_MATERIALS);
+		flat->scenes = qr_gltf_count(g, QR_GLTF_SCENES);
+		flat->scenes -= flat->scenes > 0;
+		return out->failed ? QR_ERR_NOMEM : QR_OK;
 	});
 }
 

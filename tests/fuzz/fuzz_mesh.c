@@ -1,0 +1,241 @@
+/*
+ * libFuzzer harness for the mesh a conversion builds (src/mesh): the OFF
+ * and STL readers (qr_off_read, qr_stl_read), and the OBJ and PLY
+ * collecting passes with a mesh sink, each over the same input.
+ *
+ * Every mesh that reads is finished (qr_mesh_finish) and checked: each
+ * corner names a vertex, each per-vertex array holds one entry a vertex,
+ * faces have three corners or more and their corners add up.  It is then
+ * turned by 90 degrees about x four times, which must give every
+ * position and normal back exactly; turned by a general rotation; fanned
+ * into triangles (each face then of three corners, as many as the fans
+ * make); and written as OBJ (a line a value and a face), as GLB, whose
+ * header must give its real length and whose chunks must be aligned, and
+ * as a .gltf with its buffer inside.  ASan, UBSan and LSan run
+ * throughout.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include "format.h"
+#include "mesh_read.h"
+#include "mesh_write.h"
+#include "quatrot/kernel.h"
+#include "quatrot/mesh.h"
+#include "quatrot/quat.h"
+
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static void
+fail(const char *what, const char *how)
+{
+	fprintf(stderr, "invariant: %s: %s\n", what, how);
+	abort();
+}
+
+/* The rotation by degrees about (x, y, z) about the origin. */
+static void
+rotation(double x, double y, double z, double degrees, struct qr_rotation *r)
+{
+	struct qr_quat q;
+	struct qr_vec3 axis = { x, y, z };
+
+	if (qr_quat_from_axis_angle(axis, degrees * M_PI / 180, &q) != QR_OK ||
+	    qr_rotation_init(q, NULL, r) != QR_OK)
+		fail("rotation", "could not be made");
+}
+
+/* The shape a finished mesh must have. */
+static void
+check_finished(const struct qr_mesh *m, const char *what)
+{
+	const uint32_t *faces = m->faces.data;
+	const struct qr_mesh_corner *c = m->corners.data;
+	size_t nv = m->positions.count, i, sum = 0;
+
+	if ((m->normals.count != 0 && m->normals.count != nv) ||
+	    (m->texcoords.count != 0 && m->texcoords.count != nv) ||
+	    (m->colors.count != 0 && m->colors.count != nv))
+		fail(what, "an array of another length than the vertices");
+	for (i = 0; i < m->faces.count; i++) {
+		if (faces[i] < 3)
+			fail(what, "a face of fewer than three corners");
+		sum += faces[i];
+	}
+	if (sum != m->corners.count)
+		fail(what, "corners and faces do not add up");
+	for (i = 0; i < m->corners.count; i++)
+		if (c[i].v < 0 || (uint64_t)c[i].v >= nv)
+			fail(what, "a corner names no vertex");
+}
+
+/* Four quarter-turns give every position and normal back exactly. */
+static void
+check_quarter_turns(struct qr_mesh *m, const char *what)
+{
+	struct qr_rotation r;
+	size_t np = m->positions.count * 3, nn = m->normals.count * 3, i;
+	double *p = malloc(np * sizeof(double) + 1);
+	double *n = malloc(nn * sizeof(double) + 1);
+	int k;
+
+	if (p == NULL || n == NULL)
+		fail(what, "out of memory");
+	if (np > 0)
+		memcpy(p, m->positions.data, np * sizeof(double));
+	if (nn > 0)
+		memcpy(n, m->normals.data, nn * sizeof(double));
+	rotation(1, 0, 0, 90, &r);
+	for (k = 0; k < 4; k++)
+		qr_mesh_rotate(m, &r);
+	for (i = 0; i < np; i++)
+		if (((double *)m->positions.data)[i] != p[i])
+			fail(what, "four quarter-turns moved a position");
+	for (i = 0; i < nn; i++)
+		if (((double *)m->normals.data)[i] != n[i])
+			fail(what, "four quarter-turns moved a normal");
+	free(p);
+	free(n);
+}
+
+/* The little-endian 32-bit value at p. */
+static uint32_t
+le32(const unsigned char *p)
+{
+	return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
+	    (uint32_t)p[3] << 24;
+}
+
+static void
+check_glb(const struct qr_mesh_written *w, const char *what)
+{
+	uint32_t json;
+
+	if (w->len < 20 || memcmp(w->data, "glTF", 4) != 0 ||
+	    le32(w->data + 8) != w->len)
+		fail(what, "a GLB header that does not give its length");
+	json = le32(w->data + 12);
+	if (json % 4 != 0 || 20 + (size_t)json > w->len ||
+	    (20 + json != w->len && (w->len - 20 - json < 8 ||
+	    le32(w->data + 20 + json) % 4 != 0 ||
+	    28 + (size_t)json + le32(w->data + 20 + json) != w->len)))
+		fail(what, "GLB chunks that do not fill the file, aligned");
+}
+
+/* Everything a read mesh goes through in a conversion. */
+static void
+convert(struct qr_mesh *m, const char *what)
+{
+	struct qr_rotation r;
+	struct qr_mesh_written w, bin;
+	uint64_t bad, split, fans = 0;
+	size_t i;
+	qr_status st;
+
+	if ((st = qr_mesh_finish(m, &bad)) != QR_OK) {
+		if (st != QR_ERR_PARSE && st != QR_ERR_NOMEM)
+			fail(what, "finish gave an unexpected status");
+		if (st == QR_ERR_PARSE && bad >= m->faces.count)
+			fail(what, "a bad face that does not exist");
+		return;
+	}
+	check_finished(m, what);
+	check_quarter_turns(m, what);
+	rotation(1, 2, 3, 37, &r);
+	qr_mesh_rotate(m, &r);
+	for (i = 0; i < m->faces.count; i++)
+		fans += ((uint32_t *)m->faces.data)[i] - 2;
+	if (qr_mesh_write_obj(m, 0, "fuzz", &w) == QR_OK) {
+		size_t lines = 0, want = 1 + m->positions.count +
+		    m->texcoords.count + m->normals.count + m->faces.count;
+
+		for (i = 0; i < w.len; i++)
+			lines += w.data[i] == '\n';
+		if (lines != want || (w.len > 0 && w.data[w.len - 1] != '\n'))
+			fail(what, "OBJ of other lines than the mesh holds");
+		qr_mesh_written_free(&w);
+	}
+	if (qr_mesh_triangulate(m, &split) != QR_OK)
+		return;
+	if (m->faces.count != fans)
+		fail(what, "triangles of another number than the fans make");
+	check_finished(m, what);
+	if (qr_mesh_write_glb(m, "fuzz", &w) == QR_OK) {
+		check_glb(&w, what);
+		qr_mesh_written_free(&w);
+	}
+	if (qr_mesh_write_gltf(m, "fuzz", NULL, &w, &bin) == QR_OK) {
+		if (w.len < 3 || w.data[0] != '{' || bin.len != 0 ||
+		    memcmp(w.data + w.len - 2, "}\n", 2) != 0)
+			fail(what, "a .gltf that is not one JSON object");
+		qr_mesh_written_free(&w);
+	}
+}
+
+/* A collecting pass of process over data with a mesh sink. */
+static void
+collect(qr_status (*process)(struct qr_reader *, struct qr_writer *,
+    struct qr_job *), int fd, int per_vertex, const char *what)
+{
+	struct qr_reader in;
+	struct qr_job job;
+	struct qr_mesh m;
+	char path[64];
+	int err = 0;
+
+	snprintf(path, sizeof(path), "/proc/self/fd/%d", fd);
+	if (qr_reader_open(path, 4096, &in, &err) != QR_OK)
+		fail(what, "the input cannot be opened");
+	memset(&job, 0, sizeof(job));
+	qr_bounds_init(&job.bounds);
+	qr_mesh_init(&m, per_vertex);
+	job.mesh = &m;
+	if (process(&in, NULL, &job) == QR_OK)
+		convert(&m, what);
+	qr_job_free(&job);
+	qr_reader_close(&in);
+	qr_mesh_free(&m);
+}
+
+int
+LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+	(void)argc;
+	(void)argv;
+	return 0;
+}
+
+int
+LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+	struct qr_diag d;
+	struct qr_mesh m;
+	int fd;
+
+	if (size > 65536)
+		return 0;
+	memset(&d, 0, sizeof(d));
+	qr_mesh_init(&m, 1);
+	if (qr_off_read((const char *)data, size, &m, &d) == QR_OK)
+		convert(&m, "OFF");
+	qr_mesh_free(&m);
+	memset(&d, 0, sizeof(d));
+	qr_mesh_init(&m, 1);
+	if (qr_stl_read((const char *)data, size, &m, &d) == QR_OK)
+		convert(&m, "STL");
+	qr_mesh_free(&m);
+	if ((fd = memfd_create("fuzz_mesh", 0)) < 0)
+		fail("memfd", "cannot be made");
+	if (size > 0 && write(fd, data, size) != (ssize_t)size)
+		fail("memfd", "cannot be written");
+	collect(qr_obj_process, fd, 0, "OBJ");
+	collect(qr_ply_process, fd, 1, "PLY");
+	close(fd);
+	return 0;
+}
