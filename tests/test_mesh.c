@@ -25,10 +25,10 @@ position(const struct qr_mesh *m, size_t i)
 	return (const double *)m->positions.data + 3 * i;
 }
 
-static const struct qr_mesh_corner *
+static uint32_t
 corner(const struct qr_mesh *m, size_t i)
 {
-	return (const struct qr_mesh_corner *)m->corners.data + i;
+	return ((const uint32_t *)m->corners.data)[i];
 }
 
 /* Runs a collecting pass of OBJ (ply 0) or PLY with a mesh sink. */
@@ -79,9 +79,9 @@ test_obj_corners_split(void **state)
 	assert_int_equal(m.normals.count, 6);
 	/* The second face's first corner is the copy of v 1 (vertex 4),
 	 * its second the copy of v 3 (vertex 5), its third v 4 (3). */
-	assert_int_equal(corner(&m, 3)->v, 4);
-	assert_int_equal(corner(&m, 4)->v, 5);
-	assert_int_equal(corner(&m, 5)->v, 3);
+	assert_int_equal(corner(&m, 3), 4);
+	assert_int_equal(corner(&m, 4), 5);
+	assert_int_equal(corner(&m, 5), 3);
 	assert_true(position(&m, 4)[0] == 0 && position(&m, 4)[1] == 0);
 	assert_true(position(&m, 5)[0] == 0 && position(&m, 5)[1] == 1);
 	assert_true(((const double *)m.normals.data)[3 * 4 + 2] == -1);
@@ -108,7 +108,7 @@ test_obj_references(void **state)
 	assert_int_equal(m.extra.missing_refs, 1);
 	assert_int_equal(m.extra.short_faces, 1);
 	assert_int_equal(qr_mesh_faces(&m), 1);
-	assert_int_equal(corner(&m, 2)->v, 2);
+	assert_int_equal(corner(&m, 2), 2);
 	qr_mesh_free(&m);
 	assert_int_equal(collect(0, "v 0 0 0\nv 1 0 0\nf 1 2 3\n", &m), QR_OK);
 	assert_int_equal(qr_mesh_finish(&m, &bad), QR_ERR_PARSE);
@@ -162,7 +162,7 @@ test_triangulate(void **state)
 	assert_int_equal(qr_mesh_faces(&m), 5);
 	/* The pentagon's last triangle is (1, 4, 5), 0-based 0 3 4. */
 	for (k = 0; k < 3; k++)
-		assert_int_equal(corner(&m, 12 + (size_t)k)->v, last[k]);
+		assert_int_equal(corner(&m, 12 + (size_t)k), last[k]);
 	qr_mesh_free(&m);
 }
 
@@ -211,8 +211,8 @@ test_stl_welds(void **state)
 	assert_int_equal(qr_stl_read(stl, sizeof(stl) - 1, &m, &d), QR_OK);
 	assert_int_equal(qr_mesh_vertices(&m), 4);
 	assert_int_equal(m.extra.face_normals, 2);
-	assert_int_equal(corner(&m, 3)->v, 1);
-	assert_int_equal(corner(&m, 5)->v, 2);
+	assert_int_equal(corner(&m, 3), 1);
+	assert_int_equal(corner(&m, 5), 2);
 	qr_mesh_free(&m);
 }
 

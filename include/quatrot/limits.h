@@ -31,6 +31,7 @@ enum qr_limit {
 	QR_LIMIT_DATA_URI,	/* bytes one data: URI decodes to */
 	QR_LIMIT_ACCESSOR,	/* elements of one glTF accessor */
 	QR_LIMIT_DRACO_RATIO,	/* values a Draco stream decodes to per byte */
+	QR_LIMIT_DRACO_SYMBOLS,	/* symbols of one attribute Draco re-encodes */
 	QR_LIMIT_MESHOPT_RATIO,	/* bytes a meshopt view decodes to per byte */
 	QR_LIMIT_PLY_HEADER,	/* bytes of a PLY header */
 	QR_LIMIT_PLY_RECORD,	/* bytes of one ascii or list PLY record */

@@ -31,9 +31,12 @@
 extern "C" {
 #endif
 
-/* One corner of a face: 0-based indices, -1 for none. */
-struct qr_mesh_corner {
-	int64_t		v, t, n;
+/* The vertex index of a corner that names no vertex. */
+#define QR_MESH_NO_VERTEX	UINT32_MAX
+
+/* An OBJ corner's vt and vn: 0-based indices, -1 for none. */
+struct qr_mesh_ref {
+	int32_t		t, n;
 };
 
 /* What the input held beside the mesh, counted for the loss report. */
@@ -63,7 +66,13 @@ struct qr_mesh {
 	struct qr_array	normals;	/* double x y z */
 	struct qr_array	texcoords;	/* double u v */
 	struct qr_array	colors;		/* float r g b a, in [0, 1] */
-	struct qr_array	corners;	/* struct qr_mesh_corner */
+	struct qr_array	corners;	/* uint32_t vertex of each corner */
+	/*
+	 * OBJ: struct qr_mesh_ref of each corner, made at the first corner
+	 * with a vt or vn (none before it had one); freed by
+	 * qr_mesh_finish().
+	 */
+	struct qr_array	refs;
 	struct qr_array	faces;		/* uint32_t corners in each face */
 	/*
 	 * Normals, texture coordinates and colours are one per vertex (PLY,
@@ -99,7 +108,8 @@ void		qr_mesh_color(struct qr_mesh *m, const float rgba[4]);
 /*
  * A face, one corner at a time between qr_mesh_face_begin() and
  * qr_mesh_face_end().  Indices are 0-based (the reader resolves OBJ's
- * negative ones); for a per-vertex mesh t and n are ignored.
+ * negative ones), -1 for none; for a per-vertex mesh t and n are
+ * ignored.  A v beyond 32 bits is kept as one that names no vertex.
  */
 void		qr_mesh_face_begin(struct qr_mesh *m);
 void		qr_mesh_face_corner(struct qr_mesh *m, int64_t v, int64_t t,
@@ -111,7 +121,8 @@ void		qr_mesh_face_end(struct qr_mesh *m);
  * a record again from its start forgets what it added of it.
  */
 struct qr_mesh_mark {
-	size_t		positions, normals, texcoords, colors, corners, faces;
+	size_t		positions, normals, texcoords, colors, corners, refs;
+	size_t		faces;
 };
 
 void		qr_mesh_save(const struct qr_mesh *m, struct qr_mesh_mark *k);
@@ -121,8 +132,8 @@ void		qr_mesh_rewind(struct qr_mesh *m, const struct qr_mesh_mark *k);
  * Checks every corner against the arrays, then gives each distinct
  * corner triple its own vertex: afterwards positions, normals (if any),
  * texcoords (if any) and colors (if any) have one entry per vertex, and
- * every corner's v is a vertex index (t and n equal to v, or -1 where the
- * mesh has no such array).  A vertex that no face names keeps its place.
+ * every corner is a vertex index.  A vertex that no face names keeps its
+ * place; OBJ vt and vn that no corner names are dropped.
  * A corner's t or n naming no value is made -1 and counted in
  * extra.missing_refs; a face of fewer than three corners is dropped and
  * counted in extra.short_faces; a vertex left with no normal or texture

@@ -43,7 +43,7 @@ keeps(enum qr_format to, char what)
 static uint64_t
 unused_vertices(const struct qr_mesh *m)
 {
-	const struct qr_mesh_corner *c = m->corners.data;
+	const uint32_t *c = m->corners.data;
 	unsigned char *used = calloc(m->positions.count + 1, 1);
 	uint64_t n = 0;
 	size_t i;
@@ -51,7 +51,7 @@ unused_vertices(const struct qr_mesh *m)
 	if (used == NULL)
 		return 0;
 	for (i = 0; i < m->corners.count; i++)
-		used[c[i].v] = 1;
+		used[c[i]] = 1;
 	for (i = 0; i < m->positions.count; i++)
 		n += !used[i];
 	free(used);
@@ -248,45 +248,142 @@ bin_uri(const char *target)
 	return uri;
 }
 
-/*
- * m as a .gltf into w, its buffer into bin to be written beside it as
- * the output's stem .bin, or on standard output a data: URI.
- */
-static qr_status
-write_gltf(const struct request *req, const struct qr_mesh *m,
-    const char *generator, struct qr_mesh_written *w,
-    struct qr_mesh_written *bin)
-{
-	char *uri = NULL;
-	qr_status st;
+/* The outputs of a conversion: the file, and a .gltf's .bin beside it. */
+struct outputs {
+	struct qr_writer out, bin;
+	int		 has_bin;
+	char		*bin_path;
+};
 
-	if (req->output != NULL && (uri = bin_uri(req->output)) == NULL)
-		return QR_ERR_NOMEM;
-	st = qr_mesh_write_gltf(m, generator, uri, w, bin);
-	free(uri);
-	return st;
+/* Hands bytes to a qr_writer (a qr_mesh_put). */
+static void
+writer_put(void *ctx, const void *data, size_t len)
+{
+	qr_writer_put(ctx, data, len);
 }
 
 /*
- * Writes m in format to; returns a status with *w filled (and, for a
- * .gltf, *bin with the file to write beside it).
+ * Opens the output (discarded with -n) and, for a .gltf written to a file,
+ * the .bin beside it, both as temporaries until committed.  Returns an
+ * exit status.
+ */
+static int
+open_outputs(const struct request *req, enum qr_format to, struct outputs *o)
+{
+	const char *target = req->output;
+	int err = 0;
+	qr_status st;
+
+	memset(o, 0, sizeof(*o));
+	if (to == QR_FORMAT_GLTF && target != NULL) {
+		char *dir = output_folder(target), *stem = output_stem(target);
+		char *name = NULL;
+
+		if (stem != NULL && (name = malloc(strlen(stem) + 5)) != NULL)
+			sprintf(name, "%s.bin", stem);
+		if (dir != NULL && name != NULL)
+			o->bin_path = path_in(dir, name);
+		free(dir);
+		free(stem);
+		free(name);
+		if (o->bin_path == NULL) {
+			say("%s: %s: out of memory\n", progname, target);
+			return EXIT_INPUT;
+		}
+		st = req->dry_run ? qr_writer_open_discard(&o->bin) :
+		    qr_writer_open(o->bin_path, &o->bin, &err);
+		if (st != QR_OK) {
+			say("%s: %s: cannot write: %s\n", progname,
+			    o->bin_path, strerror(err));
+			free(o->bin_path);
+			return EXIT_INPUT;
+		}
+		o->has_bin = 1;
+	}
+	st = req->dry_run ? qr_writer_open_discard(&o->out) :
+	    qr_writer_open(target, &o->out, &err);
+	if (st != QR_OK) {
+		say("%s: %s: cannot write: %s\n", progname,
+		    target != NULL ? target : "stdout", strerror(err));
+		if (o->has_bin)
+			qr_writer_abort(&o->bin);
+		free(o->bin_path);
+		return EXIT_INPUT;
+	}
+	return 0;
+}
+
+/* Drops the outputs: nothing is left of them. */
+static void
+abort_outputs(struct outputs *o)
+{
+	if (o->has_bin)
+		qr_writer_abort(&o->bin);
+	qr_writer_abort(&o->out);
+	free(o->bin_path);
+}
+
+/*
+ * Renames the outputs into place, the .bin first (or, with -n, drops
+ * them).  Returns an exit status.
+ */
+static int
+commit_outputs(const struct request *req, struct outputs *o)
+{
+	const char *target = req->output != NULL ? req->output : "stdout";
+
+	if (req->dry_run) {
+		abort_outputs(o);
+		return 0;
+	}
+	if (o->has_bin && qr_writer_commit(&o->bin) != QR_OK) {
+		say("%s: %s: %s\n", progname, o->bin_path,
+		    strerror(o->bin.error));
+		qr_writer_abort(&o->out);
+		free(o->bin_path);
+		return EXIT_INPUT;
+	}
+	free(o->bin_path);
+	if (qr_writer_commit(&o->out) != QR_OK) {
+		say("%s: %s: %s\n", progname, target, strerror(o->out.error));
+		return EXIT_INPUT;
+	}
+	return 0;
+}
+
+/*
+ * Writes m in format to into the outputs: GLB and a .gltf's .bin handed
+ * over as they are made, the others made whole in *w first.  Returns a
+ * status, with why set where OpenMesh says what failed.
  */
 static qr_status
 write_mesh(const struct request *req, struct qr_mesh *m, enum qr_format to,
-    int encoding, struct qr_mesh_written *w, struct qr_mesh_written *bin,
-    char *why, size_t whylen)
+    int encoding, struct outputs *o, struct qr_mesh_written *w, char *why,
+    size_t whylen)
 {
 	static const char generator[] = "quatrot " QUATROT_VERSION;
+	char *uri = NULL;
+	qr_status st;
 
-	if (to == QR_FORMAT_OBJ)
-		return qr_mesh_write_obj(m, req->digits, generator, w);
 	if (to == QR_FORMAT_GLB)
-		return qr_mesh_write_glb(m, generator, w);
-	if (to == QR_FORMAT_GLTF)
-		return write_gltf(req, m, generator, w, bin);
-	return qr_mesh_write_openmesh(m, to == QR_FORMAT_PLY ? QR_MESH_PLY :
-	    to == QR_FORMAT_OFF ? QR_MESH_OFF : QR_MESH_STL,
-	    to == QR_FORMAT_OFF ? 0 : encoding, w, why, whylen);
+		return qr_mesh_write_glb(m, generator, writer_put, &o->out, w);
+	if (to == QR_FORMAT_OBJ) {
+		st = qr_mesh_write_obj(m, req->digits, generator, w);
+	} else if (to == QR_FORMAT_GLTF) {
+		if (o->has_bin && (uri = bin_uri(req->output)) == NULL)
+			return QR_ERR_NOMEM;
+		st = qr_mesh_write_gltf(m, generator, uri, writer_put, &o->bin,
+		    w);
+		free(uri);
+	} else {
+		st = qr_mesh_write_openmesh(m, to == QR_FORMAT_PLY ?
+		    QR_MESH_PLY : to == QR_FORMAT_OFF ? QR_MESH_OFF :
+		    QR_MESH_STL, to == QR_FORMAT_OFF ? 0 : encoding, w, why,
+		    whylen);
+	}
+	if (st == QR_OK)
+		qr_writer_put(&o->out, w->data, w->len);
+	return st;
 }
 
 /* Reports the losses of w in l; with --strict, exit 3. */
@@ -311,62 +408,6 @@ report_losses(const struct request *req, const struct loss *l, size_t n,
 }
 
 /*
- * Writes the bytes of w to the output (or drops them, -n), after those of
- * bin, if any, to the .bin beside it.
- */
-static int
-commit_mesh(const struct request *req, const struct qr_mesh_written *w,
-    const struct qr_mesh_written *bin)
-{
-	const char *target = req->output;
-	struct qr_writer out;
-	int err = 0;
-	qr_status st;
-
-	if (bin->len > 0 && target != NULL && !req->dry_run) {
-		char *dir = output_folder(target);
-		char *stem = output_stem(target), *name = NULL, *path = NULL;
-
-		if (stem != NULL && (name = malloc(strlen(stem) + 5)) != NULL)
-			sprintf(name, "%s.bin", stem);
-		if (dir != NULL && name != NULL)
-			path = path_in(dir, name);
-		st = path == NULL ? QR_ERR_NOMEM : qr_writer_open(path, &out,
-		    &err);
-		if (st == QR_OK) {
-			qr_writer_put(&out, bin->data, bin->len);
-			st = qr_writer_commit(&out);
-			err = out.error;
-		}
-		if (st != QR_OK)
-			say("%s: %s: %s\n", progname, path != NULL ? path :
-			    target, strerror(err != 0 ? err : ENOMEM));
-		free(dir);
-		free(stem);
-		free(name);
-		free(path);
-		if (st != QR_OK)
-			return EXIT_INPUT;
-	}
-	st = req->dry_run ? qr_writer_open_discard(&out) :
-	    qr_writer_open(target, &out, &err);
-	if (st != QR_OK) {
-		say("%s: %s: cannot write: %s\n", progname,
-		    target != NULL ? target : "stdout", strerror(err));
-		return EXIT_INPUT;
-	}
-	qr_writer_put(&out, w->data, w->len);
-	if (req->dry_run) {
-		qr_writer_abort(&out);
-	} else if (qr_writer_commit(&out) != QR_OK) {
-		say("%s: %s: %s\n", progname, target != NULL ? target :
-		    "stdout", strerror(out.error));
-		return EXIT_INPUT;
-	}
-	return 0;
-}
-
-/*
  * Turns the mesh m (read from from) by total about the request's pivot,
  * shaped for to, and writes it.  Returns an exit status.
  */
@@ -375,7 +416,8 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
     enum qr_format to, int encoding, struct qr_mesh *m,
     const struct qr_gltf_flat *flat, double started)
 {
-	struct qr_mesh_written w, bin;
+	struct qr_mesh_written w;
+	struct outputs o;
 	struct qr_rotation rot;
 	struct loss l[24];
 	uint64_t bad = 0, split = 0;
@@ -411,16 +453,21 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 		say("%s: %s: out of memory\n", progname, input_name(req));
 		return EXIT_INPUT;
 	}
-	memset(&bin, 0, sizeof(bin));
-	if ((st = write_mesh(req, m, to, encoding, &w, &bin, why,
+	if ((status = open_outputs(req, to, &o)) != 0)
+		return status;
+	if ((st = write_mesh(req, m, to, encoding, &o, &w, why,
 	    sizeof(why))) != QR_OK) {
 		say("%s: %s: %s\n", progname, input_name(req), why[0] != '\0' ?
 		    why : qr_strerror(st));
+		abort_outputs(&o);
+		qr_mesh_written_free(&w);
 		return EXIT_INPUT;
 	}
 	n = losses(m, to, &w, flat, l);
-	if ((status = report_losses(req, l, n, to)) == 0)
-		status = commit_mesh(req, &w, &bin);
+	if ((status = report_losses(req, l, n, to)) != 0)
+		abort_outputs(&o);
+	else
+		status = commit_outputs(req, &o);
 	if (status == 0 && m->positions.count == 0 && !req->quiet)
 		say("%s: %s: warning: no vertices: nothing was rotated\n",
 		    progname, input_name(req));
@@ -437,7 +484,6 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 		    seconds_now() - started, req->dry_run ?
 		    " (dry run, nothing written)" : "");
 	qr_mesh_written_free(&w);
-	qr_mesh_written_free(&bin);
 	return status;
 }
 

@@ -50,6 +50,7 @@ struct Limits {
 	uint64_t	data_uri;
 	uint64_t	accessor;
 	uint64_t	draco_ratio;
+	uint64_t	draco_symbols;
 	uint64_t	meshopt_ratio;
 	uint32_t	depth;
 	uint32_t	node_depth;

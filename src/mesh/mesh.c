@@ -32,6 +32,7 @@ qr_mesh_free(struct qr_mesh *m)
 	free(m->texcoords.data);
 	free(m->colors.data);
 	free(m->corners.data);
+	free(m->refs.data);
 	free(m->faces.data);
 	qr_mesh_init(m, 0);
 }
@@ -93,18 +94,36 @@ qr_mesh_face_begin(struct qr_mesh *m)
 		*n = 0;
 }
 
+/* An OBJ vt or vn index as stored: -1 for none, INT32_MAX for a bad one. */
+static int32_t
+ref_index(int64_t i)
+{
+	return i == -1 ? -1 : i >= 0 && i < INT32_MAX ? (int32_t)i : INT32_MAX;
+}
+
 void
 qr_mesh_face_corner(struct qr_mesh *m, int64_t v, int64_t t, int64_t n)
 {
-	struct qr_mesh_corner *c;
+	uint32_t *c;
+	struct qr_mesh_ref *r;
 
 	if (m->faces.count == 0 ||
 	    (c = grow(m, &m->corners, sizeof(*c))) == NULL)
 		return;
-	c->v = v;
-	c->t = t;
-	c->n = n;
+	*c = v >= 0 && v < QR_MESH_NO_VERTEX ? (uint32_t)v :
+	    QR_MESH_NO_VERTEX;
 	((uint32_t *)m->faces.data)[m->faces.count - 1]++;
+	if (m->per_vertex || (t == -1 && n == -1 && m->refs.count == 0))
+		return;
+	/* The corners before the first with a vt or vn had none. */
+	while (m->refs.count < m->corners.count && !m->failed)
+		if ((r = grow(m, &m->refs, sizeof(*r))) != NULL)
+			r->t = r->n = -1;
+	if (m->failed)
+		return;
+	r = (struct qr_mesh_ref *)m->refs.data + m->refs.count - 1;
+	r->t = ref_index(t);
+	r->n = ref_index(n);
 }
 
 void
@@ -121,6 +140,7 @@ qr_mesh_save(const struct qr_mesh *m, struct qr_mesh_mark *k)
 	k->texcoords = m->texcoords.count;
 	k->colors = m->colors.count;
 	k->corners = m->corners.count;
+	k->refs = m->refs.count;
 	k->faces = m->faces.count;
 }
 
@@ -132,60 +152,63 @@ qr_mesh_rewind(struct qr_mesh *m, const struct qr_mesh_mark *k)
 	m->texcoords.count = k->texcoords;
 	m->colors.count = k->colors;
 	m->corners.count = k->corners;
+	m->refs.count = k->refs;
 	m->faces.count = k->faces;
 }
 
 /* Whether index i names one of count values, or none (-1) at all. */
 static int
-names_value(int64_t i, size_t count)
+names_value(int32_t i, size_t count)
 {
 	return i == -1 || (i >= 0 && (uint64_t)i < count);
 }
 
 /*
- * Checks the corners of every face; a per-vertex mesh's t and n become
- * its v.  Returns the number of the first bad face, or -1.
+ * Checks the corners of every face.  Returns the number of the first bad
+ * face, or -1.
  */
 static int64_t
 check_corners(struct qr_mesh *m)
 {
-	struct qr_mesh_corner *c = m->corners.data;
-	const uint32_t *faces = m->faces.data;
+	const uint32_t *c = m->corners.data, *faces = m->faces.data;
+	struct qr_mesh_ref *r = m->refs.data;
 	size_t f, k, at = 0, nv = m->positions.count;
 
 	for (f = 0; f < m->faces.count; f++) {
 		for (k = 0; k < faces[f]; k++, at++) {
-			if (c[at].v < 0 || (uint64_t)c[at].v >= nv)
+			if (c[at] >= nv)
 				return (int64_t)f;
-			if (m->per_vertex) {
-				c[at].t = m->texcoords.count > 0 ? c[at].v : -1;
-				c[at].n = m->normals.count > 0 ? c[at].v : -1;
-			} else {
-				/* As viewers do, a reference to a vt or vn
-				 * that does not exist is left out. */
-				if (!names_value(c[at].t, m->texcoords.count)) {
-					c[at].t = -1;
-					m->extra.missing_refs++;
-				}
-				if (!names_value(c[at].n, m->normals.count)) {
-					c[at].n = -1;
-					m->extra.missing_refs++;
-				}
+			if (at >= m->refs.count)
+				continue;
+			/* As viewers do, a reference to a vt or vn that does
+			 * not exist is left out. */
+			if (!names_value(r[at].t, m->texcoords.count)) {
+				r[at].t = -1;
+				m->extra.missing_refs++;
+			}
+			if (!names_value(r[at].n, m->normals.count)) {
+				r[at].n = -1;
+				m->extra.missing_refs++;
 			}
 		}
 	}
 	return -1;
 }
 
+/* A corner's (v, vt, vn). */
+struct triple {
+	int64_t		v, t, n;
+};
+
 /* An open-addressed table from a corner triple to its output vertex. */
 struct triple_table {
-	struct qr_mesh_corner	*keys;
+	struct triple		*keys;
 	int64_t			*vertex;
 	size_t			 mask;
 };
 
 static uint64_t
-triple_hash(const struct qr_mesh_corner *c)
+triple_hash(const struct triple *c)
 {
 	uint64_t h = (uint64_t)c->v * 0x9e3779b97f4a7c15u;
 
@@ -199,7 +222,7 @@ triple_hash(const struct qr_mesh_corner *c)
  * where it goes.
  */
 static size_t
-triple_slot(const struct triple_table *t, const struct qr_mesh_corner *c)
+triple_slot(const struct triple_table *t, const struct triple *c)
 {
 	size_t i = (size_t)triple_hash(c) & t->mask;
 
@@ -263,12 +286,14 @@ count_missing(struct qr_mesh *m, const int64_t *first_t,
 /*
  * OBJ: gives each distinct (v, vt, vn) its own vertex.  A vertex keeps the
  * triple of the first corner that names it; another triple of the same
- * position gets a new vertex, a copy of the position (and colour).
+ * position gets a new vertex, a copy of the position (and colour).  The
+ * corners' refs are then freed.
  */
 static qr_status
 split_corners(struct qr_mesh *m)
 {
-	struct qr_mesh_corner *c = m->corners.data;
+	uint32_t *c = m->corners.data;
+	const struct qr_mesh_ref *r = m->refs.data;
 	size_t nc = m->corners.count, nv = m->positions.count, i, cap = 16;
 	int64_t *first_t = NULL, *first_n = NULL;
 	struct triple_table t = { NULL, NULL, 0 };
@@ -289,30 +314,33 @@ split_corners(struct qr_mesh *m)
 	for (i = 0; i < nv; i++)
 		first_t[i] = first_n[i] = -2;
 	for (i = 0; i < nc; i++) {
-		size_t v = (size_t)c[i].v, slot;
+		struct triple k = { c[i], i < m->refs.count ? r[i].t : -1,
+		    i < m->refs.count ? r[i].n : -1 };
+		size_t v = c[i], slot;
 
 		if (first_t[v] == -2) {
-			first_t[v] = c[i].t;
-			first_n[v] = c[i].n;
+			first_t[v] = k.t;
+			first_n[v] = k.n;
 			continue;
 		}
-		if (first_t[v] == c[i].t && first_n[v] == c[i].n)
+		if (first_t[v] == k.t && first_n[v] == k.n)
 			continue;
-		slot = triple_slot(&t, &c[i]);
+		slot = triple_slot(&t, &k);
 		if (t.vertex[slot] < 0) {
 			size_t nw = m->positions.count;
 
-			if (!repeat_item(m, &m->positions, v,
+			if (nw >= QR_MESH_NO_VERTEX - 1 ||
+			    !repeat_item(m, &m->positions, v,
 			    3 * sizeof(double)) || (m->colors.count > 0 &&
 			    !repeat_item(m, &m->colors, v, 4 * sizeof(float))))
 				goto out;
-			t.keys[slot] = c[i];
+			t.keys[slot] = k;
 			t.vertex[slot] = (int64_t)nw;
-			first_t[nw] = c[i].t;
-			first_n[nw] = c[i].n;
+			first_t[nw] = k.t;
+			first_n[nw] = k.n;
 			m->split++;
 		}
-		c[i].v = t.vertex[slot];
+		c[i] = (uint32_t)t.vertex[slot];
 	}
 	nv = m->positions.count;
 	for (i = 0; i < nv; i++) {
@@ -323,10 +351,8 @@ split_corners(struct qr_mesh *m)
 	if (!gather(m, &m->texcoords, first_t, nv, 2 * sizeof(double)) ||
 	    !gather(m, &m->normals, first_n, nv, 3 * sizeof(double)))
 		goto out;
-	for (i = 0; i < nc; i++) {
-		c[i].t = m->texcoords.count > 0 ? c[i].v : -1;
-		c[i].n = m->normals.count > 0 ? c[i].v : -1;
-	}
+	free(m->refs.data);
+	memset(&m->refs, 0, sizeof(m->refs));
 	st = QR_OK;
 out:
 	free(first_t);
@@ -340,9 +366,9 @@ out:
 static void
 drop_short_faces(struct qr_mesh *m)
 {
-	uint32_t *faces = m->faces.data;
-	struct qr_mesh_corner *c = m->corners.data;
-	size_t f, kept = 0, at = 0, to = 0;
+	uint32_t *faces = m->faces.data, *c = m->corners.data;
+	struct qr_mesh_ref *r = m->refs.data;
+	size_t f, kept = 0, at = 0, to = 0, refs = 0;
 
 	for (f = 0; f < m->faces.count; at += faces[f], f++) {
 		if (faces[f] < 3) {
@@ -350,11 +376,20 @@ drop_short_faces(struct qr_mesh *m)
 			continue;
 		}
 		memmove(c + to, c + at, faces[f] * sizeof(*c));
+		/* The refs stop where no corner had a vt or vn. */
+		if (at < m->refs.count) {
+			size_t n = m->refs.count - at < faces[f] ?
+			    m->refs.count - at : faces[f];
+
+			memmove(r + to, r + at, n * sizeof(*r));
+			refs = to + n;
+		}
 		to += faces[f];
 		faces[kept++] = faces[f];
 	}
 	m->faces.count = kept;
 	m->corners.count = to;
+	m->refs.count = refs;
 }
 
 qr_status
@@ -378,8 +413,13 @@ qr_mesh_finish(struct qr_mesh *m, uint64_t *bad_face)
 		    (m->texcoords.count != 0 &&
 		    m->texcoords.count != m->positions.count))
 			return QR_ERR_INTERNAL;
-	} else if ((st = split_corners(m)) != QR_OK)
+	} else if (m->refs.count == 0) {
+		/* No corner names a vt or vn: nothing to split, and the
+		 * vt and vn are nobody's. */
+		m->texcoords.count = m->normals.count = 0;
+	} else if ((st = split_corners(m)) != QR_OK) {
 		return st;
+	}
 	if (m->colors.count != 0 && m->colors.count != m->positions.count)
 		return QR_ERR_INTERNAL;
 	m->finished = 1;
@@ -413,11 +453,9 @@ qr_mesh_fits_float(const struct qr_mesh *m)
 qr_status
 qr_mesh_triangulate(struct qr_mesh *m, uint64_t *split)
 {
-	const uint32_t *faces = m->faces.data;
-	const struct qr_mesh_corner *c = m->corners.data;
+	const uint32_t *faces = m->faces.data, *c = m->corners.data;
 	size_t f, k, at = 0, tris = 0;
-	struct qr_mesh_corner *nc;
-	uint32_t *nf;
+	uint32_t *nc, *nf;
 
 	*split = 0;
 	for (f = 0; f < m->faces.count; f++) {

@@ -14,66 +14,30 @@
 enum { ARRAY_BUFFER = 34962, ELEMENT_ARRAY_BUFFER = 34963 };
 enum { FLOAT = 5126, UNSIGNED_SHORT = 5123, UNSIGNED_INT = 5125 };
 
-/* One attribute or the indices: a view of the BIN chunk and its accessor. */
+/* One attribute or the indices: a view of the buffer and its accessor. */
 struct section {
 	const char	*attribute;	/* NULL for the indices */
 	const char	*type;		/* "VEC3", "SCALAR", ... */
 	int		 component;	/* FLOAT, ... */
+	int		 values;	/* per element */
 	size_t		 count, offset, length;
 	float		 min[3], max[3];	/* POSITION only */
 };
 
-/* Appends the byte with to b until its length is a multiple of 4. */
+/* What a document holds: its sections and the buffer's length. */
+struct plan {
+	struct section	 s[5];
+	size_t		 n, length;
+};
+
+/* Values are converted and handed over this many at a time. */
+#define CHUNK	4096
+
+/* Appends the string t to b. */
 static void
-pad(struct qr_buf *b, char with)
+put_text(struct qr_buf *b, const char *t)
 {
-	while (b->len % 4 != 0)
-		qr_buf_put(b, &with, 1);
-}
-
-/* Appends count vectors of n floats, converted from doubles, to bin. */
-static void
-put_floats(struct qr_buf *bin, const double *v, size_t count, int n)
-{
-	size_t i;
-
-	for (i = 0; i < count * (size_t)n; i++) {
-		float f = (float)v[i];
-
-		qr_buf_put(bin, &f, sizeof(f));
-	}
-}
-
-/*
- * Appends the normals, each made unit length, to bin; returns 0 (nothing
- * appended) if one is zero, which glTF cannot hold.
- */
-static int
-put_normals(struct qr_buf *bin, const struct qr_mesh *m,
-    struct qr_mesh_written *out)
-{
-	const double *n = m->normals.data;
-	size_t i;
-	int j;
-
-	for (i = 0; i < m->normals.count; i++)
-		if (!(n[3 * i] != 0 || n[3 * i + 1] != 0 || n[3 * i + 2] != 0)) {
-			out->zero_normals++;
-		}
-	if (out->zero_normals > 0)
-		return 0;
-	for (i = 0; i < m->normals.count; i++) {
-		double len = sqrt(n[3 * i] * n[3 * i] + n[3 * i + 1] *
-		    n[3 * i + 1] + n[3 * i + 2] * n[3 * i + 2]);
-		float f[3];
-
-		for (j = 0; j < 3; j++)
-			f[j] = (float)(n[3 * i + j] / len);
-		if (fabs(len - 1) > 1e-6)
-			out->normalized++;
-		qr_buf_put(bin, f, sizeof(f));
-	}
-	return 1;
+	qr_buf_put(b, t, strlen(t));
 }
 
 /* Appends the JSON of the accessor and view of s (number k) to json. */
@@ -122,126 +86,179 @@ position_bounds(const struct qr_mesh *m, struct section *s)
 		}
 }
 
-/* Appends the sections' data to bin, recording each in s[]; returns how many. */
-static size_t
-put_sections(struct qr_buf *bin, const struct qr_mesh *m, struct section *s,
+/*
+ * Whether m's normals can be written: none is zero, which glTF cannot
+ * hold (each counted in out), and how many are not of unit length.
+ */
+static int
+normals_fit(const struct qr_mesh *m, struct qr_mesh_written *out)
+{
+	const double *n = m->normals.data;
+	size_t i;
+
+	for (i = 0; i < m->normals.count; i++) {
+		double len = sqrt(n[3 * i] * n[3 * i] + n[3 * i + 1] *
+		    n[3 * i + 1] + n[3 * i + 2] * n[3 * i + 2]);
+
+		out->zero_normals += len == 0;
+		out->normalized += len != 0 && fabs(len - 1) > 1e-6;
+	}
+	return m->normals.count > 0 && out->zero_normals == 0;
+}
+
+/* Adds a section of count elements of values components of size bytes. */
+static void
+add_section(struct plan *pl, const char *attribute, const char *type,
+    int component, int values, size_t size, size_t count)
+{
+	struct section *s = &pl->s[pl->n++];
+
+	memset(s, 0, sizeof(*s));
+	s->attribute = attribute;
+	s->type = type;
+	s->component = component;
+	s->values = values;
+	s->count = count;
+	s->offset = pl->length;
+	s->length = count * (size_t)values * size;
+	pl->length += (s->length + 3) & ~(size_t)3;
+}
+
+/* What m's document holds, counted in out. */
+static void
+plan_sections(const struct qr_mesh *m, struct plan *pl,
     struct qr_mesh_written *out)
 {
-	size_t n = 0, i, nv = m->positions.count;
-	const float *c = m->colors.data;
-	const struct qr_mesh_corner *corners = m->corners.data;
+	size_t nv = m->positions.count;
 
-	s[n] = (struct section){ "POSITION", "VEC3", FLOAT, nv, 0, 0,
-	    { 0, 0, 0 }, { 0, 0, 0 } };
-	position_bounds(m, &s[n]);
-	put_floats(bin, m->positions.data, nv, 3);
-	s[n].length = bin->len - s[n].offset;
-	n++;
-	if (m->normals.count > 0) {
-		s[n] = (struct section){ "NORMAL", "VEC3", FLOAT, nv, bin->len,
-		    0, { 0, 0, 0 }, { 0, 0, 0 } };
-		if (put_normals(bin, m, out)) {
-			s[n].length = bin->len - s[n].offset;
-			n++;
-		}
-	}
-	if (m->texcoords.count > 0) {
-		const double *t = m->texcoords.data;
-
-		s[n] = (struct section){ "TEXCOORD_0", "VEC2", FLOAT, nv,
-		    bin->len, 0, { 0, 0, 0 }, { 0, 0, 0 } };
-		/* glTF's texture origin is the top left, OBJ's and PLY's the
-		 * bottom left. */
-		for (i = 0; i < nv; i++) {
-			float uv[2] = { (float)t[2 * i],
-			    (float)(1 - t[2 * i + 1]) };
-
-			qr_buf_put(bin, uv, sizeof(uv));
-		}
-		s[n].length = bin->len - s[n].offset;
-		n++;
-	}
-	if (m->colors.count > 0) {
-		int k = m->has_alpha ? 4 : 3;
-
-		s[n] = (struct section){ "COLOR_0", k == 4 ? "VEC4" : "VEC3",
-		    FLOAT, nv, bin->len, 0, { 0, 0, 0 }, { 0, 0, 0 } };
-		for (i = 0; i < nv; i++)
-			qr_buf_put(bin, c + 4 * i, (size_t)k * sizeof(float));
-		s[n].length = bin->len - s[n].offset;
-		n++;
-	}
-	if (m->faces.count > 0) {
-		int wide = nv > 65535;
-
-		s[n] = (struct section){ NULL, "SCALAR", wide ? UNSIGNED_INT :
-		    UNSIGNED_SHORT, m->corners.count, bin->len, 0,
-		    { 0, 0, 0 }, { 0, 0, 0 } };
-		for (i = 0; i < m->corners.count; i++) {
-			uint32_t v32 = (uint32_t)corners[i].v;
-			uint16_t v16 = (uint16_t)corners[i].v;
-
-			if (wide)
-				qr_buf_put(bin, &v32, sizeof(v32));
-			else
-				qr_buf_put(bin, &v16, sizeof(v16));
-		}
-		s[n].length = bin->len - s[n].offset;
-		pad(bin, 0);
-		n++;
-	}
-	return n;
+	pl->n = pl->length = 0;
+	add_section(pl, "POSITION", "VEC3", FLOAT, 3, 4, nv);
+	position_bounds(m, &pl->s[0]);
+	if (normals_fit(m, out))
+		add_section(pl, "NORMAL", "VEC3", FLOAT, 3, 4, nv);
+	if (m->texcoords.count > 0)
+		add_section(pl, "TEXCOORD_0", "VEC2", FLOAT, 2, 4, nv);
+	if (m->colors.count > 0)
+		add_section(pl, "COLOR_0", m->has_alpha ? "VEC4" : "VEC3",
+		    FLOAT, m->has_alpha ? 4 : 3, 4, nv);
+	if (m->faces.count > 0)
+		add_section(pl, NULL, "SCALAR", nv > 65535 ? UNSIGNED_INT :
+		    UNSIGNED_SHORT, 1, nv > 65535 ? 4 : 2, m->corners.count);
 }
 
-/* Appends the string t to b. */
-static void
-put_text(struct qr_buf *b, const char *t)
+/* Value k of element i of section s, as a float. */
+static float
+value(const struct qr_mesh *m, const struct section *s, size_t i, int k)
 {
-	qr_buf_put(b, t, strlen(t));
+	const double *p;
+	double len;
+
+	switch (s->attribute[0]) {
+	case 'P':
+		return (float)((const double *)m->positions.data)[3 * i + k];
+	case 'N':
+		p = (const double *)m->normals.data + 3 * i;
+		len = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+		return (float)(p[k] / len);
+	case 'T':
+		p = (const double *)m->texcoords.data + 2 * i;
+		/* glTF's texture origin is the top left, OBJ's and PLY's
+		 * the bottom left. */
+		return (float)(k == 0 ? p[0] : 1 - p[1]);
+	default:
+		return ((const float *)m->colors.data)[4 * i + k];
+	}
 }
 
-/* Appends the 32-bit little-endian value v to b. */
+/* Hands section s's bytes, padded to 4, to put a chunk at a time. */
 static void
-put_u32(struct qr_buf *b, uint32_t v)
+emit(const struct qr_mesh *m, const struct section *s, qr_mesh_put put,
+    void *ctx)
 {
-	unsigned char le[4] = { (unsigned char)v, (unsigned char)(v >> 8),
-	    (unsigned char)(v >> 16), (unsigned char)(v >> 24) };
+	unsigned char chunk[4 * CHUNK];
+	const uint32_t *c = m->corners.data;
+	size_t i, used = 0, total = s->count * (size_t)s->values;
+	static const unsigned char zero[4] = { 0, 0, 0, 0 };
 
-	qr_buf_put(b, le, 4);
+	for (i = 0; i < total; i++) {
+		if (s->attribute == NULL && s->component == UNSIGNED_SHORT) {
+			uint16_t v = (uint16_t)c[i];
+
+			memcpy(chunk + used, &v, 2);
+			used += 2;
+		} else if (s->attribute == NULL) {
+			memcpy(chunk + used, &c[i], 4);
+			used += 4;
+		} else {
+			float f = value(m, s, i / (size_t)s->values,
+			    (int)(i % (size_t)s->values));
+
+			memcpy(chunk + used, &f, 4);
+			used += 4;
+		}
+		if (used == sizeof(chunk)) {
+			put(ctx, chunk, used);
+			used = 0;
+		}
+	}
+	if (used > 0)
+		put(ctx, chunk, used);
+	if (s->length % 4 != 0)
+		put(ctx, zero, 4 - s->length % 4);
 }
 
-/* Appends the base64 of data[0, n) to b. */
+/* Appends base64 of what is put to a qr_buf, three bytes at a time. */
+struct base64 {
+	struct qr_buf	*out;
+	unsigned char	 held[3];
+	size_t		 n;
+};
+
 static void
-put_base64(struct qr_buf *b, const unsigned char *data, size_t n)
+base64_flush(struct base64 *b)
 {
 	static const char digit[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
 	    "abcdefghijklmnopqrstuvwxyz0123456789+/";
+	uint32_t v;
+	char q[4];
+
+	if (b->n == 0)
+		return;
+	v = (uint32_t)b->held[0] << 16 | (b->n > 1 ?
+	    (uint32_t)b->held[1] << 8 : 0) | (b->n > 2 ? b->held[2] : 0);
+	q[0] = digit[v >> 18];
+	q[1] = digit[(v >> 12) & 63];
+	q[2] = b->n > 1 ? digit[(v >> 6) & 63] : '=';
+	q[3] = b->n > 2 ? digit[v & 63] : '=';
+	qr_buf_put(b->out, q, 4);
+	b->n = 0;
+}
+
+static void
+base64_put(void *ctx, const void *data, size_t len)
+{
+	struct base64 *b = ctx;
+	const unsigned char *p = data;
 	size_t i;
 
-	for (i = 0; i < n; i += 3) {
-		uint32_t v = (uint32_t)data[i] << 16 | (i + 1 < n ?
-		    (uint32_t)data[i + 1] << 8 : 0) | (i + 2 < n ?
-		    data[i + 2] : 0);
-		char q[4] = { digit[v >> 18], digit[(v >> 12) & 63],
-		    i + 1 < n ? digit[(v >> 6) & 63] : '=',
-		    i + 2 < n ? digit[v & 63] : '=' };
-
-		qr_buf_put(b, q, 4);
+	for (i = 0; i < len; i++) {
+		b->held[b->n++] = p[i];
+		if (b->n == 3)
+			base64_flush(b);
 	}
 }
 
 /*
- * The JSON of m's document into json and its buffer into bin.  The buffer
- * is the GLB's BIN chunk (uri NULL), the file uri names, or a data: URI
- * (uri "").
+ * The JSON of m's document (planned as pl) into json.  The buffer is the
+ * GLB's BIN chunk (uri NULL), the file uri names, or a data: URI (uri "")
+ * of the sections themselves.
  */
 static void
-document(const struct qr_mesh *m, const char *generator, const char *uri,
-    struct qr_buf *json, struct qr_buf *bin, struct qr_mesh_written *out)
+document(const struct qr_mesh *m, const struct plan *pl,
+    const char *generator, const char *uri, struct qr_buf *json)
 {
 	struct qr_buf acc = { NULL, 0, 0, 0 }, views = { NULL, 0, 0, 0 };
-	struct section s[5];
-	size_t n = 0, k, attrs = 0;
+	size_t k, attrs = 0;
 	char text[256];
 	int len;
 
@@ -252,20 +269,19 @@ document(const struct qr_mesh *m, const char *generator, const char *uri,
 	    generator, m->positions.count > 0 ? "\"nodes\":[0]" : "");
 	qr_buf_put(json, text, (size_t)len);
 	if (m->positions.count > 0) {
-		n = put_sections(bin, m, s, out);
-		for (k = 0; k < n; k++)
-			describe(&acc, &views, &s[k], k);
+		for (k = 0; k < pl->n; k++)
+			describe(&acc, &views, &pl->s[k], k);
 		put_text(json, ",\"nodes\":[{\"mesh\":0}],\"meshes\":[{"
 		    "\"primitives\":[{\"attributes\":{");
-		for (k = 0; k < n; k++) {
-			if (s[k].attribute == NULL)
+		for (k = 0; k < pl->n; k++) {
+			if (pl->s[k].attribute == NULL)
 				continue;
 			len = snprintf(text, sizeof(text), "%s\"%s\":%zu",
-			    attrs++ > 0 ? "," : "", s[k].attribute, k);
+			    attrs++ > 0 ? "," : "", pl->s[k].attribute, k);
 			qr_buf_put(json, text, (size_t)len);
 		}
 		len = m->faces.count > 0 ? snprintf(text, sizeof(text),
-		    "},\"indices\":%zu,\"mode\":4}]}]", n - 1) :
+		    "},\"indices\":%zu,\"mode\":4}]}]", pl->n - 1) :
 		    snprintf(text, sizeof(text), "},\"mode\":0}]}]");
 		qr_buf_put(json, text, (size_t)len);
 		put_text(json, ",\"accessors\":[");
@@ -273,7 +289,7 @@ document(const struct qr_mesh *m, const char *generator, const char *uri,
 		put_text(json, "],\"bufferViews\":[");
 		qr_buf_put(json, views.data, views.len);
 		len = snprintf(text, sizeof(text), "],\"buffers\":[{"
-		    "\"byteLength\":%zu", bin->len);
+		    "\"byteLength\":%zu", pl->length);
 		qr_buf_put(json, text, (size_t)len);
 		if (uri != NULL && uri[0] != '\0') {
 			/* The name is the output's, made of plain
@@ -282,10 +298,13 @@ document(const struct qr_mesh *m, const char *generator, const char *uri,
 			put_text(json, uri);
 			put_text(json, "\"");
 		} else if (uri != NULL) {
+			struct base64 b = { json, { 0, 0, 0 }, 0 };
+
 			put_text(json, ",\"uri\":\"data:application/"
 			    "octet-stream;base64,");
-			put_base64(json, (const unsigned char *)bin->data,
-			    bin->len);
+			for (k = 0; k < pl->n; k++)
+				emit(m, &pl->s[k], base64_put, &b);
+			base64_flush(&b);
 			put_text(json, "\"");
 		}
 		put_text(json, "}]");
@@ -296,71 +315,78 @@ document(const struct qr_mesh *m, const char *generator, const char *uri,
 	qr_buf_free(&views);
 }
 
+/* The 32-bit little-endian value v, handed to put. */
+static void
+put_u32(qr_mesh_put put, void *ctx, uint32_t v)
+{
+	unsigned char le[4] = { (unsigned char)v, (unsigned char)(v >> 8),
+	    (unsigned char)(v >> 16), (unsigned char)(v >> 24) };
+
+	put(ctx, le, 4);
+}
+
 qr_status
 qr_mesh_write_glb(const struct qr_mesh *m, const char *generator,
-    struct qr_mesh_written *out)
+    qr_mesh_put put, void *ctx, struct qr_mesh_written *out)
 {
-	struct qr_buf bin = { NULL, 0, 0, 0 }, json = { NULL, 0, 0, 0 };
-	struct qr_buf glb = { NULL, 0, 0, 0 };
-	qr_status st = QR_ERR_NOMEM;
+	struct qr_buf json = { NULL, 0, 0, 0 };
+	struct plan pl = { .n = 0, .length = 0 };
+	size_t k, bin;
 
 	memset(out, 0, sizeof(*out));
 	if (!qr_mesh_fits_float(m))
 		return QR_ERR_UNSUPPORTED;
-	document(m, generator, NULL, &json, &bin, out);
-	pad(&json, ' ');
-	pad(&bin, 0);
-	qr_buf_put(&glb, "glTF", 4);
-	put_u32(&glb, 2);
-	put_u32(&glb, (uint32_t)(12 + 8 + json.len + (bin.len > 0 ?
-	    8 + bin.len : 0)));
-	put_u32(&glb, (uint32_t)json.len);
-	qr_buf_put(&glb, "JSON", 4);
-	qr_buf_put(&glb, json.data, json.len);
-	if (bin.len > 0) {
-		put_u32(&glb, (uint32_t)bin.len);
-		qr_buf_put(&glb, "BIN\0", 4);
-		qr_buf_put(&glb, bin.data, bin.len);
+	if (m->positions.count > 0)
+		plan_sections(m, &pl, out);
+	document(m, &pl, generator, NULL, &json);
+	while (json.len % 4 != 0)
+		qr_buf_put(&json, " ", 1);
+	bin = pl.length;
+	if (json.failed || 28 + json.len + bin > UINT32_MAX) {
+		qr_buf_free(&json);
+		return json.failed ? QR_ERR_NOMEM : QR_ERR_UNSUPPORTED;
 	}
-	if (!(glb.failed || json.failed || bin.failed) &&
-	    bin.len < UINT32_MAX / 2) {
-		out->data = (unsigned char *)glb.data;
-		out->len = glb.len;
-		glb.data = NULL;
-		st = QR_OK;
+	put(ctx, "glTF", 4);
+	put_u32(put, ctx, 2);
+	put_u32(put, ctx, (uint32_t)(12 + 8 + json.len + (bin > 0 ?
+	    8 + bin : 0)));
+	put_u32(put, ctx, (uint32_t)json.len);
+	put(ctx, "JSON", 4);
+	put(ctx, json.data, json.len);
+	if (bin > 0) {
+		put_u32(put, ctx, (uint32_t)bin);
+		put(ctx, "BIN\0", 4);
+		for (k = 0; k < pl.n; k++)
+			emit(m, &pl.s[k], put, ctx);
 	}
-	qr_buf_free(&glb);
+	out->len = 20 + json.len + (bin > 0 ? 8 + bin : 0);
 	qr_buf_free(&json);
-	qr_buf_free(&bin);
-	return st;
+	return QR_OK;
 }
 
 qr_status
 qr_mesh_write_gltf(const struct qr_mesh *m, const char *generator,
-    const char *bin_uri, struct qr_mesh_written *out,
-    struct qr_mesh_written *bin_out)
+    const char *bin_uri, qr_mesh_put put_bin, void *ctx,
+    struct qr_mesh_written *out)
 {
-	struct qr_buf bin = { NULL, 0, 0, 0 }, json = { NULL, 0, 0, 0 };
+	struct qr_buf json = { NULL, 0, 0, 0 };
+	struct plan pl = { .n = 0, .length = 0 };
+	size_t k;
 
 	memset(out, 0, sizeof(*out));
-	memset(bin_out, 0, sizeof(*bin_out));
 	if (!qr_mesh_fits_float(m))
 		return QR_ERR_UNSUPPORTED;
-	document(m, generator, bin_uri != NULL ? bin_uri : "", &json, &bin,
-	    out);
+	if (m->positions.count > 0)
+		plan_sections(m, &pl, out);
+	document(m, &pl, generator, bin_uri != NULL ? bin_uri : "", &json);
 	qr_buf_put(&json, "\n", 1);
-	if (json.failed || bin.failed) {
+	if (json.failed) {
 		qr_buf_free(&json);
-		qr_buf_free(&bin);
 		return QR_ERR_NOMEM;
 	}
+	for (k = 0; k < pl.n && bin_uri != NULL; k++)
+		emit(m, &pl.s[k], put_bin, ctx);
 	out->data = (unsigned char *)json.data;
 	out->len = json.len;
-	if (bin_uri != NULL) {
-		bin_out->data = (unsigned char *)bin.data;
-		bin_out->len = bin.len;
-	} else {
-		qr_buf_free(&bin);
-	}
 	return QR_OK;
 }

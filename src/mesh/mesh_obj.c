@@ -43,7 +43,7 @@ statement(struct qr_buf *b, const char *word, const double *v, int count,
 
 /* Appends face corner v (0-based) in the form the mesh's arrays need. */
 static void
-corner(struct qr_buf *b, const struct qr_mesh *m, int64_t v)
+corner(struct qr_buf *b, const struct qr_mesh *m, uint32_t v)
 {
 	char num[32];
 	int n;
@@ -68,7 +68,7 @@ qr_mesh_write_obj(const struct qr_mesh *m, int digits,
 	const double *tex = m->texcoords.data;
 	const float *col = m->colors.data;
 	const uint32_t *faces = m->faces.data;
-	const struct qr_mesh_corner *c = m->corners.data;
+	const uint32_t *c = m->corners.data;
 	struct qr_buf b = { NULL, 0, 0, 0 };
 	size_t i, f, k, at = 0;
 	char line[160];
@@ -87,7 +87,7 @@ qr_mesh_write_obj(const struct qr_mesh *m, int digits,
 	for (f = 0; f < m->faces.count; at += faces[f], f++) {
 		qr_buf_put(&b, "f", 1);
 		for (k = 0; k < faces[f]; k++)
-			corner(&b, m, c[at + k].v);
+			corner(&b, m, c[at + k]);
 		qr_buf_put(&b, "\n", 1);
 	}
 	if (b.failed) {

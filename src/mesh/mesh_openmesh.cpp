@@ -86,8 +86,7 @@ build(const Source &s, PolyMesh &pm, struct qr_mesh_written *out)
 {
 	const struct qr_mesh *m = s.m;
 	const uint32_t *faces = static_cast<const uint32_t *>(m->faces.data);
-	const struct qr_mesh_corner *c =
-	    static_cast<const struct qr_mesh_corner *>(m->corners.data);
+	const uint32_t *c = static_cast<const uint32_t *>(m->corners.data);
 	std::vector<PolyMesh::VertexHandle> vh, face;
 	size_t i, f, at = 0;
 
@@ -106,8 +105,8 @@ build(const Source &s, PolyMesh &pm, struct qr_mesh_written *out)
 		face.clear();
 		for (i = 0; i < faces[f]; i++) {
 			for (size_t k = 0; k < i; k++)
-				repeated |= c[at + k].v == c[at + i].v;
-			face.push_back(vh[(size_t)c[at + i].v]);
+				repeated |= c[at + k] == c[at + i];
+			face.push_back(vh[c[at + i]]);
 		}
 		if (repeated) {
 			out->dropped++;
@@ -116,7 +115,7 @@ build(const Source &s, PolyMesh &pm, struct qr_mesh_written *out)
 		if (pm.add_face(face).is_valid())
 			continue;
 		for (i = 0; i < faces[f]; i++)
-			face[i] = add_vertex(pm, s, (size_t)c[at + i].v);
+			face[i] = add_vertex(pm, s, c[at + i]);
 		pm.add_face(face);
 		out->duplicated++;
 	}

@@ -27,7 +27,8 @@ enum qr_mesh_format {
 
 /* How a mesh is written: the encoding, and what became of its faces. */
 struct qr_mesh_written {
-	unsigned char	*data;		/* malloc'd, the whole file */
+	unsigned char	*data;		/* malloc'd, the whole file (NULL
+					   for a file handed over) */
 	size_t		 len;
 	/*
 	 * Faces a halfedge mesh cannot hold as they are (a non-manifold
@@ -63,27 +64,33 @@ qr_status	qr_mesh_write_openmesh(const struct qr_mesh *m,
 qr_status	qr_mesh_write_obj(const struct qr_mesh *m, int digits,
 		    const char *generator, struct qr_mesh_written *out);
 
-/*
- * Writes m (finished; faces triangles) as a GLB: one buffer, one mesh of
- * one primitive (TRIANGLES, or POINTS when m has no faces) with POSITION
- * and its bounds, NORMAL (normalized; left out if one is zero),
- * TEXCOORD_0 (v flipped, as glTF's origin is the top left), COLOR_0 and
- * indices, one node, one scene.  generator names the writer.
- * QR_ERR_UNSUPPORTED for a value beyond the range of float; QR_ERR_NOMEM.
- */
-qr_status	qr_mesh_write_glb(const struct qr_mesh *m,
-		    const char *generator, struct qr_mesh_written *out);
+/* Where a streamed writer hands its bytes, in order. */
+typedef void	(*qr_mesh_put)(void *ctx, const void *data, size_t len);
 
 /*
- * The same document as a .gltf into out, its buffer as the file bin_uri
- * names (the bytes in bin_out, for the caller to write beside it; bin_uri
- * is written into the JSON as it is, so it must need no escaping) or,
+ * Writes m (finished; faces triangles) as a GLB, handed to put a piece at
+ * a time, never held whole: one buffer, one mesh of one primitive
+ * (TRIANGLES, or POINTS when m has no faces) with POSITION and its
+ * bounds, NORMAL (normalized; left out if one is zero), TEXCOORD_0 (v
+ * flipped, as glTF's origin is the top left), COLOR_0 and indices, one
+ * node, one scene.  generator names the writer; out->len is the length.
+ * QR_ERR_UNSUPPORTED for a value beyond the range of float or a file over
+ * 4 GiB (nothing handed over then); QR_ERR_NOMEM.
+ */
+qr_status	qr_mesh_write_glb(const struct qr_mesh *m,
+		    const char *generator, qr_mesh_put put, void *ctx,
+		    struct qr_mesh_written *out);
+
+/*
+ * The same document as a .gltf into out->data, its buffer as the file
+ * bin_uri names, handed to put_bin to be written beside it (bin_uri is
+ * written into the JSON as it is, so it must need no escaping) or,
  * bin_uri NULL, as a data: URI inside the JSON.
  */
 qr_status	qr_mesh_write_gltf(const struct qr_mesh *m,
 		    const char *generator, const char *bin_uri,
-		    struct qr_mesh_written *out,
-		    struct qr_mesh_written *bin_out);
+		    qr_mesh_put put_bin, void *ctx,
+		    struct qr_mesh_written *out);
 
 void		qr_mesh_written_free(struct qr_mesh_written *w);
 

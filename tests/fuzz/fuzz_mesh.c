@@ -56,7 +56,7 @@ static void
 check_finished(const struct qr_mesh *m, const char *what)
 {
 	const uint32_t *faces = m->faces.data;
-	const struct qr_mesh_corner *c = m->corners.data;
+	const uint32_t *c = m->corners.data;
 	size_t nv = m->positions.count, i, sum = 0;
 
 	if ((m->normals.count != 0 && m->normals.count != nv) ||
@@ -71,7 +71,7 @@ check_finished(const struct qr_mesh *m, const char *what)
 	if (sum != m->corners.count)
 		fail(what, "corners and faces do not add up");
 	for (i = 0; i < m->corners.count; i++)
-		if (c[i].v < 0 || (uint64_t)c[i].v >= nv)
+		if (c[i] >= nv)
 			fail(what, "a corner names no vertex");
 }
 
@@ -112,8 +112,28 @@ le32(const unsigned char *p)
 	    (uint32_t)p[3] << 24;
 }
 
+/* A growable buffer that qr_mesh_put appends to. */
+struct bytes {
+	unsigned char	*data;
+	size_t		 len, cap;
+};
+
 static void
-check_glb(const struct qr_mesh_written *w, const char *what)
+bytes_put(void *ctx, const void *data, size_t len)
+{
+	struct bytes *b = ctx;
+
+	if (b->len + len > b->cap) {
+		b->cap = (b->len + len) * 2;
+		if ((b->data = realloc(b->data, b->cap)) == NULL)
+			fail("bytes", "out of memory");
+	}
+	memcpy(b->data + b->len, data, len);
+	b->len += len;
+}
+
+static void
+check_glb(const struct bytes *w, const char *what)
 {
 	uint32_t json;
 
@@ -133,7 +153,8 @@ static void
 convert(struct qr_mesh *m, const char *what)
 {
 	struct qr_rotation r;
-	struct qr_mesh_written w, bin;
+	struct qr_mesh_written w;
+	struct bytes glb = { NULL, 0, 0 };
 	uint64_t bad, split, fans = 0;
 	size_t i;
 	qr_status st;
@@ -166,16 +187,22 @@ convert(struct qr_mesh *m, const char *what)
 	if (m->faces.count != fans)
 		fail(what, "triangles of another number than the fans make");
 	check_finished(m, what);
-	if (qr_mesh_write_glb(m, "fuzz", &w) == QR_OK) {
-		check_glb(&w, what);
-		qr_mesh_written_free(&w);
+	if (qr_mesh_write_glb(m, "fuzz", bytes_put, &glb, &w) == QR_OK) {
+		if (w.len != glb.len)
+			fail(what, "a GLB of another length than it says");
+		check_glb(&glb, what);
 	}
-	if (qr_mesh_write_gltf(m, "fuzz", NULL, &w, &bin) == QR_OK) {
-		if (w.len < 3 || w.data[0] != '{' || bin.len != 0 ||
+	free(glb.data);
+	glb.data = NULL;
+	glb.len = glb.cap = 0;
+	if (qr_mesh_write_gltf(m, "fuzz", "out.bin", bytes_put, &glb, &w) ==
+	    QR_OK) {
+		if (w.len < 3 || w.data[0] != '{' ||
 		    memcmp(w.data + w.len - 2, "}\n", 2) != 0)
 			fail(what, "a .gltf that is not one JSON object");
 		qr_mesh_written_free(&w);
 	}
+	free(glb.data);
 }
 
 /* A collecting pass of process over data with a mesh sink. */

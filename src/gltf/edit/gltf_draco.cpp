@@ -700,6 +700,45 @@ open_stream(const qr_gltf *g, qr_gltf_diag *diag, size_t m, size_t p,
 	return QR_OK;
 }
 
+// Draco's encoder counts each symbol of an integer or quantized attribute
+// in a table as long as the largest symbol (a prediction residual, up to
+// twice the values' span): 30 quantization bits or values spread over 2^31
+// would take gigabytes.  Such an attribute is refused, by the limit
+// draco-symbols, before the encoder is asked.
+qr_status
+check_symbols(Context *c, const std::string &ext,
+    const draco::PointAttribute &att, int bits)
+{
+	uint64_t max = c->g->lim.draco_symbols, span = 0;
+
+	if (bits > 0) {
+		span = (uint64_t)2 << bits;
+	} else if (att.data_type() != draco::DT_FLOAT32 &&
+	    att.data_type() != draco::DT_FLOAT64 &&
+	    att.data_type() != draco::DT_BOOL && att.size() > 0) {
+		int n = att.num_components();
+		std::vector<double> v((size_t)n);
+		double lo = 0, hi = 0;
+
+		for (draco::AttributeValueIndex i(0);
+		    i < (uint32_t)att.size(); i++) {
+			att.ConvertValue<double>(i, n, v.data());
+			for (int k = 0; k < n; k++) {
+				lo = i.value() == 0 && k == 0 ? v[0] :
+				    std::min(lo, v[(size_t)k]);
+				hi = i.value() == 0 && k == 0 ? v[0] :
+				    std::max(hi, v[(size_t)k]);
+			}
+		}
+		span = (uint64_t)std::min(2 * (hi - lo) + 1, 0x1p63);
+	}
+	if (span <= max)
+		return QR_OK;
+	return fail_limit(c->diag, QR_LIMIT_DRACO_SYMBOLS, max, ext +
+	    "/attributes", "re-encoding Draco attribute %d would count %llu "
+	    "symbols", att.unique_id(), (unsigned long long)span);
+}
+
 } // namespace
 
 qr_status
@@ -734,6 +773,9 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 
 		if (bits > 0)
 			enc.SetAttributeQuantization(a, bits);
+		if ((st = check_symbols(c, ext, *mesh->attribute(a), bits)) !=
+		    QR_OK)
+			return st;
 	}
 	// What the new stream must decode to, by attribute id.
 	std::vector<std::pair<int, Columns>> want;

@@ -24,6 +24,7 @@ limits_from(const qr_limits *l)
 	r.data_uri = qr_limit_get(l, QR_LIMIT_DATA_URI);
 	r.accessor = qr_limit_get(l, QR_LIMIT_ACCESSOR);
 	r.draco_ratio = qr_limit_get(l, QR_LIMIT_DRACO_RATIO);
+	r.draco_symbols = qr_limit_get(l, QR_LIMIT_DRACO_SYMBOLS);
 	r.meshopt_ratio = qr_limit_get(l, QR_LIMIT_MESHOPT_RATIO);
 	r.depth = (uint32_t)qr_limit_get(l, QR_LIMIT_JSON_DEPTH);
 	r.node_depth = (uint32_t)qr_limit_get(l, QR_LIMIT_NODE_DEPTH);
