@@ -350,7 +350,7 @@ lint-man:
 
 # Kernel throughput, then whole files against cp(1).  The meshes are
 # written to BENCH_DIR (default: a fresh folder under /tmp) and removed.
-bench: deps $(OUT)/bench_kernel $(OUT)/bench_e2e $(OUT)/quatrot
+bench: deps deps-python $(OUT)/bench_kernel $(OUT)/bench_e2e $(OUT)/quatrot
 	$(OUT)/bench_kernel
 	@dir=$${BENCH_DIR:-$$(mktemp -d /tmp/quatrot-bench.XXXXXX)}; \
 	$(OUT)/bench_e2e $(OUT)/quatrot "$$dir"; status=$$?; \

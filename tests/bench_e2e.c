@@ -349,6 +349,65 @@ bench(char *quatrot, char *in, char *out, const char *name)
 	fflush(stdout);
 }
 
+/*
+ * A conversion into GLB (issue 10's figures): quatrot against trimesh's
+ * load, apply_transform and export of the same file, when python3 has
+ * trimesh, each timed whole (trimesh's interpreter start included, as a
+ * user runs it), with the peak RSS against the GLB's size.
+ */
+static void
+bench_convert(char *quatrot, char *in, char *out, const char *name)
+{
+	char opt_r[] = "-r", angle[] = "x:-90", opt_o[] = "-o";
+	char python[] = "python3", opt_c[] = "-c";
+	char script[] = "import sys, numpy, trimesh\n"
+	    "m = trimesh.load(sys.argv[1], process=False, force='mesh')\n"
+	    "m.apply_transform(trimesh.transformations.rotation_matrix("
+	    "-numpy.pi / 2, [1, 0, 0]))\n"
+	    "m.export(sys.argv[2])\n";
+	char probe[] = "import trimesh";
+	char *rotate[] = { quatrot, opt_r, angle, opt_o, out, in, NULL };
+	char *other[] = { python, opt_c, script, in, out, NULL };
+	struct stat st;
+	double tq, tt;
+	long kq, kt;
+	int status;
+	pid_t pid;
+
+	malloc_trim(0);
+	tq = run(rotate, out, &kq);
+	if (stat(out, &st) != 0)
+		exit(1);
+	printf("BENCH %s_quatrot_time %.3f s\n", name, tq);
+	printf("BENCH %s_output_size %.1f MB\n", name,
+	    (double)st.st_size / 1e6);
+	printf("BENCH %s_quatrot_peak_rss %.1f MB\n", name,
+	    (double)kq / 1024);
+	printf("BENCH %s_peak_rss_vs_output %.2f ratio\n", name,
+	    (double)kq * 1024 / (double)st.st_size);
+	fflush(stdout);
+	/* trimesh is the test setup's (make deps-python); without it, the
+	 * comparison is left out and says so. */
+	if ((pid = fork()) == 0) {
+		char *argv[] = { python, opt_c, probe, NULL };
+
+		execvp(argv[0], argv);
+		_exit(127);
+	}
+	if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) ||
+	    WEXITSTATUS(status) != 0) {
+		printf("BENCH %s_trimesh skipped (python3 without trimesh)\n",
+		    name);
+		return;
+	}
+	tt = run(other, out, &kt);
+	printf("BENCH %s_trimesh_time %.3f s\n", name, tt);
+	printf("BENCH %s_trimesh_peak_rss %.1f MB\n", name,
+	    (double)kt / 1024);
+	printf("BENCH %s_trimesh_vs_quatrot %.1f ratio\n", name, tt / tq);
+	fflush(stdout);
+}
+
 int
 main(int argc, char *argv[])
 {
@@ -368,12 +427,22 @@ main(int argc, char *argv[])
 		snprintf(name, sizeof(name), "e2e_ply_%zum", n / 1000000);
 		write_ply(in, n);
 		bench(argv[1], in, out, name);
+		if (n == 1000000) {
+			snprintf(out, sizeof(out), "%s/out.glb", argv[2]);
+			bench_convert(argv[1], in, out, "convert_ply_glb_1m");
+			unlink(out);
+		}
 		unlink(in);
 		snprintf(in, sizeof(in), "%s/mesh%zum.obj", argv[2], n / 1000000);
 		snprintf(out, sizeof(out), "%s/out.obj", argv[2]);
 		snprintf(name, sizeof(name), "e2e_obj_%zum", n / 1000000);
 		write_obj(in, n);
 		bench(argv[1], in, out, name);
+		if (n == 1000000) {
+			unlink(out);
+			snprintf(out, sizeof(out), "%s/out.glb", argv[2]);
+			bench_convert(argv[1], in, out, "convert_obj_glb_1m");
+		}
 		unlink(in);
 		unlink(out);
 		snprintf(in, sizeof(in), "%s/mesh%zum.glb", argv[2], n / 1000000);

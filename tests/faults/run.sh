@@ -6,7 +6,8 @@
 # The full disk is a small tmpfs, mounted here; where mounting is not
 # allowed (not root, or in a container without the right), those cases
 # are skipped, saying so.  Cases: OBJ, PLY, GLB, a .gltf with its buffer,
-# -i on each of the first three, and a batch (-O) of three files.
+# -i on each of the first three, a batch (-O) of three files, and OBJ
+# converted to GLB, PLY and a .gltf with its .bin.
 #
 # usage: QUATROT=path/to/quatrot sh tests/faults/run.sh
 set -u
@@ -105,6 +106,19 @@ then
 	full_disk "full disk, .gltf with a buffer" "a.bin" "ballast" \
 	    -r 1,2,3:37 -o out.gltf "$work/src/a.gltf"
 
+	# Conversions: the whole file, or a .gltf's .bin, may not fit.
+	for to in glb ply gltf; do
+		rm -rf "$disk"/*
+		echo "an earlier output" >"$disk/conv.$to"
+		leave_free 256
+		snapshot
+		# The .bin is written first: it is what the disk refuses.
+		named=conv.$to
+		[ $to = gltf ] && named=conv.bin
+		full_disk "full disk, obj to $to" "$named" "conv.$to ballast" \
+		    -r 1,2,3:37 -o "conv.$to" "$work/src/a.obj"
+	done
+
 	# In place, the input is on the full disk itself.
 	for f in a.obj a.ply a.glb; do
 		rm -rf "$disk"/*
@@ -131,7 +145,7 @@ then
 else
 	echo "faults: cannot mount a tmpfs here (root needed): the full-disk" \
 	    "cases are skipped"
-	skipped=$((skipped + 8))
+	skipped=$((skipped + 11))
 fi
 
 # SIGKILL at several points of a large write: the earlier output is
