@@ -35,7 +35,7 @@ QR_PREVIEW_C	 = preview/render.c preview/font.c preview/png.c
 # C interface in C++ (linked by the program and the unit tests only).
 QR_MESH_C	 = mesh/mesh.c mesh/off.c mesh/stl.c mesh/mesh_obj.c \
 		   mesh/mesh_glb.c
-QR_MESH_CXX	 = mesh/mesh_openmesh.cpp
+QR_MESH_CXX	 = mesh/mesh_openmesh.cpp mesh/mesh_draco.cpp
 QR_MESH_LIBS	 = -lOpenMeshCore
 # The command-line program: the only code that prints or exits.
 QR_CLI_C	 = cli/main.c cli/options.c cli/messages.c cli/print.c \
@@ -56,7 +56,7 @@ QR_GLTF_CXX	 = gltf/load/gltf_container.cpp gltf/load/gltf_json.cpp \
 		   gltf/edit/gltf_geometry.cpp gltf/edit/gltf_rotate.cpp \
 		   gltf/edit/gltf_spin.cpp gltf/edit/gltf_verify.cpp \
 		   gltf/write/json_splice.cpp \
-		   gltf/write/gltf_output.cpp
+		   gltf/write/gltf_output.cpp mesh/draco_stream.cpp
 # Libraries besides libc: Draco and meshoptimizer for the adapter.
 QR_LIBS		 = -ldraco -lmeshoptimizer -lm -pthread
 

@@ -65,7 +65,7 @@ unused_vertices(const struct qr_mesh *m)
 static size_t
 losses(const struct qr_mesh *m, enum qr_format to,
     const struct qr_mesh_written *w, const struct qr_gltf_flat *flat,
-    struct loss l[24])
+    int from_drc, struct loss l[24])
 {
 	const struct qr_mesh_extra *x = &m->extra;
 	size_t n = 0;
@@ -101,9 +101,14 @@ losses(const struct qr_mesh *m, enum qr_format to,
 		LOSS(m->texcoords.count, "texture coordinates");
 	if (!keeps(to, 'c'))
 		LOSS(m->colors.count, "vertex colours");
-	if (to != QR_FORMAT_OBJ)
+	if (to != QR_FORMAT_OBJ && to != QR_FORMAT_DRC)
 		FATE((uint64_t)m->wide * m->positions.count,
 		    "vertices of double precision", "rounded to float");
+	/* Draco stores codes of so many bits; a .drc input's stay as they
+	 * were. */
+	if (to == QR_FORMAT_DRC && w->quantized[0] > 0 && !from_drc)
+		FATE(m->positions.count, "positions of full precision",
+		    "quantized to 14 bits");
 	LOSS(w->dropped, "faces naming one vertex twice");
 	if (flat != NULL) {
 		LOSS(flat->animations, "glTF animations");
@@ -119,7 +124,8 @@ losses(const struct qr_mesh *m, enum qr_format to,
 			FATE(flat->no_texcoord, "vertices with no texture "
 			    "coordinate", "written as zero");
 	}
-	FATE(w->zero_normals, "zero normals", "NORMAL left out");
+	FATE(w->zero_normals, "zero normals", to == QR_FORMAT_DRC ?
+	    "written as a unit normal by Draco" : "NORMAL left out");
 #undef LOSS
 #undef FATE
 	return n;
@@ -127,13 +133,15 @@ losses(const struct qr_mesh *m, enum qr_format to,
 
 /*
  * Reads the input into m: OBJ and PLY by their collecting pass, OFF and
- * STL read whole.  Returns an exit status, 0 when m holds the mesh.
+ * STL read whole, a Draco file whole and decoded (how it was encoded in
+ * *drc).  Returns an exit status, 0 when m holds the mesh.
  */
 static int
 read_mesh(struct request *req, enum qr_format from, struct qr_reader *in,
-    struct qr_mesh *m, int *encoding)
+    struct qr_mesh *m, int *encoding, struct qr_drc_info *drc)
 {
 	struct qr_job job;
+	char why[256] = "";
 	qr_status st;
 	size_t have;
 	int status;
@@ -157,6 +165,16 @@ read_mesh(struct request *req, enum qr_format from, struct qr_reader *in,
 	/* read_whole() closes the reader (fd -1) when it fails. */
 	if ((status = read_whole(req, in, &have)) != 0)
 		return status;
+	if (from == QR_FORMAT_DRC) {
+		st = qr_drc_read(in->buf + in->start, have, &req->limits, m,
+		    drc, why, sizeof(why));
+		if (st == QR_OK)
+			return 0;
+		say("%s: %s: %s%s\n", progname, input_name(req), why,
+		    drc->over_limit ? "; raise it with --limit draco-ratio=N "
+		    "or QUATROT_MAX_DRACO_RATIO" : "");
+		return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
+	}
 	*encoding = qr_stl_is_binary(in->buf + in->start, have);
 	st = from == QR_FORMAT_OFF ? qr_off_read(in->buf + in->start, have,
 	    m, &job.diag) : qr_stl_read(in->buf + in->start, have, m,
@@ -358,8 +376,8 @@ commit_outputs(const struct request *req, struct outputs *o)
  */
 static qr_status
 write_mesh(const struct request *req, struct qr_mesh *m, enum qr_format to,
-    int encoding, struct outputs *o, struct qr_mesh_written *w, char *why,
-    size_t whylen)
+    int encoding, const struct qr_drc_info *drc, struct outputs *o,
+    struct qr_mesh_written *w, char *why, size_t whylen)
 {
 	static const char generator[] = "quatrot " QUATROT_VERSION;
 	char *uri = NULL;
@@ -369,6 +387,8 @@ write_mesh(const struct request *req, struct qr_mesh *m, enum qr_format to,
 		return qr_mesh_write_glb(m, generator, writer_put, &o->out, w);
 	if (to == QR_FORMAT_OBJ) {
 		st = qr_mesh_write_obj(m, req->digits, generator, w);
+	} else if (to == QR_FORMAT_DRC) {
+		st = qr_drc_write(m, drc, &req->limits, w, why, whylen);
 	} else if (to == QR_FORMAT_GLTF) {
 		if (o->has_bin && (uri = bin_uri(req->output)) == NULL)
 			return QR_ERR_NOMEM;
@@ -414,7 +434,8 @@ report_losses(const struct request *req, const struct loss *l, size_t n,
 static int
 turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
     enum qr_format to, int encoding, struct qr_mesh *m,
-    const struct qr_gltf_flat *flat, double started)
+    const struct qr_gltf_flat *flat, const struct qr_drc_info *drc,
+    double started)
 {
 	struct qr_mesh_written w;
 	struct outputs o;
@@ -448,22 +469,22 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 		return EXIT_LOSSY;
 	}
 	if ((to == QR_FORMAT_STL || to == QR_FORMAT_GLB ||
-	    to == QR_FORMAT_GLTF) &&
+	    to == QR_FORMAT_GLTF || to == QR_FORMAT_DRC) &&
 	    qr_mesh_triangulate(m, &split) != QR_OK) {
 		say("%s: %s: out of memory\n", progname, input_name(req));
 		return EXIT_INPUT;
 	}
 	if ((status = open_outputs(req, to, &o)) != 0)
 		return status;
-	if ((st = write_mesh(req, m, to, encoding, &o, &w, why,
+	if ((st = write_mesh(req, m, to, encoding, drc, &o, &w, why,
 	    sizeof(why))) != QR_OK) {
 		say("%s: %s: %s\n", progname, input_name(req), why[0] != '\0' ?
 		    why : qr_strerror(st));
 		abort_outputs(&o);
 		qr_mesh_written_free(&w);
-		return EXIT_INPUT;
+		return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
 	}
-	n = losses(m, to, &w, flat, l);
+	n = losses(m, to, &w, flat, drc != NULL, l);
 	if ((status = report_losses(req, l, n, to)) != 0)
 		abort_outputs(&o);
 	else
@@ -523,13 +544,6 @@ convert_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	int status;
 	qr_status st;
 
-	if (to == QR_FORMAT_DRC) {
-		say("%s: %s: converting %s to drc is not supported by this "
-		    "version; nothing was written\n", progname,
-		    input_name(req), qr_format_name(from));
-		qr_reader_close(in);
-		return EXIT_LOSSY;
-	}
 	if ((status = read_whole(req, in, &have)) != 0)
 		return status;
 	memset(&diag, 0, sizeof(diag));
@@ -542,7 +556,7 @@ convert_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 		st = qr_gltf_scene_mesh(g, &m, &flat, &diag);
 	status = st != QR_OK ? report_gltf(req, st, &diag) :
 	    turn_and_write(req, total, from, to, target_encoding(req, from,
-	    to, 1), &m, &flat, started);
+	    to, 1), &m, &flat, NULL, started);
 	qr_gltf_free(g);
 	qr_mesh_free(&m);
 	free(in_dir);
@@ -556,6 +570,7 @@ convert_asset(struct request *req, struct qr_quat total, enum qr_format from,
 {
 	enum qr_format to = req->to != QR_FORMAT_UNKNOWN ? req->to : from;
 	struct qr_mesh m;
+	struct qr_drc_info drc;
 	double started = seconds_now();
 	int status, encoding = 1;
 
@@ -563,16 +578,9 @@ convert_asset(struct request *req, struct qr_quat total, enum qr_format from,
 		return status;
 	if (from == QR_FORMAT_GLTF || from == QR_FORMAT_GLB)
 		return convert_gltf(req, total, from, to, in);
-	if (to == QR_FORMAT_DRC || from == QR_FORMAT_DRC) {
-		say("%s: %s: converting %s to %s is not supported by this "
-		    "version%s; nothing was written\n", progname,
-		    input_name(req), qr_format_name(from), qr_format_name(to),
-		    to == QR_FORMAT_GLTF ? " (-t glb is)" : "");
-		qr_reader_close(in);
-		return EXIT_LOSSY;
-	}
 	qr_mesh_init(&m, from != QR_FORMAT_OBJ);
-	status = read_mesh(req, from, in, &m, &encoding);
+	memset(&drc, 0, sizeof(drc));
+	status = read_mesh(req, from, in, &m, &encoding, &drc);
 	if (in->fd < 0) {
 		qr_mesh_free(&m);
 		return status;
@@ -580,7 +588,7 @@ convert_asset(struct request *req, struct qr_quat total, enum qr_format from,
 	if (status == 0)
 		status = turn_and_write(req, total, from, to,
 		    target_encoding(req, from, to, encoding), &m, NULL,
-		    started);
+		    from == QR_FORMAT_DRC ? &drc : NULL, started);
 	qr_mesh_free(&m);
 	qr_reader_close(in);
 	return status;

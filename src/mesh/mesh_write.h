@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "quatrot/limits.h"
 #include "quatrot/mesh.h"
 #include "quatrot/status.h"
 
@@ -41,6 +42,21 @@ struct qr_mesh_written {
 	uint64_t	 normalized;
 	/* Zero normals: glTF cannot hold them, so NORMAL is left out. */
 	uint64_t	 zero_normals;
+	/* Draco: the quantization bits of positions, normals, colours
+	 * and texture coordinates, in that order. */
+	int		 quantized[4];
+};
+
+/*
+ * How a Draco file was encoded: a mesh (else a point cloud), sequentially
+ * (else edgebreaker or kd-tree), and the quantization bits of its first
+ * position, normal, colour and texture coordinate attributes (0 none, -1
+ * not quantized).
+ */
+struct qr_drc_info {
+	int		 mesh, sequential;
+	int		 bits[4];
+	int		 over_limit;	/* a limit refused it */
 };
 
 /*
@@ -91,6 +107,33 @@ qr_status	qr_mesh_write_gltf(const struct qr_mesh *m,
 		    const char *generator, const char *bin_uri,
 		    qr_mesh_put put_bin, void *ctx,
 		    struct qr_mesh_written *out);
+
+/*
+ * Reads the Draco file data[0, len) into m (per-vertex) with Draco's
+ * decoder, once its header's counts are within draco-ratio of its size:
+ * positions, normals, texture coordinates, colours and faces; other
+ * attributes counted in m->extra.custom.  *info says how it was encoded.
+ * QR_ERR_PARSE or QR_ERR_UNSUPPORTED (over a limit) with why set;
+ * QR_ERR_NOMEM.
+ */
+qr_status	qr_drc_read(const char *data, size_t len,
+		    const struct qr_limits *lim, struct qr_mesh *m,
+		    struct qr_drc_info *info, char *why, size_t whylen);
+
+/*
+ * Writes m (finished; faces triangles) as a Draco file with Draco's
+ * encoder: the method and quantization of info (a .drc input's), or, info
+ * NULL, edgebreaker (kd-tree for points) and 14, 10, 8 and 12 bits for
+ * positions, normals, colours and texture coordinates.  A face naming
+ * one vertex twice is dropped (out->dropped).  The stream is decoded
+ * again and must give as many faces (points).  QR_ERR_UNSUPPORTED
+ * for quantization over draco-symbols, QR_ERR_INTERNAL, QR_ERR_NOMEM,
+ * each with why set.
+ */
+qr_status	qr_drc_write(const struct qr_mesh *m,
+		    const struct qr_drc_info *info,
+		    const struct qr_limits *lim, struct qr_mesh_written *out,
+		    char *why, size_t whylen);
 
 void		qr_mesh_written_free(struct qr_mesh_written *w);
 

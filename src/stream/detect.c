@@ -10,10 +10,6 @@
 static const char *const names[] = { "unknown", "obj", "ply", "gltf", "glb",
     "off", "stl", "drc" };
 
-/* How each known format that quatrot does not read is named in a message. */
-static const char *const titles[] = { NULL, NULL, NULL, NULL, NULL, "OFF",
-    "STL", "Draco (.drc)" };
-
 /*
  * Magic numbers of compressed data, and the extension each goes with.
  * bzip2's "BZh", which text may start with, is followed by a block size
@@ -301,7 +297,7 @@ qr_detect(const char *path, enum qr_format forced, const char *head,
 		*f = format_of_content(head, len, size, &what);
 		/* OFF and STL are read (for a conversion); what was only
 		 * an STL's kind. */
-		if (*f == QR_FORMAT_STL)
+		if (*f == QR_FORMAT_STL || *f == QR_FORMAT_DRC)
 			what = NULL;
 		if (*f == QR_FORMAT_UNKNOWN) {
 			at = first_binary(head, len);
@@ -314,8 +310,6 @@ qr_detect(const char *path, enum qr_format forced, const char *head,
 			    "format quatrot reads", (unsigned char)head[at]);
 		}
 	}
-	if (what == NULL && *f == QR_FORMAT_DRC)
-		what = titles[*f];
 	if (what != NULL)
 		return qr_diag_set(d, QR_ERR_UNSUPPORTED, 0, "%s is not "
 		    "supported by this version; nothing was written", what);

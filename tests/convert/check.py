@@ -26,6 +26,7 @@ import subprocess
 import sys
 import tempfile
 
+import DracoPy
 import numpy as np
 import plyfile
 import trimesh
@@ -195,9 +196,25 @@ def gltf_read(path):
             np.zeros((0, 3)), tris, counts)
 
 
+def drc_read(path):
+    """A Draco file through DracoPy (Google's decoder, not quatrot's
+    build of it)."""
+    with open(path, 'rb') as f:
+        m = DracoPy.decode(f.read())
+    pos = np.asarray(m.points, float).reshape(-1, 3)
+    faces = getattr(m, 'faces', None)
+    faces = [] if faces is None or len(faces) == 0 else \
+        np.asarray(faces).reshape(-1, 3)
+    nrm = np.asarray(m.normals, float).reshape(-1, 3) \
+        if getattr(m, 'normals', None) is not None and len(m.normals) \
+        else np.zeros((0, 3))
+    return pos, nrm, len(faces), {}
+
+
 def read(path, fmt):
     return {'obj': obj_read, 'ply': ply_read, 'off': off_read,
             'stl': mesh_read, 'glb': mesh_read, 'gltf': gltf_read,
+            'drc': drc_read,
             'glb-in': gltf_read}[fmt](path)
 
 
@@ -233,6 +250,18 @@ def same_points(want, got, exact, what, subset=False):
     return None
 
 
+def near_points(want, got, tol, what):
+    """Every point of got within tol of one of want, and as many distinct
+    points as want has (Draco may weld none)."""
+    if len(got) == 0 or len(want) == 0:
+        return None if len(got) == len(want) else '%s: %d points, %d ' \
+            'expected' % (what, len(got), len(want))
+    for p in unique_rows(got):
+        if np.min(np.abs(want - p).max(axis=1)) > tol:
+            return '%s: %r is not within %g of any R p' % (what, p, tol)
+    return None
+
+
 def float_format(fmt):
     return fmt in ('stl', 'glb', 'gltf', 'off', 'ply')
 
@@ -264,6 +293,11 @@ def check(quatrot, src, fmt, target, enc, rot, scratch, glbs):
             return name, 'a face names no vertex, yet exit %d: %s' % (
                 r.returncode, r.stderr.strip())
         return name, None
+    if target == 'drc' and len(p) == 0:
+        # Draco holds no mesh without vertices: exit 3, nothing written.
+        if r.returncode != 3 or os.path.exists(out):
+            return name, 'empty into Draco: exit %d' % r.returncode
+        return name, None
     if r.returncode != 0:
         return name, 'exit %d: %s' % (r.returncode, r.stderr.strip())
     try:
@@ -277,7 +311,18 @@ def check(quatrot, src, fmt, target, enc, rot, scratch, glbs):
         # Text of 9 digits reads back as the float written.
         want = want.astype(np.float32).astype(float)
         q = q.astype(np.float32).astype(float)
-    problem = same_points(want, q, exact, 'positions', target == 'stl')
+    if target == 'stl' and fmt == 'drc' and qtris == 0:
+        problem = None  # STL holds no points outside faces (said)
+    elif target == 'drc' or fmt == 'drc':
+        # Draco stores codes: one quantization step of the extent (14
+        # bits for what was not a .drc, the input's bits otherwise,
+        # taken as 8 at the least), plus the float of each side.
+        extent = max(np.ptp(want, axis=0).max() if len(want) else 0, 1e-30)
+        tol = extent / (2 ** 8 - 1) if fmt == 'drc' else \
+            extent / (2 ** 14 - 1)
+        problem = near_points(want, q, tol, 'positions')
+    else:
+        problem = same_points(want, q, exact, 'positions', target == 'stl')
     # A halfedge mesh (PLY, OFF and STL through OpenMesh) cannot hold a
     # face that names one vertex twice: quatrot must say how many.
     if counts.get('repeated') and target in ('ply', 'off'):
@@ -285,7 +330,7 @@ def check(quatrot, src, fmt, target, enc, rot, scratch, glbs):
         if 'cannot hold %d faces naming one vertex twice' % \
                 counts['repeated'] not in r.stderr:
             problem = 'dropped faces not reported: ' + r.stderr.strip()
-    elif counts.get('repeated') and target == 'stl':
+    elif counts.get('repeated') and target in ('stl', 'drc'):
         # Fanned first: which of the face's triangles name a vertex
         # twice depends on the fan.
         tris = qtris
@@ -299,7 +344,19 @@ def check(quatrot, src, fmt, target, enc, rot, scratch, glbs):
         # A vertex with no normal is written with a zero one, and said.
         if 'with no normal' in r.stderr:
             wn = np.vstack([wn, np.zeros((1, 3))])
-        problem = same_points(wn, unique_rows(qn), exact, 'normals', True)
+        if 'drc' in (fmt, target):
+            # Octahedral codes of 10 bits (the input's, for a .drc):
+            # directions, made unit; a zero normal has none (said).
+            def unit(a):
+                n = np.linalg.norm(a, axis=1)
+                return a[n > 0] / n[n > 0, None]
+            wn = unit(wn)
+            if 'zero normals' in r.stderr:
+                wn = np.vstack([wn, [[1.0, 0.0, 0.0]]])
+            problem = near_points(wn, unit(qn), 0.01, 'normals')
+        else:
+            problem = same_points(wn, unique_rows(qn), exact, 'normals',
+                                  True)
     # Every loss the input really has is named with its count.
     labels = {'groups': 'OBJ groups', 'materials': 'OBJ material',
               'smoothing': 'OBJ smoothing', 'lines': 'OBJ lines',
@@ -345,6 +402,17 @@ def samples(scratch, corpus):
                         found.append((path, fmt))
     elif corpus:
         print('convert: %s is absent: its files are skipped' % corpus)
+    # A Draco mesh that DracoPy encodes here (11-bit positions).
+    path = os.path.join(scratch, 'box.drc')
+    with open(path, 'wb') as f:
+        f.write(DracoPy.encode(cube.vertices.astype(np.float32).ravel(),
+                               cube.faces.ravel(), quantization_bits=11))
+    found.append((path, 'drc'))
+    if corpus and os.path.isdir(os.path.join(corpus, 'drc')):
+        for d, _, files in sorted(os.walk(os.path.join(corpus, 'drc'))):
+            for f in sorted(files):
+                if f.endswith('.drc'):
+                    found.append((os.path.join(d, f), 'drc'))
     found += [(os.path.join(DATA, f), 'gltf' if f.endswith('.gltf')
                else 'glb-in') for f in ('triangle.gltf', 'triangle.glb',
                                         'tower_zup.gltf')]
@@ -364,7 +432,7 @@ def main():
     corpus = sys.argv[2] if len(sys.argv) > 2 else None
     targets = [('obj', None), ('ply', 'ascii'), ('ply', 'binary'),
                ('off', None), ('stl', 'ascii'), ('stl', 'binary'),
-               ('glb', None), ('gltf', None)]
+               ('glb', None), ('gltf', None), ('drc', None)]
     gltf_targets = [t for t in targets if t[0] not in ('glb', 'gltf')]
     failed = passed = skipped = 0
     with tempfile.TemporaryDirectory() as scratch:

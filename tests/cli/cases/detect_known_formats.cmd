@@ -1,5 +1,6 @@
-# OFF and STL are told by their extension or their content, from a file or
-# a pipe, and read; Draco is named, exit 3.  Each OBJ written is counted.
+# OFF, STL and Draco are told by their extension or their content, from a
+# file or a pipe, and read (the Draco header here is cut short: exit 1).
+# Each OBJ written is counted.
 mkdir "$SCRATCH/detect_known_formats" && cd "$SCRATCH/detect_known_formats" || exit 9
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > off.txt
 printf '# made by hand\nCOFF\n3 1 0\n0 0 0 255 0 0\n1 0 0 0 255 0\n0 1 0 0 0 255\n3 0 1 2\n' > coff.txt

@@ -1,0 +1,191 @@
+// Draco streams: their header's counts, decoding, quantization; see
+// draco_stream.hpp.
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include <draco/attributes/attribute_octahedron_transform.h>
+#include <draco/attributes/attribute_quantization_transform.h>
+#include <draco/compression/decode.h>
+
+#include "draco_stream.hpp"
+
+namespace qrd {
+
+namespace {
+
+// A little-endian reader of the stream's leading fields that fails,
+// rather than reads, past the end.
+class StreamReader {
+public:
+	StreamReader(const unsigned char *p, size_t n) : p_(p), n_(n) {}
+	bool byte(uint64_t *v) { return fixed(1, v); }
+	bool fixed(size_t size, uint64_t *v)
+	{
+		if (n_ - at_ < size)
+			return false;
+		*v = 0;
+		for (size_t i = 0; i < size; i++)
+			*v |= (uint64_t)p_[at_ + i] << (8 * i);
+		at_ += size;
+		return true;
+	}
+	// An unsigned LEB128 varint of at most 32 bits, as Draco writes.
+	bool varint(uint64_t *v)
+	{
+		*v = 0;
+		for (int shift = 0; shift < 35; shift += 7) {
+			uint64_t b;
+			if (!byte(&b))
+				return false;
+			*v |= (b & 0x7f) << shift;
+			if ((b & 0x80) == 0)
+				return *v <= 0xffffffffu;
+		}
+		return false;
+	}
+	bool skip(uint64_t size)
+	{
+		if (n_ - at_ < size)
+			return false;
+		at_ += size;
+		return true;
+	}
+private:
+	const unsigned char *p_;
+	size_t n_, at_ = 0;
+};
+
+// Skips one metadata element and all of its sub-metadata.  Every
+// element below the first is its name then an element of the same form,
+// so a count of those still to read is enough (no recursion on input):
+// the element's entries (a name, a varint size and that many bytes) and
+// a varint count of sub-elements.  Each costs at least two bytes, so a
+// stream that lies about its counts runs out of bytes.
+bool
+skip_metadata_element(StreamReader *r)
+{
+	uint64_t pending = 1, size;
+	for (bool first = true; pending > 0; first = false) {
+		uint64_t entries, subs;
+		pending--;
+		if ((!first && (!r->byte(&size) || !r->skip(size))) ||
+		    !r->varint(&entries))
+			return false;
+		for (uint64_t e = 0; e < entries; e++)
+			if (!r->byte(&size) || !r->skip(size) ||
+			    !r->varint(&size) || !r->skip(size))
+				return false;
+		if (!r->varint(&subs))
+			return false;
+		pending += subs;
+	}
+	return true;
+}
+
+} // namespace
+
+std::unique_ptr<draco::PointCloud>
+decode(const unsigned char *p, size_t n, bool raw, std::string *why)
+{
+	draco::DecoderBuffer db;
+	draco::Decoder d;
+
+	db.Init((const char *)p, n);
+	if (raw)
+		for (int t = 0; t < draco::GeometryAttribute::NAMED_ATTRIBUTES_COUNT;
+		    t++)
+			d.SetSkipAttributeTransform(
+			    (draco::GeometryAttribute::Type)t);
+	auto so = d.DecodePointCloudFromBuffer(&db);
+
+	if (!so.ok()) {
+		*why = so.status().error_msg_string();
+		return nullptr;
+	}
+	return std::move(so).value();
+}
+
+bool
+read_counts(const unsigned char *p, size_t n, DracoCounts *out,
+    std::string *why)
+{
+	StreamReader r(p, n);
+	uint64_t major, minor, type, method, flags = 0, v;
+
+	if (n < 5 || std::memcmp(p, "DRACO", 5) != 0 || !r.skip(5) ||
+	    !r.byte(&major) || !r.byte(&minor) || !r.byte(&type) ||
+	    !r.byte(&method)) {
+		*why = "no Draco header";
+		return false;
+	}
+	// Meshes are at 2.2 (the version KHR_draco_mesh_compression names),
+	// point clouds at 2.3 since Draco 1.4; Draco reads older streams.
+	unsigned version = (unsigned)(major * 256 + minor);
+	if (major < 1 || major > 2 || (major == 2 && minor > 3)) {
+		*why = "Draco bitstream version " + std::to_string(major) +
+		    "." + std::to_string(minor) + " is not known";
+		return false;
+	}
+	if (version >= 0x0103 && !r.fixed(2, &flags)) {
+		*why = "the Draco header is cut short";
+		return false;
+	}
+	if (flags & 0x8000) {
+		uint64_t attributes;
+		bool ok = r.varint(&attributes);
+		for (uint64_t a = 0; ok && a < attributes; a++)
+			ok = r.varint(&v) && skip_metadata_element(&r);
+		if (!ok || !skip_metadata_element(&r)) {
+			*why = "the Draco metadata is malformed";
+			return false;
+		}
+	}
+	// Counts: 32-bit fields before version 2.0, varints since (2.2 for
+	// the sequential method).
+	auto count = [&](bool varint, uint64_t *c) {
+		return varint ? r.varint(c) : r.fixed(4, c);
+	};
+	bool ok;
+	out->mesh = type == 1;
+	out->sequential = method == 0;
+	if (type == 0) {			// point cloud: int32 points
+		ok = r.fixed(4, &out->points);
+		out->points_exact = true;
+	} else if (type == 1 && method == 0) {	// sequential
+		ok = count(version >= 0x0202, &out->faces) &&
+		    count(version >= 0x0202, &out->points);
+		out->points_exact = true;
+	} else if (type == 1 && method == 1) {	// edgebreaker
+		// The traversal type, then (before 2.2) a count of new
+		// vertices, then the encoded vertices and the faces.
+		ok = r.byte(&v) && (version >= 0x0202 ||
+		    count(version >= 0x0200, &v)) &&
+		    count(version >= 0x0200, &out->points) &&
+		    count(version >= 0x0200, &out->faces);
+	} else {
+		*why = "unknown Draco encoder type or method";
+		return false;
+	}
+	if (!ok) {
+		*why = "the Draco connectivity header is cut short";
+		return false;
+	}
+	return true;
+}
+
+int
+bits_of(const draco::PointAttribute &att)
+{
+	draco::AttributeQuantizationTransform q;
+	draco::AttributeOctahedronTransform o;
+
+	if (q.InitFromAttribute(att))
+		return q.quantization_bits();
+	if (o.InitFromAttribute(att))
+		return o.quantization_bits();
+	return -1;
+}
+
+
+} // namespace qrd
