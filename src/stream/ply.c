@@ -834,7 +834,18 @@ binary_face(const struct ply_element *e, const unsigned char *p, int swap,
 	if (m != NULL)
 		qr_mesh_face_begin(m);
 	for (k = 0; k < n; k++, at += types[q->type].size) {
-		int64_t v = vertex_index(load(p + at, q->type, swap));
+		int64_t v;
+
+		/* The usual int indices in the host's order, read as they
+		 * are; any other type through load(). */
+		if (!swap && q->type == T_INT32) {
+			int32_t i32;
+
+			memcpy(&i32, p + at, 4);
+			v = i32 >= 0 ? i32 : -1;
+		} else {
+			v = vertex_index(load(p + at, q->type, swap));
+		}
 
 		if (g != NULL)
 			qr_geometry_face(g, v);
@@ -945,10 +956,12 @@ mesh_binary_vertex(struct qr_mesh *m, const struct ply_element *e,
 	int idx[12], j;
 
 	mesh_slots(e, idx);
+	/* A fixed-size record has its offsets in the header's layout. */
 	for (j = 0; j < 12; j++)
 		if (idx[j] >= 0)
-			val[j] = load(p + property_offset(e, p,
-			    (size_t)idx[j], swap), e->props[idx[j]].type, swap);
+			val[j] = load(p + (e->fixed ? e->props[idx[j]].offset :
+			    property_offset(e, p, (size_t)idx[j], swap)),
+			    e->props[idx[j]].type, swap);
 	mesh_vertex(m, e, val);
 }
 
