@@ -48,8 +48,9 @@ struct qr_gltf_flat {
  * matrix and made unit length, TEXCOORD_0 with v flipped to the bottom
  * left origin of OBJ and PLY, COLOR_0 (alpha 1 where it has none), and
  * the triangles of modes 4, 5 and 6; flat counts what is left out.
- * Meshopt views are decoded.  QR_ERR_UNSUPPORTED for a Draco-compressed
- * primitive; QR_ERR_NOMEM; QR_ERR_INTERNAL.
+ * Meshopt views and Draco streams are decoded.  QR_ERR_NOMEM;
+ * QR_ERR_INTERNAL; the errors of compressed data that does not decode or
+ * is over its limit.
  */
 struct qr_mesh;
 qr_status	qr_gltf_scene_mesh(const struct qr_gltf *g,

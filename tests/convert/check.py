@@ -164,11 +164,42 @@ def mesh_read(path):
             np.zeros((0, 3)), faces, {})
 
 
+def draco_gltf_read(asset):
+    """An asset with Draco primitives (which the evaluator leaves out):
+    the default scene's nodes multiplied out here with worldspace's
+    node_local, each Draco primitive's points decoded by DracoPy through
+    worldspace's _draco_points; positions and triangles."""
+    j = asset.json
+    nodes, meshes = j.get('nodes', []), j.get('meshes', [])
+    scenes = j.get('scenes', [])
+    if not scenes:
+        return np.zeros((0, 3)), np.zeros((0, 3)), 0, {}
+    pos, tris = [], 0
+    stack = [(r, np.eye(4)) for r in scenes[j.get('scene', 0)]['nodes']]
+    while stack:
+        n, parent = stack.pop()
+        world = parent @ worldspace.node_local(nodes[n], None)
+        stack += [(c, world) for c in nodes[n].get('children', [])]
+        if 'mesh' not in nodes[n]:
+            continue
+        for prim in meshes[nodes[n]['mesh']]['primitives']:
+            if 'KHR_draco_mesh_compression' not in prim.get('extensions',
+                                                               {}):
+                raise worldspace.Skip('Draco beside plain primitives')
+            pts, faces = worldspace._draco_points(asset, prim)
+            pos.append(pts @ world[:3, :3].T + world[:3, 3])
+            tris += faces
+    return (np.concatenate(pos) if pos else np.zeros((0, 3)),
+            np.zeros((0, 3)), tris, {'draco': 1})
+
+
 def gltf_read(path):
     """The default scene at rest in world space, by the glTF harness's
     evaluator (numpy, nothing of quatrot's): its positions, and the
     triangles its primitives of modes 4, 5 and 6 make."""
     asset = worldspace.Asset(path)
+    if 'KHR_draco_mesh_compression' in asset.json.get('extensionsUsed', []):
+        return draco_gltf_read(asset)
     ev = worldspace.Evaluator(asset)
     scenes = ev.evaluate()
     if not scenes:
@@ -251,13 +282,23 @@ def same_points(want, got, exact, what, subset=False):
 
 
 def near_points(want, got, tol, what):
-    """Every point of got within tol of one of want, and as many distinct
-    points as want has (Draco may weld none)."""
+    """Every point of got within tol (per axis) of one of want, found
+    through a grid of cells of size tol (each point is looked for in the
+    27 cells around its own)."""
     if len(got) == 0 or len(want) == 0:
         return None if len(got) == len(want) else '%s: %d points, %d ' \
             'expected' % (what, len(got), len(want))
+    tol = max(tol, 1e-300)
+    cells = {}
+    for p in unique_rows(want):
+        cells.setdefault(tuple(np.floor(p / tol).astype(np.int64)),
+                         []).append(p)
     for p in unique_rows(got):
-        if np.min(np.abs(want - p).max(axis=1)) > tol:
+        c = np.floor(p / tol).astype(np.int64)
+        near = [w for dx in (-1, 0, 1) for dy in (-1, 0, 1)
+                for dz in (-1, 0, 1)
+                for w in cells.get((c[0] + dx, c[1] + dy, c[2] + dz), [])]
+        if not near or np.min(np.abs(np.array(near) - p).max(axis=1)) > tol:
             return '%s: %r is not within %g of any R p' % (what, p, tol)
     return None
 
@@ -279,13 +320,6 @@ def check(quatrot, src, fmt, target, enc, rot, scratch, glbs):
         cmd += ['--%s-format' % target, enc]
     p, n, tris, counts = read(src, fmt)
     r = subprocess.run(cmd, capture_output=True, text=True)
-    if fmt in ('gltf', 'glb-in') and 'KHR_draco_mesh_compression' in \
-            json.dumps(worldspace.Asset(src).json.get('extensionsUsed', [])):
-        # Not flattened by this version: exit 3, said, nothing written.
-        if r.returncode != 3 or os.path.exists(out) or \
-                'Draco' not in r.stderr:
-            return name, 'Draco: exit %d: %s' % (r.returncode, r.stderr)
-        return name, None
     if counts.get('missing_vertex'):
         # A face naming a vertex that does not exist cannot be placed.
         if r.returncode != 1 or os.path.exists(out) or \
@@ -311,7 +345,11 @@ def check(quatrot, src, fmt, target, enc, rot, scratch, glbs):
         # Text of 9 digits reads back as the float written.
         want = want.astype(np.float32).astype(float)
         q = q.astype(np.float32).astype(float)
-    if target == 'stl' and fmt == 'drc' and qtris == 0:
+    if counts.get('draco'):
+        # The input's own Draco codes: a step of 8 bits at the coarsest.
+        extent = max(np.ptp(want, axis=0).max() if len(want) else 0, 1e-30)
+        problem = near_points(want, q, extent / 255, 'positions')
+    elif target == 'stl' and fmt == 'drc' and qtris == 0:
         problem = None  # STL holds no points outside faces (said)
     elif target == 'drc' or fmt == 'drc':
         # Draco stores codes: one quantization step of the extent (14
@@ -364,9 +402,9 @@ def check(quatrot, src, fmt, target, enc, rot, scratch, glbs):
               'short': 'faces of fewer than three corners',
               'animations': 'glTF animations', 'cameras': 'glTF cameras',
               'gltf_materials': 'glTF materials',
-              'scenes': 'glTF scenes besides'}
+              'scenes': 'glTF scenes besides', 'draco': None}
     for key, count in counts.items():
-        if key not in labels:
+        if labels.get(key) is None:
             continue
         if problem is None and count and target != fmt:
             if not re.search(r'cannot hold %d %s' % (count, labels[key]),

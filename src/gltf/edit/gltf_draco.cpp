@@ -658,4 +658,66 @@ draco_positions(const qr_gltf *g, size_t m, size_t p, std::vector<double> *pos,
 	return QR_OK;
 }
 
+
+qr_status
+draco_values(const qr_gltf *g, size_t m, size_t p, const char *semantic,
+    uint32_t n, std::vector<double> *out, bool *found, qr_gltf_diag *diag)
+{
+	qr_gltf_accessor_info ai;
+	OpenStream os;
+	qr_status st;
+	int64_t uid = qr_gltf_draco_attribute(g, m, p, semantic);
+	int64_t acc = qr_gltf_find_attribute(g, m, p, -1, semantic);
+
+	out->clear();
+	*found = uid >= 0 && acc >= 0;
+	if (!*found)
+		return QR_OK;
+	if ((st = open_stream(g, diag, m, p, &os)) != QR_OK)
+		return st;
+	std::unique_ptr<draco::PointCloud> &mesh = os.mesh;
+	int id = mesh->GetAttributeIdByUniqueId((uint32_t)uid);
+	const draco::PointAttribute *att = id >= 0 ? mesh->attribute(id) :
+	    nullptr;
+
+	if (att == nullptr || qr_gltf_accessor(g, (size_t)acc, &ai) != QR_OK ||
+	    ai.count != mesh->num_points())
+		return fail_at(diag, QR_ERR_PARSE, ptr_key(os.ext +
+		    "/attributes", semantic), "the Draco attribute does not "
+		    "match its accessor (id or count)");
+	double scale = ai.component_type != GL_FLOAT && ai.normalized ?
+	    norm_scale(ai.component_type) : 1;
+
+	out->reserve((size_t)n * mesh->num_points());
+	for (draco::PointIndex i(0); i < mesh->num_points(); i++) {
+		double val[4] = { 0, 0, 0, 0 };
+
+		att->ConvertValue<double>(att->mapped_index(i),
+		    (int8_t)std::min((int)att->num_components(), 4), val);
+		for (uint32_t k = 0; k < n; k++)
+			out->push_back(scale != 1 ? std::fmax(val[k] / scale,
+			    -1) : val[k]);
+	}
+	return QR_OK;
+}
+
+qr_status
+draco_triangles(const qr_gltf *g, size_t m, size_t p, std::vector<double> *idx,
+    qr_gltf_diag *diag)
+{
+	OpenStream os;
+	qr_status st;
+
+	idx->clear();
+	if ((st = open_stream(g, diag, m, p, &os)) != QR_OK)
+		return st;
+	const draco::Mesh *mesh = os.header.mesh ?
+	    static_cast<const draco::Mesh *>(os.mesh.get()) : nullptr;
+
+	for (uint32_t f = 0; mesh != nullptr && f < mesh->num_faces(); f++)
+		for (int k = 0; k < 3; k++)
+			idx->push_back(mesh->face(draco::FaceIndex(f))[k].value());
+	return QR_OK;
+}
+
 } // namespace qrg

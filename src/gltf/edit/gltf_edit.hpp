@@ -334,6 +334,16 @@ qr_status	accessor_values(const qr_gltf *g, int64_t a, uint32_t n,
 qr_status	draco_positions(const qr_gltf *g, size_t m, size_t p,
 		    std::vector<double> *pos, double *step,
 		    qr_gltf_diag *diag);
+// The n values per point of a Draco primitive's attribute semantic, in
+// the order draco_positions() gives the points, as its accessor reads
+// them (normalized codes divided out); *found false (out empty) when the
+// primitive's extension names no such attribute.  And the primitive's
+// triangles, three point indices each.
+qr_status	draco_values(const qr_gltf *g, size_t m, size_t p,
+		    const char *semantic, uint32_t n, std::vector<double> *out,
+		    bool *found, qr_gltf_diag *diag);
+qr_status	draco_triangles(const qr_gltf *g, size_t m, size_t p,
+		    std::vector<double> *idx, qr_gltf_diag *diag);
 
 // Whether every name in extensionsUsed is an extension quatrot knows
 // (one it does not know may name byte ranges quatrot cannot see).

@@ -305,9 +305,14 @@ visit_mesh(const qr_gltf *g, size_t m, const double world[16],
 			if ((st = qrg::draco_positions(g, m, p, &pos,
 			    &pl.code_step, diag)) != QR_OK)
 				return st;
+			// The stream's own triangles, for what is drawn or
+			// converted.
+			if (visit->wants_topology() && (st =
+			    qrg::draco_triangles(g, m, p, &idx, diag)) != QR_OK)
+				return st;
 			pl.prim = &prim;
 			pl.pos = &pos;
-			pl.idx = nullptr;
+			pl.idx = visit->wants_topology() ? &idx : nullptr;
 			pl.world = world;
 			pl.is_float = acc.component_type == 5126;
 			pl.weight_sum = 0;
@@ -646,6 +651,11 @@ struct MeshSink : Visitor {
 		*found = a >= 0;
 		if (a < 0)
 			return QR_OK;
+		// A Draco primitive's attributes are in its stream (morph
+		// targets are refused there).
+		if (pl.prim->draco_buffer_view >= 0)
+			return qrg::draco_values(g, pl.mesh, pl.primitive,
+			    semantic, n, out, found, diag);
 		if ((st = qrg::accessor_values(g, a, n, semantic, out, diag,
 		    true)) != QR_OK)
 			return st;
@@ -679,8 +689,6 @@ struct MeshSink : Visitor {
 		    -1, "COLOR_0");
 		qr_gltf_accessor_info cacc;
 
-		if (pl.unordered)
-			return QR_ERR_UNSUPPORTED;
 		if ((st = attribute(pl, "NORMAL", 3, &n, &has_n)) != QR_OK ||
 		    (st = attribute(pl, "TEXCOORD_0", 2, &t, &has_t)) != QR_OK)
 			return st;
@@ -813,13 +821,8 @@ qr_gltf_scene_mesh(const qr_gltf *g, qr_mesh *out, qr_gltf_flat *flat,
 		sink.g = g;
 		sink.flat = flat;
 		sink.diag = diag;
-		if ((st = visit_scene(g, &sink, diag)) != QR_OK) {
-			if (st == QR_ERR_UNSUPPORTED && diag->msg[0] == '\0')
-				snprintf(diag->msg, sizeof(diag->msg), "a "
-				    "Draco-compressed primitive cannot be "
-				    "converted by this version");
+		if ((st = visit_scene(g, &sink, diag)) != QR_OK)
 			return st;
-		}
 		size_t nv = sink.pos.size() / 3;
 
 		for (size_t i = 0; i < nv; i++) {
