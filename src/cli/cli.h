@@ -171,6 +171,12 @@ qr_status	process(enum qr_format f, struct qr_reader *in,
 		    struct qr_writer *out, struct qr_job *job);
 int		rotate_asset(struct request *req, struct qr_quat total);
 /*
+ * The pivot at the centre or the centroid of bounds b, into req (nothing
+ * for another pivot, or without positions).
+ */
+void		pivot_from_bounds(struct request *req,
+		    const struct qr_bounds *b);
+/*
  * Converts the input open as in, of format from, to req->to while
  * rotating it; closes in.  Returns the exit status.
  */

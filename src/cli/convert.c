@@ -189,35 +189,13 @@ static void
 mesh_pivot(struct request *req, const struct qr_mesh *m)
 {
 	const double *p = m->positions.data;
-	double lo[3], hi[3];
-	long double sum[3] = { 0, 0, 0 };
-	size_t i, n = m->positions.count;
-	int j;
+	struct qr_bounds b;
+	size_t i;
 
-	if (n == 0 || (req->pivot != PIVOT_CENTER &&
-	    req->pivot != PIVOT_CENTROID))
-		return;
-	for (j = 0; j < 3; j++)
-		lo[j] = hi[j] = p[j];
-	for (i = 0; i < n; i++)
-		for (j = 0; j < 3; j++) {
-			double v = p[3 * i + j];
-
-			lo[j] = v < lo[j] ? v : lo[j];
-			hi[j] = v > hi[j] ? v : hi[j];
-			sum[j] += v;
-		}
-	for (j = 0; j < 3; j++) {
-		double v = req->pivot == PIVOT_CENTER ? lo[j] / 2 + hi[j] / 2 :
-		    (double)(sum[j] / (long double)n);
-
-		if (j == 0)
-			req->pivot_point.x = v;
-		else if (j == 1)
-			req->pivot_point.y = v;
-		else
-			req->pivot_point.z = v;
-	}
+	qr_bounds_init(&b);
+	for (i = 0; i < m->positions.count; i++)
+		qr_bounds_add(&b, p + 3 * i);
+	pivot_from_bounds(req, &b);
 }
 
 /*
@@ -447,6 +425,8 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 	int status;
 	qr_status st;
 
+	/* The pivot is the input's positions', before any is split. */
+	mesh_pivot(req, m);
 	if ((st = qr_mesh_finish(m, &bad)) != QR_OK) {
 		if (st == QR_ERR_PARSE)
 			say("%s: %s: face %llu names a vertex that does not "
@@ -457,7 +437,6 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 			    qr_strerror(st));
 		return EXIT_INPUT;
 	}
-	mesh_pivot(req, m);
 	if (qr_rotation_init(total, req->pivot == PIVOT_ORIGIN ? NULL :
 	    &req->pivot_point, &rot) != QR_OK)
 		return usage_status("the composed rotation is degenerate");

@@ -32,7 +32,6 @@ find_pivot(struct request *req, enum qr_format f, struct qr_reader *in,
 	struct qr_job job;
 	struct qr_bounds *b = &job.bounds;
 	qr_status st;
-	int i;
 
 	memset(&job, 0, sizeof(job));
 	job.limits = &req->limits;
@@ -61,6 +60,15 @@ find_pivot(struct request *req, enum qr_format f, struct qr_reader *in,
 		    input_name(req), strerror(in->error));
 		return EXIT_INPUT;
 	}
+	pivot_from_bounds(req, b);
+	return 0;
+}
+
+void
+pivot_from_bounds(struct request *req, const struct qr_bounds *b)
+{
+	int i;
+
 	for (i = 0; i < 3 && b->count > 0 && (req->pivot == PIVOT_CENTER ||
 	    req->pivot == PIVOT_CENTROID); i++) {
 		double v = req->pivot == PIVOT_CENTER ?
@@ -74,7 +82,6 @@ find_pivot(struct request *req, enum qr_format f, struct qr_reader *in,
 		else
 			req->pivot_point.z = v;
 	}
-	return 0;
 }
 
 /*

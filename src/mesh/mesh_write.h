@@ -17,13 +17,11 @@
 extern "C" {
 #endif
 
+/* The formats OpenMesh writes for quatrot. */
 enum qr_mesh_format {
-	QR_MESH_OBJ,
 	QR_MESH_PLY,
 	QR_MESH_OFF,
-	QR_MESH_STL,
-	QR_MESH_GLB,
-	QR_MESH_GLTF
+	QR_MESH_STL
 };
 
 /* How a mesh is written: the encoding, and what became of its faces. */
