@@ -4,7 +4,7 @@
 # (2.25, 1.5, 0); counting v 1 twice would give (1.8, 1.2, 0).  Turned
 # into OFF directly, or first as OBJ and then into OFF unturned, the
 # positions are the same (a quarter-turn: exact either way).
-cd "$SCRATCH" || exit 9
+mkdir "$SCRATCH/cpc" && cd "$SCRATCH/cpc" || exit 9
 printf 'v 0 0 0\nv 6 0 0\nv 0 3 0\nv 3 3 0\nvn 0 0 1\nvn 0 0 -1\nf 1//1 2//1 3//1\nf 1//2 3//1 4//1\n' > split.obj
 "$QUATROT" --quiet -p centroid -r z:90 -o direct.off split.obj
 "$QUATROT" --quiet -p centroid -r z:90 -o stream.obj split.obj
