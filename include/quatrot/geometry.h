@@ -36,6 +36,23 @@ struct qr_array {
  */
 void		*qr_array_grow(struct qr_array *a, size_t size, int *failed);
 
+/*
+ * The same for n items at once: returns where the first goes, the n
+ * items uninitialized.  The capacity at least doubles when it grows.
+ */
+void		*qr_array_extend(struct qr_array *a, size_t size, size_t n,
+		    int *failed);
+
+/*
+ * Makes room for n more items of size bytes without adding them, for a
+ * caller that knows how many will come (a count checked against the
+ * input's size, never one a header merely claims).  The pages of a large
+ * reservation are faulted in at once.  Returns 0, with *failed set, when
+ * memory runs out.
+ */
+int		qr_array_reserve(struct qr_array *a, size_t size, size_t n,
+		    int *failed);
+
 struct qr_geometry {
 	struct qr_array	positions;	/* float x y z, one per vertex */
 	struct qr_array	triangles;	/* uint32_t a b c */

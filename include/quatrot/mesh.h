@@ -79,6 +79,8 @@ struct qr_mesh {
 	 * OFF, STL) rather than pools that corners index (OBJ).
 	 */
 	int		per_vertex;
+	/* A corner counted back from the last value (OBJ's negative index). */
+	int		relative;
 	int		has_alpha;	/* a colour had its own alpha */
 	int		wide;		/* a value needs double precision */
 	struct qr_mesh_extra extra;
@@ -91,6 +93,8 @@ struct qr_mesh {
 /* Starts an empty mesh; frees one and starts it empty again. */
 void		qr_mesh_init(struct qr_mesh *m, int per_vertex);
 void		qr_mesh_free(struct qr_mesh *m);
+/* Empties m as qr_mesh_init() starts it, keeping its memory for reuse. */
+void		qr_mesh_empty(struct qr_mesh *m);
 
 /* The number of vertices (after qr_mesh_finish(), of output vertices). */
 size_t		qr_mesh_vertices(const struct qr_mesh *m);
@@ -104,6 +108,27 @@ void		qr_mesh_position(struct qr_mesh *m, const double p[3]);
 void		qr_mesh_normal(struct qr_mesh *m, const double n[3]);
 void		qr_mesh_texcoord(struct qr_mesh *m, const double uv[2]);
 void		qr_mesh_color(struct qr_mesh *m, const float rgba[4]);
+
+/*
+ * Adds n items at once to one of m's value arrays (positions, normals,
+ * texcoords, colors) and returns where the caller writes them, as the
+ * functions above would; NULL when memory runs out (m->failed set).
+ */
+void		*qr_mesh_values(struct qr_mesh *m, struct qr_array *a,
+		    size_t n);
+
+/*
+ * Makes room in one of m's arrays for n more items that the caller knows
+ * will come (see qr_array_reserve()); 0 when memory runs out.
+ */
+int		qr_mesh_reserve(struct qr_mesh *m, struct qr_array *a, size_t n);
+
+/*
+ * Adds a face of n corners to a per-vertex mesh and returns where the
+ * caller writes its n vertex indices (QR_MESH_NO_VERTEX for none); NULL
+ * when memory runs out (m->failed set).
+ */
+uint32_t	*qr_mesh_face_vertices(struct qr_mesh *m, size_t n);
 
 /*
  * A face, one corner at a time between qr_mesh_face_begin() and
@@ -127,6 +152,19 @@ struct qr_mesh_mark {
 
 void		qr_mesh_save(const struct qr_mesh *m, struct qr_mesh_mark *k);
 void		qr_mesh_rewind(struct qr_mesh *m, const struct qr_mesh_mark *k);
+
+/*
+ * Appends the unfinished mesh part, read from the input right after what
+ * m holds, to m, as if one reader had handed m both in order: a reader
+ * on two threads reads the second half of a block into a part of its own.
+ * A part's OBJ corners name values by their number in the whole input,
+ * so they stay as they are.  Returns 0, changing nothing, where the part
+ * cannot follow m like that: it has a relative corner (which counted
+ * back from the part's own values), or its vertices have colours where
+ * m's have none or the other way round; the caller then reads that input
+ * again into m itself.  Memory running out sets m->failed.
+ */
+int		qr_mesh_append(struct qr_mesh *m, const struct qr_mesh *part);
 
 /*
  * Checks every corner against the arrays, then gives each distinct

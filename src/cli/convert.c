@@ -192,6 +192,8 @@ mesh_pivot(struct request *req, const struct qr_mesh *m)
 	struct qr_bounds b;
 	size_t i;
 
+	if (req->pivot != PIVOT_CENTER && req->pivot != PIVOT_CENTROID)
+		return;
 	qr_bounds_init(&b);
 	for (i = 0; i < m->positions.count; i++)
 		qr_bounds_add(&b, p + 3 * i);

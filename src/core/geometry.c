@@ -1,6 +1,7 @@
 /* The drawable geometry of an asset; see include/quatrot/geometry.h. */
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "quatrot/geometry.h"
 
@@ -9,11 +10,27 @@ qr_array_grow(struct qr_array *a, size_t size, int *failed)
 {
 	if (*failed)
 		return NULL;
-	if (a->count == a->cap) {
+	if (a->count == a->cap)
+		return qr_array_extend(a, size, 1, failed);
+	return (char *)a->data + a->count++ * size;
+}
+
+void *
+qr_array_extend(struct qr_array *a, size_t size, size_t n, int *failed)
+{
+	void *at;
+
+	if (*failed)
+		return NULL;
+	if (n > a->cap - a->count) {
 		size_t cap = a->cap > 0 ? a->cap * 2 : 1024;
 		void *data;
 
-		if (cap > SIZE_MAX / size ||
+		if (n > SIZE_MAX - a->count)
+			cap = 0;
+		else if (cap < a->count + n)
+			cap = a->count + n;
+		if (cap == 0 || cap > SIZE_MAX / size ||
 		    (data = realloc(a->data, cap * size)) == NULL) {
 			*failed = 1;
 			return NULL;
@@ -21,7 +38,45 @@ qr_array_grow(struct qr_array *a, size_t size, int *failed)
 		a->data = data;
 		a->cap = cap;
 	}
-	return (char *)a->data + a->count++ * size;
+	at = (char *)a->data + a->count * size;
+	a->count += n;
+	return at;
+}
+
+int
+qr_array_reserve(struct qr_array *a, size_t size, size_t n, int *failed)
+{
+	size_t cap, from;
+	void *data;
+
+	if (*failed)
+		return 0;
+	if (n <= a->cap - a->count)
+		return 1;
+	if (n > SIZE_MAX - a->count || (cap = a->count + n) > SIZE_MAX / size ||
+	    (data = realloc(a->data, cap * size)) == NULL) {
+		*failed = 1;
+		return 0;
+	}
+	from = a->cap * size;
+	a->data = data;
+	a->cap = cap;
+#ifdef MADV_POPULATE_WRITE
+	/*
+	 * Filling a large array takes a page fault per 4 KiB page; faulting
+	 * its new pages in with one call was a tenth of the time of
+	 * converting a mesh of a million vertices.  Only advice: a kernel
+	 * without it leaves the pages to be faulted as they are touched.
+	 */
+	if (cap * size - from >= ((size_t)4 << 20)) {
+		uintptr_t page = 4096, lo = ((uintptr_t)data + from + page - 1) &
+		    ~(page - 1), hi = ((uintptr_t)data + cap * size) & ~(page - 1);
+
+		if (hi > lo)
+			(void)madvise((void *)lo, hi - lo, MADV_POPULATE_WRITE);
+	}
+#endif
+	return 1;
 }
 
 /* Makes room for one more item in a, or sets g->failed. */

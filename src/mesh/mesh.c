@@ -37,6 +37,24 @@ qr_mesh_free(struct qr_mesh *m)
 	qr_mesh_init(m, 0);
 }
 
+void
+qr_mesh_empty(struct qr_mesh *m)
+{
+	struct qr_mesh kept = *m;
+
+	qr_mesh_init(m, kept.per_vertex);
+	m->positions = kept.positions;
+	m->normals = kept.normals;
+	m->texcoords = kept.texcoords;
+	m->colors = kept.colors;
+	m->corners = kept.corners;
+	m->refs = kept.refs;
+	m->faces = kept.faces;
+	m->positions.count = m->normals.count = m->texcoords.count = 0;
+	m->colors.count = m->corners.count = m->refs.count = 0;
+	m->faces.count = 0;
+}
+
 size_t
 qr_mesh_vertices(const struct qr_mesh *m)
 {
@@ -83,6 +101,46 @@ qr_mesh_color(struct qr_mesh *m, const float rgba[4])
 
 	if (d != NULL)
 		memcpy(d, rgba, 4 * sizeof(float));
+}
+
+/* The size of an item of m's array a. */
+static size_t
+item_size(const struct qr_mesh *m, const struct qr_array *a)
+{
+	if (a == &m->colors)
+		return 4 * sizeof(float);
+	if (a == &m->texcoords)
+		return 2 * sizeof(double);
+	if (a == &m->positions || a == &m->normals)
+		return 3 * sizeof(double);
+	return a == &m->refs ? sizeof(struct qr_mesh_ref) : sizeof(uint32_t);
+}
+
+void *
+qr_mesh_values(struct qr_mesh *m, struct qr_array *a, size_t n)
+{
+	return qr_array_extend(a, item_size(m, a), n, &m->failed);
+}
+
+int
+qr_mesh_reserve(struct qr_mesh *m, struct qr_array *a, size_t n)
+{
+	return qr_array_reserve(a, item_size(m, a), n, &m->failed);
+}
+
+uint32_t *
+qr_mesh_face_vertices(struct qr_mesh *m, size_t n)
+{
+	uint32_t *count = grow(m, &m->faces, sizeof(uint32_t));
+
+	if (count == NULL)
+		return NULL;
+	if (n > UINT32_MAX) {
+		m->failed = 1;
+		return NULL;
+	}
+	*count = (uint32_t)n;
+	return qr_array_extend(&m->corners, sizeof(uint32_t), n, &m->failed);
 }
 
 void
@@ -156,6 +214,51 @@ qr_mesh_rewind(struct qr_mesh *m, const struct qr_mesh_mark *k)
 	m->faces.count = k->faces;
 }
 
+/* Appends the items of from to a (both of m's kind a), or sets m->failed. */
+static void
+append_items(struct qr_mesh *m, struct qr_array *a, const struct qr_array *from)
+{
+	void *d;
+
+	if (from->count == 0)
+		return;
+	if ((d = qr_mesh_values(m, a, from->count)) != NULL)
+		memcpy(d, from->data, from->count * item_size(m, a));
+}
+
+int
+qr_mesh_append(struct qr_mesh *m, const struct qr_mesh *part)
+{
+	uint64_t *sum = (uint64_t *)&m->extra;
+	const uint64_t *add = (const uint64_t *)&part->extra;
+	struct qr_mesh_ref none = { -1, -1 }, *r;
+	size_t i;
+
+	_Static_assert(sizeof(struct qr_mesh_extra) % sizeof(uint64_t) == 0,
+	    "struct qr_mesh_extra holds counters only");
+	if (part->relative || (m->positions.count > 0 &&
+	    part->positions.count > 0 && (m->colors.count > 0) !=
+	    (part->colors.count > 0)))
+		return 0;
+	/* A part whose corners have refs: m's corners before get none. */
+	while (part->refs.count > 0 && m->refs.count < m->corners.count &&
+	    (r = grow(m, &m->refs, sizeof(*r))) != NULL)
+		*r = none;
+	append_items(m, &m->positions, &part->positions);
+	append_items(m, &m->normals, &part->normals);
+	append_items(m, &m->texcoords, &part->texcoords);
+	append_items(m, &m->colors, &part->colors);
+	append_items(m, &m->corners, &part->corners);
+	append_items(m, &m->refs, &part->refs);
+	append_items(m, &m->faces, &part->faces);
+	for (i = 0; i < sizeof(m->extra) / sizeof(uint64_t); i++)
+		sum[i] += add[i];
+	m->has_alpha |= part->has_alpha;
+	m->wide |= part->wide;
+	m->failed |= part->failed;
+	return 1;
+}
+
 /* Whether index i names one of count values, or none (-1) at all. */
 static int
 names_value(int32_t i, size_t count)
@@ -174,6 +277,12 @@ check_corners(struct qr_mesh *m)
 	struct qr_mesh_ref *r = m->refs.data;
 	size_t f, k, at = 0, nv = m->positions.count;
 
+	/* Without refs, the corners alone; the face only for the message. */
+	for (k = 0; m->refs.count == 0 && k < m->corners.count; k++)
+		if (c[k] >= nv)
+			break;
+	if (m->refs.count == 0 && k == m->corners.count)
+		return -1;
 	for (f = 0; f < m->faces.count; f++) {
 		for (k = 0; k < faces[f]; k++, at++) {
 			if (c[at] >= nv)
@@ -375,6 +484,12 @@ drop_short_faces(struct qr_mesh *m)
 			m->extra.short_faces++;
 			continue;
 		}
+		if (to == at && at + faces[f] > m->refs.count) {
+			/* Nothing was dropped yet: the face is in place. */
+			to += faces[f];
+			faces[kept++] = faces[f];
+			continue;
+		}
 		memmove(c + to, c + at, faces[f] * sizeof(*c));
 		/* The refs stop where no corner had a vt or vn. */
 		if (at < m->refs.count) {
@@ -442,12 +557,15 @@ qr_mesh_fits_float(const struct qr_mesh *m)
 	    &m->texcoords };
 	size_t i, k, n[3] = { 3, 3, 2 };
 
+	double largest = 0;
+
 	for (k = 0; k < 3; k++)
-		for (i = 0; i < a[k]->count * n[k]; i++)
-			if (fabs(((const double *)a[k]->data)[i]) >
-			    (double)FLT_MAX)
-				return 0;
-	return 1;
+		for (i = 0; i < a[k]->count * n[k]; i++) {
+			double v = fabs(((const double *)a[k]->data)[i]);
+
+			largest = v > largest ? v : largest;
+		}
+	return largest <= (double)FLT_MAX;
 }
 
 qr_status

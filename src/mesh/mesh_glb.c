@@ -75,14 +75,14 @@ position_bounds(const struct qr_mesh *m, struct section *s)
 	size_t i;
 	int j;
 
-	for (i = 0; i < m->positions.count; i++)
+	for (j = 0; j < 3 && m->positions.count > 0; j++)
+		s->min[j] = s->max[j] = (float)p[j];
+	for (i = 1; i < m->positions.count; i++)
 		for (j = 0; j < 3; j++) {
 			float f = (float)p[3 * i + j];
 
-			if (i == 0 || f < s->min[j])
-				s->min[j] = f;
-			if (i == 0 || f > s->max[j])
-				s->max[j] = f;
+			s->min[j] = f < s->min[j] ? f : s->min[j];
+			s->max[j] = f > s->max[j] ? f : s->max[j];
 		}
 }
 
@@ -146,27 +146,50 @@ plan_sections(const struct qr_mesh *m, struct plan *pl,
 		    UNSIGNED_SHORT, 1, nv > 65535 ? 4 : 2, m->corners.count);
 }
 
-/* Value k of element i of section s, as a float. */
-static float
-value(const struct qr_mesh *m, const struct section *s, size_t i, int k)
+/*
+ * Elements [i, i + n) of attribute section s as floats into out
+ * (n * s->values of them).
+ */
+static void
+attribute_values(const struct qr_mesh *m, const struct section *s, size_t i,
+    size_t n, float *out)
 {
 	const double *p;
-	double len;
+	const float *c;
+	size_t k;
+	int j;
 
 	switch (s->attribute[0]) {
 	case 'P':
-		return (float)((const double *)m->positions.data)[3 * i + k];
+		p = (const double *)m->positions.data + 3 * i;
+		for (k = 0; k < 3 * n; k++)
+			out[k] = (float)p[k];
+		break;
 	case 'N':
 		p = (const double *)m->normals.data + 3 * i;
-		len = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-		return (float)(p[k] / len);
+		for (k = 0; k < n; k++, p += 3) {
+			double len = sqrt(p[0] * p[0] + p[1] * p[1] +
+			    p[2] * p[2]);
+
+			for (j = 0; j < 3; j++)
+				out[3 * k + j] = (float)(p[j] / len);
+		}
+		break;
 	case 'T':
 		p = (const double *)m->texcoords.data + 2 * i;
 		/* glTF's texture origin is the top left, OBJ's and PLY's
 		 * the bottom left. */
-		return (float)(k == 0 ? p[0] : 1 - p[1]);
+		for (k = 0; k < n; k++, p += 2) {
+			out[2 * k] = (float)p[0];
+			out[2 * k + 1] = (float)(1 - p[1]);
+		}
+		break;
 	default:
-		return ((const float *)m->colors.data)[4 * i + k];
+		c = (const float *)m->colors.data + 4 * i;
+		for (k = 0; k < n; k++, c += 4)
+			memcpy(out + k * (size_t)s->values, c,
+			    (size_t)s->values * sizeof(float));
+		break;
 	}
 }
 
@@ -175,34 +198,28 @@ static void
 emit(const struct qr_mesh *m, const struct section *s, qr_mesh_put put,
     void *ctx)
 {
-	unsigned char chunk[4 * CHUNK];
+	union {
+		float		f[CHUNK];
+		uint32_t	u32[CHUNK];
+		uint16_t	u16[CHUNK];
+	} chunk;
 	const uint32_t *c = m->corners.data;
-	size_t i, used = 0, total = s->count * (size_t)s->values;
+	size_t i, k, n, per = CHUNK / (size_t)s->values;
 	static const unsigned char zero[4] = { 0, 0, 0, 0 };
 
-	for (i = 0; i < total; i++) {
-		if (s->attribute == NULL && s->component == UNSIGNED_SHORT) {
-			uint16_t v = (uint16_t)c[i];
-
-			memcpy(chunk + used, &v, 2);
-			used += 2;
-		} else if (s->attribute == NULL) {
-			memcpy(chunk + used, &c[i], 4);
-			used += 4;
+	for (i = 0; i < s->count; i += n) {
+		n = s->count - i < per ? s->count - i : per;
+		if (s->attribute != NULL) {
+			attribute_values(m, s, i, n, chunk.f);
+			put(ctx, chunk.f, n * (size_t)s->values * 4);
+		} else if (s->component == UNSIGNED_SHORT) {
+			for (k = 0; k < n; k++)
+				chunk.u16[k] = (uint16_t)c[i + k];
+			put(ctx, chunk.u16, n * 2);
 		} else {
-			float f = value(m, s, i / (size_t)s->values,
-			    (int)(i % (size_t)s->values));
-
-			memcpy(chunk + used, &f, 4);
-			used += 4;
-		}
-		if (used == sizeof(chunk)) {
-			put(ctx, chunk, used);
-			used = 0;
+			put(ctx, c + i, n * 4);
 		}
 	}
-	if (used > 0)
-		put(ctx, chunk, used);
 	if (s->length % 4 != 0)
 		put(ctx, zero, 4 - s->length % 4);
 }

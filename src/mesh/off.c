@@ -75,8 +75,8 @@ number(struct cursor *c, double *v, int *wide, struct qr_diag *d,
 		    "before %s", what);
 		return 0;
 	}
-	if (!qr_num_scan(tok, tok + n, 1, &num) || num.length != n ||
-	    !num.finite) {
+	if (!qr_num_scan(tok, tok + n, QR_NUM_DOUBLE_ONLY, &num) ||
+	    num.length != n || !num.finite) {
 		*st = qr_diag_set(d, QR_ERR_PARSE, c->line, "'%.*s' is not a "
 		    "finite number (%s)", n > 40 ? 40 : (int)n, tok, what);
 		return 0;

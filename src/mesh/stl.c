@@ -199,8 +199,8 @@ triple(struct words *c, double v[3], int *wide, struct qr_diag *d,
 
 	for (j = 0; j < 3; j++) {
 		n = word(c, &w);
-		if (!qr_num_scan(w, w + n, 1, &num) || num.length != n ||
-		    n == 0 || !num.finite)
+		if (!qr_num_scan(w, w + n, QR_NUM_DOUBLE_ONLY, &num) ||
+		    num.length != n || n == 0 || !num.finite)
 			return (*st = qr_diag_set(d, QR_ERR_PARSE, c->line,
 			    "'%.*s' is not a finite number", n > 40 ? 40 :
 			    (int)n, w)), 0;

@@ -99,17 +99,20 @@ qr_num_scan(const char *s, const char *end, int want_double,
 		if (p < end && (*p == '+' || *p == '-'))
 			return 0;
 	}
-	// The float parse also finds the number's extent; from_chars takes
+	// The first parse also finds the number's extent; from_chars takes
 	// no '+' and no hex here (chars_format::general).
 	float f = 0;
-	std::from_chars_result r = std::from_chars(p, end, f,
-	    std::chars_format::general);
+	double d = 0;
+	bool only_double = want_double == QR_NUM_DOUBLE_ONLY;
+	std::from_chars_result r = only_double ?
+	    std::from_chars(p, end, d, std::chars_format::general) :
+	    std::from_chars(p, end, f, std::chars_format::general);
 	if (r.ptr == p)
 		return 0;
-	if (r.ec == std::errc() && !std::isfinite(f)) {
+	if (r.ec == std::errc() && !std::isfinite(only_double ? d : f)) {
 		// from_chars reads "inf", "infinity" and "nan" too.
-		out->value = f;
-		out->value_f32 = f;
+		out->value = only_double ? d : f;
+		out->value_f32 = (float)out->value;
 		out->length = (size_t)(r.ptr - s);
 		out->digits = 0;
 		out->finite = 0;
@@ -118,11 +121,20 @@ qr_num_scan(const char *s, const char *end, int want_double,
 	}
 	out->length = (size_t)(r.ptr - s);
 	// Nine characters hold at most nine digits: then only "is it zero"
-	// matters, and the float answers it.
+	// matters, and the value parsed answers it.
 	if (r.ptr - p <= 9 && r.ec == std::errc())
-		out->digits = f != 0;
+		out->digits = only_double ? d != 0 : f != 0;
 	else
 		out->digits = significant_digits(p, (size_t)(r.ptr - p));
+	if (only_double) {
+		if (r.ec != std::errc())
+			d = parse_double(p, r.ptr);
+		out->value = negative ? -d : d;
+		out->value_f32 = (float)out->value;
+		out->finite = std::isfinite(d);
+		out->has_double = 1;
+		return 1;
+	}
 	// Read the float directly: float(double(decimal)) can round twice
 	// and miss the nearest float.  The double is read when asked for, for
 	// long tokens, and when the value is beyond float's range.

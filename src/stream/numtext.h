@@ -38,8 +38,13 @@ struct qr_num {
  * want_double is set, the token has more than 9 significant digits or the
  * float is out of range (has_double says which): otherwise value is the
  * float, widened, which is half the work for the common case.  A zero
- * token is one with no significant digit.
+ * token is one with no significant digit.  want_double QR_NUM_DOUBLE_ONLY
+ * finds the nearest double alone, for a reader that keeps doubles (a
+ * mesh being converted): value_f32 is then that double rounded, which
+ * can miss the nearest float.
  */
+#define QR_NUM_DOUBLE_ONLY	2
+
 int	qr_num_scan(const char *s, const char *end, int want_double,
 	    struct qr_num *out);
 

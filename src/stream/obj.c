@@ -261,7 +261,8 @@ vector_statement(const char *line, const char *end, enum statement kind,
 			return qr_diag_set(&job->diag, QR_ERR_PARSE,
 			    line_no + lines, "a coordinate of %zu characters "
 			    "is too long", (size_t)(stop - p));
-		if (!qr_num_scan(p, stop, job->rot == NULL, &vec.num[i]) ||
+		if (!qr_num_scan(p, stop, job->mesh != NULL ?
+		    QR_NUM_DOUBLE_ONLY : job->rot == NULL, &vec.num[i]) ||
 		    vec.num[i].length != (size_t)(stop - p))
 			return qr_diag_set(&job->diag, QR_ERR_PARSE,
 			    line_no + lines, "'%.*s' is not a number",
@@ -282,7 +283,8 @@ vector_statement(const char *line, const char *end, enum statement kind,
 				qr_num_scan(vec.tok[i], vec.tok[i] + vec.len[i], 1,
 				    &vec.num[i]);
 	if (job->rot == NULL) {
-		if (kind == VERTEX) {
+		/* A conversion turns its mesh, and measures nothing here. */
+		if (kind == VERTEX && job->mesh == NULL) {
 			double pos[3] = { vec.num[0].value, vec.num[1].value,
 			    vec.num[2].value };
 
@@ -478,7 +480,7 @@ mesh_statement(const char *p, const char *end, uint64_t line_no,
 			p = skip_space(p, end, &lines);
 			if ((stop = token_end(p, end)) == p || *p == '#')
 				break;
-			if (!qr_num_scan(p, stop, 1, &num) ||
+			if (!qr_num_scan(p, stop, QR_NUM_DOUBLE_ONLY, &num) ||
 			    num.length != (size_t)(stop - p) || !num.finite)
 				return qr_diag_set(&job->diag, QR_ERR_PARSE,
 				    line_no + lines, "'%.*s' is not a number",
@@ -516,6 +518,9 @@ mesh_statement(const char *p, const char *end, uint64_t line_no,
 				    "corner (v, v/vt, v//vn or v/vt/vn)",
 				    (int)(stop - p), p);
 			qr_mesh_face_corner(m, v, t, n);
+			/* A '-' in a corner starts a negative index. */
+			m->relative |= memchr(p, '-', (size_t)(stop - p)) !=
+			    NULL;
 			p = stop;
 		}
 		qr_mesh_face_end(m);
@@ -648,6 +653,31 @@ last_statement_end(const char *p, const char *end)
 /* Below this a block is not worth a second thread. */
 #define SPLIT_MIN	(256u << 10)
 
+/* What process_block() keeps from block to block. */
+struct block_state {
+	struct qr_buf	 bufs[2];	/* the runs' output buffers */
+	struct qr_mesh	 part;		/* the second run's mesh */
+};
+
+/*
+ * After two runs, the first into job's mesh: appends what the second read
+ * into its part, or, where the part cannot follow (see qr_mesh_append())
+ * or the second run failed on its own, reads the second run again, in
+ * order, into job's mesh, so that what it reports is what one pass gives.
+ */
+static void
+join_mesh(struct run *second, struct qr_job *job)
+{
+	struct qr_mesh *part = second->job.mesh;
+
+	if (second->status != QR_OK || !qr_mesh_append(job->mesh, part)) {
+		second->job.mesh = job->mesh;
+		memset(&second->job.diag, 0, sizeof(second->job.diag));
+		process_run(second);
+	}
+	qr_mesh_empty(part);
+}
+
 /*
  * Processes the whole statements [p, end) starting at line line_no,
  * split in two halves on two threads when large enough, and writes the
@@ -655,8 +685,9 @@ last_statement_end(const char *p, const char *end)
  */
 static qr_status
 process_block(const char *p, const char *end, uint64_t *line_no,
-    struct qr_writer *out, struct qr_job *job, struct qr_buf bufs[2])
+    struct qr_writer *out, struct qr_job *job, struct block_state *keep)
 {
+	struct qr_buf *bufs = keep->bufs;
 	struct run runs[2];
 	pthread_t thread;
 	const char *mid = NULL;
@@ -666,9 +697,9 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 	if ((size_t)(end - p) >= SPLIT_MIN)
 		mid = last_statement_end(p, p + (end - p) / 2);
 	/* A geometry sink counts vertices in order, a tap sees them in
-	 * order: one thread. */
+	 * order: one thread.  A mesh takes the second half as a part. */
 	if (mid != NULL && mid > p && mid < end && job->geometry == NULL &&
-	    job->tap == NULL && job->mesh == NULL)
+	    job->tap == NULL)
 		n = 2;
 	for (i = 0; i < n; i++) {
 		memset(&runs[i], 0, sizeof(runs[i]));
@@ -683,6 +714,8 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 		runs[i].out = bufs[i];
 		runs[i].out.len = 0;
 	}
+	if (n == 2 && job->mesh != NULL)
+		runs[1].job.mesh = &keep->part;
 	if (n == 2) {
 		sigset_t all, saved;
 
@@ -701,6 +734,8 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 			pthread_join(thread, NULL);
 		else
 			process_run(&runs[1]);
+		if (job->mesh != NULL && runs[0].status == QR_OK)
+			join_mesh(&runs[1], job);
 	}
 	for (i = 0; i < n; i++) {
 		if (runs[i].status != QR_OK && st == QR_OK) {
@@ -743,26 +778,28 @@ check_text(const char *p, const char *end, uint64_t offset, struct qr_job *job)
 }
 
 static qr_status obj_stream(struct qr_reader *, struct qr_writer *,
-    struct qr_job *, struct qr_buf[2]);
+    struct qr_job *, struct block_state *);
 
 qr_status
 qr_obj_process(struct qr_reader *in, struct qr_writer *out,
     struct qr_job *job)
 {
-	struct qr_buf bufs[2];
+	struct block_state keep;
 	qr_status st;
 
-	memset(bufs, 0, sizeof(bufs));
-	st = obj_stream(in, out, job, bufs);
-	qr_buf_free(&bufs[0]);
-	qr_buf_free(&bufs[1]);
+	memset(&keep, 0, sizeof(keep));
+	qr_mesh_init(&keep.part, 0);
+	st = obj_stream(in, out, job, &keep);
+	qr_buf_free(&keep.bufs[0]);
+	qr_buf_free(&keep.bufs[1]);
+	qr_mesh_free(&keep.part);
 	return st;
 }
 
 /* The body of qr_obj_process, with its buffers made. */
 static qr_status
 obj_stream(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
-    struct qr_buf bufs[2])
+    struct block_state *keep)
 {
 	uint64_t line_no = 1;
 	/* The longest v or vn statement held in memory (others stream). */
@@ -819,7 +856,10 @@ obj_stream(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 		stop = in->eof ? end : last_statement_end(p, end);
 		if (stop == NULL) {
 			/* One statement fills the buffer. */
-			if (classify(p, end) == OTHER && have >= 3) {
+			/* A sink sees every statement whole: a long one
+			 * is read whole, up to the limit. */
+			if (classify(p, end) == OTHER && have >= 3 &&
+			    job->geometry == NULL && job->mesh == NULL) {
 				copying = 1;
 				continue;
 			}
@@ -834,7 +874,7 @@ obj_stream(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 			continue;
 		}
 		if ((st = check_text(p, stop, offset, job)) != QR_OK ||
-		    (st = process_block(p, stop, &line_no, out, job, bufs)) !=
+		    (st = process_block(p, stop, &line_no, out, job, keep)) !=
 		    QR_OK)
 			return st;
 		in->start += (size_t)(stop - p);

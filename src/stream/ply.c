@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "format.h"
 #include "numtext.h"
@@ -817,8 +818,25 @@ vertex_index(double v)
 }
 
 /*
+ * A vertex index of a face stored as type t at p: -1 unless a whole
+ * number >= 0.  The usual int indices in the host's order are read as
+ * they are; any other type through load().
+ */
+static inline int64_t
+face_index(const unsigned char *p, enum ply_type t, int swap)
+{
+	int32_t i32;
+
+	if (swap || t != T_INT32)
+		return vertex_index(load(p, t, swap));
+	memcpy(&i32, p, 4);
+	return i32 >= 0 ? i32 : -1;
+}
+
+/*
  * Hands the vertex_indices list of the binary face record at p (measured
- * by record_size()) as a polygon to g and to m, each if not NULL.
+ * by record_size()) as a polygon to g and to m (a per-vertex mesh), each
+ * if not NULL.
  */
 static void
 binary_face(const struct ply_element *e, const unsigned char *p, int swap,
@@ -826,36 +844,26 @@ binary_face(const struct ply_element *e, const unsigned char *p, int swap,
 {
 	const struct ply_property *q = &e->props[e->faces];
 	size_t at = property_offset(e, p, (size_t)e->faces, swap), n, k;
+	size_t step = types[q->type].size;
+	uint32_t *c;
 
 	n = (size_t)load(p + at, q->count_type, swap);
 	at += types[q->count_type].size;
-	if (g != NULL)
-		qr_geometry_face_begin(g);
-	if (m != NULL)
-		qr_mesh_face_begin(m);
-	for (k = 0; k < n; k++, at += types[q->type].size) {
-		int64_t v;
+	if (m != NULL && (c = qr_mesh_face_vertices(m, n)) != NULL)
+		for (k = 0; k < n; k++) {
+			int64_t v = face_index(p + at + k * step, q->type,
+			    swap);
 
-		/* The usual int indices in the host's order, read as they
-		 * are; any other type through load(). */
-		if (!swap && q->type == T_INT32) {
-			int32_t i32;
-
-			memcpy(&i32, p + at, 4);
-			v = i32 >= 0 ? i32 : -1;
-		} else {
-			v = vertex_index(load(p + at, q->type, swap));
+			c[k] = v >= 0 && v < QR_MESH_NO_VERTEX ? (uint32_t)v :
+			    QR_MESH_NO_VERTEX;
 		}
-
-		if (g != NULL)
-			qr_geometry_face(g, v);
-		if (m != NULL)
-			qr_mesh_face_corner(m, v, -1, -1);
-	}
-	if (g != NULL)
-		qr_geometry_face_end(g);
-	if (m != NULL)
-		qr_mesh_face_end(m);
+	if (g == NULL)
+		return;
+	qr_geometry_face_begin(g);
+	for (k = 0; k < n; k++)
+		qr_geometry_face(g, face_index(p + at + k * step, q->type,
+		    swap));
+	qr_geometry_face_end(g);
 }
 
 /* --- The mesh a conversion builds (job->mesh). --- */
@@ -922,6 +930,27 @@ mesh_header(struct qr_mesh *m, const struct ply_header *h)
 }
 
 /*
+ * Hands a vertex's colour to the mesh, if the element has one: val[j] is
+ * the value of its red, green, blue and alpha properties.
+ */
+static void
+mesh_color(struct qr_mesh *m, const struct ply_element *e,
+    const double val[4])
+{
+	float rgba[4] = { 0, 0, 0, 1 };
+	int j;
+
+	if (e->col[0] < 0 || e->col[1] < 0 || e->col[2] < 0)
+		return;
+	for (j = 0; j < 4; j++)
+		if (e->col[j] >= 0)
+			rgba[j] = color_fraction(val[j],
+			    e->props[e->col[j]].type);
+	m->has_alpha |= e->col[3] >= 0;
+	qr_mesh_color(m, rgba);
+}
+
+/*
  * Hands one vertex to the mesh: val[j] is the value of slot j (see
  * mesh_slots()), where the element has that property.
  */
@@ -929,22 +958,12 @@ static void
 mesh_vertex(struct qr_mesh *m, const struct ply_element *e,
     const double val[12])
 {
-	float rgba[4] = { 0, 0, 0, 1 };
-	int j;
-
 	qr_mesh_position(m, val);
 	if (e->nrm[0] >= 0 && e->nrm[1] >= 0 && e->nrm[2] >= 0)
 		qr_mesh_normal(m, val + 3);
 	if (e->tex[0] >= 0 && e->tex[1] >= 0)
 		qr_mesh_texcoord(m, val + 6);
-	if (e->col[0] >= 0 && e->col[1] >= 0 && e->col[2] >= 0) {
-		for (j = 0; j < 4; j++)
-			if (e->col[j] >= 0)
-				rgba[j] = color_fraction(val[8 + j],
-				    e->props[e->col[j]].type);
-		m->has_alpha |= e->col[3] >= 0;
-		qr_mesh_color(m, rgba);
-	}
+	mesh_color(m, e, val + 8);
 }
 
 /* Hands the binary vertex record at p to the mesh. */
@@ -963,6 +982,122 @@ mesh_binary_vertex(struct qr_mesh *m, const struct ply_element *e,
 			    property_offset(e, p, (size_t)idx[j], swap)),
 			    e->props[idx[j]].type, swap);
 	mesh_vertex(m, e, val);
+}
+
+/* The bytes of a regular input file not read yet; 0 if not known. */
+static uint64_t
+bytes_left(const struct qr_reader *in)
+{
+	struct stat st;
+	uint64_t at = in->offset + in->start;
+
+	if (fstat(in->fd, &st) != 0 || !S_ISREG(st.st_mode) ||
+	    (uint64_t)st.st_size < at)
+		return 0;
+	return (uint64_t)st.st_size - at;
+}
+
+/*
+ * Makes room in the mesh for what the binary element e will hand it, when
+ * the rest of the input is large enough to hold that many records: the
+ * values of a fixed-size vertex element, or the faces of a face element
+ * of triangles or more.  A count the file cannot hold reserves nothing.
+ */
+static void
+mesh_reserve(struct qr_mesh *m, const struct ply_element *e,
+    const struct qr_reader *in)
+{
+	uint64_t left = bytes_left(in), least;
+	size_t n = (size_t)e->count;
+
+	if (e->count > SIZE_MAX / 4)
+		return;
+	if (e->faces >= 0) {
+		const struct ply_property *q = &e->props[e->faces];
+
+		least = types[q->count_type].size + 3 * types[q->type].size;
+		if (e->count <= left / least && qr_mesh_reserve(m, &m->faces,
+		    n))
+			(void)qr_mesh_reserve(m, &m->corners, 3 * n);
+		return;
+	}
+	if (strcmp(e->name, "vertex") != 0 || !e->fixed ||
+	    e->count > left / e->record_size ||
+	    !qr_mesh_reserve(m, &m->positions, n))
+		return;
+	if (e->nrm[0] >= 0 && e->nrm[1] >= 0 && e->nrm[2] >= 0)
+		(void)qr_mesh_reserve(m, &m->normals, n);
+	if (e->tex[0] >= 0 && e->tex[1] >= 0)
+		(void)qr_mesh_reserve(m, &m->texcoords, n);
+	if (e->col[0] >= 0 && e->col[1] >= 0 && e->col[2] >= 0)
+		(void)qr_mesh_reserve(m, &m->colors, n);
+}
+
+/*
+ * Hands the n fixed-size binary vertex records at p (size bytes apart) to
+ * the mesh, a slot group at a time: positions, normals and texture
+ * coordinates as doubles (floats in the host's order read as they are),
+ * colours record by record.
+ */
+static void
+mesh_binary_vertices(struct qr_mesh *m, const struct ply_element *e,
+    const unsigned char *p, size_t n, size_t size, int swap)
+{
+	struct qr_array *a[3] = { &m->positions, &m->normals, &m->texcoords };
+	static const int first[3] = { 0, 3, 6 }, width[3] = { 3, 3, 2 };
+	int idx[12], g, j;
+	size_t i;
+
+	mesh_slots(e, idx);
+	for (g = 0; g < 3; g++) {
+		size_t off[3] = { 0, 0, 0 };
+		enum ply_type t[3] = { T_FLOAT32, T_FLOAT32, T_FLOAT32 };
+		int w = width[g], present = 0, host_floats = !swap;
+		double *d;
+
+		for (j = 0; j < w; j++) {
+			int k = idx[first[g] + j];
+
+			if (k < 0)
+				continue;
+			present++;
+			off[j] = e->props[k].offset;
+			t[j] = e->props[k].type;
+			host_floats &= t[j] == T_FLOAT32;
+		}
+		/* A position is added with what it has, as mesh_vertex()
+		 * adds it; a normal or texture coordinate only whole. */
+		if (g > 0 && present < w)
+			continue;
+		if ((d = qr_mesh_values(m, a[g], n)) == NULL)
+			return;
+		for (i = 0; i < n; i++, d += w) {
+			const unsigned char *r = p + i * size;
+
+			for (j = 0; j < w; j++) {
+				float f;
+
+				if (idx[first[g] + j] < 0) {
+					d[j] = 0;
+				} else if (host_floats) {
+					memcpy(&f, r + off[j], sizeof(f));
+					d[j] = f;
+				} else {
+					d[j] = load(r + off[j], t[j], swap);
+				}
+			}
+		}
+	}
+	for (i = 0; i < n && e->col[0] >= 0; i++) {
+		double val[4] = { 0, 0, 0, 0 };
+
+		for (j = 0; j < 4; j++)
+			if (e->col[j] >= 0)
+				val[j] = load(p + i * size +
+				    e->props[e->col[j]].offset,
+				    e->props[e->col[j]].type, swap);
+		mesh_color(m, e, val);
+	}
 }
 
 /*
@@ -1268,8 +1403,8 @@ fixed_vertices(struct qr_reader *in, struct qr_writer *out,
 		if ((st = check_finite(plan, p, n, size, off, swap,
 		    in->offset + in->start, job, &large)) != QR_OK)
 			return st;
-		for (i = 0; i < n && job->mesh != NULL; i++)
-			mesh_binary_vertex(job->mesh, e, p + i * size, swap);
+		if (job->mesh != NULL)
+			mesh_binary_vertices(job->mesh, e, p, n, size, swap);
 		for (g = 0; g < plan->groups; g++) {
 			enum ply_type t =
 			    e->props[plan->idx[g][0]].type;
@@ -1291,7 +1426,9 @@ fixed_vertices(struct qr_reader *in, struct qr_writer *out,
 			    "type");
 			return QR_ERR_UNSUPPORTED;
 		}
-		for (i = 0; i < n && rest.groups > 0; i++)
+		/* A conversion measures nothing here: it turns its mesh. */
+		for (i = 0; i < n && rest.groups > 0 && job->mesh == NULL;
+		    i++)
 			if (!rotate_record(job->rot, &rest,
 			    p + i * size, rest_off, swap, job))
 				return qr_diag_offset(&job->diag,
@@ -1900,6 +2037,8 @@ body(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 		const struct ply_element *e = &h->elems[i];
 		int is_vertex = e == plan->e && plan->groups > 0;
 
+		if (h->format != ASCII && job->mesh != NULL)
+			mesh_reserve(job->mesh, e, in);
 		if (h->format == ASCII)
 			st = ascii_element(in, out, job, e,
 			    is_vertex ? plan : NULL, &line);

@@ -18,6 +18,14 @@ plyfile, trimesh or a few lines of text parsing here, and checked:
 - the losses quatrot reports name the OBJ groups, materials, smoothing
   groups and lines, and the PLY properties, that the input really had;
 - a GLB passes the Khronos glTF-Validator with no error or warning.
+
+Beside those, split_cases() checks values corner by corner: OBJ files
+large enough for the reader's two threads (coloured vertices, vt and vn,
+faces by number and counting back), and PLY files with every vertex slot
+in three layouts, into PLY and GLB; every triangle's corners must carry
+R p, their texture coordinate, R n and their colour, exactly as the
+target stores them, and an error in the second half must name the line a
+reader in order names.
 """
 import json
 import os
@@ -465,6 +473,243 @@ def samples(scratch, corpus):
     return found
 
 
+# --- Vertex attributes, corner by corner, on OBJ files that the reader
+# splits between its two threads. ---
+
+def split_obj(path, rng, relative=False, second_colours=True, bad_line=None):
+    """An OBJ of two halves of about 600 KB each (the reader reads it on
+    two threads, a half each): the first with coloured vertices and plain
+    faces, the second with more vertices, vt and vn, and faces naming all
+    three, by 1-based numbers or, if relative, counting back from the last
+    (negative).  The second half's vertices have no colour unless
+    second_colours; bad_line, if given, is made a bad number.  Returns
+    the corners as rows (position, uv, normal, colour) per triangle, with
+    a (0, 0) uv and zero normal where a corner names none."""
+    n = 9000
+    pos = rng.standard_normal((2 * n, 3)).round(6)
+    col = rng.random((2 * n, 3)).round(4)
+    uv = rng.random((n, 2)).round(5)
+    nrm = rng.standard_normal((n, 3)).round(5)
+    lines = ['# two halves\n']
+    lines += ['v %.6f %.6f %.6f %.4f %.4f %.4f\n' % (*pos[i], *col[i])
+              for i in range(n)]
+    faces = [((i, -1, -1), (i + 1, -1, -1), (i + 2, -1, -1))
+             for i in range(0, n - 2, 2)]
+    lines += ['f %d %d %d\n' % tuple(c[0] + 1 for c in f) for f in faces]
+    for i in range(n, 2 * n):
+        lines.append('v %.6f %.6f %.6f' % tuple(pos[i]) +
+                     (' %.4f %.4f %.4f' % tuple(col[i])
+                      if second_colours else '') + '\n')
+    lines += ['vt %.5f %.5f\n' % tuple(t) for t in uv]
+    lines += ['vn %.5f %.5f %.5f\n' % tuple(x) for x in nrm]
+    for i in range(n, 2 * n - 2, 2):
+        f = tuple((v, int(rng.integers(n)), int(rng.integers(n)))
+                  for v in (i, i + 1, i + 2))
+        faces.append(f)
+        if relative:
+            text = ['%d/%d/%d' % (v - 2 * n, t - n, m - n) for v, t, m in f]
+        else:
+            text = ['%d/%d/%d' % (v + 1, t + 1, m + 1) for v, t, m in f]
+        lines.append('f ' + ' '.join(text) + '\n')
+    if bad_line is not None:
+        lines[bad_line - 1] = 'v 1 2 three\n'
+    with open(path, 'w') as f:
+        f.write(''.join(lines))
+    rows = []
+    for f in faces:
+        rows.append([np.concatenate([pos[v], uv[t] if t >= 0 else (0, 0),
+                                     nrm[m] if m >= 0 else (0, 0, 0),
+                                     col[v] if second_colours or v < n
+                                     else (0, 0, 0)]) for v, t, m in f])
+    return np.array(rows)
+
+
+def canonical_faces(rows):
+    """Triangles of corner rows, each started at its smallest corner (its
+    winding kept), in sorted order: two meshes with the same faces give
+    the same array."""
+    out = []
+    for f in rows:
+        k = min(range(3), key=lambda i: tuple(f[i]))
+        out.append(np.concatenate([f[(k + j) % 3] for j in range(3)]))
+    out = np.array(out)
+    return out[np.lexsort(out.T[::-1])]
+
+
+def ply_corner_rows(path):
+    """A PLY's triangles as corner rows (position, uv, normal, colour as
+    fractions of 255), read by plyfile."""
+    p = plyfile.PlyData.read(path)
+    v = p['vertex'].data
+    vals = np.stack([v[k].astype(float) for k in
+                     ('x', 'y', 'z', 'u', 'v', 'nx', 'ny', 'nz')] +
+                    [v[k].astype(float) / 255 for k in
+                     ('red', 'green', 'blue')], 1)
+    faces = np.array([list(f) for f in p['face']['vertex_indices']])
+    return vals[faces]
+
+
+def glb_corner_rows(path):
+    """A GLB's one primitive as corner rows (position, uv as stored, with
+    glTF's top-left origin, normal or zeros, colour), read by the glTF
+    harness's evaluator."""
+    asset = worldspace.Asset(path)
+    prim = asset.json['meshes'][0]['primitives'][0]
+    att = prim['attributes']
+    pos = asset.floats(att['POSITION'])
+    uv = asset.floats(att['TEXCOORD_0'])
+    nrm = asset.floats(att['NORMAL']) if 'NORMAL' in att else \
+        np.zeros_like(pos)
+    col = asset.floats(att['COLOR_0'])
+    vals = np.concatenate([pos, uv, nrm, col], 1)
+    return vals[asset.raw(prim['indices']).astype(int).reshape(-1, 3)]
+
+
+def turn_quarter(quatrot, src, out):
+    """Converts src into out under the quarter-turn: None, or what went
+    wrong."""
+    r = subprocess.run([quatrot, '-r', QUARTER[0], '-o', out, src],
+                       capture_output=True, text=True)
+    return None if r.returncode == 0 else 'exit %d: %s' % (
+        r.returncode, r.stderr.strip())
+
+
+def corners_differ(want, got):
+    """None if the triangles of corner rows want and got are the same,
+    else how they differ."""
+    a, b = canonical_faces(want), canonical_faces(got)
+    if a.shape == b.shape and np.array_equal(a, b):
+        return None
+    if a.shape != b.shape:
+        return 'corner rows of shape %s, expected %s' % (b.shape, a.shape)
+    bad = np.abs(a - b)
+    return 'corners differ (largest %g in column %d)' % (
+        bad.max(), bad.max(axis=0).argmax())
+
+
+def split_cases(quatrot, scratch):
+    """Each split OBJ into binary PLY and GLB under a quarter-turn: every
+    triangle's corners have R p, their uv, R n and their colour, exactly
+    as the target stores them; and errors in the second half name the
+    line that one reader in order names.  Returns (passed, failed)."""
+    rng = np.random.default_rng(20261225)
+    R = QUARTER[1]
+    passed = failed = 0
+
+    def f32(a):
+        return a.astype(np.float32).astype(float)
+
+    for relative in (False, True):
+        src = os.path.join(scratch, 'split%d.obj' % relative)
+        rows = split_obj(src, rng, relative=relative)
+        want = rows.copy()
+        want[..., 0:3] = rows[..., 0:3] @ R.T
+        want[..., 5:8] = rows[..., 5:8] @ R.T
+        for target in ('ply', 'glb'):
+            name = '%s -> %s' % (os.path.basename(src), target)
+            out = os.path.join(scratch, 'split%d.%s' % (relative, target))
+            problem = turn_quarter(quatrot, src, out)
+            if problem:
+                print('FAIL %s: %s' % (name, problem))
+                failed += 1
+                continue
+            w = want.copy()
+            if target == 'ply':
+                got = ply_corner_rows(out)
+                # PLY stores floats, and colours as bytes: OpenMesh
+                # rounds c * 255 in float.
+                w[..., :8] = f32(w[..., :8])
+                w[..., 8:] = np.floor(
+                    w[..., 8:].astype(np.float32) * np.float32(255) +
+                    np.float32(0.5)).astype(float) / 255
+            else:
+                got = glb_corner_rows(out)
+                # A zero normal has no direction: glTF holds none, and
+                # quatrot leaves NORMAL out (said).
+                w[..., 5:8] = 0
+                # glTF's texture origin is the top left: v is 1 - v.
+                w[..., 4] = 1 - w[..., 4]
+                w = f32(w)
+                got = f32(got)
+            problem = corners_differ(w, got)
+            if problem:
+                print('FAIL %s: %s' % (name, problem))
+            passed += problem is None
+            failed += problem is not None
+    # PLY inputs with every slot, in the layouts its reader takes apart:
+    # floats in the host's order, doubles big-endian, ascii.
+    n = 5000
+    pos = rng.standard_normal((n, 3))
+    uv = rng.random((n, 2))
+    nrm = rng.standard_normal((n, 3))
+    col = rng.integers(0, 256, (n, 4))
+    tri = np.array([(i, i + 1, i + 2) for i in range(n - 2)])
+    for kind, ftype, text, order in (('f4', 'f4', False, '<'),
+                                     ('f8', 'f8', False, '>'),
+                                     ('ascii', 'f4', True, '=')):
+        vert = np.empty(n, dtype=[(k, ftype) for k in
+                                  ('x', 'y', 'z', 'nx', 'ny', 'nz', 'u',
+                                   'v')] +
+                        [(k, 'u1') for k in ('red', 'green', 'blue',
+                                             'alpha')])
+        for k, vals in zip(('x', 'y', 'z', 'nx', 'ny', 'nz', 'u', 'v'),
+                           np.concatenate([pos, nrm, uv], 1).T):
+            vert[k] = vals
+        for k, vals in zip(('red', 'green', 'blue', 'alpha'), col.T):
+            vert[k] = vals
+        face = np.empty(len(tri), dtype=[('vertex_indices', 'i4', (3,))])
+        face['vertex_indices'] = tri
+        src = os.path.join(scratch, 'slots_%s.ply' % kind)
+        plyfile.PlyData([plyfile.PlyElement.describe(vert, 'vertex'),
+                         plyfile.PlyElement.describe(face, 'face')],
+                        text=text, byte_order=order).write(src)
+        # What the file holds, as numbers.
+        back = plyfile.PlyData.read(src)['vertex'].data
+        stored = np.stack([back[k].astype(float) for k in
+                           ('x', 'y', 'z', 'u', 'v', 'nx', 'ny', 'nz')] +
+                          [back[k].astype(float) / 255 for k in
+                           ('red', 'green', 'blue', 'alpha')], 1)
+        out = os.path.join(scratch, 'slots_%s.glb' % kind)
+        name = '%s -> glb' % os.path.basename(src)
+        problem = turn_quarter(quatrot, src, out)
+        if problem:
+            print('FAIL %s: %s' % (name, problem))
+            failed += 1
+            continue
+        w = stored.copy()
+        w[:, 0:3] = stored[:, 0:3] @ R.T
+        n3 = stored[:, 5:8] @ R.T
+        w[:, 5:8] = n3 / np.linalg.norm(n3, axis=1)[:, None]
+        w[:, 4] = 1 - w[:, 4]
+        w = f32(w)[tri]
+        problem = corners_differ(w, f32(glb_corner_rows(out)))
+        if problem:
+            print('FAIL %s: %s' % (name, problem))
+        passed += problem is None
+        failed += problem is not None
+    # The second half's vertices without colours, and a bad number there:
+    # the line one reader in order names.
+    for kind, kwargs, line, text in (
+            ('colour', {'second_colours': False}, 1 + 9000 + 4499 + 1,
+             'this vertex has no colour and an earlier one has'),
+            ('number', {'bad_line': 17000}, 17000,
+             "'three' is not a number")):
+        src = os.path.join(scratch, 'split_%s.obj' % kind)
+        split_obj(src, rng, **kwargs)
+        out = os.path.join(scratch, 'split_%s.ply' % kind)
+        r = subprocess.run([quatrot, '-r', QUARTER[0], '-o', out, src],
+                           capture_output=True, text=True)
+        expect = '%s: line %d: %s' % (src, line, text)
+        if r.returncode == 0 or os.path.exists(out) or \
+                expect not in r.stderr:
+            print('FAIL split %s error: exit %d, %r (wanted %r)' % (
+                kind, r.returncode, r.stderr.strip(), expect))
+            failed += 1
+        else:
+            passed += 1
+    return passed, failed
+
+
 def main():
     quatrot = os.path.abspath(sys.argv[1])
     corpus = sys.argv[2] if len(sys.argv) > 2 else None
@@ -504,6 +749,9 @@ def main():
                         failed += 1
                     else:
                         passed += 1
+        more, bad = split_cases(quatrot, scratch)
+        passed += more
+        failed += bad
         files = [f for _, f in glbs['glb']]
         reports = subprocess.run(['node', VALIDATE] + files,
                                  capture_output=True, text=True).stdout
