@@ -85,6 +85,12 @@ struct qr_job {
 	const struct qr_tap *tap;
 	/* Collecting pass: NULL, or the mesh a conversion builds. */
 	struct qr_mesh	*mesh;
+	/*
+	 * OBJ: a block of at least this many bytes is read on two threads,
+	 * a half each; 0 for the default.  Tests set it to compare the two
+	 * ways of reading the same input.
+	 */
+	size_t		 obj_split_min;
 	uint64_t	 points;	/* positions rotated */
 	uint64_t	 directions;	/* normals rotated */
 	uint64_t	 exact;		/* numbers moved exactly as text */

@@ -650,7 +650,7 @@ last_statement_end(const char *p, const char *end)
 	return NULL;
 }
 
-/* Below this a block is not worth a second thread. */
+/* Below this a block is not worth a second thread (job->obj_split_min). */
 #define SPLIT_MIN	(256u << 10)
 
 /* What process_block() keeps from block to block. */
@@ -694,7 +694,8 @@ process_block(const char *p, const char *end, uint64_t *line_no,
 	int n = 1, i, threaded = 0;
 	qr_status st = QR_OK;
 
-	if ((size_t)(end - p) >= SPLIT_MIN)
+	if ((size_t)(end - p) >= (job->obj_split_min > 0 ?
+	    job->obj_split_min : SPLIT_MIN))
 		mid = last_statement_end(p, p + (end - p) / 2);
 	/* A geometry sink counts vertices in order, a tap sees them in
 	 * order: one thread.  A mesh takes the second half as a part. */

@@ -1,7 +1,10 @@
 /*
  * libFuzzer harness for the mesh a conversion builds (src/mesh): the OFF
- * and STL readers (qr_off_read, qr_stl_read), and the OBJ and PLY
- * collecting passes with a mesh sink, each over the same input.
+ * and STL readers (qr_off_read, qr_stl_read), the Draco file reader
+ * (qr_drc_read, Draco's decoder behind quatrot's checks), and the OBJ and
+ * PLY collecting passes with a mesh sink, each over the same input.  The
+ * OBJ pass runs twice, on one thread and with every block split between
+ * two, and must read the same mesh (or fail at the same line) both ways.
  *
  * Every mesh that reads is finished (qr_mesh_finish) and checked: each
  * corner names a vertex, each per-vertex array holds one entry a vertex,
@@ -11,8 +14,8 @@
  * into triangles (each face then of three corners, as many as the fans
  * make); and written as OBJ (a line a value and a face), as GLB, whose
  * header must give its real length and whose chunks must be aligned, and
- * as a .gltf with its buffer inside.  ASan, UBSan and LSan run
- * throughout.
+ * as a .gltf with its buffer inside; a Draco file is also written
+ * again as it was encoded.  ASan, UBSan and LSan run throughout.
  */
 #include <math.h>
 #include <stdint.h>
@@ -205,28 +208,121 @@ convert(struct qr_mesh *m, const char *what)
 	free(glb.data);
 }
 
-/* A collecting pass of process over data with a mesh sink. */
+/*
+ * A Draco file that read is written again as it was encoded, if its faces
+ * are triangles (convert() fans them): the writer decodes what it wrote
+ * and compares, and says why when it refuses.
+ */
 static void
-collect(qr_status (*process)(struct qr_reader *, struct qr_writer *,
-    struct qr_job *), int fd, int per_vertex, const char *what)
+check_drc(const struct qr_mesh *m, const struct qr_drc_info *info)
+{
+	struct qr_mesh_written w;
+	char why[256] = "";
+	size_t i;
+
+	for (i = 0; i < m->faces.count; i++)
+		if (((const uint32_t *)m->faces.data)[i] != 3)
+			return;
+	if (!m->finished)
+		return;
+	if (qr_drc_write(m, info, NULL, &w, why, sizeof(why)) != QR_OK) {
+		if (why[0] == '\0')
+			fail("DRC", "written again, refused without a reason");
+		return;
+	}
+	if (w.len == 0)
+		fail("DRC", "written again as nothing");
+	qr_mesh_written_free(&w);
+}
+
+/*
+ * A collecting pass of process over the input in fd with a mesh sink into
+ * m (which the caller frees), OBJ blocks split between two threads from
+ * split_min bytes (0: the default).  Returns its status, its diagnostic
+ * in *diag.
+ */
+static qr_status
+read_into(qr_status (*process)(struct qr_reader *, struct qr_writer *,
+    struct qr_job *), int fd, size_t split_min, struct qr_mesh *m,
+    struct qr_diag *diag, const char *what)
 {
 	struct qr_reader in;
 	struct qr_job job;
-	struct qr_mesh m;
 	char path[64];
 	int err = 0;
+	qr_status st;
 
 	snprintf(path, sizeof(path), "/proc/self/fd/%d", fd);
 	if (qr_reader_open(path, 4096, &in, &err) != QR_OK)
 		fail(what, "the input cannot be opened");
 	memset(&job, 0, sizeof(job));
 	qr_bounds_init(&job.bounds);
-	qr_mesh_init(&m, per_vertex);
-	job.mesh = &m;
-	if (process(&in, NULL, &job) == QR_OK)
-		convert(&m, what);
+	job.mesh = m;
+	job.obj_split_min = split_min;
+	st = process(&in, NULL, &job);
+	*diag = job.diag;
 	qr_job_free(&job);
 	qr_reader_close(&in);
+	return st;
+}
+
+/* Whether arrays a and b hold the same bytes (items of size bytes). */
+static int
+same_array(const struct qr_array *a, const struct qr_array *b, size_t size)
+{
+	return a->count == b->count && (a->count == 0 ||
+	    memcmp(a->data, b->data, a->count * size) == 0);
+}
+
+/*
+ * The OBJ reader on one thread and on two (every block split, the second
+ * half read into a part of its own and appended, or read again) must
+ * read the same mesh, or fail the same way at the same line.
+ */
+static void
+compare_threads(int fd)
+{
+	struct qr_mesh one, two;
+	struct qr_diag d1, d2;
+	qr_status s1, s2;
+
+	qr_mesh_init(&one, 0);
+	qr_mesh_init(&two, 0);
+	s1 = read_into(qr_obj_process, fd, SIZE_MAX, &one, &d1, "OBJ");
+	s2 = read_into(qr_obj_process, fd, 1, &two, &d2, "OBJ split");
+	if (s1 != s2)
+		fail("OBJ split", "another status than on one thread");
+	if (s1 != QR_OK && (d1.line != d2.line || strcmp(d1.msg, d2.msg) != 0))
+		fail("OBJ split", "another error than on one thread");
+	if (s1 == QR_OK && (!same_array(&one.positions, &two.positions,
+	    3 * sizeof(double)) || !same_array(&one.normals, &two.normals,
+	    3 * sizeof(double)) || !same_array(&one.texcoords,
+	    &two.texcoords, 2 * sizeof(double)) || !same_array(&one.colors,
+	    &two.colors, 4 * sizeof(float)) || !same_array(&one.corners,
+	    &two.corners, sizeof(uint32_t)) || !same_array(&one.faces,
+	    &two.faces, sizeof(uint32_t)) || one.refs.count != two.refs.count ||
+	    (one.refs.count > 0 && memcmp(one.refs.data, two.refs.data,
+	    one.refs.count * sizeof(struct qr_mesh_ref)) != 0) ||
+	    memcmp(&one.extra, &two.extra, sizeof(one.extra)) != 0 ||
+	    one.wide != two.wide || one.has_alpha != two.has_alpha))
+		fail("OBJ split", "another mesh than on one thread");
+	if (s1 == QR_OK)
+		convert(&two, "OBJ");
+	qr_mesh_free(&one);
+	qr_mesh_free(&two);
+}
+
+/* A collecting pass of process over the input in fd, converted. */
+static void
+collect(qr_status (*process)(struct qr_reader *, struct qr_writer *,
+    struct qr_job *), int fd, int per_vertex, const char *what)
+{
+	struct qr_mesh m;
+	struct qr_diag d;
+
+	qr_mesh_init(&m, per_vertex);
+	if (read_into(process, fd, 0, &m, &d, what) == QR_OK)
+		convert(&m, what);
 	qr_mesh_free(&m);
 }
 
@@ -243,6 +339,8 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	struct qr_diag d;
 	struct qr_mesh m;
+	struct qr_drc_info drc;
+	char why[256];
 	int fd;
 
 	if (size > 65536)
@@ -257,11 +355,18 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	if (qr_stl_read((const char *)data, size, &m, &d) == QR_OK)
 		convert(&m, "STL");
 	qr_mesh_free(&m);
+	qr_mesh_init(&m, 1);
+	if (qr_drc_read((const char *)data, size, NULL, &m, &drc, why,
+	    sizeof(why)) == QR_OK) {
+		convert(&m, "DRC");
+		check_drc(&m, &drc);
+	}
+	qr_mesh_free(&m);
 	if ((fd = memfd_create("fuzz_mesh", 0)) < 0)
 		fail("memfd", "cannot be made");
 	if (size > 0 && write(fd, data, size) != (ssize_t)size)
 		fail("memfd", "cannot be written");
-	collect(qr_obj_process, fd, 0, "OBJ");
+	compare_threads(fd);
 	collect(qr_ply_process, fd, 1, "PLY");
 	close(fd);
 	return 0;

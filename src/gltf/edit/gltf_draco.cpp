@@ -27,6 +27,19 @@
 
 namespace qrg {
 
+// A Draco primitive's stream, checked and decoded twice: as Draco gives
+// it, and raw (without dequantization, for the quantization).
+struct DracoCache::Stream {
+	qr_gltf_primitive_info	pi;
+	qr_gltf_buffer_view_info v;
+	qrd::DracoCounts	header;
+	std::string		ext;	// the extension's JSON pointer
+	std::unique_ptr<draco::PointCloud> mesh, raw;
+};
+
+DracoCache::DracoCache() = default;
+DracoCache::~DracoCache() = default;
+
 namespace {
 
 using qrd::DracoCounts;
@@ -478,15 +491,7 @@ place_stream(Context *c, const qr_gltf_primitive_info &pi,
 	return QR_OK;
 }
 
-// A Draco primitive's stream, checked and decoded twice: as Draco
-// gives it, and raw (without dequantization, for the quantization).
-struct OpenStream {
-	qr_gltf_primitive_info	pi;
-	qr_gltf_buffer_view_info v;
-	DracoCounts		header;
-	std::string		ext;	// the extension's JSON pointer
-	std::unique_ptr<draco::PointCloud> mesh, raw;
-};
+using OpenStream = DracoCache::Stream;
 
 // Opens the stream of primitive (m, p) of g into *out: its view there
 // and long enough, its counts within the draco-ratio limit and agreeing
@@ -561,6 +566,26 @@ check_symbols(Context *c, const std::string &ext,
 } // namespace
 
 qr_status
+DracoCache::open(const qr_gltf *g, size_t m, size_t p, qr_gltf_diag *diag,
+    const Stream **out)
+{
+	std::unique_ptr<Stream> &slot = streams_[std::make_pair(m, p)];
+	qr_status st;
+
+	if (slot == nullptr) {
+		std::unique_ptr<Stream> s(new Stream());
+
+		if ((st = open_stream(g, diag, m, p, s.get())) != QR_OK) {
+			streams_.erase(std::make_pair(m, p));
+			return st;
+		}
+		slot = std::move(s);
+	}
+	*out = slot.get();
+	return QR_OK;
+}
+
+qr_status
 rotate_draco(Context *c, size_t m, size_t p, const double *t)
 {
 	qr_gltf_primitive_info pi;
@@ -612,16 +637,17 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 
 qr_status
 draco_positions(const qr_gltf *g, size_t m, size_t p, std::vector<double> *pos,
-    double *step, qr_gltf_diag *diag)
+    double *step, DracoCache *cache, qr_gltf_diag *diag)
 {
 	qr_gltf_accessor_info ai;
-	OpenStream os;
+	const OpenStream *os;
 	qr_status st;
 
-	if ((st = open_stream(g, diag, m, p, &os)) != QR_OK)
+	if ((st = cache->open(g, m, p, diag, &os)) != QR_OK)
 		return st;
-	const std::string &ext = os.ext;
-	std::unique_ptr<draco::PointCloud> &mesh = os.mesh, &raw = os.raw;
+	const std::string &ext = os->ext;
+	const std::unique_ptr<draco::PointCloud> &mesh = os->mesh,
+	    &raw = os->raw;
 	int64_t uid = qr_gltf_draco_attribute(g, m, p, "POSITION");
 	int64_t acc = qr_gltf_find_attribute(g, m, p, -1, "POSITION");
 	int id = uid >= 0 ? mesh->GetAttributeIdByUniqueId((uint32_t)uid) : -1;
@@ -661,10 +687,11 @@ draco_positions(const qr_gltf *g, size_t m, size_t p, std::vector<double> *pos,
 
 qr_status
 draco_values(const qr_gltf *g, size_t m, size_t p, const char *semantic,
-    uint32_t n, std::vector<double> *out, bool *found, qr_gltf_diag *diag)
+    uint32_t n, std::vector<double> *out, bool *found, DracoCache *cache,
+    qr_gltf_diag *diag)
 {
 	qr_gltf_accessor_info ai;
-	OpenStream os;
+	const OpenStream *os;
 	qr_status st;
 	int64_t uid = qr_gltf_draco_attribute(g, m, p, semantic);
 	int64_t acc = qr_gltf_find_attribute(g, m, p, -1, semantic);
@@ -673,16 +700,16 @@ draco_values(const qr_gltf *g, size_t m, size_t p, const char *semantic,
 	*found = uid >= 0 && acc >= 0;
 	if (!*found)
 		return QR_OK;
-	if ((st = open_stream(g, diag, m, p, &os)) != QR_OK)
+	if ((st = cache->open(g, m, p, diag, &os)) != QR_OK)
 		return st;
-	std::unique_ptr<draco::PointCloud> &mesh = os.mesh;
+	const std::unique_ptr<draco::PointCloud> &mesh = os->mesh;
 	int id = mesh->GetAttributeIdByUniqueId((uint32_t)uid);
 	const draco::PointAttribute *att = id >= 0 ? mesh->attribute(id) :
 	    nullptr;
 
 	if (att == nullptr || qr_gltf_accessor(g, (size_t)acc, &ai) != QR_OK ||
 	    ai.count != mesh->num_points())
-		return fail_at(diag, QR_ERR_PARSE, ptr_key(os.ext +
+		return fail_at(diag, QR_ERR_PARSE, ptr_key(os->ext +
 		    "/attributes", semantic), "the Draco attribute does not "
 		    "match its accessor (id or count)");
 	double scale = ai.component_type != GL_FLOAT && ai.normalized ?
@@ -703,16 +730,16 @@ draco_values(const qr_gltf *g, size_t m, size_t p, const char *semantic,
 
 qr_status
 draco_triangles(const qr_gltf *g, size_t m, size_t p, std::vector<double> *idx,
-    qr_gltf_diag *diag)
+    DracoCache *cache, qr_gltf_diag *diag)
 {
-	OpenStream os;
+	const OpenStream *os;
 	qr_status st;
 
 	idx->clear();
-	if ((st = open_stream(g, diag, m, p, &os)) != QR_OK)
+	if ((st = cache->open(g, m, p, diag, &os)) != QR_OK)
 		return st;
-	const draco::Mesh *mesh = os.header.mesh ?
-	    static_cast<const draco::Mesh *>(os.mesh.get()) : nullptr;
+	const draco::Mesh *mesh = os->header.mesh ?
+	    static_cast<const draco::Mesh *>(os->mesh.get()) : nullptr;
 
 	for (uint32_t f = 0; mesh != nullptr && f < mesh->num_faces(); f++)
 		for (int k = 0; k < 3; k++)

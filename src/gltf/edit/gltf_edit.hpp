@@ -28,6 +28,7 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -327,13 +328,36 @@ qr_status	accessor_values(const qr_gltf *g, int64_t a, uint32_t n,
 		    const char *what, std::vector<double> *out,
 		    qr_gltf_diag *diag, bool decode = false);
 
+// The Draco streams of one asset's primitives, each checked and decoded
+// once however often a walk of its scenes reads it (a mesh that several
+// nodes instance; positions, triangles and each attribute of a
+// conversion), and kept while the cache lives.  A stream that fails is
+// not kept: asking again fails again, the same way.
+class DracoCache {
+public:
+	struct Stream;
+
+	DracoCache();
+	~DracoCache();
+	DracoCache(const DracoCache &) = delete;
+	DracoCache &operator=(const DracoCache &) = delete;
+
+	// The stream of primitive (m, p) of g into *out, opened and decoded
+	// at the first call.
+	qr_status	open(const qr_gltf *g, size_t m, size_t p,
+			    qr_gltf_diag *diag, const Stream **out);
+
+private:
+	std::map<std::pair<size_t, size_t>, std::unique_ptr<Stream>> streams_;
+};
+
 // The POSITION values of Draco primitive (m, p), decoded (integer codes
 // as its accessor maps them), in the stream's point order, three a point,
 // and *step, how far a value may be from what was encoded: the
 // quantization step, a code of integer data, or 0 (float data).
 qr_status	draco_positions(const qr_gltf *g, size_t m, size_t p,
 		    std::vector<double> *pos, double *step,
-		    qr_gltf_diag *diag);
+		    DracoCache *cache, qr_gltf_diag *diag);
 // The n values per point of a Draco primitive's attribute semantic, in
 // the order draco_positions() gives the points, as its accessor reads
 // them (normalized codes divided out); *found false (out empty) when the
@@ -341,9 +365,10 @@ qr_status	draco_positions(const qr_gltf *g, size_t m, size_t p,
 // triangles, three point indices each.
 qr_status	draco_values(const qr_gltf *g, size_t m, size_t p,
 		    const char *semantic, uint32_t n, std::vector<double> *out,
-		    bool *found, qr_gltf_diag *diag);
+		    bool *found, DracoCache *cache, qr_gltf_diag *diag);
 qr_status	draco_triangles(const qr_gltf *g, size_t m, size_t p,
-		    std::vector<double> *idx, qr_gltf_diag *diag);
+		    std::vector<double> *idx, DracoCache *cache,
+		    qr_gltf_diag *diag);
 
 // Whether every name in extensionsUsed is an extension quatrot knows
 // (one it does not know may name byte ranges quatrot cannot see).

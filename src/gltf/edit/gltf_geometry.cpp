@@ -172,6 +172,9 @@ struct Skin {
 // What the walk hands each primitive to; compressed positions (Draco,
 // meshopt) go to compressed(), which may refuse them.
 struct Visitor {
+	// The Draco streams the walk decoded, each once.
+	qrg::DracoCache draco;
+
 	virtual ~Visitor() = default;
 	virtual qr_status placed(const Placed &pl) = 0;
 	// Where compressed positions go when they are not decoded (a
@@ -303,12 +306,13 @@ visit_mesh(const qr_gltf *g, size_t m, const double world[16],
 
 		if (prim.draco_buffer_view >= 0 && decode) {
 			if ((st = qrg::draco_positions(g, m, p, &pos,
-			    &pl.code_step, diag)) != QR_OK)
+			    &pl.code_step, &visit->draco, diag)) != QR_OK)
 				return st;
 			// The stream's own triangles, for what is drawn or
 			// converted.
 			if (visit->wants_topology() && (st =
-			    qrg::draco_triangles(g, m, p, &idx, diag)) != QR_OK)
+			    qrg::draco_triangles(g, m, p, &idx, &visit->draco,
+			    diag)) != QR_OK)
 				return st;
 			pl.prim = &prim;
 			pl.pos = &pos;
@@ -655,7 +659,7 @@ struct MeshSink : Visitor {
 		// targets are refused there).
 		if (pl.prim->draco_buffer_view >= 0)
 			return qrg::draco_values(g, pl.mesh, pl.primitive,
-			    semantic, n, out, found, diag);
+			    semantic, n, out, found, &draco, diag);
 		if ((st = qrg::accessor_values(g, a, n, semantic, out, diag,
 		    true)) != QR_OK)
 			return st;
