@@ -10,7 +10,7 @@ QR_INCLUDES	 = -Iinclude -Isrc -Isrc/core -Isrc/kernel -Isrc/stream \
 # numbers and rotations, statuses and limits, drawable geometry.
 QR_CORE_C	 = core/status.c core/limits.c core/quat.c core/rotation.c \
 		   core/parse.c core/rotspec.c core/geometry.c \
-		   core/verify.c
+		   core/verify.c core/diag.c
 # The kernels: dispatch and the scalar reference; the SIMD kernels exist
 # for x86-64, each compiled with its own ISA flags (by file name) and
 # chosen at run time.

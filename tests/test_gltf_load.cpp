@@ -61,7 +61,7 @@ using Bytes = std::vector<unsigned char>;
 struct Loaded {
 	qr_status	 status = QR_ERR_INTERNAL;
 	qr_gltf		*g = nullptr;
-	qr_gltf_diag	 diag;
+	qr_diag	 diag;
 	Bytes		 bytes;
 
 	Loaded() { std::memset(&diag, 0, sizeof(diag)); }
@@ -118,7 +118,7 @@ write_file(const fs::path &p, const std::string &s)
 void
 assert_placed(const Loaded &r)
 {
-	const qr_gltf_diag &d = r.diag;
+	const qr_diag &d = r.diag;
 	if (d.has_offset) {
 		assert_int_equal(std::strncmp(d.msg, "byte ", 5), 0);
 	} else {
@@ -1564,14 +1564,14 @@ test_draco_and_plain_glb_in_one_process(void **)
 // for text that is not strict JSON, or holds more numbers beyond double
 // range than the input.
 qr_status
-json_check(const char *out, const char *in, qr_gltf_diag *d)
+json_check(const char *out, const char *in, qr_diag *d)
 {
 	qrj::Document input;
 	std::string error;
 	size_t offset;
 
 	assert_true(input.scan(in, 64, &error, &offset));
-	*d = qr_gltf_diag{};
+	*d = qr_diag{};
 	qr_status st = qrg::check_output_json(out, input, d);
 	if (st != QR_OK)
 		assert_non_null(std::strstr(d->msg, "internal check"));
@@ -1581,7 +1581,7 @@ json_check(const char *out, const char *in, qr_gltf_diag *d)
 void
 test_internal_checks(void **)
 {
-	qr_gltf_diag d;
+	qr_diag d;
 
 	assert_int_equal(json_check("{\"a\":[1,2.5e-3,-0]}", "{}", &d), QR_OK);
 	assert_int_equal(json_check("{\"max\":[inf,-inf,0]}", "{}", &d),

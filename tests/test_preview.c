@@ -306,7 +306,7 @@ test_gltf_geometry(void **state)
 	unsigned char buf[92];
 	char b64[200], text[2048];
 	struct qr_gltf *g = NULL;
-	struct qr_gltf_diag diag;
+	struct qr_diag diag;
 	struct qr_geometry geo;
 	const float *p;
 

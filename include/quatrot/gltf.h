@@ -17,7 +17,7 @@
  *
  * Like the rest of the library these functions never print and never
  * exit: they return a qr_status, results go through the last parameter,
- * and what went wrong and where is left in a struct qr_gltf_diag.
+ * and what went wrong and where is left in a struct qr_diag.
  * Nothing here throws: the C++ behind it catches every exception.
  *
  * Indices (buffer, view, accessor, ...) are those of the JSON arrays.
@@ -30,6 +30,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "quatrot/diag.h"
 #include "quatrot/limits.h"
 #include "quatrot/status.h"
 
@@ -40,19 +41,13 @@ extern "C" {
 struct qr_gltf;
 
 /*
- * Where and what: msg is "PLACE: what is wrong", PLACE being a JSON
- * pointer (RFC 6901, e.g. /accessors/3/byteOffset) or "byte N" (an
- * offset into the input, e.g. into the GLB container).  The place is
- * also given apart: pointer (empty when the place is an offset) and
- * offset/has_offset.  Set on every failure, untouched on success.
+ * A glTF function's struct qr_diag (quatrot/diag.h): msg is "PLACE: what
+ * is wrong", PLACE being a JSON pointer (RFC 6901, e.g.
+ * /accessors/3/byteOffset) or "byte N" (an offset into the input, e.g.
+ * into the GLB container).  The place is also given apart: pointer (empty
+ * when the place is an offset) and offset/has_offset.  Set on every
+ * failure, untouched on success.
  */
-struct qr_gltf_diag {
-	char		msg[512];
-	char		pointer[256];
-	uint64_t	offset;
-	int		has_offset;
-	enum qr_limit	limit;		/* the limit gone over, or NONE */
-};
 
 /*
  * Loads the asset in bytes[0, len): GLB if it starts with "glTF", else
@@ -71,7 +66,7 @@ struct qr_gltf_diag {
  */
 qr_status	qr_gltf_load(const void *bytes, size_t len, const char *base_dir,
 		    const struct qr_limits *limits, struct qr_gltf **out,
-		    struct qr_gltf_diag *diag);
+		    struct qr_diag *diag);
 
 /* Releases g; NULL is allowed. */
 void		qr_gltf_free(struct qr_gltf *g);

@@ -25,7 +25,7 @@ extern "C" {
  * On failure out may hold part of the geometry.
  */
 qr_status	qr_gltf_scene_geometry(const struct qr_gltf *g,
-		    struct qr_geometry *out, struct qr_gltf_diag *diag);
+		    struct qr_geometry *out, struct qr_diag *diag);
 
 /*
  * What flattening a glTF asset into one mesh leaves behind, counted for
@@ -55,7 +55,7 @@ struct qr_gltf_flat {
 struct qr_mesh;
 qr_status	qr_gltf_scene_mesh(const struct qr_gltf *g,
 		    struct qr_mesh *out, struct qr_gltf_flat *flat,
-		    struct qr_gltf_diag *diag);
+		    struct qr_diag *diag);
 
 /*
  * The same positions in double, in the same order (node rotations read
@@ -75,7 +75,7 @@ qr_status	qr_gltf_scene_mesh(const struct qr_gltf *g,
  */
 struct qr_gltf_points;
 qr_status	qr_gltf_scene_points(const struct qr_gltf *g,
-		    struct qr_gltf_points **out, struct qr_gltf_diag *diag);
+		    struct qr_gltf_points **out, struct qr_diag *diag);
 
 /*
  * Judges after, the points of a rotated asset, against before, the
@@ -102,7 +102,7 @@ void		qr_gltf_points_free(struct qr_gltf_points *p);
  */
 struct qr_gltf_digest;
 qr_status	qr_gltf_data_digest(const struct qr_gltf *g,
-		    struct qr_gltf_digest **out, struct qr_gltf_diag *diag);
+		    struct qr_gltf_digest **out, struct qr_diag *diag);
 /*
  * Records in v each of before's pieces that after lacks or changed
  * (after may hold more).  QR_ERR_NOMEM.

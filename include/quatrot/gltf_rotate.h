@@ -140,7 +140,7 @@ struct qr_gltf_output {
 qr_status	qr_gltf_rotate(const struct qr_gltf *g, void *bytes, size_t len,
 		    const struct qr_rotation *rot,
 		    const struct qr_gltf_request *req,
-		    struct qr_gltf_output *out, struct qr_gltf_diag *diag);
+		    struct qr_gltf_output *out, struct qr_diag *diag);
 
 /*
  * The world-space bounding-box centre and the mean of all POSITION values
@@ -151,7 +151,7 @@ qr_status	qr_gltf_rotate(const struct qr_gltf *g, void *bytes, size_t len,
  */
 qr_status	qr_gltf_scene_pivots(const struct qr_gltf *g,
 		    struct qr_vec3 *center, struct qr_vec3 *centroid,
-		    struct qr_gltf_diag *diag);
+		    struct qr_diag *diag);
 
 void		qr_gltf_output_free(struct qr_gltf_output *out);
 

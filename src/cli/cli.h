@@ -157,7 +157,7 @@ void		print_warnings(const struct request *req,
 		    const struct qr_job *job);
 double		seconds_now(void);
 int		report_gltf(const struct request *req, qr_status st,
-		    const struct qr_gltf_diag *diag);
+		    const struct qr_diag *diag);
 const char *	plural(size_t n);
 
 /* print.c */
@@ -261,7 +261,7 @@ struct gltf_snapshot {
 	struct qr_gltf_digest	*data;		/* what no rotation changes */
 };
 qr_status	gltf_snapshot_take(const struct qr_gltf *g,
-		    struct gltf_snapshot *snap, struct qr_gltf_diag *diag);
+		    struct gltf_snapshot *snap, struct qr_diag *diag);
 void		gltf_snapshot_free(struct gltf_snapshot *snap);
 /*
  * The glTF written to output (its buffers in out_dir) loaded afresh, and

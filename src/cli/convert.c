@@ -141,7 +141,6 @@ read_mesh(struct request *req, enum qr_format from, struct qr_reader *in,
     struct qr_mesh *m, int *encoding, struct qr_drc_info *drc)
 {
 	struct qr_job job;
-	char why[256] = "";
 	qr_status st;
 	size_t have;
 	int status;
@@ -167,10 +166,10 @@ read_mesh(struct request *req, enum qr_format from, struct qr_reader *in,
 		return status;
 	if (from == QR_FORMAT_DRC) {
 		st = qr_drc_read(in->buf + in->start, have, &req->limits, m,
-		    drc, why, sizeof(why));
+		    drc, &job.diag);
 		if (st == QR_OK)
 			return 0;
-		say("%s: %s: %s%s\n", progname, input_name(req), why,
+		say("%s: %s: %s%s\n", progname, input_name(req), job.diag.msg,
 		    drc->over_limit ? "; raise it with --limit draco-ratio=N "
 		    "or QUATROT_MAX_DRACO_RATIO" : "");
 		return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
@@ -352,12 +351,12 @@ commit_outputs(const struct request *req, struct outputs *o)
 /*
  * Writes m in format to into the outputs: GLB and a .gltf's .bin handed
  * over as they are made, the others made whole in *w first.  Returns a
- * status, with why set where OpenMesh says what failed.
+ * status, with diag set where OpenMesh or Draco says what failed.
  */
 static qr_status
 write_mesh(const struct request *req, struct qr_mesh *m, enum qr_format to,
     int encoding, const struct qr_drc_info *drc, struct outputs *o,
-    struct qr_mesh_written *w, char *why, size_t whylen)
+    struct qr_mesh_written *w, struct qr_diag *diag)
 {
 	static const char generator[] = "quatrot " QUATROT_VERSION;
 	char *uri = NULL;
@@ -368,7 +367,7 @@ write_mesh(const struct request *req, struct qr_mesh *m, enum qr_format to,
 	if (to == QR_FORMAT_OBJ) {
 		st = qr_mesh_write_obj(m, req->digits, generator, w);
 	} else if (to == QR_FORMAT_DRC) {
-		st = qr_drc_write(m, drc, &req->limits, w, why, whylen);
+		st = qr_drc_write(m, drc, &req->limits, w, diag);
 	} else if (to == QR_FORMAT_GLTF) {
 		if (o->has_bin && (uri = bin_uri(req->output)) == NULL)
 			return QR_ERR_NOMEM;
@@ -378,8 +377,7 @@ write_mesh(const struct request *req, struct qr_mesh *m, enum qr_format to,
 	} else {
 		st = qr_mesh_write_openmesh(m, to == QR_FORMAT_PLY ?
 		    QR_MESH_PLY : to == QR_FORMAT_OFF ? QR_MESH_OFF :
-		    QR_MESH_STL, to == QR_FORMAT_OFF ? 0 : encoding, w, why,
-		    whylen);
+		    QR_MESH_STL, to == QR_FORMAT_OFF ? 0 : encoding, w, diag);
 	}
 	if (st == QR_OK)
 		qr_writer_put(&o->out, w->data, w->len);
@@ -422,7 +420,7 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 	struct qr_rotation rot;
 	struct loss l[24];
 	uint64_t bad = 0, split = 0;
-	char why[256] = "";
+	struct qr_diag diag;
 	size_t n;
 	int status;
 	qr_status st;
@@ -457,10 +455,11 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 	}
 	if ((status = open_outputs(req, to, &o)) != 0)
 		return status;
-	if ((st = write_mesh(req, m, to, encoding, drc, &o, &w, why,
-	    sizeof(why))) != QR_OK) {
-		say("%s: %s: %s\n", progname, input_name(req), why[0] != '\0' ?
-		    why : qr_strerror(st));
+	memset(&diag, 0, sizeof(diag));
+	if ((st = write_mesh(req, m, to, encoding, drc, &o, &w, &diag)) !=
+	    QR_OK) {
+		say("%s: %s: %s\n", progname, input_name(req),
+		    diag.msg[0] != '\0' ? diag.msg : qr_strerror(st));
 		abort_outputs(&o);
 		qr_mesh_written_free(&w);
 		return st == QR_ERR_UNSUPPORTED ? EXIT_LOSSY : EXIT_INPUT;
@@ -515,7 +514,7 @@ static int
 convert_gltf(struct request *req, struct qr_quat total, enum qr_format from,
     enum qr_format to, struct qr_reader *in)
 {
-	struct qr_gltf_diag diag;
+	struct qr_diag diag;
 	struct qr_gltf *g = NULL;
 	struct qr_gltf_flat flat;
 	struct qr_mesh m;

@@ -185,7 +185,7 @@ spin_keys(const char *arg, struct spin *out)
 int
 read_whole(const struct request *req, struct qr_reader *in, size_t *have)
 {
-	struct qr_gltf_diag diag;
+	struct qr_diag diag;
 	uint64_t max = qr_limit_get(&req->limits, QR_LIMIT_INPUT);
 	qr_status st;
 
@@ -243,7 +243,7 @@ refuse_unknown(const struct request *req, const struct qr_gltf *g)
  */
 static int
 resolve_pivot(struct request *req, const struct qr_gltf *g, int local,
-    struct qr_gltf_request *how, struct qr_gltf_diag *diag)
+    struct qr_gltf_request *how, struct qr_diag *diag)
 {
 	qr_status st;
 
@@ -311,7 +311,7 @@ int
 rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
     struct qr_reader *in)
 {
-	struct qr_gltf_diag diag;
+	struct qr_diag diag;
 	struct qr_gltf *g = NULL;
 	struct qr_gltf_output result;
 	struct qr_gltf_request how;

@@ -299,7 +299,7 @@ seconds_now(void)
 /* Maps a glTF status to an exit status, after printing its diagnostic. */
 int
 report_gltf(const struct request *req, qr_status st,
-    const struct qr_gltf_diag *diag)
+    const struct qr_diag *diag)
 {
 	const char *msg = diag->msg[0] != '\0' ? diag->msg : qr_strerror(st);
 

@@ -64,7 +64,7 @@ verify_stream_output(const struct request *req, enum qr_format f,
  */
 static qr_status
 load_written(const struct request *req, const char *path, const char *out_dir,
-    struct qr_reader *in, struct qr_gltf **g, struct qr_gltf_diag *diag)
+    struct qr_reader *in, struct qr_gltf **g, struct qr_diag *diag)
 {
 	struct stat st;
 	qr_status s;
@@ -91,7 +91,7 @@ load_written(const struct request *req, const char *path, const char *out_dir,
 
 qr_status
 gltf_snapshot_take(const struct qr_gltf *g, struct gltf_snapshot *snap,
-    struct qr_gltf_diag *diag)
+    struct qr_diag *diag)
 {
 	qr_status st;
 
@@ -119,7 +119,7 @@ verify_gltf_output(const struct request *req,
 	struct gltf_snapshot after;
 	struct qr_gltf *g = NULL;
 	struct qr_reader in;
-	struct qr_gltf_diag diag;
+	struct qr_diag diag;
 	struct qr_verify v;
 	char others[96];
 	qr_status st;

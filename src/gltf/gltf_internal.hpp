@@ -64,13 +64,13 @@ Limits		limits_from(const qr_limits *l);
 constexpr size_t RESCAN_DEPTH = 1024;
 
 // Diagnostics: each returns s, having filled d (which may be NULL).
-qr_status	fail_at(qr_gltf_diag *d, qr_status s, const std::string &ptr,
+qr_status	fail_at(qr_diag *d, qr_status s, const std::string &ptr,
 		    const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-qr_status	fail_off(qr_gltf_diag *d, qr_status s, uint64_t off,
+qr_status	fail_off(qr_diag *d, qr_status s, uint64_t off,
 		    const char *fmt, ...) __attribute__((format(printf, 4, 5)));
 // QR_ERR_UNSUPPORTED for going over limit id of value max at ptr: the
 // message is "PTR: TEXT: over the limit NAME=MAX", and d->limit is id.
-qr_status	fail_limit(qr_gltf_diag *d, qr_limit id, uint64_t max,
+qr_status	fail_limit(qr_diag *d, qr_limit id, uint64_t max,
 		    const std::string &ptr, const char *fmt, ...)
 		    __attribute__((format(printf, 5, 6)));
 
@@ -79,7 +79,7 @@ qr_status	fail_limit(qr_gltf_diag *d, qr_limit id, uint64_t max,
 // QR_ERR_INTERNAL with its what() in d.
 template <typename F>
 qr_status
-at_boundary(qr_gltf_diag *d, F f)
+at_boundary(qr_diag *d, F f)
 {
 	try {
 		return f();
@@ -112,12 +112,12 @@ struct GlbParts {
 
 // Checks the GLB container in p[0, n) and finds its chunks.
 qr_status	glb_split(const unsigned char *p, size_t n, GlbParts *out,
-		    qr_gltf_diag *d);
+		    qr_diag *d);
 
 // Refuses a UTF-8 byte order mark and JSON nested deeper than
 // max_depth, in text p[0, n) that starts at byte base of the input.
 qr_status	json_prescan(const unsigned char *p, size_t n, uint64_t base,
-		    uint32_t max_depth, qr_gltf_diag *d);
+		    uint32_t max_depth, qr_diag *d);
 
 // ---- gltf_json.cpp
 
@@ -125,7 +125,7 @@ qr_status	json_prescan(const unsigned char *p, size_t n, uint64_t base,
 // refused outside extras; a number beyond double range becomes a binary
 // value holding its text.  Offsets in messages count from base.
 qr_status	json_parse(const unsigned char *p, size_t n, uint64_t base,
-		    uint32_t max_depth, json *out, qr_gltf_diag *d);
+		    uint32_t max_depth, json *out, qr_diag *d);
 
 // Whether JSON number token p[0, n) is beyond double range (strtod, which
 // nlohmann uses, overflows).
@@ -322,11 +322,11 @@ struct Layout {
 // it but the GLB BIN chunk length (bin NULL: no chunk), and fills *out.
 qr_status	validate_structure(const json &root, bool glb,
 		    const GlbParts *glb_parts, const Limits &lim, Layout *out,
-		    qr_gltf_diag *d);
+		    qr_diag *d);
 
 // Once the buffers are loaded (data pointers set): their real lengths,
 // then every value that must be valid before anything is rotated.
-qr_status	validate_data(Layout &lay, qr_gltf_diag *d);
+qr_status	validate_data(Layout &lay, qr_diag *d);
 
 // Known extensions (those extensionsRequired may name).
 bool		extension_known(const std::string &name);
@@ -339,7 +339,7 @@ bool		extension_known(const std::string &name);
 // the two parses of a large JSON do not need memory at the same time.
 qr_status	tinygltf_build(json *root, Layout &lay,
 		    std::vector<std::vector<unsigned char>> &buffers,
-		    qr_tinygltf::Model *model, qr_gltf_diag *d);
+		    qr_tinygltf::Model *model, qr_diag *d);
 
 } // namespace qrg
 

@@ -24,10 +24,12 @@ namespace {
 // Values a stream may decode to before draco-ratio applies, as for glTF.
 const uint64_t VALUES_FREE = (uint64_t)1 << 20;
 
-void
-say(char *why, size_t whylen, const char *what, const std::string &more)
+// Sets diag to what, then more, and returns status.
+qr_status
+say(qr_diag *diag, qr_status status, const char *what,
+    const std::string &more)
 {
-	snprintf(why, whylen, "%s%s", what, more.c_str());
+	return qr_diag_set(diag, status, 0, "%s%s", what, more.c_str());
 }
 
 // The attribute of type t, first of its kind, or nullptr.
@@ -141,7 +143,7 @@ add_floats(draco::PointCloud *pc, draco::GeometryAttribute::Type t, int n,
 
 extern "C" qr_status
 qr_drc_read(const char *data, size_t len, const qr_limits *lim,
-    qr_mesh *m, qr_drc_info *info, char *why, size_t whylen)
+    qr_mesh *m, qr_drc_info *info, qr_diag *diag)
 {
 	memset(info, 0, sizeof(*info));
 	try {
@@ -150,28 +152,25 @@ qr_drc_read(const char *data, size_t len, const qr_limits *lim,
 		const unsigned char *p = (const unsigned char *)data;
 		uint64_t ratio = qr_limit_get(lim, QR_LIMIT_DRACO_RATIO);
 
-		if (!qrd::read_counts(p, len, &dc, &msg)) {
-			say(why, whylen, "", msg);
-			return QR_ERR_PARSE;
-		}
+		if (!qrd::read_counts(p, len, &dc, &msg))
+			return say(diag, QR_ERR_PARSE, "", msg);
 		if (3 * dc.faces + dc.points > VALUES_FREE + ratio * len) {
-			snprintf(why, whylen, "the Draco stream of %zu bytes "
-			    "claims %llu faces and %llu points, too many "
-			    "values for its size: over the limit "
-			    "draco-ratio=%llu", len,
+			info->over_limit = 1;
+			return qr_diag_set(diag, QR_ERR_UNSUPPORTED, 0, "the "
+			    "Draco stream of %zu bytes claims %llu faces and "
+			    "%llu points, too many values for its size: over "
+			    "the limit draco-ratio=%llu", len,
 			    (unsigned long long)dc.faces,
 			    (unsigned long long)dc.points,
 			    (unsigned long long)ratio);
-			info->over_limit = 1;
-			return QR_ERR_UNSUPPORTED;
 		}
 		std::unique_ptr<draco::PointCloud> pc = qrd::decode(p, len,
 		    false, &msg), raw;
 
 		if (pc == nullptr || (raw = qrd::decode(p, len, true,
 		    &msg)) == nullptr) {
-			say(why, whylen, "Draco cannot decode it: ", msg);
-			return QR_ERR_PARSE;
+			return say(diag, QR_ERR_PARSE,
+			    "Draco cannot decode it: ", msg);
 		}
 		info->mesh = dc.mesh;
 		info->sequential = dc.sequential;
@@ -186,23 +185,21 @@ qr_drc_read(const char *data, size_t len, const qr_limits *lim,
 	} catch (const std::bad_alloc &) {
 		return QR_ERR_NOMEM;
 	} catch (const std::exception &e) {
-		snprintf(why, whylen, "Draco: %s", e.what());
-		return QR_ERR_INTERNAL;
+		return qr_diag_set(diag, QR_ERR_INTERNAL, 0, "Draco: %s",
+		    e.what());
 	}
 }
 
 extern "C" qr_status
 qr_drc_write(const qr_mesh *m, const qr_drc_info *info, const qr_limits *lim,
-    qr_mesh_written *out, char *why, size_t whylen)
+    qr_mesh_written *out, qr_diag *diag)
 {
 	memset(out, 0, sizeof(*out));
 	/* Draco's encoders fail on a geometry without points (kd-tree
 	 * crashes). */
-	if (m->positions.count == 0) {
-		snprintf(why, whylen, "Draco cannot hold a mesh without "
-		    "vertices; nothing was written");
-		return QR_ERR_UNSUPPORTED;
-	}
+	if (m->positions.count == 0)
+		return qr_diag_set(diag, QR_ERR_UNSUPPORTED, 0, "Draco cannot "
+		    "hold a mesh without vertices; nothing was written");
 	try {
 		namespace G = draco;
 		const int type[4] = { G::GeometryAttribute::POSITION,
@@ -263,14 +260,13 @@ qr_drc_write(const qr_mesh *m, const qr_drc_info *info, const qr_limits *lim,
 			int bits = info != nullptr && info->bits[k] > 0 ?
 			    info->bits[k] : fallback[k];
 
-			if (((uint64_t)2 << bits) > max) {
-				snprintf(why, whylen, "encoding with %d-bit "
-				    "quantization would count %llu symbols: over "
-				    "the limit draco-symbols=%llu", bits,
+			if (((uint64_t)2 << bits) > max)
+				return qr_diag_set(diag, QR_ERR_UNSUPPORTED, 0,
+				    "encoding with %d-bit quantization would "
+				    "count %llu symbols: over the limit "
+				    "draco-symbols=%llu", bits,
 				    (unsigned long long)((uint64_t)2 << bits),
 				    (unsigned long long)max);
-				return QR_ERR_UNSUPPORTED;
-			}
 			enc.SetAttributeQuantization(
 			    (G::GeometryAttribute::Type)type[k], bits);
 			out->quantized[k] = bits;
@@ -289,11 +285,9 @@ qr_drc_write(const qr_mesh *m, const qr_drc_info *info, const qr_limits *lim,
 		    *static_cast<G::Mesh *>(pc.get()), &buf) :
 		    enc.EncodePointCloudToBuffer(*pc, &buf);
 
-		if (!st.ok()) {
-			say(why, whylen, "Draco cannot encode it: ",
-			    st.error_msg_string());
-			return QR_ERR_UNSUPPORTED;
-		}
+		if (!st.ok())
+			return say(diag, QR_ERR_UNSUPPORTED,
+			    "Draco cannot encode it: ", st.error_msg_string());
 		// Internal check: the stream decodes to as many points and
 		// faces.
 		std::string msg;
@@ -303,11 +297,10 @@ qr_drc_write(const qr_mesh *m, const qr_drc_info *info, const qr_limits *lim,
 
 		if (back == nullptr || (faces && (bm == nullptr ||
 		    bm->num_faces() != m->faces.count - out->dropped)) ||
-		    (!faces && back->num_points() != nv)) {
-			snprintf(why, whylen, "internal check: the Draco stream "
-			    "written does not decode to the same geometry");
-			return QR_ERR_INTERNAL;
-		}
+		    (!faces && back->num_points() != nv))
+			return qr_diag_set(diag, QR_ERR_INTERNAL, 0, "internal "
+			    "check: the Draco stream written does not decode "
+			    "to the same geometry");
 		if ((out->data = (unsigned char *)malloc(buf.size() + 1)) ==
 		    nullptr)
 			return QR_ERR_NOMEM;
@@ -317,7 +310,7 @@ qr_drc_write(const qr_mesh *m, const qr_drc_info *info, const qr_limits *lim,
 	} catch (const std::bad_alloc &) {
 		return QR_ERR_NOMEM;
 	} catch (const std::exception &e) {
-		snprintf(why, whylen, "Draco: %s", e.what());
-		return QR_ERR_INTERNAL;
+		return qr_diag_set(diag, QR_ERR_INTERNAL, 0, "Draco: %s",
+		    e.what());
 	}
 }

@@ -125,14 +125,13 @@ build(const Source &s, PolyMesh &pm, struct qr_mesh_written *out)
 
 extern "C" qr_status
 qr_mesh_write_openmesh(const struct qr_mesh *m, enum qr_mesh_format format,
-    int binary, struct qr_mesh_written *out, char *why, size_t whylen)
+    int binary, struct qr_mesh_written *out, struct qr_diag *diag)
 {
 	memset(out, 0, sizeof(*out));
 	/* PLY and STL store floats; OFF writes the doubles as text. */
-	if (format != QR_MESH_OFF && !qr_mesh_fits_float(m)) {
-		snprintf(why, whylen, "a value beyond the range of float");
-		return QR_ERR_UNSUPPORTED;
-	}
+	if (format != QR_MESH_OFF && !qr_mesh_fits_float(m))
+		return qr_diag_set(diag, QR_ERR_UNSUPPORTED, 0,
+		    "a value beyond the range of float");
 	try {
 		namespace IO = OpenMesh::IO;
 		PolyMesh pm;
@@ -163,11 +162,9 @@ qr_mesh_write_openmesh(const struct qr_mesh *m, enum qr_mesh_format format,
 			opt += IO::Options::Binary;
 		if (binary == 2)
 			opt += IO::Options::MSB;
-		if (!IO::write_mesh(pm, text, ext, opt, 9)) {
-			snprintf(why, whylen, "OpenMesh's %s writer failed",
-			    ext + 1);
-			return QR_ERR_INTERNAL;
-		}
+		if (!IO::write_mesh(pm, text, ext, opt, 9))
+			return qr_diag_set(diag, QR_ERR_INTERNAL, 0,
+			    "OpenMesh's %s writer failed", ext + 1);
 		bytes = text.str();
 		if ((out->data = static_cast<unsigned char *>(
 		    malloc(bytes.size() + 1))) == NULL)
@@ -178,10 +175,10 @@ qr_mesh_write_openmesh(const struct qr_mesh *m, enum qr_mesh_format format,
 	} catch (const std::bad_alloc &) {
 		return QR_ERR_NOMEM;
 	} catch (const std::exception &e) {
-		snprintf(why, whylen, "OpenMesh: %s", e.what());
-		return QR_ERR_INTERNAL;
+		return qr_diag_set(diag, QR_ERR_INTERNAL, 0, "OpenMesh: %s",
+		    e.what());
 	} catch (...) {
-		snprintf(why, whylen, "OpenMesh: an unknown exception");
-		return QR_ERR_INTERNAL;
+		return qr_diag_set(diag, QR_ERR_INTERNAL, 0,
+		    "OpenMesh: an unknown exception");
 	}
 }

@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "quatrot/diag.h"
 #include "quatrot/limits.h"
 #include "quatrot/mesh.h"
 #include "quatrot/status.h"
@@ -62,13 +63,13 @@ struct qr_drc_info {
  * big-endian), OFF (ascii) or STL (binary 0 ascii, else binary; faces
  * must be triangles) with OpenMesh's writer into out.  Floats are written
  * with 9 significant digits, which reads back as the same float.
- * QR_ERR_UNSUPPORTED (why set) for PLY or STL with a value beyond the
- * range of float; QR_ERR_NOMEM, or QR_ERR_INTERNAL with why set (at most
- * whylen bytes) when OpenMesh fails.
+ * QR_ERR_UNSUPPORTED (diag set) for PLY or STL with a value beyond the
+ * range of float; QR_ERR_NOMEM, or QR_ERR_INTERNAL with diag set when
+ * OpenMesh fails.
  */
 qr_status	qr_mesh_write_openmesh(const struct qr_mesh *m,
 		    enum qr_mesh_format format, int binary,
-		    struct qr_mesh_written *out, char *why, size_t whylen);
+		    struct qr_mesh_written *out, struct qr_diag *diag);
 
 /*
  * Writes m (finished) as OBJ text: v (with r g b where the mesh has
@@ -111,12 +112,12 @@ qr_status	qr_mesh_write_gltf(const struct qr_mesh *m,
  * decoder, once its header's counts are within draco-ratio of its size:
  * positions, normals, texture coordinates, colours and faces; other
  * attributes counted in m->extra.custom.  *info says how it was encoded.
- * QR_ERR_PARSE or QR_ERR_UNSUPPORTED (over a limit) with why set;
+ * QR_ERR_PARSE or QR_ERR_UNSUPPORTED (over a limit) with diag set;
  * QR_ERR_NOMEM.
  */
 qr_status	qr_drc_read(const char *data, size_t len,
 		    const struct qr_limits *lim, struct qr_mesh *m,
-		    struct qr_drc_info *info, char *why, size_t whylen);
+		    struct qr_drc_info *info, struct qr_diag *diag);
 
 /*
  * Writes m (finished; faces triangles) as a Draco file with Draco's
@@ -126,12 +127,12 @@ qr_status	qr_drc_read(const char *data, size_t len,
  * one vertex twice is dropped (out->dropped).  The stream is decoded
  * again and must give as many faces (points).  QR_ERR_UNSUPPORTED
  * for quantization over draco-symbols, QR_ERR_INTERNAL, QR_ERR_NOMEM,
- * each with why set.
+ * each with diag set.
  */
 qr_status	qr_drc_write(const struct qr_mesh *m,
 		    const struct qr_drc_info *info,
 		    const struct qr_limits *lim, struct qr_mesh_written *out,
-		    char *why, size_t whylen);
+		    struct qr_diag *diag);
 
 void		qr_mesh_written_free(struct qr_mesh_written *w);
 

@@ -8,10 +8,11 @@
  * pivot at the centre or the centroid, and, when job->geometry is set,
  * what --preview draws: every position, and the faces, lines and points
  * that index them, and, when job->mesh is set, the mesh a conversion
- * writes in another format (a collecting pass with either sink reads OBJ
- * on one thread, as negative OBJ indices count back from the vertices
- * read so far).  It never prints: what went wrong
- * and where is left in job->diag for src/cli.
+ * writes in another format (a collecting pass with a geometry sink or a
+ * tap reads OBJ on one thread, in order; with a mesh, the second half of
+ * a block goes into a part of its own, appended after the first, see
+ * qr_mesh_append()).  It never prints: what went wrong and where is left
+ * in job->diag (struct qr_diag, quatrot/diag.h) for src/cli.
  */
 #ifndef QUATROT_FORMAT_H
 #define QUATROT_FORMAT_H
@@ -19,19 +20,13 @@
 #include <stdint.h>
 
 #include "io.h"
+#include "quatrot/diag.h"
 #include "quatrot/geometry.h"
 #include "quatrot/kernel.h"
 #include "quatrot/limits.h"
 #include "quatrot/mesh.h"
 #include "quatrot/status.h"
 
-struct qr_diag {
-	char		msg[256];
-	uint64_t	line;		/* 1-based line of a text input, or 0 */
-	uint64_t	offset;		/* byte offset, if line is 0 */
-	int		has_offset;
-	enum qr_limit	limit;		/* the limit gone over, or NONE */
-};
 
 struct qr_bounds {
 	double		min[3], max[3];
@@ -101,19 +96,6 @@ struct qr_job {
 	char		 warnings[1024];
 	unsigned	 warnings_dropped;
 };
-
-/* Sets the diagnostic and returns status; fmt is printf-like. */
-qr_status	qr_diag_set(struct qr_diag *d, qr_status status, uint64_t line,
-		    const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-qr_status	qr_diag_offset(struct qr_diag *d, qr_status status,
-		    uint64_t offset, const char *fmt, ...)
-		    __attribute__((format(printf, 4, 5)));
-/*
- * QR_ERR_UNSUPPORTED for going over limit id of value max at line (0:
- * none): the message is "WHAT: over the limit NAME=MAX".
- */
-qr_status	qr_diag_limit(struct qr_diag *d, uint64_t line, enum qr_limit id,
-		    uint64_t max, const char *what);
 
 /*
  * Adds a warning to job->warnings, if it fits: "line N: " (unless line is

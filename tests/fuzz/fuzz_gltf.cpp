@@ -52,7 +52,7 @@ volatile uint64_t touched;
 
 /* The message of a failed call must end inside its array. */
 void
-check_diag(const struct qr_gltf_diag *diag, const char *what)
+check_diag(const struct qr_diag *diag, const char *what)
 {
 	if (memchr(diag->msg, '\0', sizeof(diag->msg)) == NULL ||
 	    memchr(diag->pointer, '\0', sizeof(diag->pointer)) == NULL)
@@ -164,7 +164,7 @@ rotate_once(const uint8_t *data, size_t size, const struct qr_rotation *rot,
 {
 	struct qr_gltf_request req;
 	struct qr_gltf_output out;
-	struct qr_gltf_diag diag;
+	struct qr_diag diag;
 	struct qr_gltf *g = NULL;
 	unsigned char *buf = copy_of(data, size);
 	int glb;
@@ -221,7 +221,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		QR_GLTF_BAKE, QR_GLTF_ROOT, QR_GLTF_LOCAL
 	};
 	const struct qr_rotation *rots[] = { &rot_quarter, &rot_general };
-	struct qr_gltf_diag diag;
+	struct qr_diag diag;
 	struct qr_gltf *g = NULL;
 	struct qr_vec3 center, centroid;
 	unsigned char *buf = copy_of(data, size);

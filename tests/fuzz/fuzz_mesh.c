@@ -217,7 +217,7 @@ static void
 check_drc(const struct qr_mesh *m, const struct qr_drc_info *info)
 {
 	struct qr_mesh_written w;
-	char why[256] = "";
+	struct qr_diag d;
 	size_t i;
 
 	for (i = 0; i < m->faces.count; i++)
@@ -225,8 +225,9 @@ check_drc(const struct qr_mesh *m, const struct qr_drc_info *info)
 			return;
 	if (!m->finished)
 		return;
-	if (qr_drc_write(m, info, NULL, &w, why, sizeof(why)) != QR_OK) {
-		if (why[0] == '\0')
+	memset(&d, 0, sizeof(d));
+	if (qr_drc_write(m, info, NULL, &w, &d) != QR_OK) {
+		if (d.msg[0] == '\0')
 			fail("DRC", "written again, refused without a reason");
 		return;
 	}
@@ -340,7 +341,6 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	struct qr_diag d;
 	struct qr_mesh m;
 	struct qr_drc_info drc;
-	char why[256];
 	int fd;
 
 	if (size > 65536)
@@ -356,8 +356,9 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		convert(&m, "STL");
 	qr_mesh_free(&m);
 	qr_mesh_init(&m, 1);
-	if (qr_drc_read((const char *)data, size, NULL, &m, &drc, why,
-	    sizeof(why)) == QR_OK) {
+	memset(&d, 0, sizeof(d));
+	if (qr_drc_read((const char *)data, size, NULL, &m, &drc, &d) ==
+	    QR_OK) {
 		convert(&m, "DRC");
 		check_drc(&m, &drc);
 	}

@@ -842,7 +842,7 @@ gltf_pass(const uint8_t *data, size_t size, const struct qr_rotation *rot,
 {
 	struct qr_gltf_request req;
 	struct qr_gltf_output out;
-	struct qr_gltf_diag diag;
+	struct qr_diag diag;
 	struct qr_gltf *g = NULL;
 	unsigned char *buf = malloc(size > 0 ? size : 1);
 	qr_status st;
@@ -1086,7 +1086,7 @@ compare_gltf(const struct qr_gltf *in, const struct qr_gltf *mid,
 static struct qr_gltf *
 gltf_open(const uint8_t *bytes, size_t len, const char *what, int k)
 {
-	struct qr_gltf_diag diag;
+	struct qr_diag diag;
 	struct qr_gltf *g = NULL;
 
 	memset(&diag, 0, sizeof(diag));

@@ -235,7 +235,7 @@ const uint64_t DRACO_VALUES_FREE = (uint64_t)1 << 20;
 // claims.  The decoded mesh is compared with the accessors again after.
 // What it read is left in *dc.
 qr_status
-check_counts(const qr_gltf *g, qr_gltf_diag *diag,
+check_counts(const qr_gltf *g, qr_diag *diag,
     const qr_gltf_primitive_info &pi, size_t m,
     size_t p, const qr_gltf_buffer_view_info &v, const std::string &ext,
     DracoCounts *out)
@@ -497,7 +497,7 @@ using OpenStream = DracoCache::Stream;
 // and long enough, its counts within the draco-ratio limit and agreeing
 // with the accessors, then decoded.
 qr_status
-open_stream(const qr_gltf *g, qr_gltf_diag *diag, size_t m, size_t p,
+open_stream(const qr_gltf *g, qr_diag *diag, size_t m, size_t p,
     OpenStream *out)
 {
 	std::string why;
@@ -566,7 +566,7 @@ check_symbols(Context *c, const std::string &ext,
 } // namespace
 
 qr_status
-DracoCache::open(const qr_gltf *g, size_t m, size_t p, qr_gltf_diag *diag,
+DracoCache::open(const qr_gltf *g, size_t m, size_t p, qr_diag *diag,
     const Stream **out)
 {
 	std::unique_ptr<Stream> &slot = streams_[std::make_pair(m, p)];
@@ -637,7 +637,7 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 
 qr_status
 draco_positions(const qr_gltf *g, size_t m, size_t p, std::vector<double> *pos,
-    double *step, DracoCache *cache, qr_gltf_diag *diag)
+    double *step, DracoCache *cache, qr_diag *diag)
 {
 	qr_gltf_accessor_info ai;
 	const OpenStream *os;
@@ -688,7 +688,7 @@ draco_positions(const qr_gltf *g, size_t m, size_t p, std::vector<double> *pos,
 qr_status
 draco_values(const qr_gltf *g, size_t m, size_t p, const char *semantic,
     uint32_t n, std::vector<double> *out, bool *found, DracoCache *cache,
-    qr_gltf_diag *diag)
+    qr_diag *diag)
 {
 	qr_gltf_accessor_info ai;
 	const OpenStream *os;
@@ -730,7 +730,7 @@ draco_values(const qr_gltf *g, size_t m, size_t p, const char *semantic,
 
 qr_status
 draco_triangles(const qr_gltf *g, size_t m, size_t p, std::vector<double> *idx,
-    DracoCache *cache, qr_gltf_diag *diag)
+    DracoCache *cache, qr_diag *diag)
 {
 	const OpenStream *os;
 	qr_status st;

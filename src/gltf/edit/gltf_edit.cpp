@@ -61,7 +61,7 @@ Buffer::append(const void *bytes, size_t n)
 
 qr_status
 Context::open(const qr_gltf *asset, unsigned char *bytes, size_t len,
-    const qr_rotation *rotation, qr_gltf_diag *d)
+    const qr_rotation *rotation, qr_diag *d)
 {
 	std::string error;
 	size_t offset = 0;

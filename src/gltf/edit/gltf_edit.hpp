@@ -141,13 +141,13 @@ struct Context {
 	std::map<size_t, std::pair<size_t, size_t>> moved;
 	// EXT_meshopt_compression views decoded so far, by view.
 	std::map<size_t, std::vector<unsigned char>> decoded;
-	qr_gltf_diag		*diag = nullptr;
+	qr_diag		*diag = nullptr;
 
 	// Scans the JSON of bytes[0, len) (a .gltf, or a GLB's JSON chunk)
 	// and takes the buffers' bytes; bytes must be what g was loaded from.
 	qr_status	open(const qr_gltf *asset, unsigned char *bytes,
 			    size_t len, const qr_rotation *rotation,
-			    qr_gltf_diag *d);
+			    qr_diag *d);
 	void		warn(const std::string &line) { warnings += line + "\n"; }
 	void		note(const std::string &line) { notes += line + "\n"; }
 	// Node n's JSON is being edited.
@@ -256,7 +256,7 @@ qr_status	finish(Context *c, const unsigned char *bytes, size_t len,
 // holding no more numbers beyond double range than input (the input's
 // pass through as written).  QR_ERR_INTERNAL, "internal check: ...".
 qr_status	check_output_json(std::string_view text,
-		    const qrj::Document &input, qr_gltf_diag *d);
+		    const qrj::Document &input, qr_diag *d);
 
 // The modes: each edits c->doc and the data.
 qr_status	edit_root(Context *c);
@@ -293,7 +293,7 @@ qr_status	want_mesh(Context *c, AccessorEdits *e, size_t m,
 // mode, filters undone) into *out, under the meshopt-ratio limit
 // (gltf_meshopt.cpp).
 qr_status	meshopt_decode(const qr_gltf *g, size_t view,
-		    std::vector<unsigned char> *out, qr_gltf_diag *diag);
+		    std::vector<unsigned char> *out, qr_diag *diag);
 // The same, kept in c->decoded, for ATTRIBUTES data only (what is
 // rotated).
 qr_status	meshopt_decoded(Context *c, size_t view,
@@ -326,7 +326,7 @@ qr_status	rotate_draco(Context *c, size_t m, size_t p, const double *t);
 // compressed sparse data); gltf_geometry.cpp.
 qr_status	accessor_values(const qr_gltf *g, int64_t a, uint32_t n,
 		    const char *what, std::vector<double> *out,
-		    qr_gltf_diag *diag, bool decode = false);
+		    qr_diag *diag, bool decode = false);
 
 // The Draco streams of one asset's primitives, each checked and decoded
 // once however often a walk of its scenes reads it (a mesh that several
@@ -345,7 +345,7 @@ public:
 	// The stream of primitive (m, p) of g into *out, opened and decoded
 	// at the first call.
 	qr_status	open(const qr_gltf *g, size_t m, size_t p,
-			    qr_gltf_diag *diag, const Stream **out);
+			    qr_diag *diag, const Stream **out);
 
 private:
 	std::map<std::pair<size_t, size_t>, std::unique_ptr<Stream>> streams_;
@@ -357,7 +357,7 @@ private:
 // quantization step, a code of integer data, or 0 (float data).
 qr_status	draco_positions(const qr_gltf *g, size_t m, size_t p,
 		    std::vector<double> *pos, double *step,
-		    DracoCache *cache, qr_gltf_diag *diag);
+		    DracoCache *cache, qr_diag *diag);
 // The n values per point of a Draco primitive's attribute semantic, in
 // the order draco_positions() gives the points, as its accessor reads
 // them (normalized codes divided out); *found false (out empty) when the
@@ -365,10 +365,10 @@ qr_status	draco_positions(const qr_gltf *g, size_t m, size_t p,
 // triangles, three point indices each.
 qr_status	draco_values(const qr_gltf *g, size_t m, size_t p,
 		    const char *semantic, uint32_t n, std::vector<double> *out,
-		    bool *found, DracoCache *cache, qr_gltf_diag *diag);
+		    bool *found, DracoCache *cache, qr_diag *diag);
 qr_status	draco_triangles(const qr_gltf *g, size_t m, size_t p,
 		    std::vector<double> *idx, DracoCache *cache,
-		    qr_gltf_diag *diag);
+		    qr_diag *diag);
 
 // Whether every name in extensionsUsed is an extension quatrot knows
 // (one it does not know may name byte ranges quatrot cannot see).
@@ -400,7 +400,7 @@ struct Pivots {
 // and meshopt data decoded (gltf_geometry.cpp).
 qr_status	add_mesh_positions(const qr_gltf *g, size_t m,
 		    const double world[16], const std::vector<double> *weights,
-		    Pivots *pv, qr_gltf_diag *diag);
+		    Pivots *pv, qr_diag *diag);
 
 // Shared pieces of arithmetic and text.
 std::string	number(double v);		// shortest round trip; -0 -> 0

@@ -32,7 +32,7 @@ struct qr_gltf_points {
 // See gltf_edit.hpp.
 qr_status
 qrg::accessor_values(const qr_gltf *g, int64_t a, uint32_t n,
-    const char *what, std::vector<double> *out, qr_gltf_diag *diag,
+    const char *what, std::vector<double> *out, qr_diag *diag,
     bool decode)
 {
 	qr_gltf_accessor_info acc;
@@ -180,7 +180,7 @@ struct Visitor {
 	// Where compressed positions go when they are not decoded (a
 	// visitor that decodes never sees this).
 	virtual qr_status
-	compressed(const std::string &, const char *, qr_gltf_diag *)
+	compressed(const std::string &, const char *, qr_diag *)
 	{
 		return QR_ERR_INTERNAL;
 	}
@@ -241,7 +241,7 @@ node_world(const qr_gltf *g, uint32_t n, double world[16])
 
 // Skin s's joint matrices at rest.
 qr_status
-make_skin(const qr_gltf *g, size_t s, Skin *out, qr_gltf_diag *diag)
+make_skin(const qr_gltf *g, size_t s, Skin *out, qr_diag *diag)
 {
 	qr_gltf_skin_info si;
 	std::vector<double> ibm;
@@ -282,7 +282,7 @@ make_skin(const qr_gltf *g, size_t s, Skin *out, qr_gltf_diag *diag)
 qr_status
 visit_mesh(const qr_gltf *g, size_t m, const double world[16],
     const std::vector<double> &w, const Skin *skin, Visitor *visit,
-    qr_gltf_diag *diag)
+    qr_diag *diag)
 {
 	for (size_t p = 0; p < qr_gltf_primitive_count(g, m); p++) {
 		std::string where = "/meshes/" + std::to_string(m) +
@@ -403,7 +403,7 @@ visit_mesh(const qr_gltf *g, size_t m, const double world[16],
 // parent's world matrix.
 qr_status
 visit_node(const qr_gltf *g, uint32_t n, const double parent[16],
-    Visitor *visit, qr_gltf_diag *diag, size_t depth)
+    Visitor *visit, qr_diag *diag, size_t depth)
 {
 	qr_gltf_node_info info;
 	double local[16], world[16];
@@ -437,7 +437,7 @@ visit_node(const qr_gltf *g, uint32_t n, const double parent[16],
 // Visits every mesh instance of the default scene ("scene", else scene
 // 0) at rest pose; nothing without scenes.
 qr_status
-visit_scene(const qr_gltf *g, Visitor *visit, qr_gltf_diag *diag)
+visit_scene(const qr_gltf *g, Visitor *visit, qr_diag *diag)
 {
 	static const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0,
 	    0, 0, 1, 0, 0, 0, 0, 1 };
@@ -488,7 +488,7 @@ struct GeometrySink : Visitor {
 
 	qr_status
 	compressed(const std::string &where, const char *what,
-	    qr_gltf_diag *diag) override
+	    qr_diag *diag) override
 	{
 		return qrg::fail_at(diag, QR_ERR_UNSUPPORTED, where,
 		    "%s-compressed positions cannot be read for a preview",
@@ -635,7 +635,7 @@ place_normal(const double a[9], const double *n, double out[3])
 struct MeshSink : Visitor {
 	const qr_gltf *g;
 	qr_gltf_flat *flat;
-	qr_gltf_diag *diag;
+	qr_diag *diag;
 	std::vector<double> pos, nrm, tex;
 	std::vector<float> col;
 	std::vector<int64_t> tri;
@@ -781,7 +781,7 @@ struct PivotSink : Visitor {
 
 qr_status
 qrg::add_mesh_positions(const qr_gltf *g, size_t m, const double world[16],
-    const std::vector<double> *weights, Pivots *pv, qr_gltf_diag *diag)
+    const std::vector<double> *weights, Pivots *pv, qr_diag *diag)
 {
 	PivotSink sink;
 
@@ -792,7 +792,7 @@ qrg::add_mesh_positions(const qr_gltf *g, size_t m, const double world[16],
 
 extern "C" qr_status
 qr_gltf_scene_pivots(const qr_gltf *g, qr_vec3 *center, qr_vec3 *centroid,
-    qr_gltf_diag *diag)
+    qr_diag *diag)
 {
 	return qrg::at_boundary(diag, [&]() {
 		qrg::Pivots pv;
@@ -815,7 +815,7 @@ qr_gltf_scene_pivots(const qr_gltf *g, qr_vec3 *center, qr_vec3 *centroid,
 
 extern "C" qr_status
 qr_gltf_scene_mesh(const qr_gltf *g, qr_mesh *out, qr_gltf_flat *flat,
-    qr_gltf_diag *diag)
+    qr_diag *diag)
 {
 	memset(flat, 0, sizeof(*flat));
 	return qrg::at_boundary(diag, [&]() {
@@ -860,7 +860,7 @@ qr_gltf_scene_mesh(const qr_gltf *g, qr_mesh *out, qr_gltf_flat *flat,
 }
 
 extern "C" qr_status
-qr_gltf_scene_geometry(const qr_gltf *g, qr_geometry *out, qr_gltf_diag *diag)
+qr_gltf_scene_geometry(const qr_gltf *g, qr_geometry *out, qr_diag *diag)
 {
 	return qrg::at_boundary(diag, [&]() {
 		GeometrySink sink;
@@ -872,7 +872,7 @@ qr_gltf_scene_geometry(const qr_gltf *g, qr_geometry *out, qr_gltf_diag *diag)
 
 extern "C" qr_status
 qr_gltf_scene_points(const qr_gltf *g, qr_gltf_points **out,
-    qr_gltf_diag *diag)
+    qr_diag *diag)
 {
 	*out = nullptr;
 	return qrg::at_boundary(diag, [&]() {

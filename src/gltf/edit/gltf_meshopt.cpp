@@ -14,7 +14,7 @@ namespace qrg {
 
 qr_status
 meshopt_decode(const qr_gltf *g, size_t view, std::vector<unsigned char> *d,
-    qr_gltf_diag *diag)
+    qr_diag *diag)
 {
 	const LView &v = qr_gltf_layout(g).views.at(view);
 	const auto &m = v.compressed;

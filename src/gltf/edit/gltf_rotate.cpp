@@ -13,7 +13,7 @@ namespace {
 qr_status
 rotate(const qr_gltf *g, unsigned char *in, size_t len,
     const qr_rotation *rot, const qr_gltf_request *req, qrg::Output *o,
-    qr_gltf_diag *diag)
+    qr_diag *diag)
 {
 	qrg::Context &c = o->context;
 	unsigned char *json = in;
@@ -58,7 +58,7 @@ rotate(const qr_gltf *g, unsigned char *in, size_t len,
 extern "C" qr_status
 qr_gltf_rotate(const qr_gltf *g, void *bytes, size_t len,
     const qr_rotation *rot, const qr_gltf_request *req, qr_gltf_output *out,
-    qr_gltf_diag *diag)
+    qr_diag *diag)
 {
 	*out = qr_gltf_output{};
 	return qrg::at_boundary(diag, [&]() {

@@ -52,7 +52,7 @@ turned(const char *semantic)
 // Adds accessor a's values (meshopt views decoded) under where.
 qr_status
 add_accessor(const qr_gltf *g, int64_t a, const std::string &where,
-    qr_gltf_digest *d, qr_gltf_diag *diag)
+    qr_gltf_digest *d, qr_diag *diag)
 {
 	qr_gltf_accessor_info acc;
 	std::vector<double> v;
@@ -72,7 +72,7 @@ add_accessor(const qr_gltf *g, int64_t a, const std::string &where,
 // primitive (and of its morph targets), and its indices.  The attributes
 // of a Draco primitive live in its stream, which is left out.
 qr_status
-add_meshes(const qr_gltf *g, qr_gltf_digest *d, qr_gltf_diag *diag)
+add_meshes(const qr_gltf *g, qr_gltf_digest *d, qr_diag *diag)
 {
 	qr_status st;
 
@@ -117,7 +117,7 @@ add_meshes(const qr_gltf *g, qr_gltf_digest *d, qr_gltf_diag *diag)
 // Every animation sampler's key times, and the values of morph weight
 // channels: no rotation changes either.
 qr_status
-add_animations(const qr_gltf *g, qr_gltf_digest *d, qr_gltf_diag *diag)
+add_animations(const qr_gltf *g, qr_gltf_digest *d, qr_diag *diag)
 {
 	qr_status st;
 
@@ -197,7 +197,7 @@ add_images(const qr_gltf *g, qr_gltf_digest *d)
 
 extern "C" qr_status
 qr_gltf_data_digest(const qr_gltf *g, qr_gltf_digest **out,
-    qr_gltf_diag *diag)
+    qr_diag *diag)
 {
 	*out = nullptr;
 	return qrg::at_boundary(diag, [&]() {

@@ -59,7 +59,7 @@ chunk_name(uint32_t type)
 
 qr_status
 glb_split(const unsigned char *p, size_t n, GlbParts *out,
-    qr_gltf_diag *d)
+    qr_diag *d)
 {
 	*out = GlbParts();
 	if (n < 12)
@@ -145,7 +145,7 @@ glb_split(const unsigned char *p, size_t n, GlbParts *out,
 
 qr_status
 json_prescan(const unsigned char *p, size_t n, uint64_t base,
-    uint32_t max_depth, qr_gltf_diag *d)
+    uint32_t max_depth, qr_diag *d)
 {
 	if (n >= 3 && p[0] == 0xef && p[1] == 0xbb && p[2] == 0xbf)
 		return fail_off(d, QR_ERR_PARSE, base,

@@ -92,7 +92,7 @@ mark_huge_numbers(const unsigned char *p, size_t n, std::string *copy,
 class DomBuilder {
 public:
 	DomBuilder(json *root, uint32_t max_depth, uint64_t base,
-	    const NullMarks *marks, qr_gltf_diag *d) : root_(root),
+	    const NullMarks *marks, qr_diag *d) : root_(root),
 	    max_depth_(max_depth), base_(base), marks_(marks), diag_(d) {}
 
 	qr_status status() const { return status_; }
@@ -265,7 +265,7 @@ private:
 	uint64_t		 base_;
 	const NullMarks		*marks_;
 	size_t			 nulls_ = 0;
-	qr_gltf_diag		*diag_;
+	qr_diag		*diag_;
 	std::vector<Frame>	 stack_;
 	qr_status		 status_ = QR_OK;
 };
@@ -285,7 +285,7 @@ number_overflows(const unsigned char *p, size_t n)
 
 qr_status
 json_parse(const unsigned char *p, size_t n, uint64_t base,
-    uint32_t max_depth, json *out, qr_gltf_diag *d)
+    uint32_t max_depth, json *out, qr_diag *d)
 {
 	std::string copy;
 	NullMarks marks;

@@ -36,7 +36,7 @@ namespace {
 // d->msg = "PLACE: TEXT", truncated to fit; allocates nothing (it runs
 // in the std::bad_alloc handler too).
 void
-vset(qr_gltf_diag *d, const char *place, const char *fmt, va_list ap)
+vset(qr_diag *d, const char *place, const char *fmt, va_list ap)
 {
 	size_t cap = sizeof(d->msg) - 1;
 	size_t n = std::strlen(place);
@@ -51,7 +51,7 @@ vset(qr_gltf_diag *d, const char *place, const char *fmt, va_list ap)
 } // namespace
 
 qr_status
-fail_at(qr_gltf_diag *d, qr_status s, const std::string &ptr,
+fail_at(qr_diag *d, qr_status s, const std::string &ptr,
     const char *fmt, ...)
 {
 	if (d == nullptr)
@@ -68,7 +68,7 @@ fail_at(qr_gltf_diag *d, qr_status s, const std::string &ptr,
 }
 
 qr_status
-fail_limit(qr_gltf_diag *d, qr_limit id, uint64_t max, const std::string &ptr,
+fail_limit(qr_diag *d, qr_limit id, uint64_t max, const std::string &ptr,
     const char *fmt, ...)
 {
 	if (d == nullptr)
@@ -85,7 +85,7 @@ fail_limit(qr_gltf_diag *d, qr_limit id, uint64_t max, const std::string &ptr,
 }
 
 qr_status
-fail_off(qr_gltf_diag *d, qr_status s, uint64_t off, const char *fmt, ...)
+fail_off(qr_diag *d, qr_status s, uint64_t off, const char *fmt, ...)
 {
 	if (d == nullptr)
 		return s;
@@ -129,7 +129,7 @@ namespace {
 qr_status
 load_buffers(Layout &lay, const GlbParts &parts, const Resolver &res,
     const Limits &lim, std::vector<std::vector<unsigned char>> *out,
-    qr_gltf_diag *d)
+    qr_diag *d)
 {
 	uint64_t total = 0;
 
@@ -224,7 +224,7 @@ resolve_images(Layout &lay, const Resolver &res)
 
 qr_status
 load(const unsigned char *p, size_t n, const char *base_dir,
-    const qr_limits *limits, qr_gltf **out, qr_gltf_diag *d)
+    const qr_limits *limits, qr_gltf **out, qr_diag *d)
 {
 	Limits lim = limits_from(limits);
 	if ((uint64_t)n > lim.input)
@@ -332,7 +332,7 @@ using namespace qrg;
 extern "C" qr_status
 qr_gltf_load(const void *bytes, size_t len, const char *base_dir,
     const struct qr_limits *limits, struct qr_gltf **out,
-    struct qr_gltf_diag *diag)
+    struct qr_diag *diag)
 {
 	if (out == nullptr || (bytes == nullptr && len != 0))
 		return fail_off(diag, QR_ERR_USAGE, 0, "qr_gltf_load: no %s",

@@ -200,7 +200,7 @@ tinygltf_text(const json &root, const Layout &lay,
 
 class Check {
 public:
-	Check(const Layout &lay, const tg::Model &m, qr_gltf_diag *d) :
+	Check(const Layout &lay, const tg::Model &m, qr_diag *d) :
 	    lay_(lay), m_(m), d_(d) {}
 	qr_status run();
 
@@ -235,7 +235,7 @@ private:
 
 	const Layout		&lay_;
 	const tg::Model		&m_;
-	qr_gltf_diag		*d_;
+	qr_diag		*d_;
 	qr_status		 st_ = QR_OK;
 };
 
@@ -411,7 +411,7 @@ Check::run()
 qr_status
 tinygltf_build(json *root, Layout &lay,
     std::vector<std::vector<unsigned char>> &buffers, tg::Model *model,
-    qr_gltf_diag *d)
+    qr_diag *d)
 {
 	std::vector<std::pair<size_t, size_t>> hidden;
 	Served served;

@@ -390,7 +390,7 @@ trs_decomposable(const double m[16])
 class Structure {
 public:
 	Structure(const json &root, bool glb, const GlbParts *parts,
-	    const Limits &lim, Layout *lay, qr_gltf_diag *d) :
+	    const Limits &lim, Layout *lay, qr_diag *d) :
 	    root_(root), parts_(parts), lim_(lim), lay_(*lay), diag_(d)
 	{
 		lay_ = Layout();
@@ -469,7 +469,7 @@ private:
 	const GlbParts		*parts_;
 	const Limits		&lim_;
 	Layout			&lay_;
-	qr_gltf_diag		*diag_;
+	qr_diag		*diag_;
 	qr_status		 status_ = QR_OK;
 
 	const json		*j_buffers_ = nullptr, *j_views_ = nullptr;
@@ -2345,7 +2345,7 @@ load_value(uint32_t ctype, const unsigned char *p)
 
 qr_status
 validate_structure(const json &root, bool glb, const GlbParts *parts,
-    const Limits &lim, Layout *out, qr_gltf_diag *d)
+    const Limits &lim, Layout *out, qr_diag *d)
 {
 	Structure s(root, glb, parts, lim, out, d);
 	return s.run();
@@ -2355,7 +2355,7 @@ namespace {
 
 // Each buffer with data holds at least its byteLength.
 qr_status
-check_buffer_sizes(const Layout &lay, qr_gltf_diag *d)
+check_buffer_sizes(const Layout &lay, qr_diag *d)
 {
 	for (size_t i = 0; i < lay.buffers.size(); i++) {
 		const LBuffer &b = lay.buffers[i];
@@ -2391,7 +2391,7 @@ bind_data(Layout &lay)
 
 // Sparse indices: strictly increasing, below count.
 qr_status
-check_sparse_indices(const Layout &lay, qr_gltf_diag *d)
+check_sparse_indices(const Layout &lay, qr_diag *d)
 {
 	for (size_t i = 0; i < lay.accessors.size(); i++) {
 		const LAccessor &a = lay.accessors[i];
@@ -2424,7 +2424,7 @@ check_sparse_indices(const Layout &lay, qr_gltf_diag *d)
 
 // Floats: finite, in every float accessor.
 qr_status
-check_floats(const Layout &lay, qr_gltf_diag *d)
+check_floats(const Layout &lay, qr_diag *d)
 {
 	for (size_t i = 0; i < lay.accessors.size(); i++) {
 		const LAccessor &a = lay.accessors[i];
@@ -2443,7 +2443,7 @@ check_floats(const Layout &lay, qr_gltf_diag *d)
 // Indices: below the vertex count, never the restart value; each
 // accessor once per vertex count.
 qr_status
-check_index_values(const Layout &lay, qr_gltf_diag *d)
+check_index_values(const Layout &lay, qr_diag *d)
 {
 	std::set<std::pair<size_t, uint64_t>> checked;
 	for (size_t m = 0; m < lay.meshes.size(); m++)
@@ -2474,7 +2474,7 @@ check_index_values(const Layout &lay, qr_gltf_diag *d)
 
 // Joints: below the joint count of every skin the mesh is used with.
 qr_status
-check_joint_values(const Layout &lay, qr_gltf_diag *d)
+check_joint_values(const Layout &lay, qr_diag *d)
 {
 	for (size_t n = 0; n < lay.nodes.size(); n++) {
 		const LNode &node = lay.nodes[n];
@@ -2517,7 +2517,7 @@ check_joint_values(const Layout &lay, qr_gltf_diag *d)
 
 // Inverse bind matrices: affine (last row 0, 0, 0, 1).
 qr_status
-check_bind_matrices(const Layout &lay, qr_gltf_diag *d)
+check_bind_matrices(const Layout &lay, qr_diag *d)
 {
 	for (size_t s = 0; s < lay.skins.size(); s++) {
 		if (lay.skins[s].ibm < 0)
@@ -2545,7 +2545,7 @@ check_bind_matrices(const Layout &lay, qr_gltf_diag *d)
 } // namespace
 
 qr_status
-validate_data(Layout &lay, qr_gltf_diag *d)
+validate_data(Layout &lay, qr_diag *d)
 {
 	qr_status st;
 

@@ -221,7 +221,7 @@ struct Range {
 
 qr_status
 check_output_json(std::string_view text, const qrj::Document &input,
-    qr_gltf_diag *d)
+    qr_diag *d)
 {
 	qrj::Document out;
 	std::string error;
