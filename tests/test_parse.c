@@ -108,10 +108,11 @@ static struct qr_quat
 parse_ok(enum qr_rotspec kind, const char *arg)
 {
 	struct qr_quat q;
-	char why[256] = "";
+	struct qr_diag why;
 
-	if (qr_rotspec_parse(kind, arg, &q, why, sizeof(why)) != QR_OK)
-		fail_msg("'%s' refused: %s", arg, why);
+	memset(&why, 0, sizeof(why));
+	if (qr_rotspec_parse(kind, arg, &q, &why) != QR_OK)
+		fail_msg("'%s' refused: %s", arg, why.msg);
 	return q;
 }
 
@@ -241,17 +242,17 @@ test_refusals(void **state)
 	(void)state;
 	for (i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
 		struct qr_quat q = { 7, 7, 7, 7 };
-		char why[256] = "";
+		struct qr_diag why;
 		qr_status st;
 
-		st = qr_rotspec_parse(cases[i].kind, cases[i].arg, &q, why,
-		    sizeof(why));
+		memset(&why, 0, sizeof(why));
+		st = qr_rotspec_parse(cases[i].kind, cases[i].arg, &q, &why);
 		if (st != cases[i].status)
 			fail_msg("'%s': status %d, expected %d (%s)",
-			    cases[i].arg, st, cases[i].status, why);
-		if (strstr(why, cases[i].phrase) == NULL)
+			    cases[i].arg, st, cases[i].status, why.msg);
+		if (strstr(why.msg, cases[i].phrase) == NULL)
 			fail_msg("'%s': message '%s' lacks '%s'", cases[i].arg,
-			    why, cases[i].phrase);
+			    why.msg, cases[i].phrase);
 	}
 }
 
@@ -264,37 +265,34 @@ test_rotate_parts(void **state)
 {
 	struct qr_quat q;
 	double d;
-	char why[256];
+	struct qr_diag why;
 
 	(void)state;
-	assert_int_equal(qr_rotspec_rotate_part("z:360", 1, 4, &q, why,
-	    sizeof(why)), QR_OK);
+	assert_int_equal(qr_rotspec_rotate_part("z:360", 1, 4, &q, &why),
+	    QR_OK);
 	assert_true(q.w == q.z && q.x == 0 && q.y == 0 &&
 	    q.w * q.w * 2 > 0.999999999 && q.w * q.w * 2 < 1.000000001);
-	assert_int_equal(qr_rotspec_rotate_part("z:360", 2, 4, &q, why,
-	    sizeof(why)), QR_OK);
+	assert_int_equal(qr_rotspec_rotate_part("z:360", 2, 4, &q, &why),
+	    QR_OK);
 	assert_true(q.w == 0 && q.z == 1);
-	assert_int_equal(qr_rotspec_rotate_part("x:720", 1, 4, &q, why,
-	    sizeof(why)), QR_OK);
+	assert_int_equal(qr_rotspec_rotate_part("x:720", 1, 4, &q, &why),
+	    QR_OK);
 	assert_true(q.w == 0 && q.x == 1);
-	assert_int_equal(qr_rotspec_rotate_part("x:720", 0, 4, &q, why,
-	    sizeof(why)), QR_OK);
+	assert_int_equal(qr_rotspec_rotate_part("x:720", 0, 4, &q, &why),
+	    QR_OK);
 	assert_true(q.w == 1 && q.x == 0);
-	assert_int_equal(qr_rotspec_rotate_part("x:90", 1, 0, &q, why,
-	    sizeof(why)), QR_ERR_USAGE);
-	assert_int_equal(qr_rotspec_rotate_part("0,0,0:90", 1, 2, &q, why,
-	    sizeof(why)), QR_ERR_DEGENERATE);
-	assert_int_equal(qr_rotspec_rotate_degrees("y:-270", &d, why,
-	    sizeof(why)), QR_OK);
+	assert_int_equal(qr_rotspec_rotate_part("x:90", 1, 0, &q, &why),
+	    QR_ERR_USAGE);
+	assert_int_equal(qr_rotspec_rotate_part("0,0,0:90", 1, 2, &q, &why),
+	    QR_ERR_DEGENERATE);
+	assert_int_equal(qr_rotspec_rotate_degrees("y:-270", &d, &why), QR_OK);
 	assert_true(d == -270);
-	assert_int_equal(qr_rotspec_rotate_degrees("y:2turn", &d, why,
-	    sizeof(why)), QR_OK);
+	assert_int_equal(qr_rotspec_rotate_degrees("y:2turn", &d, &why), QR_OK);
 	assert_true(d == 720);
-	assert_int_equal(qr_rotspec_rotate_degrees("y:1rad", &d, why,
-	    sizeof(why)), QR_OK);
+	assert_int_equal(qr_rotspec_rotate_degrees("y:1rad", &d, &why), QR_OK);
 	assert_true(fabs(d - 57.295779513082323) < 1e-12);
-	assert_int_equal(qr_rotspec_rotate_degrees("y", &d, why,
-	    sizeof(why)), QR_ERR_USAGE);
+	assert_int_equal(qr_rotspec_rotate_degrees("y", &d, &why),
+	    QR_ERR_USAGE);
 }
 
 /* Limit names and values as --limit and QUATROT_MAX_* give them. */

@@ -61,7 +61,7 @@ run_frames(const struct request *req, struct qr_quat total,
     const char *single_rotate, unsigned long n)
 {
 	unsigned long k;
-	char why[512];
+	struct qr_diag why;
 
 	for (k = 0; k < n; k++) {
 		struct request frame = *req;
@@ -78,9 +78,9 @@ run_frames(const struct request *req, struct qr_quat total,
 		 * shortest way, q^(k/n).
 		 */
 		if (single_rotate != NULL) {
-			if (qr_rotspec_rotate_part(single_rotate, k, n, &q, why,
-			    sizeof(why)) != QR_OK)
-				usage_error("option -r: %s", why);
+			if (qr_rotspec_rotate_part(single_rotate, k, n, &q,
+			    &why) != QR_OK)
+				usage_error("option -r: %s", why.msg);
 		} else if (qr_quat_pow(total, (double)k / (double)n, &q) !=
 		    QR_OK) {
 			usage_error("the composed rotation is degenerate");

@@ -149,11 +149,10 @@ spin_keys(const char *arg, struct spin *out)
 {
 	double degrees;
 	unsigned long steps, k;
-	char why[512];
+	struct qr_diag why;
 
-	if (qr_rotspec_rotate_degrees(arg, &degrees, why, sizeof(why)) !=
-	    QR_OK)
-		return usage_status("option --spin: %s", why);
+	if (qr_rotspec_rotate_degrees(arg, &degrees, &why) != QR_OK)
+		return usage_status("option --spin: %s", why.msg);
 	if (!(fabs(degrees) > 0) || fabs(degrees) > 360 * 1e4)
 		return usage_status("option --spin: the angle must be nonzero "
 		    "and at most 10000 turns");
@@ -166,10 +165,9 @@ spin_keys(const char *arg, struct spin *out)
 	for (k = 0; k <= steps; k++) {
 		struct qr_quat *q = &out->keys[k];
 
-		if (qr_rotspec_rotate_part(arg, k, steps, q, why, sizeof(why)) !=
-		    QR_OK) {
+		if (qr_rotspec_rotate_part(arg, k, steps, q, &why) != QR_OK) {
 			free(out->keys);
-			return usage_status("option --spin: %s", why);
+			return usage_status("option --spin: %s", why.msg);
 		}
 		if (k > 0 && qr_quat_dot(*q, out->keys[k - 1]) < 0)
 			*q = qr_quat_scale(*q, -1);

@@ -310,7 +310,8 @@ static void
 parse_options(int argc, char *argv[], struct command *cmd)
 {
 	struct qr_quat step;
-	char why[512], note[512], option[3] = "-?";
+	struct qr_diag why;
+	char prefix[512], note[512], option[3] = "-?";
 	int c;
 
 	opterr = 0;
@@ -324,14 +325,14 @@ parse_options(int argc, char *argv[], struct command *cmd)
 			continue;
 		}
 		option[1] = (char)c;
-		if (qr_rotspec_parse_noting(kind, optarg, &step, why,
-		    sizeof(why), note, sizeof(note)) != QR_OK)
-			usage_error("option %s: %s", name, why);
+		if (qr_rotspec_parse_noting(kind, optarg, &step, &why, note,
+		    sizeof(note)) != QR_OK)
+			usage_error("option %s: %s", name, why.msg);
 		/* Warnings wait until --quiet can have been seen. */
 		if (note[0] != '\0') {
-			snprintf(why, sizeof(why), "%s: warning: option %s: ",
-			    progname, name);
-			qr_buf_put(&cmd->notes, why, strlen(why));
+			snprintf(prefix, sizeof(prefix), "%s: warning: option "
+			    "%s: ", progname, name);
+			qr_buf_put(&cmd->notes, prefix, strlen(prefix));
 			qr_buf_put(&cmd->notes, note, strlen(note));
 			qr_buf_put(&cmd->notes, "\n", 1);
 		}

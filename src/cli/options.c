@@ -243,7 +243,6 @@ select_kernel(const char *name, const char *source)
 void
 parse_pivot(const char *arg, struct request *req)
 {
-	char why[512];
 	double v[3];
 	size_t got, bad;
 	qr_status st;
@@ -261,11 +260,9 @@ parse_pivot(const char *arg, struct request *req)
 		return;
 	}
 	st = qr_parse_numbers(arg, v, 3, &got, &bad);
-	if (st != QR_OK) {
-		snprintf(why, sizeof(why), "'%s' is not origin, center, "
-		    "centroid or three finite numbers X,Y,Z", arg);
-		usage_error("option -p: %s", why);
-	}
+	if (st != QR_OK)
+		usage_error("option -p: '%s' is not origin, center, centroid "
+		    "or three finite numbers X,Y,Z", arg);
 	req->pivot = PIVOT_POINT;
 	req->pivot_point.x = v[0];
 	req->pivot_point.y = v[1];

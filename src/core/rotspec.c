@@ -1,24 +1,10 @@
 /* The rotation options of the command line; see rotspec.h. */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "parse.h"
 #include "rotspec.h"
-
-static qr_status
-fail(qr_status status, char *why, size_t whylen, const char *fmt, ...)
-{
-	va_list ap;
-
-	if (whylen > 0) {
-		va_start(ap, fmt);
-		vsnprintf(why, whylen, fmt, ap);
-		va_end(ap);
-	}
-	return status;
-}
 
 /* Copies comma-separated field number index of s into buf, shortened. */
 static const char *
@@ -41,8 +27,8 @@ field(const char *s, size_t index, char *buf, size_t len)
  * "W,X,Y,Z") in the message when they do not parse.
  */
 static qr_status
-numbers(const char *s, double *out, size_t n, const char *names, char *why,
-    size_t whylen)
+numbers(const char *s, double *out, size_t n, const char *names,
+    struct qr_diag *diag)
 {
 	char text[64];
 	size_t got, bad;
@@ -52,18 +38,17 @@ numbers(const char *s, double *out, size_t n, const char *names, char *why,
 	if (st == QR_OK)
 		return QR_OK;
 	if (got != n)
-		return fail(QR_ERR_USAGE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_USAGE, 0,
 		    "expected %zu comma-separated numbers %s, got %zu in '%s'",
 		    n, names, got, s);
 	field(s, bad, text, sizeof(text));
 	if (st == QR_ERR_DEGENERATE)
-		return fail(st, why, whylen, "'%s' is out of range", text);
-	return fail(st, why, whylen, "'%s' is not a number", text);
+		return qr_diag_set(diag, st, 0, "'%s' is out of range", text);
+	return qr_diag_set(diag, st, 0, "'%s' is not a number", text);
 }
 
 qr_status
-qr_rotspec_vector(const char *arg, struct qr_vec3 *out, char *why,
-    size_t whylen)
+qr_rotspec_vector(const char *arg, struct qr_vec3 *out, struct qr_diag *diag)
 {
 	static const char *const names[] = { "x", "y", "z" };
 	double v[3];
@@ -81,9 +66,9 @@ qr_rotspec_vector(const char *arg, struct qr_vec3 *out, char *why,
 		}
 	}
 	if (strchr(arg, ',') == NULL)
-		return fail(QR_ERR_USAGE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_USAGE, 0,
 		    "'%s' is not an axis (x, y, z, -x, -y, -z or X,Y,Z)", arg);
-	st = numbers(arg, v, 3, "X,Y,Z", why, whylen);
+	st = numbers(arg, v, 3, "X,Y,Z", diag);
 	if (st != QR_OK)
 		return st;
 	out->x = v[0];
@@ -95,15 +80,15 @@ qr_rotspec_vector(const char *arg, struct qr_vec3 *out, char *why,
 /* Splits "a:b" at its only colon into two buffers. */
 static qr_status
 split_colon(const char *arg, const char *shape, char *left, char *right,
-    size_t len, char *why, size_t whylen)
+    size_t len, struct qr_diag *diag)
 {
 	const char *colon = strchr(arg, ':');
 
 	if (colon == NULL || strchr(colon + 1, ':') != NULL)
-		return fail(QR_ERR_USAGE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_USAGE, 0,
 		    "expected %s with one ':', got '%s'", shape, arg);
 	if ((size_t)(colon - arg) >= len || strlen(colon + 1) >= len)
-		return fail(QR_ERR_USAGE, why, whylen, "'%s' is too long", arg);
+		return qr_diag_set(diag, QR_ERR_USAGE, 0, "'%s' is too long", arg);
 	memcpy(left, arg, (size_t)(colon - arg));
 	left[colon - arg] = '\0';
 	strcpy(right, colon + 1);
@@ -116,16 +101,16 @@ split_colon(const char *arg, const char *shape, char *left, char *right,
  */
 static qr_status
 angle(const char *s, double *value, enum qr_angle_unit *unit, int *bare,
-    char *why, size_t whylen)
+    struct qr_diag *diag)
 {
 	const char *end;
 	qr_status st;
 
 	st = qr_parse_number(s, &end, value);
 	if (st == QR_ERR_DEGENERATE)
-		return fail(st, why, whylen, "angle '%s' is out of range", s);
+		return qr_diag_set(diag, st, 0, "angle '%s' is out of range", s);
 	if (st != QR_OK)
-		return fail(st, why, whylen, "'%s' is not an angle", s);
+		return qr_diag_set(diag, st, 0, "'%s' is not an angle", s);
 	*bare = *end == '\0';
 	if (*end == '\0' || strcmp(end, "deg") == 0)
 		*unit = QR_DEGREES;
@@ -134,7 +119,7 @@ angle(const char *s, double *value, enum qr_angle_unit *unit, int *bare,
 	else if (strcmp(end, "turn") == 0)
 		*unit = QR_TURNS;
 	else
-		return fail(QR_ERR_USAGE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_USAGE, 0,
 		    "unknown angle unit '%s' in '%s' (use deg, rad or turn)",
 		    end, s);
 	return QR_OK;
@@ -161,8 +146,9 @@ note_radians(const char *list, size_t n, char *note, size_t notelen)
 		snprintf(fixed + strlen(fixed), sizeof(fixed) - strlen(fixed),
 		    "%s%srad", i > 0 ? "," : "", field(list, i, text,
 		    sizeof(text)));
-	fail(QR_OK, note, notelen, "%s read as degrees; write %s for radians",
-	    list, fixed);
+	if (notelen > 0)
+		snprintf(note, notelen, "%s read as degrees; write %s for "
+		    "radians", list, fixed);
 }
 
 /* "-r AXIS:ANGLE" in parts; the texts are kept for messages. */
@@ -175,31 +161,30 @@ struct rotate_spec {
 };
 
 static qr_status
-rotate_parts(const char *arg, struct rotate_spec *r, char *why, size_t whylen)
+rotate_parts(const char *arg, struct rotate_spec *r, struct qr_diag *diag)
 {
 	qr_status st;
 
 	if ((st = split_colon(arg, "AXIS:ANGLE", r->axis_text, r->angle_text,
-	    sizeof(r->axis_text), why, whylen)) != QR_OK ||
-	    (st = qr_rotspec_vector(r->axis_text, &r->axis, why, whylen)) !=
+	    sizeof(r->axis_text), diag)) != QR_OK ||
+	    (st = qr_rotspec_vector(r->axis_text, &r->axis, diag)) !=
 	    QR_OK)
 		return st;
-	return angle(r->angle_text, &r->angle, &r->unit, &r->bare, why,
-	    whylen);
+	return angle(r->angle_text, &r->angle, &r->unit, &r->bare, diag);
 }
 
 static qr_status
-parse_rotate(const char *arg, struct qr_quat *out, char *why, size_t whylen,
+parse_rotate(const char *arg, struct qr_quat *out, struct qr_diag *diag,
     char *note, size_t notelen)
 {
 	struct rotate_spec r;
 	qr_status st;
 
-	if ((st = rotate_parts(arg, &r, why, whylen)) != QR_OK)
+	if ((st = rotate_parts(arg, &r, diag)) != QR_OK)
 		return st;
 	if (qr_quat_from_axis_angle_units(r.axis, r.angle, r.unit, out) !=
 	    QR_OK)
-		return fail(QR_ERR_DEGENERATE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_DEGENERATE, 0,
 		    "the axis '%s' is zero", r.axis_text);
 	if (r.bare && looks_like_radians(r.angle))
 		note_radians(r.angle_text, 1, note, notelen);
@@ -207,26 +192,25 @@ parse_rotate(const char *arg, struct qr_quat *out, char *why, size_t whylen,
 }
 
 static qr_status
-parse_quat(const char *arg, int scalar_last, struct qr_quat *out, char *why,
-    size_t whylen)
+parse_quat(const char *arg, int scalar_last, struct qr_quat *out,
+    struct qr_diag *diag)
 {
 	double v[4];
 	qr_status st;
 
-	st = numbers(arg, v, 4, scalar_last ? "X,Y,Z,W" : "W,X,Y,Z", why,
-	    whylen);
+	st = numbers(arg, v, 4, scalar_last ? "X,Y,Z,W" : "W,X,Y,Z", diag);
 	if (st != QR_OK)
 		return st;
 	*out = scalar_last ? qr_quat_make(v[3], v[0], v[1], v[2]) :
 	    qr_quat_make(v[0], v[1], v[2], v[3]);
 	if (qr_quat_norm(*out) == 0)
-		return fail(QR_ERR_DEGENERATE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_DEGENERATE, 0,
 		    "the quaternion '%s' is zero", arg);
 	return QR_OK;
 }
 
 static qr_status
-parse_euler(const char *arg, struct qr_quat *out, char *why, size_t whylen,
+parse_euler(const char *arg, struct qr_quat *out, struct qr_diag *diag,
     char *note, size_t notelen)
 {
 	char seq[256], list[256], text[256];
@@ -236,12 +220,12 @@ parse_euler(const char *arg, struct qr_quat *out, char *why, size_t whylen,
 	int bare[3], radians = 0;
 	qr_status st;
 
-	if ((st = split_colon(arg, "SEQ:A,B,C", seq, list, sizeof(seq), why,
-	    whylen)) != QR_OK)
+	if ((st = split_colon(arg, "SEQ:A,B,C", seq, list, sizeof(seq),
+	    diag)) != QR_OK)
 		return st;
 	if (qr_quat_from_euler(seq, (double[3]){ 0, 0, 0 }, QR_DEGREES,
 	    out) != QR_OK)
-		return fail(QR_ERR_USAGE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_USAGE, 0,
 		    "'%s' is not an axis sequence (three of x, y, z, all "
 		    "lowercase for extrinsic or all uppercase for intrinsic, "
 		    "no two neighbours equal)", seq);
@@ -249,19 +233,19 @@ parse_euler(const char *arg, struct qr_quat *out, char *why, size_t whylen,
 	for (const char *p = list; *p != '\0'; p++)
 		i += *p == ',';
 	if (i != 3)
-		return fail(QR_ERR_USAGE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_USAGE, 0,
 		    "expected 3 comma-separated angles A,B,C, got %zu in '%s'",
 		    i, list);
 	for (i = 0; i < 3; i++) {
 		if ((st = angle(field(list, i, text, sizeof(text)), &a[i],
-		    &unit[i], &bare[i], why, whylen)) != QR_OK)
+		    &unit[i], &bare[i], diag)) != QR_OK)
 			return st;
 		if (unit[i] != unit[0])
-			return fail(QR_ERR_USAGE, why, whylen,
+			return qr_diag_set(diag, QR_ERR_USAGE, 0,
 			    "the angles in '%s' must share one unit", list);
 	}
 	if (qr_quat_from_euler(seq, a, unit[0], out) != QR_OK)
-		return fail(QR_ERR_DEGENERATE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_DEGENERATE, 0,
 		    "the angles '%s' are not finite", list);
 	/* Radians meant: no unit, none beyond 2 pi, some not whole. */
 	for (i = 0; i < 3; i++) {
@@ -275,40 +259,40 @@ parse_euler(const char *arg, struct qr_quat *out, char *why, size_t whylen,
 }
 
 static qr_status
-parse_align(const char *arg, struct qr_quat *out, char *why, size_t whylen)
+parse_align(const char *arg, struct qr_quat *out, struct qr_diag *diag)
 {
 	char from_text[256], to_text[256];
 	struct qr_vec3 from, to;
 	qr_status st;
 
 	if ((st = split_colon(arg, "FROM:TO", from_text, to_text,
-	    sizeof(from_text), why, whylen)) != QR_OK ||
-	    (st = qr_rotspec_vector(from_text, &from, why, whylen)) != QR_OK ||
-	    (st = qr_rotspec_vector(to_text, &to, why, whylen)) != QR_OK)
+	    sizeof(from_text), diag)) != QR_OK ||
+	    (st = qr_rotspec_vector(from_text, &from, diag)) != QR_OK ||
+	    (st = qr_rotspec_vector(to_text, &to, diag)) != QR_OK)
 		return st;
 	if (qr_vec3_norm(from) == 0)
-		return fail(QR_ERR_DEGENERATE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_DEGENERATE, 0,
 		    "the direction '%s' is zero", from_text);
 	if (qr_vec3_norm(to) == 0)
-		return fail(QR_ERR_DEGENERATE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_DEGENERATE, 0,
 		    "the direction '%s' is zero", to_text);
 	if (qr_quat_from_to(from, to, out) != QR_OK)
-		return fail(QR_ERR_DEGENERATE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_DEGENERATE, 0,
 		    "cannot align '%s' with '%s'", from_text, to_text);
 	return QR_OK;
 }
 
 static qr_status
-parse_matrix(const char *arg, struct qr_quat *out, char *why, size_t whylen)
+parse_matrix(const char *arg, struct qr_quat *out, struct qr_diag *diag)
 {
 	struct qr_mat3 m;
 	qr_status st;
 
-	st = numbers(arg, m.m, 9, "R00,R01,...,R22", why, whylen);
+	st = numbers(arg, m.m, 9, "R00,R01,...,R22", diag);
 	if (st != QR_OK)
 		return st;
 	if (qr_mat3_to_quat(&m, QR_MATRIX_TOLERANCE, out) != QR_OK)
-		return fail(QR_ERR_DEGENERATE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_DEGENERATE, 0,
 		    "the matrix is not a rotation (orthonormal with "
 		    "determinant +1 to within %g)", QR_MATRIX_TOLERANCE);
 	return QR_OK;
@@ -316,30 +300,29 @@ parse_matrix(const char *arg, struct qr_quat *out, char *why, size_t whylen)
 
 qr_status
 qr_rotspec_rotate_part(const char *arg, unsigned long k, unsigned long n,
-    struct qr_quat *out, char *why, size_t whylen)
+    struct qr_quat *out, struct qr_diag *diag)
 {
 	struct rotate_spec r;
 	qr_status st;
 
 	if (n == 0)
-		return fail(QR_ERR_USAGE, why, whylen, "no steps");
-	if ((st = rotate_parts(arg, &r, why, whylen)) != QR_OK)
+		return qr_diag_set(diag, QR_ERR_USAGE, 0, "no steps");
+	if ((st = rotate_parts(arg, &r, diag)) != QR_OK)
 		return st;
 	if (qr_quat_from_axis_angle_units(r.axis, r.angle * (double)k /
 	    (double)n, r.unit, out) != QR_OK)
-		return fail(QR_ERR_DEGENERATE, why, whylen,
+		return qr_diag_set(diag, QR_ERR_DEGENERATE, 0,
 		    "the axis '%s' is zero", r.axis_text);
 	return QR_OK;
 }
 
 qr_status
-qr_rotspec_rotate_degrees(const char *arg, double *out, char *why,
-    size_t whylen)
+qr_rotspec_rotate_degrees(const char *arg, double *out, struct qr_diag *diag)
 {
 	struct rotate_spec r;
 	qr_status st;
 
-	if ((st = rotate_parts(arg, &r, why, whylen)) != QR_OK)
+	if ((st = rotate_parts(arg, &r, diag)) != QR_OK)
 		return st;
 	*out = r.unit == QR_DEGREES ? r.angle : r.unit == QR_TURNS ?
 	    360 * r.angle : r.angle * (180 / M_PI);
@@ -348,30 +331,30 @@ qr_rotspec_rotate_degrees(const char *arg, double *out, char *why,
 
 qr_status
 qr_rotspec_parse(enum qr_rotspec kind, const char *arg, struct qr_quat *out,
-    char *why, size_t whylen)
+    struct qr_diag *diag)
 {
-	return qr_rotspec_parse_noting(kind, arg, out, why, whylen, NULL, 0);
+	return qr_rotspec_parse_noting(kind, arg, out, diag, NULL, 0);
 }
 
 qr_status
 qr_rotspec_parse_noting(enum qr_rotspec kind, const char *arg,
-    struct qr_quat *out, char *why, size_t whylen, char *note, size_t notelen)
+    struct qr_quat *out, struct qr_diag *diag, char *note, size_t notelen)
 {
 	if (notelen > 0)
 		note[0] = '\0';
 	switch (kind) {
 	case QR_SPEC_ROTATE:
-		return parse_rotate(arg, out, why, whylen, note, notelen);
+		return parse_rotate(arg, out, diag, note, notelen);
 	case QR_SPEC_QUAT:
-		return parse_quat(arg, 0, out, why, whylen);
+		return parse_quat(arg, 0, out, diag);
 	case QR_SPEC_QUAT_XYZW:
-		return parse_quat(arg, 1, out, why, whylen);
+		return parse_quat(arg, 1, out, diag);
 	case QR_SPEC_EULER:
-		return parse_euler(arg, out, why, whylen, note, notelen);
+		return parse_euler(arg, out, diag, note, notelen);
 	case QR_SPEC_ALIGN:
-		return parse_align(arg, out, why, whylen);
+		return parse_align(arg, out, diag);
 	case QR_SPEC_MATRIX:
-		return parse_matrix(arg, out, why, whylen);
+		return parse_matrix(arg, out, diag);
 	}
-	return fail(QR_ERR_USAGE, why, whylen, "unknown rotation option");
+	return qr_diag_set(diag, QR_ERR_USAGE, 0, "unknown rotation option");
 }

@@ -3,8 +3,8 @@
  *
  * Every parser takes the option's argument as typed and either writes the
  * rotation through out and returns QR_OK, or returns QR_ERR_USAGE or
- * QR_ERR_DEGENERATE and writes into why (a buffer of whylen bytes) a
- * sentence fragment saying what is wrong, fit to follow "option -r: ".
+ * QR_ERR_DEGENERATE and fills diag (its msg) with a sentence fragment
+ * saying what is wrong, fit to follow "option -r: ".
  * Nothing is printed.
  */
 #ifndef QUATROT_ROTSPEC_H
@@ -12,6 +12,7 @@
 
 #include <stddef.h>
 
+#include "quatrot/diag.h"
 #include "quatrot/quat.h"
 #include "quatrot/status.h"
 
@@ -28,7 +29,7 @@ enum qr_rotspec {
 #define QR_MATRIX_TOLERANCE	1e-6
 
 qr_status	qr_rotspec_parse(enum qr_rotspec kind, const char *arg,
-		    struct qr_quat *out, char *why, size_t whylen);
+		    struct qr_quat *out, struct qr_diag *diag);
 /*
  * The same, and for a rotation that parsed but was likely meant otherwise
  * writes a note into note (notelen bytes; empty if none) for a warning,
@@ -36,7 +37,7 @@ qr_status	qr_rotspec_parse(enum qr_rotspec kind, const char *arg,
  * 2 pi and some not whole, were read as degrees where radians look meant.
  */
 qr_status	qr_rotspec_parse_noting(enum qr_rotspec kind, const char *arg,
-		    struct qr_quat *out, char *why, size_t whylen, char *note,
+		    struct qr_quat *out, struct qr_diag *diag, char *note,
 		    size_t notelen);
 
 /*
@@ -46,22 +47,21 @@ qr_status	qr_rotspec_parse_noting(enum qr_rotspec kind, const char *arg,
  * k * ANGLE is divided by n once, in double.  Errors as qr_rotspec_parse.
  */
 qr_status	qr_rotspec_rotate_part(const char *arg, unsigned long k,
-		    unsigned long n, struct qr_quat *out, char *why,
-		    size_t whylen);
+		    unsigned long n, struct qr_quat *out, struct qr_diag *diag);
 
 /*
  * The angle of "-r arg" as written, in degrees (radians and turns
  * converted), for splitting it into steps.  Errors as qr_rotspec_parse.
  */
 qr_status	qr_rotspec_rotate_degrees(const char *arg, double *out,
-		    char *why, size_t whylen);
+		    struct qr_diag *diag);
 
 /*
  * Parses a direction: "x", "y", "z", "-x", "-y", "-z" or "X,Y,Z".  Its
- * length is not checked.  QR_ERR_USAGE or QR_ERR_DEGENERATE with why as
+ * length is not checked.  QR_ERR_USAGE or QR_ERR_DEGENERATE with diag as
  * above.
  */
 qr_status	qr_rotspec_vector(const char *arg, struct qr_vec3 *out,
-		    char *why, size_t whylen);
+		    struct qr_diag *diag);
 
 #endif /* !QUATROT_ROTSPEC_H */

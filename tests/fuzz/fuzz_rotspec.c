@@ -6,9 +6,9 @@
  * The input is cut at newlines and NUL bytes into NUL-terminated
  * arguments, and each goes to every parser:
  *
- *	- every rotation option kind, with a roomy, a one-byte and no
- *	  message buffer: the same status and rotation each time, a
- *	  message that stays inside its buffer and says something;
+ *	- every rotation option kind: a usage or degenerate status with a
+ *	  message that ends inside its struct qr_diag and says something,
+ *	  or a finite rotation checked against an independent one;
  *	- qr_parse_number, against an independent scanner of the grammar
  *	  parse.h gives (the same length, the value strtod gives);
  *	- qr_parse_numbers for several counts, against qr_parse_number
@@ -355,45 +355,27 @@ check_rotation(const char *arg, struct qr_quat q)
 	check_kernels(arg, &moved);
 }
 
-/* One rotation option kind over one argument, three message buffers. */
+/*
+ * One rotation option kind over one argument: a status of its own, and a
+ * message (NUL-terminated within struct qr_diag) exactly when it fails.
+ */
 static void
 check_spec(const char *arg, enum qr_rotspec kind)
 {
-	char why[256 + 8], tiny[2];
-	struct qr_quat q, q1, q0;
-	qr_status st, st1, st0;
-	size_t i;
+	struct qr_diag why;
+	struct qr_quat q;
+	qr_status st;
 
-	memset(why, 0x5a, sizeof(why));
-	tiny[0] = 0x5a;
-	tiny[1] = 0x5a;
-	st = qr_rotspec_parse(kind, arg, &q, why, 256);
-	st1 = qr_rotspec_parse(kind, arg, &q1, tiny, 1);
-	st0 = qr_rotspec_parse(kind, arg, &q0, NULL, 0);
-	for (i = 256; i < sizeof(why); i++)
-		if ((unsigned char)why[i] != 0x5a)
-			fail(arg, "kind %d: the message ran past its buffer",
-			    (int)kind);
-	if ((unsigned char)tiny[1] != 0x5a)
-		fail(arg, "kind %d: a one-byte message buffer overrun",
-		    (int)kind);
-	if (st != st1 || st != st0)
-		fail(arg, "kind %d: status %d, %d, %d by message buffer",
-		    (int)kind, (int)st, (int)st1, (int)st0);
+	memset(&why, 0x5a, sizeof(why));
+	st = qr_rotspec_parse(kind, arg, &q, &why);
 	if (st != QR_OK) {
 		if (st != QR_ERR_USAGE && st != QR_ERR_DEGENERATE)
 			fail(arg, "kind %d: status %d", (int)kind, (int)st);
-		if (memchr(why, '\0', 256) == NULL || why[0] == '\0')
+		if (memchr(why.msg, '\0', sizeof(why.msg)) == NULL ||
+		    why.msg[0] == '\0')
 			fail(arg, "kind %d: no message", (int)kind);
-		if (tiny[0] != '\0')
-			fail(arg, "kind %d: a one-byte message is not empty",
-			    (int)kind);
 		return;
 	}
-	if (memcmp(&q, &q1, sizeof(q)) != 0 || memcmp(&q, &q0,
-	    sizeof(q)) != 0)
-		fail(arg, "kind %d: the rotation depends on the message "
-		    "buffer", (int)kind);
 	if (!finite_quat(q) || qr_quat_norm(q) == 0)
 		fail(arg, "kind %d: parsed [%.17g %.17g %.17g %.17g]",
 		    (int)kind, q.w, q.x, q.y, q.z);
@@ -404,17 +386,18 @@ static void
 check_vector(const char *arg)
 {
 	struct qr_vec3 v;
-	char why[256];
+	struct qr_diag why;
 	qr_status st;
 
-	st = qr_rotspec_vector(arg, &v, why, sizeof(why));
+	memset(&why, 0, sizeof(why));
+	st = qr_rotspec_vector(arg, &v, &why);
 	if (st == QR_OK) {
 		if (!isfinite(v.x) || !isfinite(v.y) || !isfinite(v.z))
 			fail(arg, "qr_rotspec_vector: not finite");
 	} else if ((st != QR_ERR_USAGE && st != QR_ERR_DEGENERATE) ||
-	    why[0] == '\0') {
+	    why.msg[0] == '\0') {
 		fail(arg, "qr_rotspec_vector: status %d, message '%s'",
-		    (int)st, why);
+		    (int)st, why.msg);
 	}
 }
 
