@@ -25,7 +25,8 @@ faces by number and counting back), and PLY files with every vertex slot
 in three layouts, into PLY and GLB; every triangle's corners must carry
 R p, their texture coordinate, R n and their colour, exactly as the
 target stores them, and an error in the second half must name the line a
-reader in order names.
+reader in order names.  pivot_cases() turns a Draco file and an OBJ
+about their centre and centroid, and checks R (p - c) + c.
 """
 import json
 import os
@@ -710,6 +711,48 @@ def split_cases(quatrot, scratch):
     return passed, failed
 
 
+def pivot_cases(quatrot, scratch):
+    """A Draco file (DracoPy's decoder reads it here) and an OBJ turned
+    about their centre and centroid into PLY: the positions are
+    R (p - c) + c, c from the input's own positions (the bounds' middle,
+    the mean), within a float's rounding.  Returns (passed, failed)."""
+    rng = np.random.default_rng(37)
+    pts = rng.random((200, 3)) * (4, 2, 1) + (10, -3, 5)
+    faces = np.array([(i, i + 1, i + 2) for i in range(198)])
+    drc = os.path.join(scratch, 'pivot.drc')
+    with open(drc, 'wb') as f:
+        f.write(DracoPy.encode(pts.astype(np.float32).ravel(),
+                               faces.ravel(), quantization_bits=14))
+    obj = os.path.join(scratch, 'pivot.obj')
+    with open(obj, 'w') as f:
+        f.write(''.join('v %.6f %.6f %.6f\n' % tuple(p) for p in pts))
+        f.write(''.join('f %d %d %d\n' % tuple(t + 1) for t in faces))
+    passed = failed = 0
+    R = GENERAL[1]
+    for src, fmt in ((drc, 'drc'), (obj, 'obj')):
+        p = read(src, fmt)[0]
+        for pivot in ('center', 'centroid'):
+            c = (p.min(axis=0) + p.max(axis=0)) / 2 if pivot == 'center' \
+                else p.mean(axis=0)
+            out = os.path.join(scratch, 'pivot_%s_%s.ply' % (fmt, pivot))
+            r = subprocess.run([quatrot, '-q', GENERAL[0], '-p', pivot,
+                                '-o', out, src], capture_output=True,
+                               text=True)
+            name = '%s -p %s -> ply' % (os.path.basename(src), pivot)
+            if r.returncode != 0:
+                problem = 'exit %d: %s' % (r.returncode, r.stderr.strip())
+            else:
+                # A face on a non-manifold edge gets vertices of its own
+                # (said): the same points, each within a float's rounding.
+                problem = same_points((p - c) @ R.T + c,
+                                      ply_read(out)[0], False, 'positions')
+            if problem:
+                print('FAIL %s: %s' % (name, problem))
+            passed += problem is None
+            failed += problem is not None
+    return passed, failed
+
+
 def main():
     quatrot = os.path.abspath(sys.argv[1])
     corpus = sys.argv[2] if len(sys.argv) > 2 else None
@@ -749,9 +792,10 @@ def main():
                         failed += 1
                     else:
                         passed += 1
-        more, bad = split_cases(quatrot, scratch)
-        passed += more
-        failed += bad
+        for cases in (split_cases, pivot_cases):
+            more, bad = cases(quatrot, scratch)
+            passed += more
+            failed += bad
         files = [f for _, f in glbs['glb']]
         reports = subprocess.run(['node', VALIDATE] + files,
                                  capture_output=True, text=True).stdout
