@@ -38,7 +38,8 @@ void		*qr_array_grow(struct qr_array *a, size_t size, int *failed);
 
 /*
  * The same for n items at once: returns where the first goes, the n
- * items uninitialized.  The capacity at least doubles when it grows.
+ * items uninitialized (n may be 0: never NULL but on failure).  The
+ * capacity at least doubles when it grows.
  */
 void		*qr_array_extend(struct qr_array *a, size_t size, size_t n,
 		    int *failed);

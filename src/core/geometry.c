@@ -22,7 +22,8 @@ qr_array_extend(struct qr_array *a, size_t size, size_t n, int *failed)
 
 	if (*failed)
 		return NULL;
-	if (n > a->cap - a->count) {
+	/* Even for no items the array gets memory: NULL means failure. */
+	if (n > a->cap - a->count || a->data == NULL) {
 		size_t cap = a->cap > 0 ? a->cap * 2 : 1024;
 		void *data;
 
