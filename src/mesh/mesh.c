@@ -240,16 +240,26 @@ qr_mesh_append(struct qr_mesh *m, const struct qr_mesh *part)
 	    part->positions.count > 0 && (m->colors.count > 0) !=
 	    (part->colors.count > 0)))
 		return 0;
-	/* A part whose corners have refs: m's corners before get none. */
-	while (part->refs.count > 0 && m->refs.count < m->corners.count &&
-	    (r = grow(m, &m->refs, sizeof(*r))) != NULL)
-		*r = none;
+	/*
+	 * Once a corner had a vt or vn, every corner after it has refs (see
+	 * qr_mesh_face_corner()): where m or the part has them, the corners
+	 * of the other that have none get (-1, -1).
+	 */
+	if (m->refs.count > 0 || part->refs.count > 0) {
+		while (m->refs.count < m->corners.count &&
+		    (r = grow(m, &m->refs, sizeof(*r))) != NULL)
+			*r = none;
+		append_items(m, &m->refs, &part->refs);
+		while (m->refs.count < m->corners.count +
+		    part->corners.count && (r = grow(m, &m->refs,
+		    sizeof(*r))) != NULL)
+			*r = none;
+	}
 	append_items(m, &m->positions, &part->positions);
 	append_items(m, &m->normals, &part->normals);
 	append_items(m, &m->texcoords, &part->texcoords);
 	append_items(m, &m->colors, &part->colors);
 	append_items(m, &m->corners, &part->corners);
-	append_items(m, &m->refs, &part->refs);
 	append_items(m, &m->faces, &part->faces);
 	for (i = 0; i < sizeof(m->extra) / sizeof(uint64_t); i++)
 		sum[i] += add[i];
