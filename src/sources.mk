@@ -21,10 +21,13 @@ ISA_FLAGS_kernel_sse2	= -msse2
 ISA_FLAGS_kernel_avx2	= -mavx2
 ISA_FLAGS_kernel_avx512	= -mavx512f -mavx512vl -mavx512dq
 # The streams: buffered input and atomic output, format detection, the
-# OBJ and PLY edits, exact number moves; number text behind a C
-# interface in C++.
+# OBJ and PLY edits (PLY's header, binary values, binary and ascii bodies
+# and conversion mesh each in a file of its own), exact number moves;
+# number text behind a C interface in C++.
 QR_STREAM_C	 = stream/io.c stream/detect.c stream/format.c \
 		   stream/textrot.c stream/obj.c stream/ply.c \
+		   stream/ply_header.c stream/ply_values.c stream/ply_binary.c \
+		   stream/ply_mesh.c stream/ply_ascii.c \
 		   stream/verify_stream.c
 QR_STREAM_CXX	 = stream/numtext.cpp
 # The --preview renderer: views with a z-buffer, its bitmap font, PNG

@@ -1,6 +1,6 @@
 /*
  * Unit tests of the OBJ and PLY stream edits (src/stream/obj.c and
- * ply.c), the token rotation they share (textrot.c) and number text
+ * ply*.c), the token rotation they share (textrot.c) and number text
  * (numtext.cpp).  Each test feeds a small input through the format
  * module from a temporary file and compares the bytes that come out with
  * an expected text written out by hand: for quarter-turns the expected
@@ -790,7 +790,7 @@ ply_records(size_t n, int aligned, long bad, size_t *len, size_t *header)
 }
 
 /*
- * A quarter-turn about z of many records, over several of ply.c's blocks
+ * A quarter-turn about z of many records, over several of ply_binary.c's blocks
  * and reader refills (29 and 32 bytes a record, so blocks end inside
  * records): x and y (and nx, ny) move exactly, every other byte stays.
  * The expected bytes are made here by swapping and negating the floats.

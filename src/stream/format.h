@@ -1,5 +1,5 @@
 /*
- * What the format modules (obj.c, ply.c) share: the job they are given and
+ * What the format modules (obj.c, ply*.c) share: the job they are given and
  * the diagnostic they return.
  *
  * A format module reads its input from a qr_reader and, in a rotating

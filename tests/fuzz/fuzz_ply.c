@@ -1,8 +1,9 @@
 /*
- * libFuzzer harness for the PLY stream edit (qr_ply_process, src/stream/ply.c).
+ * libFuzzer harness for the PLY stream edit (qr_ply_process,
+ * src/stream/ply*.c).
  *
  * The input is a PLY file; fuzz_stream.c runs it through every pass.
- * The padding gives the first element about 1 MiB (ply.c reads 1 MiB
+ * The padding gives the first element about 1 MiB (PLY is read in 1 MiB
  * blocks) of extra all-zero records in front of the input's own, raising
  * its count to match, so that the input's records straddle the end of a
  * block.  A zero record is valid for any element: 0 fits every type, and
@@ -17,7 +18,7 @@
 
 #include "fuzz_stream.h"
 
-/* The block ply.c reads at a time. */
+/* The block the PLY edit reads at a time (BLOCK, ply_internal.h). */
 #define PLY_BLOCK	(1u << 20)
 /*
  * Bytes per token of a padded text body: "0" and blanks.  Blanks are
@@ -55,7 +56,7 @@ split(const uint8_t *p, size_t n, const uint8_t *w[], size_t wl[])
 	return k;
 }
 
-/* An element count as ply.c takes it: 1 to 10 digits, below 2^32. */
+/* An element count as ply_header.c takes it: 1 to 10 digits, below 2^32. */
 static int
 count_of(const uint8_t *w, size_t n, uint64_t *out)
 {
@@ -86,7 +87,7 @@ struct head {
 	size_t		 body;		/* offset of the body */
 };
 
-/* Reads the header as ply.c does; 0 if it is not fit for padding. */
+/* Reads the header as ply_header.c does; 0 if it is not fit for padding. */
 static int
 read_head(const uint8_t *data, size_t size, struct head *h)
 {

@@ -303,7 +303,7 @@ obj_vectors(const uint8_t *data, size_t size, struct vec_list *l)
 	return 1;
 }
 
-/* PLY as ply.c reads it; only what finding the vectors needs. */
+/* PLY as src/stream/ply*.c read it; only what finding the vectors needs. */
 static int
 ply_space(uint8_t c)
 {
@@ -350,7 +350,7 @@ ply_slot(const uint8_t *w, size_t n)
 	return -1;
 }
 
-/* Reads a header ply.c accepted; 0 where it is beyond this reader. */
+/* Reads a header ply_header.c accepted; 0 where it is beyond this reader. */
 static int
 ply_header(const uint8_t *data, size_t size, struct ply_head *h)
 {
