@@ -150,7 +150,7 @@ ply_mesh_reserve(struct qr_mesh *m, const struct ply_element *e,
 		return;
 	}
 	if (strcmp(e->name, "vertex") != 0 || !e->fixed ||
-	    e->count > left / e->record_size ||
+	    e->record_size == 0 || e->count > left / e->record_size ||
 	    !qr_mesh_reserve(m, &m->positions, n))
 		return;
 	if (e->nrm[0] >= 0 && e->nrm[1] >= 0 && e->nrm[2] >= 0)
