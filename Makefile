@@ -175,6 +175,9 @@ $(OUT)/test_%: $(OUT)/tests/test_%.o $(CORE_OBJ)
 $(OUT)/bench_e2e: $(OUT)/tests/bench_e2e.o
 	$(CC) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
+$(OUT)/bench_floor: $(OUT)/tests/bench_floor.o
+	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
 $(OUT)/bench_kernel: $(OUT)/tests/bench_kernel.o $(CORE_OBJ)
 	$(CXX) $(QR_LDFLAGS) $(LDFLAGS) -o $@ $^ $(QR_LDLIBS) $(LDLIBS)
 
@@ -350,10 +353,12 @@ lint-man:
 
 # Kernel throughput, then whole files against cp(1).  The meshes are
 # written to BENCH_DIR (default: a fresh folder under /tmp) and removed.
-bench: deps deps-python $(OUT)/bench_kernel $(OUT)/bench_e2e $(OUT)/quatrot
+bench: deps deps-python $(OUT)/bench_kernel $(OUT)/bench_e2e $(OUT)/bench_floor \
+    $(OUT)/quatrot
 	$(OUT)/bench_kernel
 	@dir=$${BENCH_DIR:-$$(mktemp -d /tmp/quatrot-bench.XXXXXX)}; \
-	$(OUT)/bench_e2e $(OUT)/quatrot "$$dir"; status=$$?; \
+	$(OUT)/bench_e2e $(OUT)/quatrot "$$dir" $(OUT)/bench_floor; \
+	status=$$?; \
 	[ -n "$$BENCH_DIR" ] || rm -rf "$$dir"; exit $$status
 
 # Planted bugs (tests/mutate/bugs.txt), one at a time in a scratch copy

@@ -3,9 +3,12 @@
  * normals (and half as many triangles) as binary PLY, OBJ and GLB, and a
  * GLB of 40000 one-triangle parts, then times quatrot rotating each file
  * against cp(1) copying it, and reports wall time, throughput and peak
- * memory as "BENCH name value unit" lines.
+ * memory as "BENCH name value unit" lines.  The PLY and OBJ of 1M
+ * vertices are also converted into GLB, beside trimesh.  With BENCH_FLOOR
+ * (the bench_floor program), an OBJ rotation's CPU time is put beside the
+ * floor of parsing and formatting the file's numbers.
  *
- * usage: bench_e2e QUATROT_BINARY SCRATCH_FOLDER
+ * usage: bench_e2e QUATROT_BINARY SCRATCH_FOLDER [BENCH_FLOOR]
  *
  * Each command is run three times and the fastest run is reported; peak
  * memory is the child's maximum resident set size from wait4(2).
@@ -283,12 +286,13 @@ now(void)
  * renamed over another).
  */
 static double
-run(char *const argv[], const char *out, long *peak_kib)
+run_cpu(char *const argv[], const char *out, long *peak_kib, double *cpu)
 {
 	double best = 1e30;
 	int r;
 
 	*peak_kib = 0;
+	*cpu = 1e30;
 	for (r = 0; r < RUNS; r++) {
 		struct rusage ru;
 		double t0, t;
@@ -311,10 +315,53 @@ run(char *const argv[], const char *out, long *peak_kib)
 		t = now() - t0;
 		if (t < best)
 			best = t;
+		t = (double)ru.ru_utime.tv_sec + (double)ru.ru_stime.tv_sec +
+		    ((double)ru.ru_utime.tv_usec +
+		    (double)ru.ru_stime.tv_usec) * 1e-6;
+		if (t < *cpu)
+			*cpu = t;
 		if (ru.ru_maxrss > *peak_kib)
 			*peak_kib = ru.ru_maxrss;
 	}
 	return best;
+}
+
+/* The same, the CPU time left out. */
+static double
+run(char *const argv[], const char *out, long *peak_kib)
+{
+	double cpu;
+
+	return run_cpu(argv, out, peak_kib, &cpu);
+}
+
+/*
+ * An OBJ rotation's CPU time (user and system, both threads) against the
+ * floor bench_floor measures on the same file: its numbers parsed and
+ * formatted, nothing else.
+ */
+static void
+bench_obj_floor(char *quatrot, char *floor, char *in, char *out,
+    const char *name)
+{
+	char opt_r[] = "-r", angle[] = "1,2,3:37", opt_o[] = "-o";
+	char *rotate[] = { quatrot, opt_r, angle, opt_o, out, in, NULL };
+	char cmd[8192];
+	double cpu, floor_cpu;
+	long kq;
+	FILE *p;
+
+	snprintf(cmd, sizeof(cmd), "'%s' '%s'", floor, in);
+	if ((p = popen(cmd, "r")) == NULL || fscanf(p, "%lf", &floor_cpu) != 1 ||
+	    pclose(p) != 0 || !(floor_cpu > 0)) {
+		printf("BENCH %s_floor skipped (bench_floor failed)\n", name);
+		return;
+	}
+	run_cpu(rotate, out, &kq, &cpu);
+	printf("BENCH %s_quatrot_cpu %.3f s\n", name, cpu);
+	printf("BENCH %s_floor_cpu %.3f s\n", name, floor_cpu);
+	printf("BENCH %s_cpu_vs_floor %.2f ratio\n", name, cpu / floor_cpu);
+	fflush(stdout);
 }
 
 static void
@@ -415,8 +462,9 @@ main(int argc, char *argv[])
 	char in[4096], out[4096], name[64];
 	size_t i;
 
-	if (argc != 3) {
-		fprintf(stderr, "usage: bench_e2e QUATROT_BINARY SCRATCH\n");
+	if (argc != 3 && argc != 4) {
+		fprintf(stderr, "usage: bench_e2e QUATROT_BINARY SCRATCH "
+		    "[BENCH_FLOOR]\n");
 		return 2;
 	}
 	for (i = 0; i < sizeof(sizes) / sizeof(sizes[0]); i++) {
@@ -438,6 +486,8 @@ main(int argc, char *argv[])
 		snprintf(name, sizeof(name), "e2e_obj_%zum", n / 1000000);
 		write_obj(in, n);
 		bench(argv[1], in, out, name);
+		if (argc == 4)
+			bench_obj_floor(argv[1], argv[3], in, out, name);
 		if (n == 1000000) {
 			unlink(out);
 			snprintf(out, sizeof(out), "%s/out.glb", argv[2]);
