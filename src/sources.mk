@@ -51,7 +51,10 @@ QR_CLI_C	 = cli/main.c cli/options.c cli/messages.c cli/print.c \
 # its namespace renamed: libdraco exports a clashing copy of the plain
 # tinygltf symbols.
 QR_GLTF_CXX	 = gltf/load/gltf_container.cpp gltf/load/gltf_json.cpp \
-		   gltf/load/gltf_uri.cpp gltf/load/gltf_validate.cpp \
+		   gltf/load/gltf_uri.cpp gltf/load/gltf_validate_get.cpp \
+		   gltf/load/gltf_validate_mesh.cpp \
+		   gltf/load/gltf_validate_scene.cpp \
+		   gltf/load/gltf_validate_data.cpp \
 		   gltf/load/gltf_tinygltf.cpp gltf/load/gltf_load.cpp \
 		   gltf/edit/gltf_edit.cpp gltf/edit/gltf_bake.cpp \
 		   gltf/edit/gltf_root.cpp gltf/edit/gltf_local.cpp \

@@ -4,10 +4,13 @@
 // Loading goes, in this order (gltf_load.cpp):
 //   gltf_container.cpp	GLB container, BOM, JSON nesting depth
 //   gltf_json.cpp	JSON -> nlohmann::ordered_json, duplicate keys refused
-//   gltf_validate.cpp	structure of everything quatrot follows -> Layout
+//   gltf_validate_{get,mesh,scene}.cpp
+//			structure of everything quatrot follows -> Layout
+//			(gltf_validate.hpp declares what they share)
 //   gltf_uri.cpp		buffers: data: URIs, files confined to base_dir
 //   gltf_tinygltf.cpp	tinygltf builds its Model; cross-checked with Layout
-//   gltf_validate.cpp	data that must be valid before any byte is rotated
+//   gltf_validate_data.cpp
+//			data that must be valid before any byte is rotated
 //
 // Layout holds the exact (64-bit) values quatrot checked; tinygltf's
 // Model is kept for later C++ steps, but tinygltf 2.7.0 narrows some
@@ -187,7 +190,7 @@ private:
 	std::string	no_dir_;	// why open() failed
 };
 
-// ---- gltf_validate.cpp: what quatrot checked, exactly
+// ---- the validator (gltf_validate_*.cpp): what quatrot checked, exactly
 
 enum class Usage : uint8_t { NONE, VERTEX, INDEX, OTHER };
 enum class AccUsage : uint8_t {
