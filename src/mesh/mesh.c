@@ -316,14 +316,19 @@ check_corners(struct qr_mesh *m)
 
 /* A corner's (v, vt, vn). */
 struct triple {
-	int64_t		v, t, n;
+	uint32_t	v;
+	int32_t		t, n;
 };
 
-/* An open-addressed table from a corner triple to its output vertex. */
+/*
+ * An open-addressed table from a corner triple to its output vertex,
+ * grown as triples come: only corners that name a vertex with another vt
+ * or vn than its first corner go in, none at all in most meshes.
+ */
 struct triple_table {
-	struct triple		*keys;
-	int64_t			*vertex;
-	size_t			 mask;
+	struct triple	*keys;
+	uint32_t	*vertex;	/* QR_MESH_NO_VERTEX: an empty slot */
+	size_t		 count, mask;
 };
 
 static uint64_t
@@ -331,24 +336,56 @@ triple_hash(const struct triple *c)
 {
 	uint64_t h = (uint64_t)c->v * 0x9e3779b97f4a7c15u;
 
-	h ^= ((uint64_t)c->t + 1) * 0xc2b2ae3d27d4eb4fu;
-	h ^= ((uint64_t)c->n + 1) * 0x165667b19e3779f9u;
+	h ^= ((uint64_t)(uint32_t)c->t + 1) * 0xc2b2ae3d27d4eb4fu;
+	h ^= ((uint64_t)(uint32_t)c->n + 1) * 0x165667b19e3779f9u;
 	return h ^ (h >> 29);
 }
 
 /*
- * The slot of triple c in t: where it is, or the empty one (vertex -1)
- * where it goes.
+ * The slot of triple c in t: where it is, or the empty one where it goes.
  */
 static size_t
 triple_slot(const struct triple_table *t, const struct triple *c)
 {
 	size_t i = (size_t)triple_hash(c) & t->mask;
 
-	while (t->vertex[i] >= 0 && (t->keys[i].v != c->v ||
+	while (t->vertex[i] != QR_MESH_NO_VERTEX && (t->keys[i].v != c->v ||
 	    t->keys[i].t != c->t || t->keys[i].n != c->n))
 		i = (i + 1) & t->mask;
 	return i;
+}
+
+/* Makes t twice as large (1024 slots at first), its triples kept. */
+static int
+triple_grow(struct triple_table *t)
+{
+	struct triple_table n;
+	size_t cap = t->keys == NULL ? 1024 : 2 * (t->mask + 1), i;
+
+	n.keys = malloc(cap * sizeof(*n.keys));
+	n.vertex = malloc(cap * sizeof(*n.vertex));
+	if (n.keys == NULL || n.vertex == NULL) {
+		free(n.keys);
+		free(n.vertex);
+		return 0;
+	}
+	n.mask = cap - 1;
+	n.count = t->count;
+	for (i = 0; i < cap; i++)
+		n.vertex[i] = QR_MESH_NO_VERTEX;
+	for (i = 0; t->keys != NULL && i <= t->mask; i++) {
+		size_t slot;
+
+		if (t->vertex[i] == QR_MESH_NO_VERTEX)
+			continue;
+		slot = triple_slot(&n, &t->keys[i]);
+		n.keys[slot] = t->keys[i];
+		n.vertex[slot] = t->vertex[i];
+	}
+	free(t->keys);
+	free(t->vertex);
+	*t = n;
+	return 1;
 }
 
 /* Copies item i of a (size bytes each) to the end of a. */
@@ -363,10 +400,13 @@ repeat_item(struct qr_mesh *m, struct qr_array *a, size_t i, size_t size)
 	return 1;
 }
 
-/* Builds a per-vertex array of count values from pool by each vertex's key. */
+/*
+ * Builds a per-vertex array of count values from pool, vertex i taking
+ * the value first[i].t (which, 0) or first[i].n (1) names, zeros for -1.
+ */
 static int
-gather(struct qr_mesh *m, struct qr_array *pool, const int64_t *key,
-    size_t count, size_t size)
+gather(struct qr_mesh *m, struct qr_array *pool,
+    const struct qr_mesh_ref *first, int which, size_t count, size_t size)
 {
 	char *out;
 	size_t i;
@@ -378,10 +418,13 @@ gather(struct qr_mesh *m, struct qr_array *pool, const int64_t *key,
 		m->failed = 1;
 		return 0;
 	}
-	for (i = 0; i < count; i++)
-		if (key[i] >= 0)
+	for (i = 0; i < count; i++) {
+		int32_t key = which == 0 ? first[i].t : first[i].n;
+
+		if (key >= 0)
 			memcpy(out + i * size, (char *)pool->data +
-			    (size_t)key[i] * size, size);
+			    (size_t)key * size, size);
+	}
 	free(pool->data);
 	pool->data = out;
 	pool->count = pool->cap = count;
@@ -390,17 +433,19 @@ gather(struct qr_mesh *m, struct qr_array *pool, const int64_t *key,
 
 /* Counts the vertices left without a normal or texture coordinate. */
 static void
-count_missing(struct qr_mesh *m, const int64_t *first_t,
-    const int64_t *first_n, size_t nv)
+count_missing(struct qr_mesh *m, const struct qr_mesh_ref *first, size_t nv)
 {
 	size_t i;
 
 	for (i = 0; i < nv; i++) {
 		m->extra.no_texcoord += m->texcoords.count > 0 &&
-		    first_t[i] < 0;
-		m->extra.no_normal += m->normals.count > 0 && first_n[i] < 0;
+		    first[i].t < 0;
+		m->extra.no_normal += m->normals.count > 0 && first[i].n < 0;
 	}
 }
+
+/* A vertex's first triple before any corner named it. */
+#define UNNAMED	(-2)
 
 /*
  * OBJ: gives each distinct (v, vt, vn) its own vertex.  A vertex keeps the
@@ -413,69 +458,70 @@ split_corners(struct qr_mesh *m)
 {
 	uint32_t *c = m->corners.data;
 	const struct qr_mesh_ref *r = m->refs.data;
-	size_t nc = m->corners.count, nv = m->positions.count, i, cap = 16;
-	int64_t *first_t = NULL, *first_n = NULL;
-	struct triple_table t = { NULL, NULL, 0 };
+	size_t nc = m->corners.count, nv = m->positions.count, i;
+	/* Each vertex's first (vt, vn), growing as vertices are added. */
+	struct qr_array firsts = { NULL, 0, 0 };
+	struct qr_mesh_ref *first, unnamed = { UNNAMED, UNNAMED };
+	struct triple_table t = { NULL, NULL, 0, 0 };
+	int failed = 0;
 	qr_status st = QR_ERR_NOMEM;
 
-	while (cap < 2 * nc)
-		cap *= 2;
-	first_t = malloc((nv + nc + 1) * sizeof(int64_t));
-	first_n = malloc((nv + nc + 1) * sizeof(int64_t));
-	t.keys = malloc(cap * sizeof(*t.keys));
-	t.vertex = malloc(cap * sizeof(*t.vertex));
-	if (first_t == NULL || first_n == NULL || t.keys == NULL ||
-	    t.vertex == NULL)
+	if ((first = qr_array_extend(&firsts, sizeof(*first), nv,
+	    &failed)) == NULL)
 		goto out;
-	t.mask = cap - 1;
-	for (i = 0; i < cap; i++)
-		t.vertex[i] = -1;
 	for (i = 0; i < nv; i++)
-		first_t[i] = first_n[i] = -2;
+		first[i] = unnamed;
 	for (i = 0; i < nc; i++) {
 		struct triple k = { c[i], i < m->refs.count ? r[i].t : -1,
 		    i < m->refs.count ? r[i].n : -1 };
 		size_t v = c[i], slot;
+		struct qr_mesh_ref *f;
 
-		if (first_t[v] == -2) {
-			first_t[v] = k.t;
-			first_n[v] = k.n;
+		first = firsts.data;
+		if (first[v].t == UNNAMED) {
+			first[v].t = k.t;
+			first[v].n = k.n;
 			continue;
 		}
-		if (first_t[v] == k.t && first_n[v] == k.n)
+		if (first[v].t == k.t && first[v].n == k.n)
 			continue;
+		if (2 * (t.count + 1) > (t.keys == NULL ? 0 : t.mask + 1) &&
+		    !triple_grow(&t))
+			goto out;
 		slot = triple_slot(&t, &k);
-		if (t.vertex[slot] < 0) {
+		if (t.vertex[slot] == QR_MESH_NO_VERTEX) {
 			size_t nw = m->positions.count;
 
 			if (nw >= QR_MESH_NO_VERTEX - 1 ||
 			    !repeat_item(m, &m->positions, v,
 			    3 * sizeof(double)) || (m->colors.count > 0 &&
-			    !repeat_item(m, &m->colors, v, 4 * sizeof(float))))
+			    !repeat_item(m, &m->colors, v, 4 * sizeof(float))) ||
+			    (f = qr_array_grow(&firsts, sizeof(*f),
+			    &failed)) == NULL)
 				goto out;
 			t.keys[slot] = k;
-			t.vertex[slot] = (int64_t)nw;
-			first_t[nw] = k.t;
-			first_n[nw] = k.n;
+			t.vertex[slot] = (uint32_t)nw;
+			t.count++;
+			f->t = k.t;
+			f->n = k.n;
 			m->split++;
 		}
-		c[i] = (uint32_t)t.vertex[slot];
+		c[i] = t.vertex[slot];
 	}
 	nv = m->positions.count;
-	for (i = 0; i < nv; i++) {
-		if (first_t[i] == -2)
-			first_t[i] = first_n[i] = -1;
-	}
-	count_missing(m, first_t, first_n, nv);
-	if (!gather(m, &m->texcoords, first_t, nv, 2 * sizeof(double)) ||
-	    !gather(m, &m->normals, first_n, nv, 3 * sizeof(double)))
+	first = firsts.data;
+	for (i = 0; i < nv; i++)
+		if (first[i].t == UNNAMED)
+			first[i].t = first[i].n = -1;
+	count_missing(m, first, nv);
+	if (!gather(m, &m->texcoords, first, 0, nv, 2 * sizeof(double)) ||
+	    !gather(m, &m->normals, first, 1, nv, 3 * sizeof(double)))
 		goto out;
 	free(m->refs.data);
 	memset(&m->refs, 0, sizeof(m->refs));
 	st = QR_OK;
 out:
-	free(first_t);
-	free(first_n);
+	free(firsts.data);
 	free(t.keys);
 	free(t.vertex);
 	return st;
