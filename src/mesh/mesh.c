@@ -508,6 +508,9 @@ split_corners(struct qr_mesh *m)
 		}
 		c[i] = t.vertex[slot];
 	}
+	/* The refs are done with: freed before the pools are gathered. */
+	free(m->refs.data);
+	memset(&m->refs, 0, sizeof(m->refs));
 	nv = m->positions.count;
 	first = firsts.data;
 	for (i = 0; i < nv; i++)
@@ -517,8 +520,6 @@ split_corners(struct qr_mesh *m)
 	if (!gather(m, &m->texcoords, first, 0, nv, 2 * sizeof(double)) ||
 	    !gather(m, &m->normals, first, 1, nv, 3 * sizeof(double)))
 		goto out;
-	free(m->refs.data);
-	memset(&m->refs, 0, sizeof(m->refs));
 	st = QR_OK;
 out:
 	free(firsts.data);
