@@ -215,7 +215,10 @@ qr_ply_process(struct qr_reader *in, struct qr_writer *out,
 
 	if ((st = ply_parse_header(in, &h, job)) != QR_OK)
 		goto done;
-	if ((st = plan_vertices(&h, job->rot, &plan, &job->diag)) != QR_OK) {
+	if ((st = plan_vertices(&h, job->rot, &plan, &job->diag)) == QR_OK &&
+	    job->mesh != NULL)
+		st = ply_mesh_placeable(&h, &job->diag);
+	if (st != QR_OK) {
 		/*
 		 * Exit status 3 is for valid input only: check the body in a
 		 * collecting pass first, so a malformed file still gives 1.
@@ -226,6 +229,7 @@ qr_ply_process(struct qr_reader *in, struct qr_writer *out,
 			goto done;
 		/* The vertex element is then checked as a plain element. */
 		check.rot = NULL;
+		check.mesh = NULL;
 		memset(&plan, 0, sizeof(plan));
 		in->start += h.length;
 		if ((st = body(in, NULL, &check, &h, &plan)) != QR_OK)

@@ -238,6 +238,13 @@ void		ply_mesh_slots(const struct ply_element *e, int idx[12]);
 void		ply_mesh_header(struct qr_mesh *m, const struct ply_header *h);
 
 /*
+ * Whether a conversion can place the vertices of h: QR_ERR_UNSUPPORTED,
+ * with d set, for a vertex element of records without x, y and z (which
+ * a mesh cannot hold: its vertices would have no position).
+ */
+qr_status	ply_mesh_placeable(const struct ply_header *h, struct qr_diag *d);
+
+/*
  * Hands one vertex of e to m: val[j] is the value of slot j (see
  * ply_mesh_slots()), where the element has that property.
  */

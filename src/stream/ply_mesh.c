@@ -66,6 +66,24 @@ ply_mesh_header(struct qr_mesh *m, const struct ply_header *h)
 	}
 }
 
+qr_status
+ply_mesh_placeable(const struct ply_header *h, struct qr_diag *d)
+{
+	size_t i;
+
+	for (i = 0; i < h->nelems; i++) {
+		const struct ply_element *e = &h->elems[i];
+
+		if (strcmp(e->name, "vertex") == 0 && e->count > 0 &&
+		    (e->pos[0] < 0 || e->pos[1] < 0 || e->pos[2] < 0))
+			return qr_diag_set(d, QR_ERR_UNSUPPORTED, h->lines,
+			    "the vertex element has no x, y and z: its %llu "
+			    "vertices have no position to convert",
+			    (unsigned long long)e->count);
+	}
+	return QR_OK;
+}
+
 /*
  * Hands a vertex's colour to the mesh, if the element has one: val[j] is
  * the value of its red, green, blue and alpha properties.
