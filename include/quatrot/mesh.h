@@ -56,6 +56,8 @@ struct qr_mesh_extra {
 	uint64_t	missing_refs;
 	/* Faces of fewer than three corners (OBJ "f 1 2"): left out. */
 	uint64_t	short_faces;
+	/* OBJ vt and vn that no face corner names: left out. */
+	uint64_t	unnamed_refs;
 	/* Vertices with no normal or no texture coordinate in a mesh that
 	 * has them: written with zeros. */
 	uint64_t	no_normal, no_texcoord;

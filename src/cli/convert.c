@@ -65,7 +65,7 @@ unused_vertices(const struct qr_mesh *m)
 static size_t
 losses(const struct qr_mesh *m, enum qr_format to,
     const struct qr_mesh_written *w, const struct qr_gltf_flat *flat,
-    int from_drc, struct loss l[24])
+    int from_drc, struct loss l[32])
 {
 	const struct qr_mesh_extra *x = &m->extra;
 	size_t n = 0;
@@ -88,6 +88,8 @@ losses(const struct qr_mesh *m, enum qr_format to,
 	FATE(x->missing_refs, "corner references to texture coordinates or "
 	    "normals that do not exist", "left out");
 	LOSS(x->short_faces, "faces of fewer than three corners");
+	LOSS(x->unnamed_refs, "OBJ texture coordinates and normals that no "
+	    "face corner names");
 	if (keeps(to, 'n'))
 		FATE(x->no_normal, "vertices with no normal", "written as zero");
 	if (keeps(to, 't'))
@@ -418,7 +420,7 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 	struct qr_mesh_written w;
 	struct outputs o;
 	struct qr_rotation rot;
-	struct loss l[24];
+	struct loss l[32];
 	uint64_t bad = 0, split = 0;
 	struct qr_diag diag;
 	size_t n;

@@ -408,27 +408,53 @@ static int
 gather(struct qr_mesh *m, struct qr_array *pool,
     const struct qr_mesh_ref *first, int which, size_t count, size_t size)
 {
+	unsigned char *named;
 	char *out;
 	size_t i;
 
 	if (pool->count == 0)
 		return 1;
 	if (count > SIZE_MAX / size || (out = calloc(count ? count : 1,
-	    size)) == NULL) {
+	    size)) == NULL || (named = calloc(pool->count, 1)) == NULL) {
+		if (count <= SIZE_MAX / size)
+			free(out);
 		m->failed = 1;
 		return 0;
 	}
 	for (i = 0; i < count; i++) {
 		int32_t key = which == 0 ? first[i].t : first[i].n;
 
-		if (key >= 0)
-			memcpy(out + i * size, (char *)pool->data +
-			    (size_t)key * size, size);
+		if (key < 0)
+			continue;
+		memcpy(out + i * size, (char *)pool->data + (size_t)key * size,
+		    size);
+		named[key] = 1;
 	}
+	/* Every named value is some vertex's: the rest no corner named. */
+	for (i = 0; i < pool->count; i++)
+		m->extra.unnamed_refs += !named[i];
+	free(named);
 	free(pool->data);
 	pool->data = out;
 	pool->count = pool->cap = count;
 	return 1;
+}
+
+/*
+ * Drops a pool (texture coordinates: which 0; normals: 1) that no vertex
+ * names, counting its values: the mesh then has none, rather than zeros.
+ */
+static void
+drop_unnamed(struct qr_mesh *m, struct qr_array *pool,
+    const struct qr_mesh_ref *first, int which, size_t nv)
+{
+	size_t i;
+
+	for (i = 0; i < nv; i++)
+		if ((which == 0 ? first[i].t : first[i].n) >= 0)
+			return;
+	m->extra.unnamed_refs += pool->count;
+	pool->count = 0;
 }
 
 /* Counts the vertices left without a normal or texture coordinate. */
@@ -516,6 +542,8 @@ split_corners(struct qr_mesh *m)
 	for (i = 0; i < nv; i++)
 		if (first[i].t == UNNAMED)
 			first[i].t = first[i].n = -1;
+	drop_unnamed(m, &m->texcoords, first, 0, nv);
+	drop_unnamed(m, &m->normals, first, 1, nv);
 	count_missing(m, first, nv);
 	if (!gather(m, &m->texcoords, first, 0, nv, 2 * sizeof(double)) ||
 	    !gather(m, &m->normals, first, 1, nv, 3 * sizeof(double)))
@@ -588,6 +616,8 @@ qr_mesh_finish(struct qr_mesh *m, uint64_t *bad_face)
 	} else if (m->refs.count == 0) {
 		/* No corner names a vt or vn: nothing to split, and the
 		 * vt and vn are nobody's. */
+		m->extra.unnamed_refs += m->texcoords.count +
+		    m->normals.count;
 		m->texcoords.count = m->normals.count = 0;
 	} else if ((st = split_corners(m)) != QR_OK) {
 		return st;
