@@ -202,7 +202,8 @@ check: deps deps-python deps-node lint-man
 	@echo "== glTF harness self-test"
 	@cd tests/gltf && python3 -B -m unittest -q test_harness
 	@echo "== building $(VARIANTS) on $(JOBS) jobs"
-	@$(PARALLEL) $(VARIANTS:%=build-%)
+	@t0=$$(date +%s); $(PARALLEL) $(VARIANTS:%=build-%) && \
+	echo "builds: done in $$(( $$(date +%s) - t0 )) s"
 	@rm -rf build/suites && mkdir -p build/suites
 	@$(PARALLEL) -k $(SUITES); status=$$?; \
 	passed=$$(ls build/suites | grep -c '\.passed$$'); \
@@ -219,21 +220,25 @@ $(VARIANTS:%=build-%): build-%: deps
 	@$(MAKE) --no-print-directory VARIANT=$* build/$*/quatrot \
 	    $(UNIT_TESTS:%=build/$*/%)
 
-# Each suite leaves build/suites/NAME.passed or NAME.failed behind.
-SUITE_RESULT = && touch build/suites/$@.passed || \
-	{ touch build/suites/$@.failed; exit 1; }
+# Each suite leaves build/suites/NAME.passed or NAME.failed behind and
+# says how long it took (CI has a time budget; this shows where it goes).
+SUITE_START  = t0=$$(date +%s);
+SUITE_RESULT = && { touch build/suites/$@.passed; \
+	echo "$@: passed in $$(( $$(date +%s) - t0 )) s"; } || \
+	{ touch build/suites/$@.failed; \
+	echo "$@: FAILED after $$(( $$(date +%s) - t0 )) s"; exit 1; }
 $(VARIANTS:%=suite-%): suite-%:
-	@$(MAKE) --no-print-directory VARIANT=$* test $(SUITE_RESULT)
+	@$(SUITE_START) $(MAKE) --no-print-directory VARIANT=$* test $(SUITE_RESULT)
 suite-gltf-release suite-gltf-asan: suite-gltf-%:
-	@$(MAKE) --no-print-directory VARIANT=$* test-gltf $(SUITE_RESULT)
+	@$(SUITE_START) $(MAKE) --no-print-directory VARIANT=$* test-gltf $(SUITE_RESULT)
 suite-fuzz:
 	@echo "== fuzz corpus replay (gcc, ASan+UBSan)"
-	@$(MAKE) --no-print-directory -s -f tests/fuzz/Makefile.fuzz \
+	@$(SUITE_START) $(MAKE) --no-print-directory -s -f tests/fuzz/Makefile.fuzz \
 	    replay-gcc $(SUITE_RESULT)
 suite-install:
-	@$(MAKE) --no-print-directory test-install $(SUITE_RESULT)
+	@$(SUITE_START) $(MAKE) --no-print-directory test-install $(SUITE_RESULT)
 suite-faults:
-	@$(MAKE) --no-print-directory VARIANT=release test-faults $(SUITE_RESULT)
+	@$(SUITE_START) $(MAKE) --no-print-directory VARIANT=release test-faults $(SUITE_RESULT)
 
 # A disk that fills in the middle of a write (a small tmpfs, mounted when
 # run as root) and SIGKILL in the middle of one.
