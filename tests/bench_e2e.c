@@ -4,7 +4,8 @@
  * GLB of 40000 one-triangle parts, then times quatrot rotating each file
  * against cp(1) copying it, and reports wall time, throughput and peak
  * memory as "BENCH name value unit" lines.  The PLY and OBJ of 1M
- * vertices are also converted into GLB, beside trimesh.  With BENCH_FLOOR
+ * vertices are also converted into GLB, beside trimesh, and so are an
+ * OBJ and a PLY of a 1000 x 1000 grid (2M triangles).  With BENCH_FLOOR
  * (the bench_floor program), an OBJ rotation's CPU time is put beside the
  * floor of parsing and formatting the file's numbers.
  *
@@ -106,6 +107,20 @@ write_ply(const char *path, size_t n)
 	finish(f, path);
 }
 
+/* The v and then the vn statements of n vertices with normals. */
+static void
+write_obj_vectors(FILE *f, float (*v)[6], size_t n)
+{
+	size_t i;
+
+	for (i = 0; i < n; i++)
+		fprintf(f, "v %.7g %.7g %.7g\n", (double)v[i][0],
+		    (double)v[i][1], (double)v[i][2]);
+	for (i = 0; i < n; i++)
+		fprintf(f, "vn %.7g %.7g %.7g\n", (double)v[i][3],
+		    (double)v[i][4], (double)v[i][5]);
+}
+
 static void
 write_obj(const char *path, size_t n)
 {
@@ -118,17 +133,68 @@ write_obj(const char *path, size_t n)
 	for (i = 0; i < n; i++)
 		random_vertex(v[i]);
 	fprintf(f, "# quatrot benchmark mesh\no mesh\n");
-	for (i = 0; i < n; i++)
-		fprintf(f, "v %.7g %.7g %.7g\n", (double)v[i][0],
-		    (double)v[i][1], (double)v[i][2]);
-	for (i = 0; i < n; i++)
-		fprintf(f, "vn %.7g %.7g %.7g\n", (double)v[i][3],
-		    (double)v[i][4], (double)v[i][5]);
+	write_obj_vectors(f, v, n);
 	for (i = 0; i < n / 2; i++) {
 		size_t a = i % n + 1, b = (i + 1) % n + 1, c = (i + 2) % n + 1;
 
 		fprintf(f, "f %zu//%zu %zu//%zu %zu//%zu\n", a, a, b, b, c, c);
 	}
+	free(v);
+	finish(f, path);
+}
+
+/*
+ * A grid of side x side vertices, each in two triangles or more, with a
+ * normal each (as a scan or a modeller's mesh is: every vertex in a
+ * face): as an OBJ of v, vn and f v//vn, or as a binary PLY.
+ */
+static void
+write_grid(const char *path, size_t side, int ply)
+{
+	FILE *f = create(path);
+	size_t n = side * side, faces = 2 * (side - 1) * (side - 1), i, j;
+	float (*v)[6] = malloc(n * sizeof(*v));
+
+	if (v == NULL)
+		exit(1);
+	for (i = 0; i < n; i++) {
+		random_vertex(v[i]);
+		v[i][0] = (float)(i % side) / 10;
+		v[i][1] = (float)(i / side) / 10;
+	}
+	if (ply) {
+		fprintf(f, "ply\nformat binary_little_endian 1.0\n"
+		    "element vertex %zu\nproperty float x\nproperty float y\n"
+		    "property float z\nproperty float nx\nproperty float ny\n"
+		    "property float nz\nelement face %zu\n"
+		    "property list uchar int vertex_indices\nend_header\n",
+		    n, faces);
+		fwrite(v, sizeof(*v), n, f);
+	} else {
+		write_obj_vectors(f, v, n);
+	}
+	for (j = 0; j + 1 < side; j++)
+		for (i = 0; i + 1 < side; i++) {
+			size_t a = j * side + i, t[2][3] = {
+			    { a, a + 1, a + side }, { a + 1, a + side + 1,
+			    a + side } };
+			int k;
+
+			for (k = 0; k < 2; k++) {
+				unsigned char c = 3;
+				int32_t idx[3] = { (int32_t)t[k][0],
+				    (int32_t)t[k][1], (int32_t)t[k][2] };
+
+				if (ply) {
+					fwrite(&c, 1, 1, f);
+					fwrite(idx, sizeof(idx), 1, f);
+				} else {
+					fprintf(f, "f %d//%d %d//%d %d//%d\n",
+					    idx[0] + 1, idx[0] + 1, idx[1] + 1,
+					    idx[1] + 1, idx[2] + 1, idx[2] + 1);
+				}
+			}
+		}
 	free(v);
 	finish(f, path);
 }
@@ -500,6 +566,19 @@ main(int argc, char *argv[])
 		snprintf(name, sizeof(name), "e2e_glb_%zum", n / 1000000);
 		write_glb(in, n);
 		bench(argv[1], in, out, name);
+		unlink(in);
+		unlink(out);
+	}
+	/* Issue 10's figures on a mesh whose every vertex is in a face: the
+	 * meshes above leave half of theirs out of every face, which a GLB
+	 * then holds without normals. */
+	for (i = 0; i < 2; i++) {
+		snprintf(in, sizeof(in), "%s/grid.%s", argv[2], i ? "ply" :
+		    "obj");
+		snprintf(out, sizeof(out), "%s/out.glb", argv[2]);
+		write_grid(in, 1000, (int)i);
+		bench_convert(argv[1], in, out, i ? "convert_grid_ply_glb_1m" :
+		    "convert_grid_obj_glb_1m");
 		unlink(in);
 		unlink(out);
 	}

@@ -10,6 +10,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,10 +20,18 @@
 #include "mesh_read.h"
 #include "quatrot/mesh.h"
 
-static const double *
+/* Value i of a, which these tests' meshes store as float. */
+static const float *
+vector(const struct qr_mesh *m, const struct qr_array *a, size_t i)
+{
+	assert_false(m->doubles);
+	return (const float *)a->data + (a == &m->texcoords ? 2 : 3) * i;
+}
+
+static const float *
 position(const struct qr_mesh *m, size_t i)
 {
-	return (const double *)m->positions.data + 3 * i;
+	return vector(m, &m->positions, i);
 }
 
 static uint32_t
@@ -84,8 +93,8 @@ test_obj_corners_split(void **state)
 	assert_int_equal(corner(&m, 5), 3);
 	assert_true(position(&m, 4)[0] == 0 && position(&m, 4)[1] == 0);
 	assert_true(position(&m, 5)[0] == 0 && position(&m, 5)[1] == 1);
-	assert_true(((const double *)m.normals.data)[3 * 4 + 2] == -1);
-	assert_true(((const double *)m.normals.data)[3 * 0 + 2] == 1);
+	assert_true(vector(&m, &m.normals, 4)[2] == -1);
+	assert_true(vector(&m, &m.normals, 0)[2] == 1);
 	qr_mesh_free(&m);
 }
 
@@ -216,6 +225,152 @@ test_stl_welds(void **state)
 	qr_mesh_free(&m);
 }
 
+/*
+ * An OBJ's vectors are float32 where their tokens have at most 9
+ * significant digits: the mesh stores floats, each the nearest float to
+ * its token (0.1 is not the double 0.1 rounded twice).
+ */
+static void
+test_obj_floats(void **state)
+{
+	struct qr_mesh m;
+	uint64_t bad;
+
+	(void)state;
+	assert_int_equal(collect(0, "v 0.1 0.2 0.3\nv 1e-3 -2 3.5\n"
+	    "vt 0.25 0.125\nf 1/1 2/1 1/1\n", &m), QR_OK);
+	assert_false(m.doubles);
+	assert_false(m.wide);
+	assert_true(position(&m, 0)[0] == 0.1f &&
+	    position(&m, 0)[1] == 0.2f && position(&m, 0)[2] == 0.3f);
+	assert_true(position(&m, 1)[0] == 1e-3f);
+	assert_true(vector(&m, &m.texcoords, 0)[1] == 0.125f);
+	assert_int_equal(qr_mesh_finish(&m, &bad), QR_OK);
+	qr_mesh_free(&m);
+}
+
+/*
+ * A vector with a token of more than 9 digits (or beyond float's range)
+ * is double: from it on the mesh stores doubles, the float vectors before
+ * it widened exactly, each vector keeping its own precision.
+ */
+static void
+test_obj_widens(void **state)
+{
+	struct qr_mesh m;
+	double v[3];
+
+	(void)state;
+	assert_int_equal(collect(0, "v 0.1 0.2 0.3\nv 0.1234567891234 0.2 "
+	    "0.3\nv 0.1 0.2 0.3\nv 1e300 0 0\nvn 0 0 1\n", &m), QR_OK);
+	assert_true(m.doubles);
+	assert_true(m.wide);
+	qr_mesh_get(&m, &m.positions, 0, v);
+	assert_true(v[0] == (double)0.1f && v[2] == (double)0.3f);
+	qr_mesh_get(&m, &m.positions, 1, v);
+	/* The whole vector is read in double, the short tokens too. */
+	assert_true(v[0] == 0.1234567891234 && v[1] == 0.2 && v[2] == 0.3);
+	qr_mesh_get(&m, &m.positions, 2, v);
+	assert_true(v[0] == (double)0.1f);
+	qr_mesh_get(&m, &m.positions, 3, v);
+	assert_true(v[0] == 1e300);
+	qr_mesh_get(&m, &m.normals, 0, v);
+	assert_true(v[2] == 1);
+	qr_mesh_free(&m);
+}
+
+/*
+ * A part in double appended to a mesh of floats widens the mesh; a part
+ * of floats appended to a mesh of doubles is widened as it goes in.
+ */
+static void
+test_append_widens(void **state)
+{
+	struct qr_mesh m, part;
+	const double a[3] = { 0.5, 1.5, 2.5 }, b[3] = { 0.1, 0.2, 0.3 };
+	double v[3];
+
+	(void)state;
+	qr_mesh_init(&m, 0);
+	qr_mesh_init(&part, 0);
+	qr_mesh_position(&m, a);
+	qr_mesh_widen(&part, 1);
+	qr_mesh_position(&part, b);
+	assert_int_equal(qr_mesh_append(&m, &part), 1);
+	assert_true(m.doubles && m.wide);
+	qr_mesh_get(&m, &m.positions, 0, v);
+	assert_true(v[0] == 0.5 && v[2] == 2.5);
+	qr_mesh_get(&m, &m.positions, 1, v);
+	assert_true(v[0] == 0.1 && v[2] == 0.3);
+	qr_mesh_free(&part);
+	qr_mesh_init(&part, 0);
+	qr_mesh_position(&part, b);
+	assert_int_equal(qr_mesh_append(&m, &part), 1);
+	qr_mesh_get(&m, &m.positions, 2, v);
+	assert_true(v[0] == (double)0.1f && v[2] == (double)0.3f);
+	assert_false(m.failed);
+	qr_mesh_free(&part);
+	qr_mesh_free(&m);
+}
+
+/*
+ * Floats so large that a turn (and the pivot's shift) could take them
+ * beyond float's range are turned in double: finite, for a target that
+ * holds doubles to write.
+ */
+static void
+test_rotate_near_float_limit(void **state)
+{
+	struct qr_mesh m;
+	struct qr_rotation r;
+	struct qr_quat q;
+	struct qr_vec3 z = { 0, 0, 1 };
+	const double p[3] = { 3e38, 3e38, 0 };
+	double v[3];
+	uint64_t bad;
+
+	(void)state;
+	qr_mesh_init(&m, 1);
+	qr_mesh_position(&m, p);
+	assert_false(m.doubles);
+	assert_int_equal(qr_mesh_finish(&m, &bad), QR_OK);
+	assert_int_equal(qr_quat_from_axis_angle_units(z, 45, QR_DEGREES, &q),
+	    QR_OK);
+	assert_int_equal(qr_rotation_init(q, NULL, &r), QR_OK);
+	assert_int_equal(qr_mesh_rotate(&m, &r), QR_OK);
+	assert_true(m.doubles);
+	assert_false(m.wide);
+	qr_mesh_get(&m, &m.positions, 0, v);
+	assert_true(fabs(v[1] / ((double)3e38f * sqrt(2)) - 1) < 1e-15);
+	assert_false(qr_mesh_fits_float(&m));
+	qr_mesh_free(&m);
+}
+
+/* A PLY's double or 32-bit integer position is held in double. */
+static void
+test_ply_widens(void **state)
+{
+	struct qr_mesh m;
+	double v[3];
+
+	(void)state;
+	assert_int_equal(collect(1, "ply\nformat ascii 1.0\nelement vertex 1\n"
+	    "property int x\nproperty int y\nproperty int z\nend_header\n"
+	    "16777217 0 -16777217\n", &m), QR_OK);
+	assert_true(m.doubles);
+	assert_false(m.wide);
+	qr_mesh_get(&m, &m.positions, 0, v);
+	assert_true(v[0] == 16777217 && v[2] == -16777217);
+	qr_mesh_free(&m);
+	assert_int_equal(collect(1, "ply\nformat ascii 1.0\nelement vertex 1\n"
+	    "property float x\nproperty float y\nproperty double z\n"
+	    "end_header\n0.1 0.1 0.1\n", &m), QR_OK);
+	assert_true(m.doubles && m.wide);
+	qr_mesh_get(&m, &m.positions, 0, v);
+	assert_true(v[0] == (double)0.1f && v[2] == 0.1);
+	qr_mesh_free(&m);
+}
+
 int
 main(void)
 {
@@ -226,6 +381,11 @@ main(void)
 		cmocka_unit_test(test_triangulate),
 		cmocka_unit_test(test_hostile_counts),
 		cmocka_unit_test(test_stl_welds),
+		cmocka_unit_test(test_obj_floats),
+		cmocka_unit_test(test_obj_widens),
+		cmocka_unit_test(test_append_widens),
+		cmocka_unit_test(test_rotate_near_float_limit),
+		cmocka_unit_test(test_ply_widens),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -14,6 +14,12 @@
  * nothing.  An allocation failure is sticky: failed is set, the rest is
  * dropped, and qr_mesh_finish() returns QR_ERR_NOMEM.
  *
+ * Positions, normals and texture coordinates are stored as float, as
+ * every float format holds them and as a text vector of at most 9
+ * significant digits is read (float32, as the rotation of such a vector
+ * takes it), until a value needs double: qr_mesh_widen() then makes every
+ * one of them double, exactly.  A mesh of floats takes half the memory.
+ *
  * What a target format cannot hold is counted in struct qr_mesh_kept and
  * reported by the caller (see qr_mesh_losses()).
  */
@@ -33,11 +39,6 @@ extern "C" {
 
 /* The vertex index of a corner that names no vertex. */
 #define QR_MESH_NO_VERTEX	UINT32_MAX
-
-/* An OBJ corner's vt and vn: 0-based indices, -1 for none. */
-struct qr_mesh_ref {
-	int32_t		t, n;
-};
 
 /* What the input held beside the mesh, counted for the loss report. */
 struct qr_mesh_extra {
@@ -64,17 +65,18 @@ struct qr_mesh_extra {
 };
 
 struct qr_mesh {
-	struct qr_array	positions;	/* double x y z */
-	struct qr_array	normals;	/* double x y z */
-	struct qr_array	texcoords;	/* double u v */
+	/* float, or double where doubles is set: */
+	struct qr_array	positions;	/* x y z */
+	struct qr_array	normals;	/* x y z */
+	struct qr_array	texcoords;	/* u v */
 	struct qr_array	colors;		/* float r g b a, in [0, 1] */
 	struct qr_array	corners;	/* uint32_t vertex of each corner */
 	/*
-	 * OBJ: struct qr_mesh_ref of each corner, made at the first corner
-	 * with a vt or vn (none before it had one); freed by
-	 * qr_mesh_finish().
+	 * OBJ: the int32_t vt (ref_t) and vn (ref_n) index of each corner,
+	 * -1 for none, each made at the first corner that names one (the
+	 * corners before it named none); freed by qr_mesh_finish().
 	 */
-	struct qr_array	refs;
+	struct qr_array	ref_t, ref_n;
 	struct qr_array	faces;		/* uint32_t corners in each face */
 	/*
 	 * Normals, texture coordinates and colours are one per vertex (PLY,
@@ -84,7 +86,8 @@ struct qr_mesh {
 	/* A corner counted back from the last value (OBJ's negative index). */
 	int		relative;
 	int		has_alpha;	/* a colour had its own alpha */
-	int		wide;		/* a value needs double precision */
+	int		wide;		/* an input value needs double */
+	int		doubles;	/* the vectors are stored as double */
 	struct qr_mesh_extra extra;
 	int		failed;		/* an allocation failed */
 	/* Set by qr_mesh_finish(): every array one entry per vertex. */
@@ -112,9 +115,38 @@ void		qr_mesh_texcoord(struct qr_mesh *m, const double uv[2]);
 void		qr_mesh_color(struct qr_mesh *m, const float rgba[4]);
 
 /*
+ * Makes m store its positions, normals and texture coordinates as double
+ * from now on, the values it holds widened exactly; does nothing if it
+ * does already.  wide says whether an input value needs double (which a
+ * float format then reports as rounded) or only the computation that made
+ * the values does (a glTF asset's placed vertices).  Memory running out
+ * sets m->failed.
+ */
+void		qr_mesh_widen(struct qr_mesh *m, int wide);
+
+/*
+ * Number k (counting numbers, not vectors) of positions, normals or
+ * texcoords of m, as a double, whichever way m stores them.
+ */
+static inline double
+qr_mesh_number(const struct qr_mesh *m, const struct qr_array *a, size_t k)
+{
+	return m->doubles ? ((const double *)a->data)[k] :
+	    (double)((const float *)a->data)[k];
+}
+
+/*
+ * Value i of positions, normals (3 numbers) or texcoords (2) of m, as
+ * doubles into out, whichever way m stores them.
+ */
+void		qr_mesh_get(const struct qr_mesh *m, const struct qr_array *a,
+		    size_t i, double *out);
+
+/*
  * Adds n items at once to one of m's value arrays (positions, normals,
  * texcoords, colors) and returns where the caller writes them, as the
- * functions above would; NULL when memory runs out (m->failed set).
+ * functions above would: float or double vectors as m->doubles says,
+ * float colours.  NULL when memory runs out (m->failed set).
  */
 void		*qr_mesh_values(struct qr_mesh *m, struct qr_array *a,
 		    size_t n);
@@ -148,8 +180,8 @@ void		qr_mesh_face_end(struct qr_mesh *m);
  * a record again from its start forgets what it added of it.
  */
 struct qr_mesh_mark {
-	size_t		positions, normals, texcoords, colors, corners, refs;
-	size_t		faces;
+	size_t		positions, normals, texcoords, colors, corners;
+	size_t		ref_t, ref_n, faces;
 };
 
 void		qr_mesh_save(const struct qr_mesh *m, struct qr_mesh_mark *k);
@@ -185,13 +217,16 @@ qr_status	qr_mesh_finish(struct qr_mesh *m, uint64_t *bad_face);
 
 /*
  * Rotates a finished mesh: positions as points, normals as directions,
- * in double through the kernel (signed axis permutations exactly).
+ * in double through the kernel (signed axis permutations exactly), each
+ * result stored as m stores it.  Floats that the turn could take beyond
+ * float's range are widened first.  QR_ERR_NOMEM if that fails.
  */
-void		qr_mesh_rotate(struct qr_mesh *m, const struct qr_rotation *rot);
+qr_status	qr_mesh_rotate(struct qr_mesh *m, const struct qr_rotation *rot);
 
 /*
  * Whether every position, normal and texture coordinate of m is within
- * the range of float, which every writer but OBJ's and OFF's stores.
+ * the range of float, which every writer but OBJ's and OFF's stores
+ * (always, for a mesh of floats).
  */
 int		qr_mesh_fits_float(const struct qr_mesh *m);
 

@@ -189,15 +189,17 @@ read_mesh(struct request *req, enum qr_format from, struct qr_reader *in,
 static void
 mesh_pivot(struct request *req, const struct qr_mesh *m)
 {
-	const double *p = m->positions.data;
 	struct qr_bounds b;
+	double p[3];
 	size_t i;
 
 	if (req->pivot != PIVOT_CENTER && req->pivot != PIVOT_CENTROID)
 		return;
 	qr_bounds_init(&b);
-	for (i = 0; i < m->positions.count; i++)
-		qr_bounds_add(&b, p + 3 * i);
+	for (i = 0; i < m->positions.count; i++) {
+		qr_mesh_get(m, &m->positions, i, p);
+		qr_bounds_add(&b, p);
+	}
 	pivot_from_bounds(req, &b);
 }
 
@@ -442,7 +444,10 @@ turn_and_write(struct request *req, struct qr_quat total, enum qr_format from,
 	if (qr_rotation_init(total, req->pivot == PIVOT_ORIGIN ? NULL :
 	    &req->pivot_point, &rot) != QR_OK)
 		return usage_status("the composed rotation is degenerate");
-	qr_mesh_rotate(m, &rot);
+	if (qr_mesh_rotate(m, &rot) != QR_OK) {
+		say("%s: %s: out of memory\n", progname, input_name(req));
+		return EXIT_INPUT;
+	}
 	if (to != QR_FORMAT_OBJ && to != QR_FORMAT_OFF && !qr_mesh_fits_float(m)) {
 		say("%s: %s: a turned value is beyond the range of float, which "
 		    "%s stores; nothing was written\n", progname,

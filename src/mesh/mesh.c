@@ -32,7 +32,8 @@ qr_mesh_free(struct qr_mesh *m)
 	free(m->texcoords.data);
 	free(m->colors.data);
 	free(m->corners.data);
-	free(m->refs.data);
+	free(m->ref_t.data);
+	free(m->ref_n.data);
 	free(m->faces.data);
 	qr_mesh_init(m, 0);
 }
@@ -48,11 +49,12 @@ qr_mesh_empty(struct qr_mesh *m)
 	m->texcoords = kept.texcoords;
 	m->colors = kept.colors;
 	m->corners = kept.corners;
-	m->refs = kept.refs;
+	m->ref_t = kept.ref_t;
+	m->ref_n = kept.ref_n;
 	m->faces = kept.faces;
 	m->positions.count = m->normals.count = m->texcoords.count = 0;
-	m->colors.count = m->corners.count = m->refs.count = 0;
-	m->faces.count = 0;
+	m->colors.count = m->corners.count = 0;
+	m->ref_t.count = m->ref_n.count = m->faces.count = 0;
 }
 
 size_t
@@ -67,31 +69,39 @@ qr_mesh_faces(const struct qr_mesh *m)
 	return m->faces.count;
 }
 
+/* Adds a vector of n numbers to a, as m stores vectors. */
+static void
+add_vector(struct qr_mesh *m, struct qr_array *a, const double *v, int n)
+{
+	void *d = grow(m, a, (size_t)n * (m->doubles ? sizeof(double) :
+	    sizeof(float)));
+	int i;
+
+	if (d == NULL)
+		return;
+	if (m->doubles)
+		memcpy(d, v, (size_t)n * sizeof(double));
+	else
+		for (i = 0; i < n; i++)
+			((float *)d)[i] = (float)v[i];
+}
+
 void
 qr_mesh_position(struct qr_mesh *m, const double p[3])
 {
-	double *d = grow(m, &m->positions, 3 * sizeof(double));
-
-	if (d != NULL)
-		memcpy(d, p, 3 * sizeof(double));
+	add_vector(m, &m->positions, p, 3);
 }
 
 void
 qr_mesh_normal(struct qr_mesh *m, const double n[3])
 {
-	double *d = grow(m, &m->normals, 3 * sizeof(double));
-
-	if (d != NULL)
-		memcpy(d, n, 3 * sizeof(double));
+	add_vector(m, &m->normals, n, 3);
 }
 
 void
 qr_mesh_texcoord(struct qr_mesh *m, const double uv[2])
 {
-	double *d = grow(m, &m->texcoords, 2 * sizeof(double));
-
-	if (d != NULL)
-		memcpy(d, uv, 2 * sizeof(double));
+	add_vector(m, &m->texcoords, uv, 2);
 }
 
 void
@@ -103,17 +113,81 @@ qr_mesh_color(struct qr_mesh *m, const float rgba[4])
 		memcpy(d, rgba, 4 * sizeof(float));
 }
 
+/* The numbers in a vector of m's array a: 0 if a holds no vectors. */
+static size_t
+vector_width(const struct qr_mesh *m, const struct qr_array *a)
+{
+	if (a == &m->texcoords)
+		return 2;
+	return a == &m->positions || a == &m->normals ? 3 : 0;
+}
+
 /* The size of an item of m's array a. */
 static size_t
 item_size(const struct qr_mesh *m, const struct qr_array *a)
 {
+	size_t w = vector_width(m, a);
+
 	if (a == &m->colors)
 		return 4 * sizeof(float);
-	if (a == &m->texcoords)
-		return 2 * sizeof(double);
-	if (a == &m->positions || a == &m->normals)
-		return 3 * sizeof(double);
-	return a == &m->refs ? sizeof(struct qr_mesh_ref) : sizeof(uint32_t);
+	if (w > 0)
+		return w * (m->doubles ? sizeof(double) : sizeof(float));
+	/* corners, faces, ref_t, ref_n */
+	return sizeof(uint32_t);
+}
+
+/*
+ * Replaces the floats of a (n to an item) with the same values as
+ * doubles.  Memory running out empties a, so that nothing of float size
+ * is taken for doubles (m->failed drops the rest anyway).
+ */
+static void
+widen_array(struct qr_mesh *m, struct qr_array *a, size_t n)
+{
+	const float *f = a->data;
+	double *d;
+	size_t i, count = a->count * n;
+
+	if (a->data == NULL)
+		return;
+	if (a->count > SIZE_MAX / n / sizeof(double) ||
+	    (d = malloc(count ? count * sizeof(double) : 1)) == NULL) {
+		free(a->data);
+		memset(a, 0, sizeof(*a));
+		m->failed = 1;
+		return;
+	}
+	for (i = 0; i < count; i++)
+		d[i] = f[i];
+	free(a->data);
+	a->data = d;
+	a->cap = a->count;
+}
+
+void
+qr_mesh_widen(struct qr_mesh *m, int wide)
+{
+	m->wide |= wide;
+	if (m->doubles)
+		return;
+	widen_array(m, &m->positions, 3);
+	widen_array(m, &m->normals, 3);
+	widen_array(m, &m->texcoords, 2);
+	m->doubles = 1;
+}
+
+void
+qr_mesh_get(const struct qr_mesh *m, const struct qr_array *a, size_t i,
+    double *out)
+{
+	size_t w = vector_width(m, a), k;
+
+	if (m->doubles) {
+		memcpy(out, (const double *)a->data + w * i, w * sizeof(double));
+		return;
+	}
+	for (k = 0; k < w; k++)
+		out[k] = ((const float *)a->data)[w * i + k];
 }
 
 void *
@@ -159,11 +233,38 @@ ref_index(int64_t i)
 	return i == -1 ? -1 : i >= 0 && i < INT32_MAX ? (int32_t)i : INT32_MAX;
 }
 
+/*
+ * Pads refs (ref_t or ref_n) with -1 up to corners corners: the corners
+ * before the first that named a vt (or vn) named none.
+ */
+static void
+pad_refs(struct qr_mesh *m, struct qr_array *refs, size_t corners)
+{
+	int32_t *r;
+	size_t k, gap = corners - refs->count;
+
+	if (gap == 0 || (r = qr_array_extend(refs, sizeof(*r), gap,
+	    &m->failed)) == NULL)
+		return;
+	for (k = 0; k < gap; k++)
+		r[k] = -1;
+}
+
+/* Gives the last corner the vt or vn index i in refs, if it needs one. */
+static void
+corner_ref(struct qr_mesh *m, struct qr_array *refs, int64_t i)
+{
+	if (i == -1 && refs->count == 0)
+		return;
+	pad_refs(m, refs, m->corners.count);
+	if (!m->failed)
+		((int32_t *)refs->data)[refs->count - 1] = ref_index(i);
+}
+
 void
 qr_mesh_face_corner(struct qr_mesh *m, int64_t v, int64_t t, int64_t n)
 {
 	uint32_t *c;
-	struct qr_mesh_ref *r;
 
 	if (m->faces.count == 0 ||
 	    (c = grow(m, &m->corners, sizeof(*c))) == NULL)
@@ -171,17 +272,10 @@ qr_mesh_face_corner(struct qr_mesh *m, int64_t v, int64_t t, int64_t n)
 	*c = v >= 0 && v < QR_MESH_NO_VERTEX ? (uint32_t)v :
 	    QR_MESH_NO_VERTEX;
 	((uint32_t *)m->faces.data)[m->faces.count - 1]++;
-	if (m->per_vertex || (t == -1 && n == -1 && m->refs.count == 0))
+	if (m->per_vertex)
 		return;
-	/* The corners before the first with a vt or vn had none. */
-	while (m->refs.count < m->corners.count && !m->failed)
-		if ((r = grow(m, &m->refs, sizeof(*r))) != NULL)
-			r->t = r->n = -1;
-	if (m->failed)
-		return;
-	r = (struct qr_mesh_ref *)m->refs.data + m->refs.count - 1;
-	r->t = ref_index(t);
-	r->n = ref_index(n);
+	corner_ref(m, &m->ref_t, t);
+	corner_ref(m, &m->ref_n, n);
 }
 
 void
@@ -198,7 +292,8 @@ qr_mesh_save(const struct qr_mesh *m, struct qr_mesh_mark *k)
 	k->texcoords = m->texcoords.count;
 	k->colors = m->colors.count;
 	k->corners = m->corners.count;
-	k->refs = m->refs.count;
+	k->ref_t = m->ref_t.count;
+	k->ref_n = m->ref_n.count;
 	k->faces = m->faces.count;
 }
 
@@ -210,20 +305,46 @@ qr_mesh_rewind(struct qr_mesh *m, const struct qr_mesh_mark *k)
 	m->texcoords.count = k->texcoords;
 	m->colors.count = k->colors;
 	m->corners.count = k->corners;
-	m->refs.count = k->refs;
+	m->ref_t.count = k->ref_t;
+	m->ref_n.count = k->ref_n;
 	m->faces.count = k->faces;
 }
 
-/* Appends the items of from to a (both of m's kind a), or sets m->failed. */
+/*
+ * Appends the items of from, an array of part, to a (both of m's kind a),
+ * vectors widened where part stores floats and m doubles; or sets
+ * m->failed.
+ */
 static void
-append_items(struct qr_mesh *m, struct qr_array *a, const struct qr_array *from)
+append_items(struct qr_mesh *m, struct qr_array *a,
+    const struct qr_mesh *part, const struct qr_array *from)
 {
+	size_t i, w = vector_width(m, a);
 	void *d;
 
-	if (from->count == 0)
+	if (from->count == 0 || (d = qr_mesh_values(m, a, from->count)) ==
+	    NULL)
 		return;
-	if ((d = qr_mesh_values(m, a, from->count)) != NULL)
+	if (w > 0 && m->doubles && !part->doubles)
+		for (i = 0; i < w * from->count; i++)
+			((double *)d)[i] = ((const float *)from->data)[i];
+	else
 		memcpy(d, from->data, from->count * item_size(m, a));
+}
+
+/*
+ * Appends part's refs (ref_t or ref_n) to m's: where either has them, the
+ * corners of the other that have none get -1.
+ */
+static void
+append_refs(struct qr_mesh *m, struct qr_array *refs,
+    const struct qr_mesh *part, const struct qr_array *from)
+{
+	if (refs->count == 0 && from->count == 0)
+		return;
+	pad_refs(m, refs, m->corners.count);
+	append_items(m, refs, part, from);
+	pad_refs(m, refs, m->corners.count + part->corners.count);
 }
 
 int
@@ -231,7 +352,6 @@ qr_mesh_append(struct qr_mesh *m, const struct qr_mesh *part)
 {
 	uint64_t *sum = (uint64_t *)&m->extra;
 	const uint64_t *add = (const uint64_t *)&part->extra;
-	struct qr_mesh_ref none = { -1, -1 }, *r;
 	size_t i;
 
 	_Static_assert(sizeof(struct qr_mesh_extra) % sizeof(uint64_t) == 0,
@@ -240,27 +360,18 @@ qr_mesh_append(struct qr_mesh *m, const struct qr_mesh *part)
 	    part->positions.count > 0 && (m->colors.count > 0) !=
 	    (part->colors.count > 0)))
 		return 0;
-	/*
-	 * Once a corner had a vt or vn, every corner after it has refs (see
-	 * qr_mesh_face_corner()): where m or the part has them, the corners
-	 * of the other that have none get (-1, -1).
-	 */
-	if (m->refs.count > 0 || part->refs.count > 0) {
-		while (m->refs.count < m->corners.count &&
-		    (r = grow(m, &m->refs, sizeof(*r))) != NULL)
-			*r = none;
-		append_items(m, &m->refs, &part->refs);
-		while (m->refs.count < m->corners.count +
-		    part->corners.count && (r = grow(m, &m->refs,
-		    sizeof(*r))) != NULL)
-			*r = none;
-	}
-	append_items(m, &m->positions, &part->positions);
-	append_items(m, &m->normals, &part->normals);
-	append_items(m, &m->texcoords, &part->texcoords);
-	append_items(m, &m->colors, &part->colors);
-	append_items(m, &m->corners, &part->corners);
-	append_items(m, &m->faces, &part->faces);
+	if (part->doubles)
+		qr_mesh_widen(m, 0);
+	/* Once a corner had a vt or vn, every corner after it has refs (see
+	 * qr_mesh_face_corner()). */
+	append_refs(m, &m->ref_t, part, &part->ref_t);
+	append_refs(m, &m->ref_n, part, &part->ref_n);
+	append_items(m, &m->positions, part, &part->positions);
+	append_items(m, &m->normals, part, &part->normals);
+	append_items(m, &m->texcoords, part, &part->texcoords);
+	append_items(m, &m->colors, part, &part->colors);
+	append_items(m, &m->corners, part, &part->corners);
+	append_items(m, &m->faces, part, &part->faces);
 	for (i = 0; i < sizeof(m->extra) / sizeof(uint64_t); i++)
 		sum[i] += add[i];
 	m->has_alpha |= part->has_alpha;
@@ -284,33 +395,33 @@ static int64_t
 check_corners(struct qr_mesh *m)
 {
 	const uint32_t *c = m->corners.data, *faces = m->faces.data;
-	struct qr_mesh_ref *r = m->refs.data;
+	int32_t *rt = m->ref_t.data, *rn = m->ref_n.data;
 	size_t f, k, at = 0, nv = m->positions.count;
+	size_t nt = m->texcoords.count, nn = m->normals.count;
 
 	/* Without refs, the corners alone; the face only for the message. */
-	for (k = 0; m->refs.count == 0 && k < m->corners.count; k++)
+	for (k = 0; k < m->corners.count; k++)
 		if (c[k] >= nv)
 			break;
-	if (m->refs.count == 0 && k == m->corners.count)
+	if (k == m->corners.count) {
+		/* As viewers do, a reference to a vt or vn that does not
+		 * exist is left out. */
+		for (k = 0; k < m->ref_t.count; k++)
+			if (!names_value(rt[k], nt)) {
+				rt[k] = -1;
+				m->extra.missing_refs++;
+			}
+		for (k = 0; k < m->ref_n.count; k++)
+			if (!names_value(rn[k], nn)) {
+				rn[k] = -1;
+				m->extra.missing_refs++;
+			}
 		return -1;
-	for (f = 0; f < m->faces.count; f++) {
-		for (k = 0; k < faces[f]; k++, at++) {
+	}
+	for (f = 0; f < m->faces.count; f++)
+		for (k = 0; k < faces[f]; k++, at++)
 			if (c[at] >= nv)
 				return (int64_t)f;
-			if (at >= m->refs.count)
-				continue;
-			/* As viewers do, a reference to a vt or vn that does
-			 * not exist is left out. */
-			if (!names_value(r[at].t, m->texcoords.count)) {
-				r[at].t = -1;
-				m->extra.missing_refs++;
-			}
-			if (!names_value(r[at].n, m->normals.count)) {
-				r[at].n = -1;
-				m->extra.missing_refs++;
-			}
-		}
-	}
 	return -1;
 }
 
@@ -402,11 +513,11 @@ repeat_item(struct qr_mesh *m, struct qr_array *a, size_t i, size_t size)
 
 /*
  * Builds a per-vertex array of count values from pool, vertex i taking
- * the value first[i].t (which, 0) or first[i].n (1) names, zeros for -1.
+ * the value first[i] names, zeros for -1.
  */
 static int
-gather(struct qr_mesh *m, struct qr_array *pool,
-    const struct qr_mesh_ref *first, int which, size_t count, size_t size)
+gather(struct qr_mesh *m, struct qr_array *pool, const int32_t *first,
+    size_t count, size_t size)
 {
 	unsigned char *named;
 	char *out;
@@ -422,13 +533,11 @@ gather(struct qr_mesh *m, struct qr_array *pool,
 		return 0;
 	}
 	for (i = 0; i < count; i++) {
-		int32_t key = which == 0 ? first[i].t : first[i].n;
-
-		if (key < 0)
+		if (first[i] < 0)
 			continue;
-		memcpy(out + i * size, (char *)pool->data + (size_t)key * size,
-		    size);
-		named[key] = 1;
+		memcpy(out + i * size, (char *)pool->data +
+		    (size_t)first[i] * size, size);
+		named[first[i]] = 1;
 	}
 	/* Every named value is some vertex's: the rest no corner named. */
 	for (i = 0; i < pool->count; i++)
@@ -441,37 +550,86 @@ gather(struct qr_mesh *m, struct qr_array *pool,
 }
 
 /*
- * Drops a pool (texture coordinates: which 0; normals: 1) that no vertex
- * names, counting its values: the mesh then has none, rather than zeros.
+ * Makes a pool (texture coordinates or normals) per vertex, vertex i
+ * taking the value first[i] names (first NULL: no corner names one).  A
+ * pool that no vertex names is dropped, its values counted: the mesh then
+ * has none, rather than zeros.  Vertices left without one where the mesh
+ * has them are counted in *missing.
  */
-static void
-drop_unnamed(struct qr_mesh *m, struct qr_array *pool,
-    const struct qr_mesh_ref *first, int which, size_t nv)
+static int
+settle_pool(struct qr_mesh *m, struct qr_array *pool, const int32_t *first,
+    size_t nv, uint64_t *missing)
 {
-	size_t i;
+	size_t i, named = 0;
 
-	for (i = 0; i < nv; i++)
-		if ((which == 0 ? first[i].t : first[i].n) >= 0)
-			return;
-	m->extra.unnamed_refs += pool->count;
-	pool->count = 0;
-}
-
-/* Counts the vertices left without a normal or texture coordinate. */
-static void
-count_missing(struct qr_mesh *m, const struct qr_mesh_ref *first, size_t nv)
-{
-	size_t i;
-
-	for (i = 0; i < nv; i++) {
-		m->extra.no_texcoord += m->texcoords.count > 0 &&
-		    first[i].t < 0;
-		m->extra.no_normal += m->normals.count > 0 && first[i].n < 0;
+	for (i = 0; first != NULL && i < nv; i++)
+		named += first[i] >= 0;
+	if (named == 0) {
+		m->extra.unnamed_refs += pool->count;
+		pool->count = 0;
+		return 1;
 	}
+	if (pool->count > 0)
+		*missing += nv - named;
+	return gather(m, pool, first, nv, item_size(m, pool));
 }
 
-/* A vertex's first triple before any corner named it. */
+/* A vertex's first vt or vn before any corner named it. */
 #define UNNAMED	(-2)
+
+/*
+ * Each vertex's first vt (or vn) as a corner names it, growing as
+ * vertices are added: only for an array of refs the mesh has.
+ */
+struct firsts {
+	struct qr_array	a;
+	int32_t		*at;	/* a.data, NULL where the mesh has no refs */
+};
+
+/* Starts f for nv vertices, all UNNAMED, if refs has any. */
+static int
+firsts_init(struct firsts *f, const struct qr_array *refs, size_t nv)
+{
+	int failed = 0;
+	size_t i;
+
+	memset(f, 0, sizeof(*f));
+	if (refs->count == 0)
+		return 1;
+	if ((f->at = qr_array_extend(&f->a, sizeof(int32_t), nv, &failed)) ==
+	    NULL)
+		return 0;
+	for (i = 0; i < nv; i++)
+		f->at[i] = UNNAMED;
+	return 1;
+}
+
+/* Adds a vertex whose first is r to f. */
+static int
+firsts_add(struct firsts *f, int32_t r)
+{
+	int failed = 0;
+	int32_t *d;
+
+	if (f->at == NULL)
+		return 1;
+	if ((d = qr_array_grow(&f->a, sizeof(int32_t), &failed)) == NULL)
+		return 0;
+	*d = r;
+	f->at = f->a.data;
+	return 1;
+}
+
+/* The vertices no corner named get -1. */
+static void
+firsts_settle(struct firsts *f)
+{
+	size_t i;
+
+	for (i = 0; f->at != NULL && i < f->a.count; i++)
+		if (f->at[i] == UNNAMED)
+			f->at[i] = -1;
+}
 
 /*
  * OBJ: gives each distinct (v, vt, vn) its own vertex.  A vertex keeps the
@@ -483,33 +641,31 @@ static qr_status
 split_corners(struct qr_mesh *m)
 {
 	uint32_t *c = m->corners.data;
-	const struct qr_mesh_ref *r = m->refs.data;
+	const int32_t *rt = m->ref_t.data, *rn = m->ref_n.data;
 	size_t nc = m->corners.count, nv = m->positions.count, i;
-	/* Each vertex's first (vt, vn), growing as vertices are added. */
-	struct qr_array firsts = { NULL, 0, 0 };
-	struct qr_mesh_ref *first, unnamed = { UNNAMED, UNNAMED };
+	size_t vsize = item_size(m, &m->positions);
+	struct firsts ft, fn;
 	struct triple_table t = { NULL, NULL, 0, 0 };
-	int failed = 0;
 	qr_status st = QR_ERR_NOMEM;
 
-	if ((first = qr_array_extend(&firsts, sizeof(*first), nv,
-	    &failed)) == NULL)
+	if (!firsts_init(&ft, &m->ref_t, nv) || !firsts_init(&fn, &m->ref_n,
+	    nv))
 		goto out;
-	for (i = 0; i < nv; i++)
-		first[i] = unnamed;
 	for (i = 0; i < nc; i++) {
-		struct triple k = { c[i], i < m->refs.count ? r[i].t : -1,
-		    i < m->refs.count ? r[i].n : -1 };
+		struct triple k = { c[i], i < m->ref_t.count ? rt[i] : -1,
+		    i < m->ref_n.count ? rn[i] : -1 };
 		size_t v = c[i], slot;
-		struct qr_mesh_ref *f;
+		int32_t first_t = ft.at != NULL ? ft.at[v] : -1;
+		int32_t first_n = fn.at != NULL ? fn.at[v] : -1;
 
-		first = firsts.data;
-		if (first[v].t == UNNAMED) {
-			first[v].t = k.t;
-			first[v].n = k.n;
+		if ((ft.at != NULL ? first_t : first_n) == UNNAMED) {
+			if (ft.at != NULL)
+				ft.at[v] = k.t;
+			if (fn.at != NULL)
+				fn.at[v] = k.n;
 			continue;
 		}
-		if (first[v].t == k.t && first[v].n == k.n)
+		if (first_t == k.t && first_n == k.n)
 			continue;
 		if (2 * (t.count + 1) > (t.keys == NULL ? 0 : t.mask + 1) &&
 		    !triple_grow(&t))
@@ -519,77 +675,79 @@ split_corners(struct qr_mesh *m)
 			size_t nw = m->positions.count;
 
 			if (nw >= QR_MESH_NO_VERTEX - 1 ||
-			    !repeat_item(m, &m->positions, v,
-			    3 * sizeof(double)) || (m->colors.count > 0 &&
+			    !repeat_item(m, &m->positions, v, vsize) ||
+			    (m->colors.count > 0 &&
 			    !repeat_item(m, &m->colors, v, 4 * sizeof(float))) ||
-			    (f = qr_array_grow(&firsts, sizeof(*f),
-			    &failed)) == NULL)
+			    !firsts_add(&ft, k.t) || !firsts_add(&fn, k.n))
 				goto out;
 			t.keys[slot] = k;
 			t.vertex[slot] = (uint32_t)nw;
 			t.count++;
-			f->t = k.t;
-			f->n = k.n;
 			m->split++;
 		}
 		c[i] = t.vertex[slot];
 	}
 	/* The refs are done with: freed before the pools are gathered. */
-	free(m->refs.data);
-	memset(&m->refs, 0, sizeof(m->refs));
+	free(m->ref_t.data);
+	free(m->ref_n.data);
+	memset(&m->ref_t, 0, sizeof(m->ref_t));
+	memset(&m->ref_n, 0, sizeof(m->ref_n));
 	nv = m->positions.count;
-	first = firsts.data;
-	for (i = 0; i < nv; i++)
-		if (first[i].t == UNNAMED)
-			first[i].t = first[i].n = -1;
-	drop_unnamed(m, &m->texcoords, first, 0, nv);
-	drop_unnamed(m, &m->normals, first, 1, nv);
-	count_missing(m, first, nv);
-	if (!gather(m, &m->texcoords, first, 0, nv, 2 * sizeof(double)) ||
-	    !gather(m, &m->normals, first, 1, nv, 3 * sizeof(double)))
+	firsts_settle(&ft);
+	firsts_settle(&fn);
+	if (!settle_pool(m, &m->texcoords, ft.at, nv, &m->extra.no_texcoord) ||
+	    !settle_pool(m, &m->normals, fn.at, nv, &m->extra.no_normal))
 		goto out;
 	st = QR_OK;
 out:
-	free(firsts.data);
+	free(ft.a.data);
+	free(fn.a.data);
 	free(t.keys);
 	free(t.vertex);
 	return st;
+}
+
+/*
+ * Moves the n items of a (4 bytes each) at at to to, as far as a has
+ * them (refs stop where no corner had a vt or vn); *end is where they
+ * then end.
+ */
+static void
+move_corner_items(struct qr_array *a, size_t to, size_t at, size_t n,
+    size_t *end)
+{
+	if (at >= a->count)
+		return;
+	if (n > a->count - at)
+		n = a->count - at;
+	if (to != at)
+		memmove((uint32_t *)a->data + to, (uint32_t *)a->data + at,
+	    n * sizeof(uint32_t));
+	*end = to + n;
 }
 
 /* Drops the faces of fewer than three corners, counting them. */
 static void
 drop_short_faces(struct qr_mesh *m)
 {
-	uint32_t *faces = m->faces.data, *c = m->corners.data;
-	struct qr_mesh_ref *r = m->refs.data;
-	size_t f, kept = 0, at = 0, to = 0, refs = 0;
+	uint32_t *faces = m->faces.data;
+	size_t f, kept = 0, at = 0, to = 0, nc = 0, nt = 0, nn = 0;
 
 	for (f = 0; f < m->faces.count; at += faces[f], f++) {
 		if (faces[f] < 3) {
 			m->extra.short_faces++;
 			continue;
 		}
-		if (to == at && at + faces[f] > m->refs.count) {
-			/* Nothing was dropped yet: the face is in place. */
-			to += faces[f];
-			faces[kept++] = faces[f];
-			continue;
-		}
-		memmove(c + to, c + at, faces[f] * sizeof(*c));
-		/* The refs stop where no corner had a vt or vn. */
-		if (at < m->refs.count) {
-			size_t n = m->refs.count - at < faces[f] ?
-			    m->refs.count - at : faces[f];
-
-			memmove(r + to, r + at, n * sizeof(*r));
-			refs = to + n;
-		}
+		move_corner_items(&m->corners, to, at, faces[f], &nc);
+		move_corner_items(&m->ref_t, to, at, faces[f], &nt);
+		move_corner_items(&m->ref_n, to, at, faces[f], &nn);
 		to += faces[f];
 		faces[kept++] = faces[f];
 	}
 	m->faces.count = kept;
-	m->corners.count = to;
-	m->refs.count = refs;
+	m->corners.count = nc;
+	m->ref_t.count = nt;
+	m->ref_n.count = nn;
 }
 
 qr_status
@@ -613,7 +771,7 @@ qr_mesh_finish(struct qr_mesh *m, uint64_t *bad_face)
 		    (m->texcoords.count != 0 &&
 		    m->texcoords.count != m->positions.count))
 			return QR_ERR_INTERNAL;
-	} else if (m->refs.count == 0) {
+	} else if (m->ref_t.count == 0 && m->ref_n.count == 0) {
 		/* No corner names a vt or vn: nothing to split, and the
 		 * vt and vn are nobody's. */
 		m->extra.unnamed_refs += m->texcoords.count +
@@ -628,13 +786,50 @@ qr_mesh_finish(struct qr_mesh *m, uint64_t *bad_face)
 	return QR_OK;
 }
 
-void
+/*
+ * Whether turning m's floats by rot could leave float's range: a turned
+ * point's component is at most sqrt(3) times its largest one plus the
+ * translation's, so an eighth of FLT_MAX for each keeps it well inside.
+ */
+static int
+near_float_limit(const struct qr_mesh *m, const struct qr_rotation *rot)
+{
+	const struct qr_array *a[2] = { &m->positions, &m->normals };
+	float largest = 0;
+	size_t i, k;
+
+	for (k = 0; k < 3; k++)
+		if (fabs(rot->t[k]) > (double)(FLT_MAX / 8))
+			return 1;
+	for (k = 0; k < 2; k++)
+		for (i = 0; i < 3 * a[k]->count; i++) {
+			float v = fabsf(((const float *)a[k]->data)[i]);
+
+			largest = v > largest ? v : largest;
+		}
+	return largest > FLT_MAX / 8;
+}
+
+qr_status
 qr_mesh_rotate(struct qr_mesh *m, const struct qr_rotation *rot)
 {
-	qr_rotate(rot, QR_POINTS, QR_F64, m->positions.data,
-	    m->positions.count, 3 * sizeof(double));
-	qr_rotate(rot, QR_DIRECTIONS, QR_F64, m->normals.data,
-	    m->normals.count, 3 * sizeof(double));
+	enum qr_scalar type;
+	size_t size;
+
+	/* Values so large are turned in double, as a wide mesh's are: the
+	 * range check and the writers then see what they would. */
+	if (!m->doubles && near_float_limit(m, rot))
+		qr_mesh_widen(m, 0);
+	if (m->failed)
+		return QR_ERR_NOMEM;
+	type = m->doubles ? QR_F64 : QR_F32;
+	size = item_size(m, &m->positions);
+
+	qr_rotate(rot, QR_POINTS, type, m->positions.data,
+	    m->positions.count, size);
+	qr_rotate(rot, QR_DIRECTIONS, type, m->normals.data,
+	    m->normals.count, size);
+	return QR_OK;
 }
 
 int
@@ -646,6 +841,8 @@ qr_mesh_fits_float(const struct qr_mesh *m)
 
 	double largest = 0;
 
+	if (!m->doubles)
+		return 1;
 	for (k = 0; k < 3; k++)
 		for (i = 0; i < a[k]->count * n[k]; i++) {
 			double v = fabs(((const double *)a[k]->data)[i]);

@@ -98,6 +98,13 @@ fill(const draco::PointCloud &pc, qr_mesh *m, qr_diag *diag)
 
 	m->extra.custom += (uint64_t)(pc.num_attributes() - used);
 	m->has_alpha = col != nullptr && col->num_components() > 3;
+	// A double attribute is kept in double, and so is one of 32-bit
+	// integers, which a float cannot hold exactly.
+	for (const draco::PointAttribute *a : { pos, nrm, tex })
+		if (a != nullptr && (a->data_type() == draco::DT_FLOAT64 ||
+		    (a->data_type() != draco::DT_FLOAT32 &&
+		    draco::DataTypeLength(a->data_type()) >= 4)))
+			qr_mesh_widen(m, a->data_type() == draco::DT_FLOAT64);
 	for (uint32_t i = 0; pos != nullptr && i < pc.num_points(); i++) {
 		double v[4];
 
@@ -165,6 +172,17 @@ add_floats(draco::PointCloud *pc, draco::GeometryAttribute::Type t, int n,
 		    v);
 	}
 	return id;
+}
+
+// The same for one of m's vector arrays a (n numbers a vertex), stored
+// as float or double.
+int
+add_vectors(draco::PointCloud *pc, draco::GeometryAttribute::Type t, int n,
+    const qr_mesh *m, const qr_array *a)
+{
+	return add_floats(pc, t, n, a->count, m->doubles ?
+	    static_cast<const double *>(a->data) : nullptr, m->doubles ?
+	    nullptr : static_cast<const float *>(a->data), n);
 }
 
 } // namespace
@@ -246,22 +264,24 @@ qr_drc_write(const qr_mesh *m, const qr_drc_info *info, const qr_limits *lim,
 		G::EncoderBuffer buf;
 
 		pc->set_num_points((uint32_t)nv);
-		add_floats(pc.get(), G::GeometryAttribute::POSITION, 3, nv,
-		    (const double *)m->positions.data, nullptr, 3);
+		add_vectors(pc.get(), G::GeometryAttribute::POSITION, 3, m,
+		    &m->positions);
 		if (m->normals.count > 0) {
-			const double *n = (const double *)m->normals.data;
-
-			add_floats(pc.get(), G::GeometryAttribute::NORMAL, 3, nv,
-			    n, nullptr, 3);
+			add_vectors(pc.get(), G::GeometryAttribute::NORMAL, 3, m,
+			    &m->normals);
 			// Octahedral codes hold directions: a zero normal
 			// comes back as some unit one.
-			for (size_t i = 0; i < nv; i++)
-				out->zero_normals += n[3 * i] == 0 &&
-				    n[3 * i + 1] == 0 && n[3 * i + 2] == 0;
+			for (size_t i = 0; i < nv; i++) {
+				double n[3];
+
+				qr_mesh_get(m, &m->normals, i, n);
+				out->zero_normals += n[0] == 0 && n[1] == 0 &&
+				    n[2] == 0;
+			}
 		}
 		if (m->texcoords.count > 0)
-			add_floats(pc.get(), G::GeometryAttribute::TEX_COORD, 2,
-			    nv, (const double *)m->texcoords.data, nullptr, 2);
+			add_vectors(pc.get(), G::GeometryAttribute::TEX_COORD, 2,
+			    m, &m->texcoords);
 		if (m->colors.count > 0)
 			add_floats(pc.get(), G::GeometryAttribute::COLOR,
 			    m->has_alpha ? 4 : 3, nv, nullptr,

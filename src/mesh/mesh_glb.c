@@ -71,15 +71,17 @@ describe(struct qr_buf *accessors, struct qr_buf *views,
 static void
 position_bounds(const struct qr_mesh *m, struct section *s)
 {
-	const double *p = m->positions.data;
+	const struct qr_array *p = &m->positions;
 	size_t i;
 	int j;
 
-	for (j = 0; j < 3 && m->positions.count > 0; j++)
-		s->min[j] = s->max[j] = (float)p[j];
-	for (i = 1; i < m->positions.count; i++)
+	for (j = 0; j < 3 && p->count > 0; j++)
+		s->min[j] = s->max[j] = (float)qr_mesh_number(m, p,
+		    (size_t)j);
+	for (i = 1; i < p->count; i++)
 		for (j = 0; j < 3; j++) {
-			float f = (float)p[3 * i + j];
+			float f = (float)qr_mesh_number(m, p, 3 * i +
+			    (size_t)j);
 
 			s->min[j] = f < s->min[j] ? f : s->min[j];
 			s->max[j] = f > s->max[j] ? f : s->max[j];
@@ -93,12 +95,13 @@ position_bounds(const struct qr_mesh *m, struct section *s)
 static int
 normals_fit(const struct qr_mesh *m, struct qr_mesh_written *out)
 {
-	const double *n = m->normals.data;
 	size_t i;
 
 	for (i = 0; i < m->normals.count; i++) {
-		double len = sqrt(n[3 * i] * n[3 * i] + n[3 * i + 1] *
-		    n[3 * i + 1] + n[3 * i + 2] * n[3 * i + 2]);
+		double n[3], len;
+
+		qr_mesh_get(m, &m->normals, i, n);
+		len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 
 		out->zero_normals += len == 0;
 		out->normalized += len != 0 && fabs(len - 1) > 1e-6;
@@ -154,32 +157,38 @@ static void
 attribute_values(const struct qr_mesh *m, const struct section *s, size_t i,
     size_t n, float *out)
 {
-	const double *p;
 	const float *c;
 	size_t k;
 	int j;
 
 	switch (s->attribute[0]) {
 	case 'P':
-		p = (const double *)m->positions.data + 3 * i;
+		if (!m->doubles) {
+			memcpy(out, (const float *)m->positions.data + 3 * i,
+			    3 * n * sizeof(float));
+			break;
+		}
 		for (k = 0; k < 3 * n; k++)
-			out[k] = (float)p[k];
+			out[k] = (float)qr_mesh_number(m, &m->positions,
+			    3 * i + k);
 		break;
 	case 'N':
-		p = (const double *)m->normals.data + 3 * i;
-		for (k = 0; k < n; k++, p += 3) {
-			double len = sqrt(p[0] * p[0] + p[1] * p[1] +
-			    p[2] * p[2]);
+		for (k = 0; k < n; k++) {
+			double p[3], len;
 
+			qr_mesh_get(m, &m->normals, i + k, p);
+			len = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
 			for (j = 0; j < 3; j++)
 				out[3 * k + j] = (float)(p[j] / len);
 		}
 		break;
 	case 'T':
-		p = (const double *)m->texcoords.data + 2 * i;
 		/* glTF's texture origin is the top left, OBJ's and PLY's
 		 * the bottom left. */
-		for (k = 0; k < n; k++, p += 2) {
+		for (k = 0; k < n; k++) {
+			double p[2];
+
+			qr_mesh_get(m, &m->texcoords, i + k, p);
 			out[2 * k] = (float)p[0];
 			out[2 * k + 1] = (float)(1 - p[1]);
 		}

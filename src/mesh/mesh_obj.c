@@ -13,29 +13,35 @@
 #include "numtext.h"
 
 /*
- * Appends the statement word, count numbers of v and the floats of tail
- * (a colour, NULL for none) to b.
+ * Appends the statement word, the count numbers of vector i of m's array
+ * a (each the shortest text of its float or double, as m stores them)
+ * and the floats of tail (a colour, NULL for none) to b.
  */
 static void
-statement(struct qr_buf *b, const char *word, const double *v, int count,
-    const float *tail, int digits)
+statement(struct qr_buf *b, const char *word, const struct qr_mesh *m,
+    const struct qr_array *a, size_t i, int count, const float *tail,
+    int digits)
 {
+	int float_digits = digits > 9 ? 9 : digits;
 	char *w = qr_buf_reserve(b, 8 + (size_t)(count + 3) *
 	    (QR_NUM_MAX + 1));
-	size_t n = strlen(word);
-	int i;
+	size_t n = strlen(word), k;
 
 	if (w == NULL)
 		return;
 	memcpy(w, word, n);
-	for (i = 0; i < count; i++) {
+	for (k = 0; k < (size_t)count; k++) {
+		const size_t at = (size_t)count * i + k;
+
 		w[n++] = ' ';
-		n += qr_num_format_f64(v[i], digits, w + n);
+		n += m->doubles ?
+		    qr_num_format_f64(((const double *)a->data)[at], digits,
+		    w + n) : qr_num_format_f32(((const float *)a->data)[at],
+		    float_digits, w + n);
 	}
-	for (i = 0; i < 3 && tail != NULL; i++) {
+	for (k = 0; k < 3 && tail != NULL; k++) {
 		w[n++] = ' ';
-		n += qr_num_format_f32(tail[i], digits > 9 ? 9 : digits,
-		    w + n);
+		n += qr_num_format_f32(tail[k], float_digits, w + n);
 	}
 	w[n++] = '\n';
 	b->len += n;
@@ -64,8 +70,6 @@ qr_status
 qr_mesh_write_obj(const struct qr_mesh *m, int digits,
     const char *generator, struct qr_mesh_written *out)
 {
-	const double *pos = m->positions.data, *nrm = m->normals.data;
-	const double *tex = m->texcoords.data;
 	const float *col = m->colors.data;
 	const uint32_t *faces = m->faces.data;
 	const uint32_t *c = m->corners.data;
@@ -78,12 +82,12 @@ qr_mesh_write_obj(const struct qr_mesh *m, int digits,
 	n = snprintf(line, sizeof(line), "# written by %s\n", generator);
 	qr_buf_put(&b, line, (size_t)n);
 	for (i = 0; i < m->positions.count; i++)
-		statement(&b, "v", pos + 3 * i, 3, m->colors.count > 0 ?
+		statement(&b, "v", m, &m->positions, i, 3, m->colors.count > 0 ?
 		    col + 4 * i : NULL, digits);
 	for (i = 0; i < m->texcoords.count; i++)
-		statement(&b, "vt", tex + 2 * i, 2, NULL, digits);
+		statement(&b, "vt", m, &m->texcoords, i, 2, NULL, digits);
 	for (i = 0; i < m->normals.count; i++)
-		statement(&b, "vn", nrm + 3 * i, 3, NULL, digits);
+		statement(&b, "vn", m, &m->normals, i, 3, NULL, digits);
 	for (f = 0; f < m->faces.count; at += faces[f], f++) {
 		qr_buf_put(&b, "f", 1);
 		for (k = 0; k < faces[f]; k++)

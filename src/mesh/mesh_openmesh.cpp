@@ -40,9 +40,10 @@ typedef OpenMesh::PolyMesh_ArrayKernelT<Traits> PolyMesh;
 struct Source {
 	const struct qr_mesh *m;
 
-	const double *position(size_t i) const
+	/* Vector i of a (3 or 2 numbers), as doubles. */
+	void get(const struct qr_array &a, size_t i, double *out) const
 	{
-		return static_cast<const double *>(m->positions.data) + 3 * i;
+		qr_mesh_get(m, &a, i, out);
 	}
 	bool has_normals() const { return m->normals.count > 0; }
 	bool has_texcoords() const { return m->texcoords.count > 0; }
@@ -53,18 +54,18 @@ struct Source {
 PolyMesh::VertexHandle
 add_vertex(PolyMesh &pm, const Source &s, size_t i)
 {
-	const double *p = s.position(i);
+	double p[3], n[3], t[2];
+
+	s.get(s.m->positions, i, p);
 	PolyMesh::VertexHandle vh = pm.add_vertex(PolyMesh::Point(p[0], p[1],
 	    p[2]));
 
 	if (s.has_normals()) {
-		const double *n = static_cast<const double *>(
-		    s.m->normals.data) + 3 * i;
+		s.get(s.m->normals, i, n);
 		pm.set_normal(vh, PolyMesh::Normal(n[0], n[1], n[2]));
 	}
 	if (s.has_texcoords()) {
-		const double *t = static_cast<const double *>(
-		    s.m->texcoords.data) + 2 * i;
+		s.get(s.m->texcoords, i, t);
 		pm.set_texcoord2D(vh, PolyMesh::TexCoord2D(t[0], t[1]));
 	}
 	if (s.has_colors()) {

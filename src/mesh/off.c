@@ -61,29 +61,60 @@ more_on_line(struct cursor *c)
 	return c->p < c->end && *c->p != '\n';
 }
 
-/* Reads a number token into *v; returns 0 (d set) if there is none. */
+/*
+ * Reads a number token into *num (its double and its float); returns 0
+ * (d set) if there is none.
+ */
 static int
-number(struct cursor *c, double *v, int *wide, struct qr_diag *d,
-    qr_status *st, const char *what)
+scan(struct cursor *c, struct qr_num *num, struct qr_diag *d, qr_status *st,
+    const char *what)
 {
 	const char *tok;
 	size_t n = next_token(c, &tok);
-	struct qr_num num;
 
 	if (n == 0) {
 		*st = qr_diag_set(d, QR_ERR_PARSE, c->line, "the file ends "
 		    "before %s", what);
 		return 0;
 	}
-	if (!qr_num_scan(tok, tok + n, QR_NUM_DOUBLE_ONLY, &num) ||
-	    num.length != n || !num.finite) {
+	if (!qr_num_scan(tok, tok + n, 1, num) || num->length != n ||
+	    !num->finite) {
 		*st = qr_diag_set(d, QR_ERR_PARSE, c->line, "'%.*s' is not a "
 		    "finite number (%s)", n > 40 ? 40 : (int)n, tok, what);
 		return 0;
 	}
+	return 1;
+}
+
+/* Reads a number token into *v, as a double. */
+static int
+number(struct cursor *c, double *v, struct qr_diag *d, qr_status *st,
+    const char *what)
+{
+	struct qr_num num;
+
+	if (!scan(c, &num, d, st, what))
+		return 0;
 	*v = num.value;
-	if (wide != NULL && num.digits > 9)
-		*wide = 1;
+	return 1;
+}
+
+/*
+ * Reads a vector of n numbers into v, in float or double as its tokens
+ * say (qr_num_vector()); one in double makes m store doubles.
+ */
+static int
+vector(struct cursor *c, struct qr_mesh *m, int n, double *v,
+    struct qr_diag *d, qr_status *st, const char *what)
+{
+	struct qr_num num[3];
+	int j;
+
+	for (j = 0; j < n; j++)
+		if (!scan(c, &num[j], d, st, what))
+			return 0;
+	if (qr_num_vector(num, n, v))
+		qr_mesh_widen(m, 1);
 	return 1;
 }
 
@@ -94,7 +125,7 @@ count(struct cursor *c, uint64_t max, uint64_t *out, struct qr_diag *d,
 {
 	double v;
 
-	if (!number(c, &v, NULL, d, st, what))
+	if (!number(c, &v, d, st, what))
 		return 0;
 	/* Compared as a double first: a cast of one out of range is
 	 * undefined. */
@@ -137,12 +168,9 @@ vertex(struct cursor *c, struct qr_mesh *m, int has_nrm, int has_col,
 	float col[4];
 	int j, k = 0;
 
-	for (j = 0; j < 3; j++)
-		if (!number(c, &p[j], &m->wide, d, st, "a vertex"))
-			return 0;
-	for (j = 0; j < 3 && has_nrm; j++)
-		if (!number(c, &n[j], &m->wide, d, st, "a normal"))
-			return 0;
+	if (!vector(c, m, 3, p, d, st, "a vertex") ||
+	    (has_nrm && !vector(c, m, 3, n, d, st, "a normal")))
+		return 0;
 	if (has_col) {
 		int integers = 1;
 
@@ -150,7 +178,7 @@ vertex(struct cursor *c, struct qr_mesh *m, int has_nrm, int has_col,
 		    has_st == 0); k++) {
 			const char *at = c->p;
 
-			if (!number(c, &rgba[k], NULL, d, st, "a colour"))
+			if (!number(c, &rgba[k], d, st, "a colour"))
 				return 0;
 			integers &= memchr(at, '.', (size_t)(c->p - at)) ==
 			    NULL;
@@ -168,9 +196,8 @@ vertex(struct cursor *c, struct qr_mesh *m, int has_nrm, int has_col,
 		}
 		m->has_alpha |= k == 4;
 	}
-	for (j = 0; j < 2 && has_st; j++)
-		if (!number(c, &uv[j], &m->wide, d, st, "a texture coordinate"))
-			return 0;
+	if (has_st && !vector(c, m, 2, uv, d, st, "a texture coordinate"))
+		return 0;
 	qr_mesh_position(m, p);
 	if (has_nrm)
 		qr_mesh_normal(m, n);

@@ -187,26 +187,29 @@ expect(struct words *c, const char *want, struct qr_diag *d, qr_status *st)
 	return 0;
 }
 
-/* Reads three numbers. */
+/*
+ * Reads three numbers, in float or double as their tokens say
+ * (qr_num_vector()); a vector in double makes m store doubles.
+ */
 static int
-triple(struct words *c, double v[3], int *wide, struct qr_diag *d,
+triple(struct words *c, double v[3], struct qr_mesh *m, struct qr_diag *d,
     qr_status *st)
 {
-	struct qr_num num;
+	struct qr_num num[3];
 	const char *w;
 	size_t n;
 	int j;
 
 	for (j = 0; j < 3; j++) {
 		n = word(c, &w);
-		if (!qr_num_scan(w, w + n, QR_NUM_DOUBLE_ONLY, &num) ||
-		    num.length != n || n == 0 || !num.finite)
+		if (!qr_num_scan(w, w + n, 1, &num[j]) ||
+		    num[j].length != n || n == 0 || !num[j].finite)
 			return (*st = qr_diag_set(d, QR_ERR_PARSE, c->line,
 			    "'%.*s' is not a finite number", n > 40 ? 40 :
 			    (int)n, w)), 0;
-		v[j] = num.value;
-		*wide |= num.digits > 9;
 	}
+	if (qr_num_vector(num, 3, v))
+		qr_mesh_widen(m, 1);
 	return 1;
 }
 
@@ -236,7 +239,7 @@ ascii(const char *data, size_t len, struct qr_mesh *m, struct weld *w,
 			    "'facet' or 'endsolid', found '%.*s'", n > 40 ? 40 :
 			    (int)n, t);
 		if (!expect(&c, "normal", d, &st) ||
-		    !triple(&c, v, &m->wide, d, &st) ||
+		    !triple(&c, v, m, d, &st) ||
 		    !expect(&c, "outer", d, &st) || !expect(&c, "loop", d, &st))
 			return st;
 		qr_mesh_face_begin(m);
@@ -248,7 +251,7 @@ ascii(const char *data, size_t len, struct qr_mesh *m, struct weld *w,
 				return qr_diag_set(d, QR_ERR_PARSE, c.line,
 				    "expected 'vertex' or 'endloop', found "
 				    "'%.*s'", n > 40 ? 40 : (int)n, t);
-			if (!triple(&c, v, &m->wide, d, &st))
+			if (!triple(&c, v, m, d, &st))
 				return st;
 			if ((k = weld_vertex(w, m, v)) < 0)
 				return qr_diag_set(d, QR_ERR_NOMEM, 0,

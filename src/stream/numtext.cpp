@@ -155,6 +155,19 @@ qr_num_scan(const char *s, const char *end, int want_double,
 	return 1;
 }
 
+extern "C" int
+qr_num_vector(const struct qr_num *num, int n, double *out)
+{
+	bool wide = false;
+
+	for (int i = 0; i < n; i++)
+		wide = wide || num[i].digits > 9 ||
+		    !std::isfinite(num[i].value_f32);
+	for (int i = 0; i < n; i++)
+		out[i] = wide ? num[i].value : (double)num[i].value_f32;
+	return wide;
+}
+
 extern "C" size_t
 qr_num_format_f32(float v, int digits, char *buf)
 {

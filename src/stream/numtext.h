@@ -45,6 +45,15 @@ struct qr_num {
  */
 #define QR_NUM_DOUBLE_ONLY	2
 
+/*
+ * The values of a text vector of n numbers, each scanned with want_double
+ * set, into out: the nearest doubles where a token has more than 9
+ * significant digits or a value is beyond float's range, else the nearest
+ * floats (widened), as a rotation takes a vector of text that declares
+ * no type.  Returns 1 where they are the doubles.
+ */
+int	qr_num_vector(const struct qr_num *num, int n, double *out);
+
 int	qr_num_scan(const char *s, const char *end, int want_double,
 	    struct qr_num *out);
 

@@ -192,9 +192,12 @@ mesh_vector(const char *p, const char *end, enum statement kind,
 	const char *stop;
 	int i, n = 0;
 
-	if (vec->num[0].digits > 9 || vec->num[1].digits > 9 ||
-	    vec->num[2].digits > 9)
-		job->mesh->wide = 1;
+	/* A vector of long tokens is read in double (see vector_statement),
+	 * any other as float32, but for a value beyond float's range: the
+	 * mesh holds each exactly. */
+	if (vec->num[0].has_double || vec->num[1].has_double ||
+	    vec->num[2].has_double)
+		qr_mesh_widen(job->mesh, 1);
 	if (kind == NORMAL) {
 		qr_mesh_normal(job->mesh, v);
 		return QR_OK;
@@ -261,8 +264,8 @@ vector_statement(const char *line, const char *end, enum statement kind,
 			return qr_diag_set(&job->diag, QR_ERR_PARSE,
 			    line_no + lines, "a coordinate of %zu characters "
 			    "is too long", (size_t)(stop - p));
-		if (!qr_num_scan(p, stop, job->mesh != NULL ?
-		    QR_NUM_DOUBLE_ONLY : job->rot == NULL, &vec.num[i]) ||
+		if (!qr_num_scan(p, stop, job->mesh == NULL && job->rot == NULL,
+		    &vec.num[i]) ||
 		    vec.num[i].length != (size_t)(stop - p))
 			return qr_diag_set(&job->diag, QR_ERR_PARSE,
 			    line_no + lines, "'%.*s' is not a number",
@@ -472,28 +475,37 @@ mesh_statement(const char *p, const char *end, uint64_t line_no,
 		return QR_OK;
 	if (len == 2 && memcmp(word, "vt", 2) == 0) {
 		double uv[2] = { 0, 0 };
+		const char *tok[2] = { NULL, NULL };
 		struct qr_num num;
-		int i;
+		int i, wide = 0;
 
 		p = stop;
 		for (i = 0; i < 3; i++) {
 			p = skip_space(p, end, &lines);
 			if ((stop = token_end(p, end)) == p || *p == '#')
 				break;
-			if (!qr_num_scan(p, stop, QR_NUM_DOUBLE_ONLY, &num) ||
+			if (!qr_num_scan(p, stop, 0, &num) ||
 			    num.length != (size_t)(stop - p) || !num.finite)
 				return qr_diag_set(&job->diag, QR_ERR_PARSE,
 				    line_no + lines, "'%.*s' is not a number",
 				    (int)(stop - p), p);
-			if (i < 2)
+			if (i < 2) {
 				uv[i] = num.value;
-			if (num.digits > 9)
-				m->wide = 1;
+				tok[i] = p;
+			}
+			wide |= num.has_double;
 			p = stop;
 		}
 		if (i == 0)
 			return qr_diag_set(&job->diag, QR_ERR_PARSE,
 			    line_no, "'vt' needs a texture coordinate");
+		/* As a v: a long token makes the whole vector double (and a
+		 * value beyond float's range is one). */
+		for (i = 0; i < 2 && wide; i++)
+			if (tok[i] != NULL && qr_num_scan(tok[i], stop, 1, &num))
+				uv[i] = num.value;
+		if (wide)
+			qr_mesh_widen(m, 1);
 		qr_mesh_texcoord(m, uv);
 		return QR_OK;
 	}

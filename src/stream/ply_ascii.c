@@ -378,9 +378,13 @@ ascii_record(const struct ply_element *e, const struct vertex_plan *plan,
 			int idx[12];
 
 			ply_mesh_slots(e, idx);
+			/* A float property's value is its float. */
 			for (j = 0; j < 12; j++)
 				if (idx[j] >= 0)
-					val[j] = nums[prop_tok[idx[j]]].value;
+					val[j] = e->props[idx[j]].type ==
+					    T_FLOAT32 ? (double)
+					    nums[prop_tok[idx[j]]].value_f32 :
+					    nums[prop_tok[idx[j]]].value;
 			ply_mesh_vertex(job->mesh, e, val);
 		}
 		if (job->rot != NULL) {

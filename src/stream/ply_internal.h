@@ -232,8 +232,9 @@ void		ply_mesh_slots(const struct ply_element *e, int idx[12]);
 /*
  * Counts in m what the header h says a conversion loses: vertex
  * properties the mesh has no slot for, face properties besides the
- * vertex indices, and elements other than vertex and face; and sets
- * m->wide if a value needs double precision.
+ * vertex indices, and elements other than vertex and face; and makes m
+ * store doubles (qr_mesh_widen()) where a vector property is a double or
+ * a 32-bit integer, which a float cannot hold.
  */
 void		ply_mesh_header(struct qr_mesh *m, const struct ply_header *h);
 

@@ -59,9 +59,15 @@ ply_mesh_header(struct qr_mesh *m, const struct ply_header *h)
 				;
 			if (j == 12 && (int)k != e->faces)
 				m->extra.custom++;
-			/* Colours are fractions: a float holds them. */
+			/* Colours are fractions: a float holds them.  A
+			 * double is kept as one; so is a 32-bit integer,
+			 * which a float cannot hold exactly, though the
+			 * format stores it as no fraction. */
 			if (j < 8 && e->props[k].type == T_FLOAT64)
-				m->wide = 1;
+				qr_mesh_widen(m, 1);
+			else if (j < 8 && ply_types[e->props[k].type].size ==
+			    4 && e->props[k].type != T_FLOAT32)
+				qr_mesh_widen(m, 0);
 		}
 	}
 }
@@ -193,7 +199,9 @@ ply_mesh_binary_vertices(struct qr_mesh *m, const struct ply_element *e,
 		size_t off[3] = { 0, 0, 0 };
 		enum ply_type t[3] = { T_FLOAT32, T_FLOAT32, T_FLOAT32 };
 		int w = width[g], present = 0, host_floats = !swap;
-		double *d;
+		double *d = NULL;
+		float *f32 = NULL;
+		void *to;
 
 		for (j = 0; j < w; j++) {
 			int k = idx[first[g] + j];
@@ -209,22 +217,31 @@ ply_mesh_binary_vertices(struct qr_mesh *m, const struct ply_element *e,
 		 * adds it; a normal or texture coordinate only whole. */
 		if (g > 0 && present < w)
 			continue;
-		if ((d = qr_mesh_values(m, a[g], n)) == NULL)
+		if ((to = qr_mesh_values(m, a[g], n)) == NULL)
 			return;
-		for (i = 0; i < n; i++, d += w) {
+		if (m->doubles)
+			d = to;
+		else
+			f32 = to;
+		for (i = 0; i < n; i++) {
 			const unsigned char *r = p + i * size;
 
 			for (j = 0; j < w; j++) {
-				float f;
+				int has = idx[first[g] + j] >= 0;
+				float f = 0;
+				double v = 0;
 
-				if (idx[first[g] + j] < 0) {
-					d[j] = 0;
-				} else if (host_floats) {
+				if (has && host_floats)
 					memcpy(&f, r + off[j], sizeof(f));
-					d[j] = f;
-				} else {
-					d[j] = ply_load(r + off[j], t[j], swap);
-				}
+				else if (has)
+					f = (float)(v = ply_load(r + off[j],
+					    t[j], swap));
+				/* A float is stored as read; a mesh of
+				 * doubles holds every type exactly. */
+				if (f32 != NULL)
+					f32[w * i + j] = f;
+				else
+					d[w * i + j] = host_floats ? (double)f : v;
 			}
 		}
 	}

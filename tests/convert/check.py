@@ -61,8 +61,48 @@ def quat_matrix(w, x, y, z):
 GENERAL = ('0.9,0.1,0.2,0.3', quat_matrix(0.9, 0.1, 0.2, 0.3))
 
 
-def obj_read(path):
-    """Positions, normals, triangle count and statement counts of an OBJ."""
+def significant_digits(token):
+    """The significant digits a decimal token carries."""
+    mantissa = re.split('[eE]', token.lstrip('+-'))[0].replace('.', '')
+    return len(mantissa.lstrip('0'))
+
+
+def nearest_f32(tokens):
+    """The nearest float32 to each decimal token, as floats: a token read
+    as a double and rounded again to float32 can miss it where the double
+    falls on the midpoint of two floats, so there the decimal decides."""
+    d = np.array([float(t) for t in tokens])
+    with np.errstate(over='ignore'):
+        f = d.astype(np.float32)
+    out = f.astype(float)
+    up = np.nextafter(f, np.float32(np.inf)).astype(float)
+    down = np.nextafter(f, np.float32(-np.inf)).astype(float)
+    for i in np.nonzero((d == (out + up) / 2) | (d == (out + down) / 2))[0]:
+        from fractions import Fraction
+        exact = Fraction(tokens[i])
+        best = min((out[i], up[i], down[i]),
+                   key=lambda c: (abs(Fraction(c) - exact),
+                                  int(np.float32(c).view(np.uint32)) & 1))
+        out[i] = best
+    return out
+
+
+def text_vector(tokens):
+    """A vector of text that declares no type, as quatrot reads one (its
+    design's rule): double where a token has more than 9 significant
+    digits or a value is beyond float's range, else float32."""
+    d = [float(t) for t in tokens]
+    if any(significant_digits(t) > 9 for t in tokens) or \
+            any(abs(v) > float(np.finfo(np.float32).max) for v in d):
+        return d
+    return list(nearest_f32(tokens))
+
+
+def obj_read(path, as_double=False):
+    """Positions, normals, triangle count and statement counts of an OBJ,
+    each vector in float32 or double as text_vector() says (or every one
+    in double)."""
+    vector = (lambda w: [float(t) for t in w]) if as_double else text_vector
     pos, nrm, tris = [], [], 0
     counts = {'groups': 0, 'materials': 0, 'smoothing': 0, 'lines': 0,
               'repeated': 0, 'repeated_tris': 0, 'short': 0}
@@ -72,9 +112,9 @@ def obj_read(path):
             if not w:
                 continue
             if w[0] == 'v':
-                pos.append([float(t) for t in w[1:4]])
+                pos.append(vector(w[1:4]))
             elif w[0] == 'vn':
-                nrm.append([float(t) for t in w[1:4]])
+                nrm.append(vector(w[1:4]))
             elif w[0] == 'f':
                 tris += len(w) - 3
                 refs = [int(t.split('/')[0]) for t in w[1:]]
@@ -252,6 +292,8 @@ def drc_read(path):
 
 
 def read(path, fmt):
+    if fmt == 'obj-double':
+        return obj_read(path, as_double=True)
     return {'obj': obj_read, 'ply': ply_read, 'off': off_read,
             'stl': mesh_read, 'glb': mesh_read, 'gltf': gltf_read,
             'drc': drc_read,
@@ -343,67 +385,78 @@ def check(quatrot, src, fmt, target, enc, rot, scratch, glbs):
         return name, None
     if r.returncode != 0:
         return name, 'exit %d: %s' % (r.returncode, r.stderr.strip())
-    try:
-        q, qn, qtris, _ = read(out, target)
-    except Exception as e:
-        return name, 'the output does not read back: %r' % e
-    want = p @ rot[1].T
-    # A glTF asset's nodes are multiplied out in an order of quatrot's.
-    exact = rot is QUARTER and fmt not in ('gltf', 'glb-in')
-    if float_format(target):
-        # Text of 9 digits reads back as the float written.
-        want = want.astype(np.float32).astype(float)
-        q = q.astype(np.float32).astype(float)
-    if counts.get('draco'):
-        # The input's own Draco codes: a step of 8 bits at the coarsest.
-        extent = max(np.ptp(want, axis=0).max() if len(want) else 0, 1e-30)
-        problem = near_points(want, q, extent / 255, 'positions')
-    elif target == 'stl' and fmt == 'drc' and qtris == 0:
-        problem = None  # STL holds no points outside faces (said)
-    elif target == 'drc' or fmt == 'drc':
-        # Draco stores codes: one quantization step of the extent (14
-        # bits for what was not a .drc, the input's bits otherwise,
-        # taken as 8 at the least), plus the float of each side.
-        extent = max(np.ptp(want, axis=0).max() if len(want) else 0, 1e-30)
-        tol = extent / (2 ** 8 - 1) if fmt == 'drc' else \
-            extent / (2 ** 14 - 1)
-        problem = near_points(want, q, tol, 'positions')
-    else:
-        problem = same_points(want, q, exact, 'positions', target == 'stl')
-    # A halfedge mesh (PLY, OFF and STL through OpenMesh) cannot hold a
-    # face that names one vertex twice: quatrot must say how many.
-    if counts.get('repeated') and target in ('ply', 'off'):
-        tris -= counts['repeated_tris']
-        if 'cannot hold %d faces naming one vertex twice' % \
-                counts['repeated'] not in r.stderr:
-            problem = 'dropped faces not reported: ' + r.stderr.strip()
-    elif counts.get('repeated') and target in ('stl', 'drc'):
-        # Fanned first: which of the face's triangles name a vertex
-        # twice depends on the fan.
-        tris = qtris
-    if problem is None and tris != qtris:
-        problem = '%d triangles, expected %d' % (qtris, tris)
-    if problem is None and len(n) and len(qn):
-        wn = unique_rows(n @ rot[1].T)
+    def verdict(reading, tris=tris):
+        problem = None
+        try:
+            q, qn, qtris, _ = read(out, reading)
+        except Exception as e:
+            return 'the output does not read back: %r' % e
+        want = p @ rot[1].T
+        # A glTF asset's nodes are multiplied out in an order of quatrot's.
+        exact = rot is QUARTER and fmt not in ('gltf', 'glb-in')
         if float_format(target):
-            wn = wn.astype(np.float32).astype(float)
-            qn = qn.astype(np.float32).astype(float)
-        # A vertex with no normal is written with a zero one, and said.
-        if 'with no normal' in r.stderr:
-            wn = np.vstack([wn, np.zeros((1, 3))])
-        if 'drc' in (fmt, target):
-            # Octahedral codes of 10 bits (the input's, for a .drc):
-            # directions, made unit; a zero normal has none (said).
-            def unit(a):
-                n = np.linalg.norm(a, axis=1)
-                return a[n > 0] / n[n > 0, None]
-            wn = unit(wn)
-            if 'zero normals' in r.stderr:
-                wn = np.vstack([wn, [[1.0, 0.0, 0.0]]])
-            problem = near_points(wn, unit(qn), 0.01, 'normals')
+            # Text of 9 digits reads back as the float written.
+            want = want.astype(np.float32).astype(float)
+            q = q.astype(np.float32).astype(float)
+        if counts.get('draco'):
+            # The input's own Draco codes: a step of 8 bits at the coarsest.
+            extent = max(np.ptp(want, axis=0).max() if len(want) else 0, 1e-30)
+            problem = near_points(want, q, extent / 255, 'positions')
+        elif target == 'stl' and fmt == 'drc' and qtris == 0:
+            problem = None  # STL holds no points outside faces (said)
+        elif target == 'drc' or fmt == 'drc':
+            # Draco stores codes: one quantization step of the extent (14
+            # bits for what was not a .drc, the input's bits otherwise,
+            # taken as 8 at the least), plus the float of each side.
+            extent = max(np.ptp(want, axis=0).max() if len(want) else 0, 1e-30)
+            tol = extent / (2 ** 8 - 1) if fmt == 'drc' else \
+                extent / (2 ** 14 - 1)
+            problem = near_points(want, q, tol, 'positions')
         else:
-            problem = same_points(wn, unique_rows(qn), exact, 'normals',
-                                  True)
+            problem = same_points(want, q, exact, 'positions', target == 'stl')
+        # A halfedge mesh (PLY, OFF and STL through OpenMesh) cannot hold a
+        # face that names one vertex twice: quatrot must say how many.
+        if counts.get('repeated') and target in ('ply', 'off'):
+            tris -= counts['repeated_tris']
+            if 'cannot hold %d faces naming one vertex twice' % \
+                    counts['repeated'] not in r.stderr:
+                problem = 'dropped faces not reported: ' + r.stderr.strip()
+        elif counts.get('repeated') and target in ('stl', 'drc'):
+            # Fanned first: which of the face's triangles name a vertex
+            # twice depends on the fan.
+            tris = qtris
+        if problem is None and tris != qtris:
+            problem = '%d triangles, expected %d' % (qtris, tris)
+        if problem is None and len(n) and len(qn):
+            wn = unique_rows(n @ rot[1].T)
+            if float_format(target):
+                wn = wn.astype(np.float32).astype(float)
+                qn = qn.astype(np.float32).astype(float)
+            # A vertex with no normal is written with a zero one, and said.
+            if 'with no normal' in r.stderr:
+                wn = np.vstack([wn, np.zeros((1, 3))])
+            if 'drc' in (fmt, target):
+                # Octahedral codes of 10 bits (the input's, for a .drc):
+                # directions, made unit; a zero normal has none (said).
+                def unit(a):
+                    n = np.linalg.norm(a, axis=1)
+                    return a[n > 0] / n[n > 0, None]
+                wn = unit(wn)
+                if 'zero normals' in r.stderr:
+                    wn = np.vstack([wn, [[1.0, 0.0, 0.0]]])
+                problem = near_points(wn, unit(qn), 0.01, 'normals')
+            else:
+                problem = same_points(wn, unique_rows(qn), exact, 'normals',
+                                      True)
+        return problem
+
+    problem = verdict(target)
+    if problem and target == 'obj':
+        # quatrot writes each number of an OBJ as the shortest text of
+        # the float or double its mesh holds: a mesh of doubles whose
+        # numbers are short reads back as those doubles.
+        if verdict('obj-double') is None:
+            problem = None
     # Every loss the input really has is named with its count.
     labels = {'groups': 'OBJ groups', 'materials': 'OBJ material',
               'smoothing': 'OBJ smoothing', 'lines': 'OBJ lines',
@@ -516,6 +569,11 @@ def split_obj(path, rng, relative=False, second_colours=True, bad_line=None):
         lines[bad_line - 1] = 'v 1 2 three\n'
     with open(path, 'w') as f:
         f.write(''.join(lines))
+
+    # What the text means: each vector of at most 9 digits is float32.
+    def meant(a, fmt):
+        return nearest_f32([fmt % x for x in a.ravel()]).reshape(a.shape)
+    pos, uv, nrm = meant(pos, '%.6f'), meant(uv, '%.5f'), meant(nrm, '%.5f')
     rows = []
     for f in faces:
         rows.append([np.concatenate([pos[v], uv[t] if t >= 0 else (0, 0),

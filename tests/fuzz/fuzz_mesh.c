@@ -83,26 +83,32 @@ static void
 check_quarter_turns(struct qr_mesh *m, const char *what)
 {
 	struct qr_rotation r;
-	size_t np = m->positions.count * 3, nn = m->normals.count * 3, i;
-	double *p = malloc(np * sizeof(double) + 1);
-	double *n = malloc(nn * sizeof(double) + 1);
+	size_t np = m->positions.count, nn = m->normals.count, i;
+	double *p = malloc(3 * np * sizeof(double) + 1);
+	double *n = malloc(3 * nn * sizeof(double) + 1);
+	double v[3];
 	int k;
 
 	if (p == NULL || n == NULL)
 		fail(what, "out of memory");
-	if (np > 0)
-		memcpy(p, m->positions.data, np * sizeof(double));
-	if (nn > 0)
-		memcpy(n, m->normals.data, nn * sizeof(double));
+	for (i = 0; i < np; i++)
+		qr_mesh_get(m, &m->positions, i, p + 3 * i);
+	for (i = 0; i < nn; i++)
+		qr_mesh_get(m, &m->normals, i, n + 3 * i);
 	rotation(1, 0, 0, 90, &r);
 	for (k = 0; k < 4; k++)
-		qr_mesh_rotate(m, &r);
-	for (i = 0; i < np; i++)
-		if (((double *)m->positions.data)[i] != p[i])
+		if (qr_mesh_rotate(m, &r) != QR_OK)
+			fail(what, "out of memory");
+	for (i = 0; i < np; i++) {
+		qr_mesh_get(m, &m->positions, i, v);
+		if (memcmp(v, p + 3 * i, sizeof(v)) != 0)
 			fail(what, "four quarter-turns moved a position");
-	for (i = 0; i < nn; i++)
-		if (((double *)m->normals.data)[i] != n[i])
+	}
+	for (i = 0; i < nn; i++) {
+		qr_mesh_get(m, &m->normals, i, v);
+		if (memcmp(v, n + 3 * i, sizeof(v)) != 0)
 			fail(what, "four quarter-turns moved a normal");
+	}
 	free(p);
 	free(n);
 }
@@ -172,7 +178,8 @@ convert(struct qr_mesh *m, const char *what)
 	check_finished(m, what);
 	check_quarter_turns(m, what);
 	rotation(1, 2, 3, 37, &r);
-	qr_mesh_rotate(m, &r);
+	if (qr_mesh_rotate(m, &r) != QR_OK)
+		return;
 	for (i = 0; i < m->faces.count; i++)
 		fans += ((uint32_t *)m->faces.data)[i] - 2;
 	if (qr_mesh_write_obj(m, 0, "fuzz", &w) == QR_OK) {
@@ -286,24 +293,26 @@ compare_threads(int fd)
 	struct qr_mesh one, two;
 	struct qr_diag d1, d2;
 	qr_status s1, s2;
+	size_t number;
 
 	qr_mesh_init(&one, 0);
 	qr_mesh_init(&two, 0);
 	s1 = read_into(qr_obj_process, fd, SIZE_MAX, &one, &d1, "OBJ");
 	s2 = read_into(qr_obj_process, fd, 1, &two, &d2, "OBJ split");
+	number = one.doubles ? sizeof(double) : sizeof(float);
 	if (s1 != s2)
 		fail("OBJ split", "another status than on one thread");
 	if (s1 != QR_OK && (d1.line != d2.line || strcmp(d1.msg, d2.msg) != 0))
 		fail("OBJ split", "another error than on one thread");
-	if (s1 == QR_OK && (!same_array(&one.positions, &two.positions,
-	    3 * sizeof(double)) || !same_array(&one.normals, &two.normals,
-	    3 * sizeof(double)) || !same_array(&one.texcoords,
-	    &two.texcoords, 2 * sizeof(double)) || !same_array(&one.colors,
-	    &two.colors, 4 * sizeof(float)) || !same_array(&one.corners,
-	    &two.corners, sizeof(uint32_t)) || !same_array(&one.faces,
-	    &two.faces, sizeof(uint32_t)) || one.refs.count != two.refs.count ||
-	    (one.refs.count > 0 && memcmp(one.refs.data, two.refs.data,
-	    one.refs.count * sizeof(struct qr_mesh_ref)) != 0) ||
+	if (s1 == QR_OK && (one.doubles != two.doubles ||
+	    !same_array(&one.positions, &two.positions, 3 * number) ||
+	    !same_array(&one.normals, &two.normals, 3 * number) ||
+	    !same_array(&one.texcoords, &two.texcoords, 2 * number) ||
+	    !same_array(&one.colors, &two.colors, 4 * sizeof(float)) ||
+	    !same_array(&one.corners, &two.corners, sizeof(uint32_t)) ||
+	    !same_array(&one.faces, &two.faces, sizeof(uint32_t)) ||
+	    !same_array(&one.ref_t, &two.ref_t, sizeof(int32_t)) ||
+	    !same_array(&one.ref_n, &two.ref_n, sizeof(int32_t)) ||
 	    memcmp(&one.extra, &two.extra, sizeof(one.extra)) != 0 ||
 	    one.wide != two.wide || one.has_alpha != two.has_alpha))
 		fail("OBJ split", "another mesh than on one thread");

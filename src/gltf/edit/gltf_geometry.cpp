@@ -829,6 +829,9 @@ qr_gltf_scene_mesh(const qr_gltf *g, qr_mesh *out, qr_gltf_flat *flat,
 			return st;
 		size_t nv = sink.pos.size() / 3;
 
+		// The vertices were placed in double: kept so, to be turned
+		// and rounded to what the target stores once.
+		qr_mesh_widen(out, 0);
 		for (size_t i = 0; i < nv; i++) {
 			qr_mesh_position(out, sink.pos.data() + 3 * i);
 			if (sink.any_nrm)
