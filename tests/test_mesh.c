@@ -371,6 +371,39 @@ test_ply_widens(void **state)
 	qr_mesh_free(&m);
 }
 
+/*
+ * A statement longer than the block the OBJ reader reads at a time (4
+ * MiB) is read whole into the mesh: a face of 2.4M corners on a 4.8 MB
+ * line.  It was copied past the mesh unread, and the face lost.
+ */
+static void
+test_obj_long_statement(void **state)
+{
+	static const char head[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
+	size_t corners = 2400000, len = sizeof(head) - 1 + 2 * corners + 8, i;
+	char *text = malloc(len + 1), *p;
+	struct qr_mesh m;
+	uint64_t bad;
+
+	(void)state;
+	assert_non_null(text);
+	p = text + sizeof(head) - 1;
+	memcpy(text, head, sizeof(head) - 1);
+	for (i = 0; i < corners; i++) {
+		*p++ = ' ';
+		*p++ = (char)('1' + i % 3);
+	}
+	memcpy(p, "\n# end\n", 8);
+	assert_true(strlen(text) > (4u << 20));
+	assert_int_equal(collect(0, text, &m), QR_OK);
+	free(text);
+	assert_int_equal(qr_mesh_faces(&m), 1);
+	assert_int_equal(m.corners.count, corners);
+	assert_int_equal(qr_mesh_finish(&m, &bad), QR_OK);
+	assert_int_equal(qr_mesh_vertices(&m), 3);
+	qr_mesh_free(&m);
+}
+
 int
 main(void)
 {
@@ -386,6 +419,7 @@ main(void)
 		cmocka_unit_test(test_append_widens),
 		cmocka_unit_test(test_rotate_near_float_limit),
 		cmocka_unit_test(test_ply_widens),
+		cmocka_unit_test(test_obj_long_statement),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
