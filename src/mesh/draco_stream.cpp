@@ -10,6 +10,9 @@
 
 #include "draco_stream.hpp"
 
+#include <cmath>
+#include <vector>
+
 namespace qrd {
 
 namespace {
@@ -170,6 +173,36 @@ read_counts(const unsigned char *p, size_t n, DracoCounts *out,
 	if (!ok) {
 		*why = "the Draco connectivity header is cut short";
 		return false;
+	}
+	return true;
+}
+
+bool
+all_finite(const draco::PointCloud &pc, std::string *why)
+{
+	for (int a = 0; a < pc.num_attributes(); a++) {
+		const draco::PointAttribute &att = *pc.attribute(a);
+		int n = att.num_components();
+		std::vector<double> v((size_t)n);
+
+		if (att.data_type() != draco::DT_FLOAT32 &&
+		    att.data_type() != draco::DT_FLOAT64)
+			continue;
+		for (draco::AttributeValueIndex i(0);
+		    i < (uint32_t)att.size(); i++) {
+			att.ConvertValue<double>(i, (int8_t)n, v.data());
+			for (int k = 0; k < n; k++) {
+				if (std::isfinite(v[(size_t)k]))
+					continue;
+				*why = "Draco attribute " +
+				    std::to_string(att.unique_id()) + " (" +
+				    draco::GeometryAttribute::TypeToString(
+				    att.attribute_type()) + ") decodes value " +
+				    std::to_string(i.value()) + " to one that "
+				    "is not a finite number";
+				return false;
+			}
+		}
 	}
 	return true;
 }

@@ -37,6 +37,12 @@ bool	read_counts(const unsigned char *p, size_t n, DracoCounts *out,
 std::unique_ptr<draco::PointCloud> decode(const unsigned char *p, size_t n,
 	    bool raw, std::string *why);
 
+// Whether every value of pc's float attributes is a finite number (a
+// float attribute's stream holds any bits, and NaN would become NaN in
+// the output, bounds of NaN or a degenerate pivot); false, with *why
+// naming the attribute and the value, where one is not.
+bool	all_finite(const draco::PointCloud &pc, std::string *why);
+
 // The quantization bits an attribute was stored with (of a raw decode),
 // or -1.
 int	bits_of(const draco::PointAttribute &att);

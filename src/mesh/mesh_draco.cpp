@@ -61,29 +61,10 @@ values(const draco::PointAttribute &att, uint32_t i, int n, double *out)
 	}
 }
 
-// Refuses point i's value named what, which is not a finite number.
-qr_status
-not_finite(qr_diag *diag, uint32_t i, const char *what)
-{
-	return qr_diag_set(diag, QR_ERR_PARSE, 0, "point %u has a %s that is "
-	    "not a finite number", i, what);
-}
-
-// Whether the n values at v are all finite numbers.
-bool
-finite(const double *v, int n)
-{
-	for (int k = 0; k < n; k++)
-		if (!std::isfinite(v[k]))
-			return false;
-	return true;
-}
-
-// Fills m from the decoded pc; counts what it has no place for.  A
-// position, normal or texture coordinate that is not a finite number (a
-// float attribute holds any bits) is refused: QR_ERR_PARSE, diag set.
-qr_status
-fill(const draco::PointCloud &pc, qr_mesh *m, qr_diag *diag)
+// Fills m from the decoded pc, whose float values are finite; counts
+// what it has no place for.
+void
+fill(const draco::PointCloud &pc, qr_mesh *m)
 {
 	const draco::PointAttribute *pos = named(pc,
 	    draco::GeometryAttribute::POSITION);
@@ -109,20 +90,13 @@ fill(const draco::PointCloud &pc, qr_mesh *m, qr_diag *diag)
 		double v[4];
 
 		values(*pos, i, 3, v);
-		if (!finite(v, 3))
-			return not_finite(diag, i, "position");
 		qr_mesh_position(m, v);
 		if (nrm != nullptr) {
 			values(*nrm, i, 3, v);
-			if (!finite(v, 3))
-				return not_finite(diag, i, "normal");
 			qr_mesh_normal(m, v);
 		}
 		if (tex != nullptr) {
 			values(*tex, i, 2, v);
-			if (!finite(v, 2))
-				return not_finite(diag, i,
-				    "texture coordinate");
 			qr_mesh_texcoord(m, v);
 		}
 		if (col != nullptr) {
@@ -135,7 +109,7 @@ fill(const draco::PointCloud &pc, qr_mesh *m, qr_diag *diag)
 		}
 	}
 	if (pc.num_attributes() == 0 || pos == nullptr)
-		return QR_OK;
+		return;
 	const draco::Mesh *mesh = dynamic_cast<const draco::Mesh *>(&pc);
 
 	for (uint32_t f = 0; mesh != nullptr && f < mesh->num_faces(); f++) {
@@ -146,7 +120,6 @@ fill(const draco::PointCloud &pc, qr_mesh *m, qr_diag *diag)
 			qr_mesh_face_corner(m, face[k].value(), -1, -1);
 		qr_mesh_face_end(m);
 	}
-	return QR_OK;
 }
 
 // Adds to pc an attribute of type t with n float components, the mesh's
@@ -191,8 +164,6 @@ extern "C" qr_status
 qr_drc_read(const char *data, size_t len, const qr_limits *lim,
     qr_mesh *m, qr_drc_info *info, qr_diag *diag)
 {
-	qr_status st;
-
 	memset(info, 0, sizeof(*info));
 	try {
 		qrd::DracoCounts dc;
@@ -228,8 +199,9 @@ qr_drc_read(const char *data, size_t len, const qr_limits *lim,
 			if (t >= 0 && t < 4 && info->bits[t] == 0)
 				info->bits[t] = qrd::bits_of(*raw->attribute(a));
 		}
-		if ((st = fill(*pc, m, diag)) != QR_OK)
-			return st;
+		if (!qrd::all_finite(*pc, &msg))
+			return say(diag, QR_ERR_PARSE, "", msg);
+		fill(*pc, m);
 		return m->failed ? QR_ERR_NOMEM : QR_OK;
 	} catch (const std::bad_alloc &) {
 		return QR_ERR_NOMEM;

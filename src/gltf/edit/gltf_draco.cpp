@@ -493,36 +493,6 @@ place_stream(Context *c, const qr_gltf_primitive_info &pi,
 
 using OpenStream = DracoCache::Stream;
 
-// Refuses a decoded float attribute with a value that is not a finite
-// number: a float attribute's stream holds any bits, and NaN would turn
-// into NaN, bounds of NaN and a degenerate pivot.
-qr_status
-check_finite(const draco::PointCloud &pc, qr_diag *diag,
-    const std::string &ext)
-{
-	for (int a = 0; a < pc.num_attributes(); a++) {
-		const draco::PointAttribute &att = *pc.attribute(a);
-		int n = att.num_components();
-		std::vector<double> v((size_t)n);
-
-		if (att.data_type() != draco::DT_FLOAT32 &&
-		    att.data_type() != draco::DT_FLOAT64)
-			continue;
-		for (draco::AttributeValueIndex i(0);
-		    i < (uint32_t)att.size(); i++) {
-			att.ConvertValue<double>(i, (int8_t)n, v.data());
-			for (int k = 0; k < n; k++)
-				if (!std::isfinite(v[(size_t)k]))
-					return fail_at(diag, QR_ERR_PARSE,
-					    ext + "/bufferView", "Draco "
-					    "attribute %d decodes to a value "
-					    "that is not a finite number",
-					    att.unique_id());
-		}
-	}
-	return QR_OK;
-}
-
 // Opens the stream of primitive (m, p) of g into *out: its view there
 // and long enough, its counts within the draco-ratio limit and agreeing
 // with the accessors, then decoded.
@@ -551,7 +521,10 @@ open_stream(const qr_gltf *g, qr_diag *diag, size_t m, size_t p,
 	if (out->mesh == nullptr || out->raw == nullptr)
 		return fail_at(diag, QR_ERR_PARSE, out->ext + "/bufferView",
 		    "Draco cannot decode the stream: %s", why.c_str());
-	return check_finite(*out->mesh, diag, out->ext);
+	if (!qrd::all_finite(*out->mesh, &why))
+		return fail_at(diag, QR_ERR_PARSE, out->ext + "/bufferView",
+		    "%s", why.c_str());
+	return QR_OK;
 }
 
 // Draco's encoder counts each symbol of an integer or quantized attribute
