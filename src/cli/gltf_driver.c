@@ -305,6 +305,54 @@ spin_request(const struct request *req, struct spin *spin,
 	return 0;
 }
 
+/*
+ * The folders of the input and of the output (target, NULL for standard
+ * output) and the output's stem, into *in_dir, *out_dir and *stem (each
+ * to be freed), and where how writes changed buffers.
+ */
+static void
+place_outputs(const struct request *req, const char *target,
+    struct qr_gltf_request *how, char **in_dir, char **out_dir, char **stem)
+{
+	if (req->input != NULL)
+		*in_dir = folder_of(req->input);
+	if (target == NULL)
+		return;
+	*out_dir = output_folder(target);
+	*stem = output_stem(target);
+	how->bin_stem = *stem;
+	/* Changed buffers must not overwrite the input's, nor another
+	 * frame's. */
+	how->rename_buffers = (!req->in_place && *out_dir != NULL &&
+	    *in_dir != NULL && strcmp(*out_dir, *in_dir) == 0) ||
+	    req->own_buffers;
+}
+
+/*
+ * What --verify and --preview read of g before the rotation, which edits
+ * the buffers in place: the snapshot into *before, the scene's geometry
+ * into *geo.  Returns an exit status.
+ */
+static int
+read_before_rotation(struct request *req, const struct qr_gltf *g,
+    struct gltf_snapshot *before, struct qr_geometry *geo)
+{
+	struct qr_diag diag;
+	qr_status st;
+
+	memset(&diag, 0, sizeof(diag));
+	if (req->verify && (st = gltf_snapshot_take(g, before, &diag)) !=
+	    QR_OK)
+		return report_gltf(req, st, &diag);
+	if (req->preview != NULL && ((st = qr_gltf_scene_geometry(g, geo,
+	    &diag)) != QR_OK || (st = qr_geometry_finish(geo)) != QR_OK)) {
+		snprintf(diag.msg + strlen(diag.msg), sizeof(diag.msg) -
+		    strlen(diag.msg), "; nothing was written");
+		return report_gltf(req, st, &diag);
+	}
+	return 0;
+}
+
 int
 rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
     struct qr_reader *in)
@@ -342,20 +390,7 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	}
 	if ((status = read_whole(req, in, &have)) != 0)
 		return status;
-	if (req->input != NULL)
-		in_dir = folder_of(req->input);
-	if (target != NULL) {
-		out_dir = output_folder(target);
-		stem = output_stem(target);
-		how.bin_stem = stem;
-		/*
-		 * Changed buffers must not overwrite the input's, nor
-		 * another frame's.
-		 */
-		how.rename_buffers = (!req->in_place && out_dir != NULL &&
-		    in_dir != NULL && strcmp(out_dir, in_dir) == 0) ||
-		    req->own_buffers;
-	}
+	place_outputs(req, target, &how, &in_dir, &out_dir, &stem);
 	st = qr_gltf_load(in->buf + in->start, have, in_dir, &req->limits, &g,
 	    &diag);
 	if (st != QR_OK) {
@@ -374,19 +409,8 @@ rotate_gltf(struct request *req, struct qr_quat total, enum qr_format from,
 	if (req->spin != NULL && (status = spin_request(req, &spin,
 	    &how)) != 0)
 		goto done;
-	/* Read before the rotation, which edits the buffers in place. */
-	if (req->verify && (st = gltf_snapshot_take(g, &before, &diag)) !=
-	    QR_OK) {
-		status = report_gltf(req, st, &diag);
+	if ((status = read_before_rotation(req, g, &before, &geo)) != 0)
 		goto done;
-	}
-	if (req->preview != NULL && ((st = qr_gltf_scene_geometry(g, &geo,
-	    &diag)) != QR_OK || (st = qr_geometry_finish(&geo)) != QR_OK)) {
-		snprintf(diag.msg + strlen(diag.msg), sizeof(diag.msg) -
-		    strlen(diag.msg), "; nothing was written");
-		status = report_gltf(req, st, &diag);
-		goto done;
-	}
 	if ((st = qr_gltf_rotate(g, in->buf + in->start, have, &rot, &how,
 	    &result, &diag)) != QR_OK) {
 		status = report_gltf(req, st, &diag);

@@ -211,6 +211,92 @@ qr_drc_read(const char *data, size_t len, const qr_limits *lim,
 	}
 }
 
+namespace {
+
+// The point cloud (a draco::Mesh where m has faces) of m's vertices and
+// faces.  A face naming one vertex twice is no triangle: Draco's encoders
+// drop it, so it is dropped here, and counted in out.
+std::unique_ptr<draco::PointCloud>
+point_cloud(const qr_mesh *m, qr_mesh_written *out)
+{
+	namespace G = draco;
+	bool faces = m->faces.count > 0;
+	std::unique_ptr<G::PointCloud> pc(faces ?
+	    static_cast<G::PointCloud *>(new G::Mesh()) : new G::PointCloud());
+	size_t nv = m->positions.count;
+	const uint32_t *c = (const uint32_t *)m->corners.data;
+
+	pc->set_num_points((uint32_t)nv);
+	add_vectors(pc.get(), G::GeometryAttribute::POSITION, 3, m,
+	    &m->positions);
+	if (m->normals.count > 0) {
+		add_vectors(pc.get(), G::GeometryAttribute::NORMAL, 3, m,
+		    &m->normals);
+		// Octahedral codes hold directions: a zero normal comes back
+		// as some unit one.
+		for (size_t i = 0; i < nv; i++) {
+			double n[3];
+
+			qr_mesh_get(m, &m->normals, i, n);
+			out->zero_normals += n[0] == 0 && n[1] == 0 &&
+			    n[2] == 0;
+		}
+	}
+	if (m->texcoords.count > 0)
+		add_vectors(pc.get(), G::GeometryAttribute::TEX_COORD, 2, m,
+		    &m->texcoords);
+	if (m->colors.count > 0)
+		add_floats(pc.get(), G::GeometryAttribute::COLOR,
+		    m->has_alpha ? 4 : 3, nv, nullptr,
+		    (const float *)m->colors.data, 4);
+	for (size_t f = 0; faces && f < m->faces.count; f++) {
+		const uint32_t *t = c + 3 * f;
+		G::Mesh::Face face;
+
+		if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+			out->dropped++;
+			continue;
+		}
+		for (int k = 0; k < 3; k++)
+			face[k] = G::PointIndex(t[k]);
+		static_cast<G::Mesh *>(pc.get())->AddFace(face);
+	}
+	return pc;
+}
+
+// Sets enc's quantization of each kind of attribute: the input's where
+// it was a .drc (info), else what glTF-Transform uses, 14, 10, 8 and 12
+// bits; each within the limit draco-symbols (max), else
+// QR_ERR_UNSUPPORTED.  The bits go into out.
+qr_status
+set_quantization(draco::Encoder *enc, const qr_drc_info *info, uint64_t max,
+    qr_mesh_written *out, qr_diag *diag)
+{
+	namespace G = draco;
+	static const int type[4] = { G::GeometryAttribute::POSITION,
+	    G::GeometryAttribute::NORMAL, G::GeometryAttribute::COLOR,
+	    G::GeometryAttribute::TEX_COORD };
+	static const int fallback[4] = { 14, 10, 8, 12 };
+
+	for (int k = 0; k < 4; k++) {
+		int bits = info != nullptr && info->bits[k] > 0 ?
+		    info->bits[k] : fallback[k];
+
+		if (((uint64_t)2 << bits) > max)
+			return qr_diag_set(diag, QR_ERR_UNSUPPORTED, 0,
+			    "encoding with %d-bit quantization would count "
+			    "%llu symbols: over the limit draco-symbols=%llu",
+			    bits, (unsigned long long)((uint64_t)2 << bits),
+			    (unsigned long long)max);
+		enc->SetAttributeQuantization(
+		    (G::GeometryAttribute::Type)type[k], bits);
+		out->quantized[k] = bits;
+	}
+	return QR_OK;
+}
+
+} // namespace
+
 extern "C" qr_status
 qr_drc_write(const qr_mesh *m, const qr_drc_info *info, const qr_limits *lim,
     qr_mesh_written *out, qr_diag *diag)
@@ -223,79 +309,17 @@ qr_drc_write(const qr_mesh *m, const qr_drc_info *info, const qr_limits *lim,
 		    "hold a mesh without vertices; nothing was written");
 	try {
 		namespace G = draco;
-		const int type[4] = { G::GeometryAttribute::POSITION,
-		    G::GeometryAttribute::NORMAL, G::GeometryAttribute::COLOR,
-		    G::GeometryAttribute::TEX_COORD };
-		bool faces = m->faces.count > 0;
-		std::unique_ptr<G::PointCloud> pc(faces ?
-		    static_cast<G::PointCloud *>(new G::Mesh()) :
-		    new G::PointCloud());
+		std::unique_ptr<G::PointCloud> pc = point_cloud(m, out);
 		size_t nv = m->positions.count;
-		uint64_t max = qr_limit_get(lim, QR_LIMIT_DRACO_SYMBOLS);
+		bool faces = m->faces.count > out->dropped;
+		bool sequential = info != nullptr && info->sequential;
 		G::Encoder enc;
 		G::EncoderBuffer buf;
+		qr_status qs;
 
-		pc->set_num_points((uint32_t)nv);
-		add_vectors(pc.get(), G::GeometryAttribute::POSITION, 3, m,
-		    &m->positions);
-		if (m->normals.count > 0) {
-			add_vectors(pc.get(), G::GeometryAttribute::NORMAL, 3, m,
-			    &m->normals);
-			// Octahedral codes hold directions: a zero normal
-			// comes back as some unit one.
-			for (size_t i = 0; i < nv; i++) {
-				double n[3];
-
-				qr_mesh_get(m, &m->normals, i, n);
-				out->zero_normals += n[0] == 0 && n[1] == 0 &&
-				    n[2] == 0;
-			}
-		}
-		if (m->texcoords.count > 0)
-			add_vectors(pc.get(), G::GeometryAttribute::TEX_COORD, 2,
-			    m, &m->texcoords);
-		if (m->colors.count > 0)
-			add_floats(pc.get(), G::GeometryAttribute::COLOR,
-			    m->has_alpha ? 4 : 3, nv, nullptr,
-			    (const float *)m->colors.data, 4);
-		const uint32_t *c = (const uint32_t *)m->corners.data;
-
-		// A face naming one vertex twice is no triangle: Draco's
-		// encoders drop it, so it is dropped here, and counted.
-		for (size_t f = 0; faces && f < m->faces.count; f++) {
-			const uint32_t *t = c + 3 * f;
-			G::Mesh::Face face;
-
-			if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
-				out->dropped++;
-				continue;
-			}
-			for (int k = 0; k < 3; k++)
-				face[k] = G::PointIndex(t[k]);
-			static_cast<G::Mesh *>(pc.get())->AddFace(face);
-		}
-		faces = faces && m->faces.count > out->dropped;
-		// The input's quantization where it was a .drc, else what
-		// glTF-Transform uses: 14, 10, 8 and 12 bits.
-		static const int fallback[4] = { 14, 10, 8, 12 };
-
-		for (int k = 0; k < 4; k++) {
-			int bits = info != nullptr && info->bits[k] > 0 ?
-			    info->bits[k] : fallback[k];
-
-			if (((uint64_t)2 << bits) > max)
-				return qr_diag_set(diag, QR_ERR_UNSUPPORTED, 0,
-				    "encoding with %d-bit quantization would "
-				    "count %llu symbols: over the limit "
-				    "draco-symbols=%llu", bits,
-				    (unsigned long long)((uint64_t)2 << bits),
-				    (unsigned long long)max);
-			enc.SetAttributeQuantization(
-			    (G::GeometryAttribute::Type)type[k], bits);
-			out->quantized[k] = bits;
-		}
-		bool sequential = info != nullptr && info->sequential;
-
+		if ((qs = set_quantization(&enc, info, qr_limit_get(lim,
+		    QR_LIMIT_DRACO_SYMBOLS), out, diag)) != QR_OK)
+			return qs;
 		if (faces)
 			enc.SetEncodingMethod(sequential ?
 			    G::MESH_SEQUENTIAL_ENCODING :
