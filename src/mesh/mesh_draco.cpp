@@ -306,7 +306,7 @@ qr_drc_write(const qr_mesh *m, const qr_drc_info *info, const qr_limits *lim,
 	 * crashes). */
 	if (m->positions.count == 0)
 		return qr_diag_set(diag, QR_ERR_UNSUPPORTED, 0, "Draco cannot "
-		    "hold a mesh without vertices; nothing was written");
+		    "hold a mesh without vertices");
 	try {
 		namespace G = draco;
 		std::unique_ptr<G::PointCloud> pc = point_cloud(m, out);

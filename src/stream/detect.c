@@ -312,7 +312,7 @@ qr_detect(const char *path, enum qr_format forced, const char *head,
 	}
 	if (what != NULL)
 		return qr_diag_set(d, QR_ERR_UNSUPPORTED, 0, "%s is not "
-		    "supported by this version; nothing was written", what);
+		    "supported by this version", what);
 	return QR_OK;
 }
 

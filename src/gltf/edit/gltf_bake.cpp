@@ -270,8 +270,7 @@ Bake::read_channels()
 				if (path == "matrix")
 					return fail_at(c_->diag,
 					    QR_ERR_UNSUPPORTED, cp, "an animated "
-					    "node matrix cannot be baked; "
-					    "nothing was written");
+					    "node matrix cannot be baked");
 			}
 			if (node < 0)
 				continue;
@@ -474,7 +473,7 @@ Bake::want_skins()
 				return fail_at(c_->diag, QR_ERR_UNSUPPORTED, sp,
 				    "the skin binds meshes of which some stay "
 				    "unrotated (non-uniform scale elsewhere); "
-				    "use --mode root; nothing was written");
+				    "use --mode root");
 			d = r;
 		}
 		if (d < 0)

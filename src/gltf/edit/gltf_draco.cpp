@@ -405,7 +405,7 @@ encode_checked(Context *c, const std::string &ext, draco::ExpertEncoder &enc,
 			return fail_at(c->diag, QR_ERR_INTERNAL, ext, "internal "
 			    "check: the re-encoded Draco stream does not decode "
 			    "to the rotated values of attribute id %u (within "
-			    "%.3g); nothing was written", uid, tol);
+			    "%.3g)", uid, tol);
 	}
 	return QR_OK;
 }
@@ -601,7 +601,7 @@ rotate_draco(Context *c, size_t m, size_t p, const double *t)
 		return fail_at(c->diag, QR_ERR_UNSUPPORTED, "/meshes/" +
 		    std::to_string(m) + "/primitives/" + std::to_string(p) +
 		    "/targets", "morph targets on a Draco-compressed primitive "
-		    "cannot be rotated by this version; nothing was written");
+		    "cannot be rotated by this version");
 	if ((st = open_stream(c->g, c->diag, m, p, &os)) != QR_OK)
 		return st;
 	const std::string &ext = os.ext;

@@ -506,7 +506,7 @@ parts_of(Context *c, uint32_t a, qr_gltf_accessor_info *info, Part *base,
 			return fail_at(c->diag, QR_ERR_UNSUPPORTED,
 			    "/accessors/" + std::to_string(a) + "/sparse",
 			    "sparse indices in a compressed view are not "
-			    "read by this version; nothing was written");
+			    "read by this version");
 	}
 	return QR_OK;
 }
@@ -912,7 +912,7 @@ AccessorEdits::check_fit(Job *j)
 		return fail_at(c_->diag, QR_ERR_UNSUPPORTED, "/accessors/" +
 		    std::to_string(j->source), "rotated sparse quantized "
 		    "values do not fit their type; widening sparse data is "
-		    "not supported; nothing was written");
+		    "not supported");
 	if (j->widen)
 		j->relocate = true;
 	return QR_OK;
@@ -1171,7 +1171,7 @@ AccessorEdits::recompress(Job *j)
 			return fail_at(c_->diag, QR_ERR_UNSUPPORTED,
 			    "/accessors/" + std::to_string(j->source),
 			    "rotated elements of %zu bytes cannot be "
-			    "compressed again; nothing was written", p.stride);
+			    "compressed again", p.stride);
 		std::vector<unsigned char> copy(p.data, p.data +
 		    p.count * p.stride);
 		size_t view = (size_t)reloc_view_[ji][which];

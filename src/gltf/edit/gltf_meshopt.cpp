@@ -75,7 +75,7 @@ meshopt_decoded(Context *c, size_t view, const unsigned char **out)
 		return fail_at(c->diag, QR_ERR_UNSUPPORTED, "/bufferViews/" +
 		    std::to_string(view) + "/extensions/"
 		    "EXT_meshopt_compression/mode", "only ATTRIBUTES data is "
-		    "rotated; nothing was written");
+		    "rotated");
 	if (it == c->decoded.end()) {
 		std::vector<unsigned char> d;
 		qr_status st = meshopt_decode(c->g, view, &d, c->diag);

@@ -236,12 +236,12 @@ check_output_json(std::string_view text, const qrj::Document &input,
 		    number.size());
 	    }))
 		return fail_off(d, QR_ERR_INTERNAL, offset, "internal check: "
-		    "the output JSON is not valid: %s; nothing was written",
+		    "the output JSON is not valid: %s",
 		    error.c_str());
 	if (huge > huge_numbers(input))
 		return fail_at(d, QR_ERR_INTERNAL, "", "internal check: the "
 		    "output JSON holds a number beyond double range that the "
-		    "input did not; nothing was written");
+		    "input did not");
 	return QR_OK;
 }
 
@@ -798,8 +798,7 @@ Assembly::embed_images()
 		if (mime == nullptr && type == nullptr)
 			return fail_at(c->diag, QR_ERR_UNSUPPORTED,
 			    p + "/uri", "the image's media type is not "
-			    "known, so it cannot be embedded in a GLB; "
-			    "nothing was written");
+			    "known, so it cannot be embedded in a GLB");
 		while ((bin_size + images.size()) % 4 != 0)
 			images.push_back('\0');
 		size_t at = bin_size + images.size();
@@ -968,7 +967,7 @@ Assembly::write(std::string *text)
 
 		if (total > UINT32_MAX)
 			return fail_at(c->diag, QR_ERR_UNSUPPORTED, "",
-			    "the GLB would exceed 4 GiB; nothing was written");
+			    "the GLB would exceed 4 GiB");
 		head = "glTF";
 		put_u32(&head, 2);
 		put_u32(&head, (uint32_t)total);
