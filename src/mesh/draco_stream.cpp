@@ -86,32 +86,40 @@ skip_metadata_element(StreamReader *r)
 	return true;
 }
 
+// Sets d's message to what (a parse error) and returns false.
+bool
+fail(qr_diag *d, const char *what)
+{
+	qr_diag_set(d, QR_ERR_PARSE, 0, "%s", what);
+	return false;
+}
+
 } // namespace
 
 std::unique_ptr<draco::PointCloud>
-decode(const unsigned char *p, size_t n, bool raw, std::string *why)
+decode(const unsigned char *p, size_t n, bool raw, qr_diag *d)
 {
 	draco::DecoderBuffer db;
-	draco::Decoder d;
+	draco::Decoder decoder;
 
 	db.Init((const char *)p, n);
 	if (raw)
 		for (int t = 0; t < draco::GeometryAttribute::NAMED_ATTRIBUTES_COUNT;
 		    t++)
-			d.SetSkipAttributeTransform(
+			decoder.SetSkipAttributeTransform(
 			    (draco::GeometryAttribute::Type)t);
-	auto so = d.DecodePointCloudFromBuffer(&db);
+	auto so = decoder.DecodePointCloudFromBuffer(&db);
 
 	if (!so.ok()) {
-		*why = so.status().error_msg_string();
+		qr_diag_set(d, QR_ERR_PARSE, 0, "Draco cannot decode the "
+		    "stream: %s", so.status().error_msg_string().c_str());
 		return nullptr;
 	}
 	return std::move(so).value();
 }
 
 bool
-read_counts(const unsigned char *p, size_t n, DracoCounts *out,
-    std::string *why)
+read_counts(const unsigned char *p, size_t n, DracoCounts *out, qr_diag *d)
 {
 	StreamReader r(p, n);
 	uint64_t major, minor, type, method, flags = 0, v;
@@ -119,20 +127,18 @@ read_counts(const unsigned char *p, size_t n, DracoCounts *out,
 	if (n < 5 || std::memcmp(p, "DRACO", 5) != 0 || !r.skip(5) ||
 	    !r.byte(&major) || !r.byte(&minor) || !r.byte(&type) ||
 	    !r.byte(&method)) {
-		*why = "no Draco header";
-		return false;
+		return fail(d, "no Draco header");
 	}
 	// Meshes are at 2.2 (the version KHR_draco_mesh_compression names),
 	// point clouds at 2.3 since Draco 1.4; Draco reads older streams.
 	unsigned version = (unsigned)(major * 256 + minor);
 	if (major < 1 || major > 2 || (major == 2 && minor > 3)) {
-		*why = "Draco bitstream version " + std::to_string(major) +
-		    "." + std::to_string(minor) + " is not known";
+		qr_diag_set(d, QR_ERR_PARSE, 0, "Draco bitstream version "
+		    "%u.%u is not known", (unsigned)major, (unsigned)minor);
 		return false;
 	}
 	if (version >= 0x0103 && !r.fixed(2, &flags)) {
-		*why = "the Draco header is cut short";
-		return false;
+		return fail(d, "the Draco header is cut short");
 	}
 	if (flags & 0x8000) {
 		uint64_t attributes;
@@ -140,8 +146,7 @@ read_counts(const unsigned char *p, size_t n, DracoCounts *out,
 		for (uint64_t a = 0; ok && a < attributes; a++)
 			ok = r.varint(&v) && skip_metadata_element(&r);
 		if (!ok || !skip_metadata_element(&r)) {
-			*why = "the Draco metadata is malformed";
-			return false;
+			return fail(d, "the Draco metadata is malformed");
 		}
 	}
 	// Counts: 32-bit fields before version 2.0, varints since (2.2 for
@@ -167,18 +172,16 @@ read_counts(const unsigned char *p, size_t n, DracoCounts *out,
 		    count(version >= 0x0200, &out->points) &&
 		    count(version >= 0x0200, &out->faces);
 	} else {
-		*why = "unknown Draco encoder type or method";
-		return false;
+		return fail(d, "unknown Draco encoder type or method");
 	}
 	if (!ok) {
-		*why = "the Draco connectivity header is cut short";
-		return false;
+		return fail(d, "the Draco connectivity header is cut short");
 	}
 	return true;
 }
 
 bool
-all_finite(const draco::PointCloud &pc, std::string *why)
+all_finite(const draco::PointCloud &pc, qr_diag *d)
 {
 	for (int a = 0; a < pc.num_attributes(); a++) {
 		const draco::PointAttribute &att = *pc.attribute(a);
@@ -194,12 +197,12 @@ all_finite(const draco::PointCloud &pc, std::string *why)
 			for (int k = 0; k < n; k++) {
 				if (std::isfinite(v[(size_t)k]))
 					continue;
-				*why = "Draco attribute " +
-				    std::to_string(att.unique_id()) + " (" +
+				qr_diag_set(d, QR_ERR_PARSE, 0, "Draco "
+				    "attribute %d (%s) decodes value %u to one "
+				    "that is not a finite number",
+				    att.unique_id(),
 				    draco::GeometryAttribute::TypeToString(
-				    att.attribute_type()) + ") decodes value " +
-				    std::to_string(i.value()) + " to one that "
-				    "is not a finite number";
+				    att.attribute_type()).c_str(), i.value());
 				return false;
 			}
 		}

@@ -13,6 +13,8 @@
 
 #include <draco/point_cloud/point_cloud.h>
 
+#include "quatrot/diag.h"
+
 namespace qrd {
 
 // What a Draco stream says of its size before any of it is decoded
@@ -26,22 +28,24 @@ struct DracoCounts {
 	bool		points_exact = false;
 };
 
-// Reads the counts of stream p[0, n) into *out; false (with *why) when
-// the header is malformed, or of a version this reader does not know.
+// Reads the counts of stream p[0, n) into *out; false (with d's message
+// set) when the header is malformed, or of a version this reader does not
+// know.
 bool	read_counts(const unsigned char *p, size_t n, DracoCounts *out,
-	    std::string *why);
+	    qr_diag *d);
 
 // The geometry of stream p[0, n): a draco::Mesh when its header says
 // mesh, else a point cloud; raw leaves attributes quantized (for their
-// codes and quantization).  nullptr, with *why, when Draco refuses it.
+// codes and quantization).  nullptr, with d's message set, when Draco
+// refuses it.
 std::unique_ptr<draco::PointCloud> decode(const unsigned char *p, size_t n,
-	    bool raw, std::string *why);
+	    bool raw, qr_diag *d);
 
 // Whether every value of pc's float attributes is a finite number (a
 // float attribute's stream holds any bits, and NaN would become NaN in
-// the output, bounds of NaN or a degenerate pivot); false, with *why
-// naming the attribute and the value, where one is not.
-bool	all_finite(const draco::PointCloud &pc, std::string *why);
+// the output, bounds of NaN or a degenerate pivot); false, with d's
+// message naming the attribute and the value, where one is not.
+bool	all_finite(const draco::PointCloud &pc, qr_diag *d);
 
 // The quantization bits an attribute was stored with (of a raw decode),
 // or -1.

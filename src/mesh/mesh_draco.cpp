@@ -24,14 +24,6 @@ namespace {
 // Values a stream may decode to before draco-ratio applies, as for glTF.
 const uint64_t VALUES_FREE = (uint64_t)1 << 20;
 
-// Sets diag to what, then more, and returns status.
-qr_status
-say(qr_diag *diag, qr_status status, const char *what,
-    const std::string &more)
-{
-	return qr_diag_set(diag, status, 0, "%s%s", what, more.c_str());
-}
-
 // The attribute of type t, first of its kind, or nullptr.
 const draco::PointAttribute *
 named(const draco::PointCloud &pc, draco::GeometryAttribute::Type t)
@@ -167,12 +159,11 @@ qr_drc_read(const char *data, size_t len, const qr_limits *lim,
 	memset(info, 0, sizeof(*info));
 	try {
 		qrd::DracoCounts dc;
-		std::string msg;
 		const unsigned char *p = (const unsigned char *)data;
 		uint64_t ratio = qr_limit_get(lim, QR_LIMIT_DRACO_RATIO);
 
-		if (!qrd::read_counts(p, len, &dc, &msg))
-			return say(diag, QR_ERR_PARSE, "", msg);
+		if (!qrd::read_counts(p, len, &dc, diag))
+			return QR_ERR_PARSE;
 		if (3 * dc.faces + dc.points > VALUES_FREE + ratio * len) {
 			info->over_limit = 1;
 			return qr_diag_set(diag, QR_ERR_UNSUPPORTED, 0, "the "
@@ -184,13 +175,11 @@ qr_drc_read(const char *data, size_t len, const qr_limits *lim,
 			    (unsigned long long)ratio);
 		}
 		std::unique_ptr<draco::PointCloud> pc = qrd::decode(p, len,
-		    false, &msg), raw;
+		    false, diag), raw;
 
 		if (pc == nullptr || (raw = qrd::decode(p, len, true,
-		    &msg)) == nullptr) {
-			return say(diag, QR_ERR_PARSE,
-			    "Draco cannot decode it: ", msg);
-		}
+		    diag)) == nullptr)
+			return QR_ERR_PARSE;
 		info->mesh = dc.mesh;
 		info->sequential = dc.sequential;
 		for (int a = 0; a < raw->num_attributes(); a++) {
@@ -199,8 +188,8 @@ qr_drc_read(const char *data, size_t len, const qr_limits *lim,
 			if (t >= 0 && t < 4 && info->bits[t] == 0)
 				info->bits[t] = qrd::bits_of(*raw->attribute(a));
 		}
-		if (!qrd::all_finite(*pc, &msg))
-			return say(diag, QR_ERR_PARSE, "", msg);
+		if (!qrd::all_finite(*pc, diag))
+			return QR_ERR_PARSE;
 		fill(*pc, m);
 		return m->failed ? QR_ERR_NOMEM : QR_OK;
 	} catch (const std::bad_alloc &) {
@@ -333,13 +322,14 @@ qr_drc_write(const qr_mesh *m, const qr_drc_info *info, const qr_limits *lim,
 		    enc.EncodePointCloudToBuffer(*pc, &buf);
 
 		if (!st.ok())
-			return say(diag, QR_ERR_UNSUPPORTED,
-			    "Draco cannot encode it: ", st.error_msg_string());
+			return qr_diag_set(diag, QR_ERR_UNSUPPORTED, 0, "Draco "
+			    "cannot encode it: %s", st.error_msg_string().c_str());
 		// Internal check: the stream decodes to as many points and
 		// faces.
-		std::string msg;
+		qr_diag scratch;
 		std::unique_ptr<G::PointCloud> back = qrd::decode(
-		    (const unsigned char *)buf.data(), buf.size(), false, &msg);
+		    (const unsigned char *)buf.data(), buf.size(), false,
+		    &scratch);
 		const G::Mesh *bm = dynamic_cast<const G::Mesh *>(back.get());
 
 		if (back == nullptr || (faces && (bm == nullptr ||

@@ -241,12 +241,12 @@ check_counts(const qr_gltf *g, qr_diag *diag,
     DracoCounts *out)
 {
 	DracoCounts &dc = *out;
-	std::string why;
+	qr_diag why;
 	qr_gltf_accessor_info ai;
 
 	if (!read_counts(v.data, v.byte_length, &dc, &why))
 		return fail_at(diag, QR_ERR_PARSE, ext + "/bufferView",
-		    "%s", why.c_str());
+		    "%s", why.msg);
 	uint64_t values = 3 * dc.faces + dc.points;
 	uint64_t ratio = g->lim.draco_ratio;
 	if (values > DRACO_VALUES_FREE + ratio * v.byte_length)
@@ -355,7 +355,7 @@ encode_checked(Context *c, const std::string &ext, draco::ExpertEncoder &enc,
     const std::vector<std::pair<int, Columns>> &want,
     draco::EncoderBuffer *out, std::unique_ptr<draco::PointCloud> *back)
 {
-	std::string why;
+	qr_diag why;
 
 	if (faces != nullptr)
 		enc.SetEncodingMethod(header.sequential ?
@@ -369,8 +369,8 @@ encode_checked(Context *c, const std::string &ext, draco::ExpertEncoder &enc,
 
 	if (!encoded.ok())
 		return fail_at(c->diag, QR_ERR_UNSUPPORTED, ext,
-		    "Draco cannot re-encode the rotated primitive: %s; nothing "
-		    "was written", encoded.error_msg_string().c_str());
+		    "Draco cannot re-encode the rotated primitive: %s",
+		    encoded.error_msg_string().c_str());
 	// The new stream must decode to the same counts and attributes.
 	*back = decode((const unsigned char *)out->data(), out->size(), false,
 	    &why);
@@ -500,7 +500,7 @@ qr_status
 open_stream(const qr_gltf *g, qr_diag *diag, size_t m, size_t p,
     OpenStream *out)
 {
-	std::string why;
+	qr_diag why;
 	qr_status st;
 
 	out->ext = "/meshes/" + std::to_string(m) + "/primitives/" +
@@ -520,10 +520,10 @@ open_stream(const qr_gltf *g, qr_diag *diag, size_t m, size_t p,
 		out->raw = decode(out->v.data, out->v.byte_length, true, &why);
 	if (out->mesh == nullptr || out->raw == nullptr)
 		return fail_at(diag, QR_ERR_PARSE, out->ext + "/bufferView",
-		    "Draco cannot decode the stream: %s", why.c_str());
+		    "%s", why.msg);
 	if (!qrd::all_finite(*out->mesh, &why))
 		return fail_at(diag, QR_ERR_PARSE, out->ext + "/bufferView",
-		    "%s", why.c_str());
+		    "%s", why.msg);
 	return QR_OK;
 }
 
