@@ -253,7 +253,8 @@ test-faults: $(OUT)/quatrot
 test-memcheck: $(OUT)/quatrot deps-valgrind
 	@echo "== CLI tests and corpus check under memcheck ($(VARIANT))"
 	@QUATROT_UNDER_MEMCHECK=$$(pwd)/$(OUT)/quatrot \
-	    QUATROT=tests/faults/memcheck.sh CLI_MEMCHECK=1 sh tests/cli/run.sh
+	    QUATROT=tests/faults/memcheck.sh CLI_MEMCHECK=1 CLI_JOBS=$(JOBS) \
+	    sh tests/cli/run.sh
 	@QUATROT_UNDER_MEMCHECK=$$(pwd)/$(OUT)/quatrot python3 \
 	    tests/corpus/check.py tests/faults/memcheck.sh --corpus $(CORPUS) \
 	    -j $(JOBS)
