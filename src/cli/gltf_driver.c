@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <signal.h>
@@ -187,8 +188,21 @@ read_whole(const struct request *req, struct qr_reader *in, size_t *have)
 	uint64_t max = qr_limit_get(&req->limits, QR_LIMIT_INPUT);
 	qr_status st;
 
+	struct stat sb;
+	uint64_t first = 0;
+
+	/* A file of known size, within the limit, is read first into a
+	 * buffer of its size (one more byte finds its end); one that grows
+	 * meanwhile, or a pipe, into one that doubles. */
+	if (fstat(in->fd, &sb) == 0 && S_ISREG(sb.st_mode) &&
+	    (uint64_t)sb.st_size <= max &&
+	    qr_reader_expect(in, (size_t)sb.st_size + 1) == QR_OK)
+		first = (uint64_t)sb.st_size + 1;
 	do {
-		uint64_t want = (in->end - in->start) * 2 + 65536;
+		uint64_t want = first > 0 ? first : (in->end - in->start) * 2 +
+		    65536;
+
+		first = 0;
 
 		*have = qr_reader_fill(in, (size_t)(want < max ? want :
 		    max + 1), &st);

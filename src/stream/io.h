@@ -46,6 +46,12 @@ qr_status	qr_reader_open(const char *path, size_t cap, struct qr_reader *r,
 size_t		qr_reader_fill(struct qr_reader *r, size_t want,
 		    qr_status *status);
 /*
+ * Grows r's buffer to hold n bytes at once, for a caller that will read
+ * that much (a file of that size read whole); huge pages are asked for a
+ * large one.  QR_ERR_NOMEM leaves r as it was.
+ */
+qr_status	qr_reader_expect(struct qr_reader *r, size_t n);
+/*
  * Makes a second pass possible: input that cannot seek (a pipe) is copied
  * to a temporary file (in TMPDIR), read from then on, starting again at
  * its first byte.  It must be called before any byte was consumed beyond
