@@ -227,8 +227,13 @@ SUITE_RESULT = && { touch build/suites/$@.passed; \
 	echo "$@: passed in $$(( $$(date +%s) - t0 )) s"; } || \
 	{ touch build/suites/$@.failed; \
 	echo "$@: FAILED after $$(( $$(date +%s) - t0 )) s"; exit 1; }
+# The scalar-only build differs from the release build in its kernel
+# alone: its suite leaves out the conversion check, which turns meshes
+# through the same kernels the CLI cases and the corpus check exercise.
+SUITE_TESTS_scalar = test-unit test-cli test-corpus
 $(VARIANTS:%=suite-%): suite-%:
-	@$(SUITE_START) $(MAKE) --no-print-directory VARIANT=$* test $(SUITE_RESULT)
+	@$(SUITE_START) $(MAKE) --no-print-directory VARIANT=$* \
+	    $(or $(SUITE_TESTS_$*),test) $(SUITE_RESULT)
 suite-gltf-release suite-gltf-asan: suite-gltf-%:
 	@$(SUITE_START) $(MAKE) --no-print-directory VARIANT=$* test-gltf $(SUITE_RESULT)
 suite-fuzz:
