@@ -252,9 +252,11 @@ test-faults: $(OUT)/quatrot
 	@QUATROT=$(OUT)/quatrot sh tests/faults/run.sh
 
 # The CLI cases and the corpus check once more, each run of quatrot under
-# valgrind's memcheck: no memory error and no definite leak.  It takes
-# ten minutes of CPU with the corpus, so .ci/run runs it after make check
-# rather than make check itself.
+# valgrind's memcheck: no memory error and no definite leak.  The cases
+# run on every core; each corpus file is rotated three ways (identity,
+# general with --verify, quarter-turn) rather than seven.  On CI's two
+# cores it took 1492 s before both (820 s of it the cases on one core),
+# so .ci/run runs it after make check rather than make check itself.
 test-memcheck: $(OUT)/quatrot deps-valgrind
 	@echo "== CLI tests and corpus check under memcheck ($(VARIANT))"
 	@QUATROT_UNDER_MEMCHECK=$$(pwd)/$(OUT)/quatrot \
@@ -262,7 +264,7 @@ test-memcheck: $(OUT)/quatrot deps-valgrind
 	    sh tests/cli/run.sh
 	@QUATROT_UNDER_MEMCHECK=$$(pwd)/$(OUT)/quatrot python3 \
 	    tests/corpus/check.py tests/faults/memcheck.sh --corpus $(CORPUS) \
-	    -j $(JOBS)
+	    --fewer-runs -j $(JOBS)
 
 deps-valgrind:
 	@command -v valgrind >/dev/null || { \

@@ -389,8 +389,13 @@ def _copied_along(folder: str, name: str, path: str) -> bool:
 
 
 class Runner:
-    def __init__(self, binary: str, scratch: str, timeout: float):
+    def __init__(self, binary: str, scratch: str, timeout: float,
+                 fewer: bool = False):
         self.binary, self.scratch, self.timeout = binary, scratch, timeout
+        # Fewer runs a file, for a binary behind a slow wrapper
+        # (valgrind): the identity, the general rotation once with
+        # --verify, the quarter-turn.
+        self.fewer = fewer
 
     def run(self, rot: Rotation, path: str, ext: str,
             fmt: str | None = None, extra: tuple = ()) -> Run:
@@ -524,7 +529,8 @@ def check_valid(runner: Runner, corpus: str, rel: str,
     reason = refusals.get(rel)
     if reason is not None:
         failures = []
-        for rot in (IDENTITY, GENERAL, QUARTER):
+        for rot in (GENERAL,) if runner.fewer else (IDENTITY, GENERAL,
+                                                     QUARTER):
             problems = expect_refusal(runner.run(rot, path, ext), path, 1)
             if problems:
                 failures.append((rot.name, problems))
@@ -548,7 +554,7 @@ def check_valid(runner: Runner, corpus: str, rel: str,
             failures.append((name, problems))
 
     # (a), (b): identity rotations leave the file byte for byte.
-    for rot in (IDENTITY, FOUR_QUARTERS):
+    for rot in (IDENTITY,) if runner.fewer else (IDENTITY, FOUR_QUARTERS):
         r = runner.run(rot, path, ext)
         problems = expect_success(r)
         if not problems and r.output is not None:
@@ -577,8 +583,10 @@ def check_valid(runner: Runner, corpus: str, rel: str,
     # (c) general rotation, without and with a pivot.  Integer-typed
     # coordinates cannot take it: exit 3.  With no vertices nothing would be
     # rounded, so leaving the file as it is (exit 0) is accepted too.
-    for rot in (GENERAL, PIVOT):
-        r = runner.run(rot, path, ext)
+    for rot in (GENERAL,) if runner.fewer else (GENERAL, PIVOT):
+        extra = ("--verify",) if runner.fewer and \
+            not mesh.is_integer_typed() else ()
+        r = runner.run(rot, path, ext, extra=extra)
         if mesh.is_integer_typed() and mesh.vertex_count == 0:
             accepted.append(f"{rot.name} exit {r.rc}")
         if mesh.is_integer_typed() and mesh.vertex_count == 0 and r.rc == 0:
@@ -588,13 +596,13 @@ def check_valid(runner: Runner, corpus: str, rel: str,
         if mesh.is_integer_typed():
             note(rot.name + " (integer-typed)", expect_refusal(r, path, 3))
             continue
-        problems = expect_success(r)
+        problems = expect_verified(r) if extra else expect_success(r)
         if not problems and r.output is not None:
             problems = _compare_output(data, mesh, r.output, ext,
                                        lambda a, b: compare_rotated(a, b, rot))
         note(rot.name, problems)
         # (e) what passed here passes --verify too.
-        if not problems:
+        if not problems and not runner.fewer:
             note(rot.name + " --verify", expect_verified(
                 runner.run(rot, path, ext, extra=("--verify",))))
 
@@ -724,6 +732,9 @@ def main(argv=None) -> int:
                     help="seconds per quatrot run (default 60)")
     ap.add_argument("-v", "--verbose", action="store_true",
                     help="list every problem found under each FAIL line")
+    ap.add_argument("--fewer-runs", action="store_true",
+                    help="three runs a file (identity; general with "
+                    "--verify; quarter-turn), for a slow wrapper")
     ap.add_argument("--self-test", action="store_true",
                     help="run the checker's own tests and exit")
     args = ap.parse_args(argv)
@@ -746,7 +757,7 @@ def main(argv=None) -> int:
 
     counts = {"ok": 0, "refused": 0, "fail": 0, "skip": 0}
     with tempfile.TemporaryDirectory(prefix="quatrot-corpus-") as scratch:
-        runner = Runner(binary, scratch, args.timeout)
+        runner = Runner(binary, scratch, args.timeout, args.fewer_runs)
 
         def one(item):
             rel, bad = item
