@@ -52,6 +52,14 @@ ply_copy_fixed(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 	return QR_OK;
 }
 
+/* Whether e's records are one list with a uchar count (the usual face). */
+static int
+uchar_list(const struct ply_element *e)
+{
+	return e->nprops == 1 && e->props[0].is_list &&
+	    e->props[0].count_type == T_UINT8;
+}
+
 /* The size of the record at p, which has lists; 0 if it runs past avail. */
 static size_t
 record_size(const struct ply_element *e, const unsigned char *p,
@@ -62,8 +70,7 @@ record_size(const struct ply_element *e, const unsigned char *p,
 	*bad_count = 0;
 	/* The usual face, one list with a uchar count, without conversions:
 	 * most of a mesh's records. */
-	if (e->nprops == 1 && e->props[0].is_list &&
-	    e->props[0].count_type == T_UINT8) {
+	if (uchar_list(e)) {
 		at = avail > 0 ? 1 + (size_t)p[0] *
 		    ply_types[e->props[0].type].size : 0;
 		return at <= avail ? at : 0;
@@ -579,6 +586,13 @@ ply_copy_lists(struct qr_reader *in, struct qr_writer *out, struct qr_job *job,
 
 		if (st != QR_OK)
 			return qr_diag_set(&job->diag, st, 0, "read failed");
+		/* The usual face copied through (see record_size()): only
+		 * its count is read. */
+		if (uchar_list(e) && job->geometry == NULL && job->mesh == NULL)
+			for (size_t item = ply_types[e->props[0].type].size;
+			    left > 0 && used < avail &&
+			    1 + p[used] * item <= avail - used; left--)
+				used += 1 + p[used] * item;
 		while (left > 0) {
 			size_t size = record_size(e, p + used, avail - used,
 			    swap, &bad);
