@@ -560,6 +560,67 @@ test_matches_scalar(void **state)
 }
 
 /*
+ * A strided run of floats that ends where its memory ends: no kernel may
+ * touch a byte past the last vector's three floats (the AVX2 strided
+ * routine reads and writes 16 bytes a vector, so it leaves the last one
+ * to the scalar reference).  The sanitizer build sees any such access;
+ * every build checks the results against the scalar kernel's.
+ */
+static void
+test_strided_run_at_end(void **state)
+{
+	static const size_t strides[] = { 13, 16, 24, 28 };
+	struct rot_case c[3];
+	size_t si, count, i;
+	enum qr_kernel k;
+
+	(void)state;
+	rng_seed(777);
+	general_cases(c, rotor(3, -1, 2, 71));
+	for (si = 0; si < NELEM(strides); si++)
+	for (count = 16; count <= 41; count++) {
+		size_t stride = strides[si];
+		size_t size = (count - 1) * stride + 12;
+		unsigned char *ref = malloc(size), *out = malloc(size);
+
+		assert_non_null(ref);
+		assert_non_null(out);
+		for (i = 0; i < size; i++)
+			ref[i] = (unsigned char)(rng_next() >> 56);
+		for (i = 0; i < count; i++) {
+			float v[3] = { (float)(rng_next() % 2000) / 8 - 125,
+			    (float)(rng_next() % 2000) / 8 - 125,
+			    (float)(rng_next() % 2000) / 8 - 125 };
+
+			memcpy(ref + i * stride, v, sizeof(v));
+		}
+		memcpy(out, ref, size);
+		select_kernel(QR_KERNEL_SCALAR);
+		qr_rotate(&c[0].rot, c[0].kind, QR_F32, ref, count, stride);
+		for (k = QR_KERNEL_SSE2; k < QR_KERNEL_COUNT; k++) {
+			unsigned char *got = malloc(size);
+
+			if (!qr_kernel_available(k)) {
+				free(got);
+				continue;
+			}
+			assert_non_null(got);
+			memcpy(got, out, size);
+			select_kernel(k);
+			qr_rotate(&c[0].rot, c[0].kind, QR_F32, got, count,
+			    stride);
+			if (memcmp(got, ref, size) != 0)
+				fail_msg("%s: a run of %zu floats at stride %zu "
+				    "ending its memory differs from the scalar "
+				    "kernel's", qr_kernel_name(k), count, stride);
+			free(got);
+		}
+		free(ref);
+		free(out);
+	}
+}
+
+/*
  * Byte-swapped storage: rotating swapped data gives the byte swap of
  * rotating the same values in host order.
  */
@@ -1163,6 +1224,7 @@ main(void)
 		cmocka_unit_test(test_names),
 		cmocka_unit_test(test_select),
 		cmocka_unit_test(test_count_zero),
+		cmocka_unit_test(test_strided_run_at_end),
 		cmocka_unit_test(test_matches_scalar),
 		cmocka_unit_test(test_swapped),
 		cmocka_unit_test(test_accuracy),

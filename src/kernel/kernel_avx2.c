@@ -8,8 +8,8 @@
  * four vectors are sorted into x, y and z with one lane swap, two blends
  * and three in-lane shuffles each.  On the way out the same steps run
  * backwards and each vcvtpd2ps result, plus 0.0f, is one 16-byte store.
- * Other layouts reach the packed routines through kernel.c's scratch
- * buffer.
+ * Floats at other strides go four vectors at a time (strided_f32); other
+ * layouts reach the packed routines through kernel.c's scratch buffer.
  */
 #include <immintrin.h>
 #include <string.h>
@@ -188,8 +188,61 @@ packed_f64(const struct qr_affine *a, void *data, size_t count)
 	return n;
 }
 
+/*
+ * Floats at any stride (13 bytes or more), four vectors at a time: each
+ * vector is one 16-byte load, the four bytes after its three carried
+ * along, the four transposed into x, y and z, and each stored back as 16
+ * bytes with those four as they were.  Stores go in order, so where the
+ * four bytes are the next vector's first (strides under 16), its own
+ * store comes after and settles them.  The last vector of the run is left
+ * to the scalar reference: 16 bytes from it may reach past the run.
+ */
+static inline size_t
+strided_f32_loop(const struct qr_affine *a, unsigned char *p, size_t count,
+    size_t stride, int add_t)
+{
+	struct coef c;
+	size_t i, k, n = (count - 1) & ~(size_t)3;
+
+	coef_init(&c, a);
+	for (i = 0; i < n; i += 4, p += 4 * stride) {
+		__m128 v[4], r[4], x, y, z, w;
+		__m256d xd, yd, zd;
+
+		for (k = 0; k < 4; k++)
+			memcpy(&v[k], p + k * stride, sizeof(v[k]));
+		x = v[0], y = v[1], z = v[2], w = v[3];
+		_MM_TRANSPOSE4_PS(x, y, z, w);
+		xd = _mm256_cvtps_pd(x);
+		yd = _mm256_cvtps_pd(y);
+		zd = _mm256_cvtps_pd(z);
+		apply4(&c, &xd, &yd, &zd, add_t);
+		/* + 0.0f: -0 becomes +0, as store4f() makes it. */
+		x = _mm_add_ps(_mm256_cvtpd_ps(xd), _mm_setzero_ps());
+		y = _mm_add_ps(_mm256_cvtpd_ps(yd), _mm_setzero_ps());
+		z = _mm_add_ps(_mm256_cvtpd_ps(zd), _mm_setzero_ps());
+		/* w, untouched, puts each fourth float back. */
+		_MM_TRANSPOSE4_PS(x, y, z, w);
+		r[0] = x, r[1] = y, r[2] = z, r[3] = w;
+		for (k = 0; k < 4; k++)
+			memcpy(p + k * stride, &r[k], sizeof(r[k]));
+	}
+	return n;
+}
+
+static size_t
+strided_f32(const struct qr_affine *a, void *data, size_t count,
+    size_t stride)
+{
+	if (count == 0)
+		return 0;
+	if (a->t[0] == 0 && a->t[1] == 0 && a->t[2] == 0)
+		return strided_f32_loop(a, data, count, stride, 0);
+	return strided_f32_loop(a, data, count, stride, 1);
+}
+
 const struct qr_kernel_ops qr_kernel_avx2 = {
 	packed_f32,
 	packed_f64,
-	NULL
+	strided_f32
 };
