@@ -454,7 +454,7 @@ bench(char *quatrot, char *in, char *out, const char *name)
 	printf("BENCH %s_quatrot_peak_rss %.1f MB\n", name, (double)kq / 1024);
 	printf("BENCH %s_cp_time %.3f s\n", name, tc);
 	printf("BENCH %s_vs_cp %.2f ratio\n", name, tq / tc);
-	/* A GLB is read whole (DESIGN.md: file size + 64 MB at most);
+	/* A GLB is read whole (the file's size plus 64 MB at most);
 	 * OBJ and PLY stream, so their peak RSS above says it all. */
 	if (strstr(name, "glb") != NULL)
 		printf("BENCH %s_peak_rss_beyond_file %.1f MB\n", name,

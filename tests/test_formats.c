@@ -587,8 +587,8 @@ test_ply_ascii_quarter_turn(void **state)
  * takes (x, y) to (x cos 30 - y sin 30, x sin 30 + y cos 30), with cos 30 =
  * sqrt(3) / 2 and sin 30 = 1/2 exactly; each rotated component must be
  * within 1 ulp of |p| for float storage and 3 ulp of |p| for double
- * storage (DESIGN.md 4), written in its shortest form; the uchar and the
- * zero z are copied as written.
+ * storage (the man page's accuracy), written in its shortest form; the
+ * uchar and the zero z are copied as written.
  */
 static void
 test_ply_ascii_precision(void **state)

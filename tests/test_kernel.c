@@ -790,10 +790,10 @@ check_sandwich(const struct rot_case *c, struct qr_quat q, enum qr_scalar s,
  * degrees and a few plain ones.  Errors are measured in ulps of
  * N = |p| + 2 |c|, which bounds both the result and t = c - R c.
  *
- * Float data must be within 1 ulp (float) of N, as DESIGN.md promises;
+ * Float data must be within 1 ulp (float) of N, as the man page promises;
  * the double arithmetic leaves just over the 1/2 ulp of the final
  * rounding.  Double data is held to what the fixed formula guarantees,
- * which is more than the 2 ulp DESIGN.md asks for: up to 1 ulp from the
+ * which is more than the 2 ulp first asked for: up to 1 ulp from the
  * rounded matrix, 1 from the products and 1/2 from each sum, so 3 ulp,
  * and 4 about a pivot (t's rounding and the final add).  The largest
  * errors seen are printed; they are near 2 ulp, and a sample 20 times

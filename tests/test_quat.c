@@ -2,9 +2,8 @@
  * Unit tests of the quaternion module (src/core/quat.c) and of rotation
  * preparation (src/core/rotation.c).
  *
- * The first group reproduces the worked examples of the lecture the
- * project grew from (../shared/notes/quaternions-lecture.txt) with its own
- * numbers.  The others check algebraic properties on pseudo-random input
+ * The first group reproduces the worked examples of the quaternion
+ * lecture the project grew from, with its own numbers.  The others check algebraic properties on pseudo-random input
  * and compare with values computed independently: by hand (stated in the
  * comment) or with scipy 1.17.1 (scipy.spatial.transform.Rotation), whose
  * output is pasted here with the call that produced it.

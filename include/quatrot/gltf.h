@@ -102,7 +102,7 @@ int		qr_gltf_uses_extension(const struct qr_gltf *g, const char *name);
 /*
  * The first entry of extensionsRequired that quatrot does not know, or
  * NULL; *index (if not NULL) is its position in that array.  The caller
- * decides whether to refuse (DESIGN.md: exit 3 unless --allow-unknown).
+ * decides whether to refuse (the CLI: exit 3 unless --allow-unknown).
  */
 const char	*qr_gltf_unknown_required(const struct qr_gltf *g,
 		    size_t *index);

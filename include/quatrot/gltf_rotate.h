@@ -126,7 +126,7 @@ struct qr_gltf_output {
  * pivot), whose children are the scene's old roots.  No vertex byte
  * changes.  A scene without nodes has nothing to parent and stays as it
  * is; when no scene has nodes nothing changes and a note says so.
- * --mode bake and local: DESIGN.md section 3.
+ * --mode bake and local: see gltf_bake.cpp and gltf_local.cpp.
  *
  * --spin (req->spin_count >= 2): after the mode's edit, each scene with
  * nodes gets two more nodes above its roots (as root mode places its

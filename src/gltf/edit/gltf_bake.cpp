@@ -1,5 +1,26 @@
-// --mode bake (DESIGN.md section 3, rules 1-9): vertex data rotated, node
-// transforms conjugated so that the scene turns as a whole.
+// --mode bake: vertex data rotated, node transforms conjugated so that the
+// scene turns as a whole.  The rules the comments below number:
+//   1 vertex data v' = R v (POSITION, NORMAL, TANGENT xyz with w kept,
+//     morph-target deltas, sparse base and values); meshes no node uses
+//     are rotated too, as if instanced at a scene root;
+//   2 conjugated nodes M' = R M R^-1 (roots also get P), their animation
+//     outputs likewise;
+//   3 a node of non-uniform scale (static, a matrix, a scale channel,
+//     instancing SCALE) under an R that is no signed permutation becomes a
+//     fallback root, M' = R M, its subtree and data unrotated, named in a
+//     warning;
+//   4 skins: IBM'_k = C_k IBM_k D^-1 (C_k = R for a conjugated joint, D = R
+//     for rotated vertex data, else I);
+//   5 GPU instancing with uniform instance scales: I'_k = R I_k R^-1;
+//   6 a camera or light on a conjugated node: a plain leaf gets M' = R M,
+//     any other node a first-child carrier of rotation q;
+//   7 a mesh instanced inside and outside fallback subtrees keeps its data
+//     unrotated; its conjugated instances get M' = R M (a leaf) or a
+//     carrier;
+//   8 every consumer of shared data gets the transform it needs, copies
+//     made where two need different ones;
+//   9 POSITION bounds recomputed; quantized normals and tangents take the
+//     neighbouring code of valid length nearest in direction, or widen.
 //
 // Notation: R the rotation (quaternion q), P = pivot - R pivot, M a
 // node's local matrix, W its world matrix.  Every node ends in one of two

@@ -4,8 +4,9 @@
 // again.  The new stream is appended to the buffer of the old one; the
 // old view is pointed at it when nothing else names that view (finish()
 // then drops the old bytes), else a new view is added and the extension
-// pointed at it.  Draco's glTF readers are never used (they bring a
-// second tinygltf, deps.md); Draco 1.5.5 lacks the security fixes
+// pointed at it.  Draco's glTF readers are never used (Debian's libdraco
+// carries its own tinygltf, whose symbols clash with libtinygltf's in one
+// binary); Draco 1.5.5 lacks the security fixes
 // of 1.5.6, so the stream is only decoded after the loader checked its
 // view, and the decoded counts are compared with the accessors'.
 #include <algorithm>

@@ -774,10 +774,11 @@ namespace {
 
 // The stored integer codes of element e where x only moves them: a tangent's
 // (or a conjugated quaternion's) w is kept as stored under any rotation, and
-// a signed axis permutation moves and negates the xyz codes themselves
-// (DESIGN.md 4).  That is exact, so no code is re-chosen, not even one whose
-// length is outside the unit tolerance (section 3 rule 9 is for the other
-// rotations).  Overwrites those entries of code.
+// a signed axis permutation moves and negates the xyz codes themselves, as
+// exact rotations move stored values.  That is exact, so no code is
+// re-chosen, not even one whose length is outside the unit tolerance
+// (choosing a neighbouring code of valid length is for the rotations that
+// round).  Overwrites those entries of code.
 void
 moved_codes(const qr_rotation *rot, const Xform &x, uint32_t type,
     int normalized, const unsigned char *e, const uint32_t *off, uint32_t n,

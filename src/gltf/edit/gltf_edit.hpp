@@ -8,7 +8,7 @@
 //			changed buffers, -t conversion between the two
 //   gltf_root.cpp	--mode root
 //   gltf_bake.cpp	--mode bake: which node is conjugated, which data
-//			rotated (DESIGN.md section 3)
+//			rotated
 //   gltf_local.cpp	--mode local
 //
 // The JSON is never re-serialized: every change is an edit spliced into

@@ -3,7 +3,7 @@
 // member added) are spliced into the original bytes, so that everything
 // not edited survives byte for byte -- number spellings such as 1.0 or
 // 1e-7, \u escapes, key order, whitespace.  nlohmann::ordered_json keeps
-// key order but re-spells numbers and escapes when it dumps (deps.md), so
+// key order but re-spells numbers and escapes when it dumps, so
 // the glTF writer edits through this instead, and uses nlohmann only to
 // read.
 #ifndef QUATROT_JSON_SPLICE_HPP
