@@ -262,7 +262,8 @@ test_obj_widens(void **state)
 
 	(void)state;
 	assert_int_equal(collect(0, "v 0.1 0.2 0.3\nv 0.1234567891234 0.2 "
-	    "0.3\nv 0.1 0.2 0.3\nv 1e300 0 0\nvn 0 0 1\n", &m), QR_OK);
+	    "0.3\nv 0.1 0.2 0.3\nv 1e300 0 0\nvn 0 0 1\n"
+	    "vt 0.1 0.1234567891234\n", &m), QR_OK);
 	assert_true(m.doubles);
 	assert_true(m.wide);
 	qr_mesh_get(&m, &m.positions, 0, v);
@@ -276,6 +277,43 @@ test_obj_widens(void **state)
 	assert_true(v[0] == 1e300);
 	qr_mesh_get(&m, &m.normals, 0, v);
 	assert_true(v[2] == 1);
+	/* A vt is one vector too: its short token read in double. */
+	qr_mesh_get(&m, &m.texcoords, 0, v);
+	assert_true(v[0] == 0.1 && v[1] == 0.1234567891234);
+	qr_mesh_free(&m);
+}
+
+/*
+ * OFF and ascii STL text follow the same rule: a vector of short tokens
+ * is float32, one with a token of more than 9 digits double, and the
+ * mesh then holds doubles.
+ */
+static void
+test_off_stl_widen(void **state)
+{
+	static const char off[] = "OFF\n2 0 0\n0.1 0.2 0.3\n"
+	    "0.1 0.1234567891234 0.3\n";
+	static const char stl[] = "solid s\nfacet normal 0 0 1\nouter loop\n"
+	    "vertex 0.1 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
+	    "endsolid s\n";
+	struct qr_mesh m;
+	struct qr_diag d;
+	double v[3];
+
+	(void)state;
+	memset(&d, 0, sizeof(d));
+	qr_mesh_init(&m, 1);
+	assert_int_equal(qr_off_read(off, sizeof(off) - 1, &m, &d), QR_OK);
+	assert_true(m.doubles && m.wide);
+	qr_mesh_get(&m, &m.positions, 0, v);
+	assert_true(v[0] == (double)0.1f && v[2] == (double)0.3f);
+	qr_mesh_get(&m, &m.positions, 1, v);
+	assert_true(v[0] == 0.1 && v[1] == 0.1234567891234 && v[2] == 0.3);
+	qr_mesh_free(&m);
+	qr_mesh_init(&m, 1);
+	assert_int_equal(qr_stl_read(stl, sizeof(stl) - 1, &m, &d), QR_OK);
+	assert_false(m.doubles);
+	assert_true(position(&m, 0)[0] == 0.1f);
 	qr_mesh_free(&m);
 }
 
@@ -416,6 +454,7 @@ main(void)
 		cmocka_unit_test(test_stl_welds),
 		cmocka_unit_test(test_obj_floats),
 		cmocka_unit_test(test_obj_widens),
+		cmocka_unit_test(test_off_stl_widen),
 		cmocka_unit_test(test_append_widens),
 		cmocka_unit_test(test_rotate_near_float_limit),
 		cmocka_unit_test(test_ply_widens),

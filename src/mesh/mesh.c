@@ -182,12 +182,8 @@ qr_mesh_get(const struct qr_mesh *m, const struct qr_array *a, size_t i,
 {
 	size_t w = vector_width(m, a), k;
 
-	if (m->doubles) {
-		memcpy(out, (const double *)a->data + w * i, w * sizeof(double));
-		return;
-	}
 	for (k = 0; k < w; k++)
-		out[k] = ((const float *)a->data)[w * i + k];
+		out[k] = qr_mesh_number(m, a, w * i + k);
 }
 
 void *
@@ -388,6 +384,23 @@ names_value(int32_t i, size_t count)
 }
 
 /*
+ * As viewers do, leaves out a corner's reference (in refs) to a vt or vn
+ * that does not exist among count, counting each.
+ */
+static void
+drop_missing_refs(struct qr_mesh *m, struct qr_array *refs, size_t count)
+{
+	int32_t *r = refs->data;
+	size_t k;
+
+	for (k = 0; k < refs->count; k++)
+		if (!names_value(r[k], count)) {
+			r[k] = -1;
+			m->extra.missing_refs++;
+		}
+}
+
+/*
  * Checks the corners of every face.  Returns the number of the first bad
  * face, or -1.
  */
@@ -395,27 +408,15 @@ static int64_t
 check_corners(struct qr_mesh *m)
 {
 	const uint32_t *c = m->corners.data, *faces = m->faces.data;
-	int32_t *rt = m->ref_t.data, *rn = m->ref_n.data;
 	size_t f, k, at = 0, nv = m->positions.count;
-	size_t nt = m->texcoords.count, nn = m->normals.count;
 
-	/* Without refs, the corners alone; the face only for the message. */
+	/* The corners alone; the face is looked for only for the message. */
 	for (k = 0; k < m->corners.count; k++)
 		if (c[k] >= nv)
 			break;
 	if (k == m->corners.count) {
-		/* As viewers do, a reference to a vt or vn that does not
-		 * exist is left out. */
-		for (k = 0; k < m->ref_t.count; k++)
-			if (!names_value(rt[k], nt)) {
-				rt[k] = -1;
-				m->extra.missing_refs++;
-			}
-		for (k = 0; k < m->ref_n.count; k++)
-			if (!names_value(rn[k], nn)) {
-				rn[k] = -1;
-				m->extra.missing_refs++;
-			}
+		drop_missing_refs(m, &m->ref_t, m->texcoords.count);
+		drop_missing_refs(m, &m->ref_n, m->normals.count);
 		return -1;
 	}
 	for (f = 0; f < m->faces.count; f++)
@@ -578,57 +579,54 @@ settle_pool(struct qr_mesh *m, struct qr_array *pool, const int32_t *first,
 #define UNNAMED	(-2)
 
 /*
- * Each vertex's first vt (or vn) as a corner names it, growing as
- * vertices are added: only for an array of refs the mesh has.
+ * Each vertex's first vt (or vn) as a corner names it, in an array f of
+ * int32_t growing as vertices are added: made only where the mesh has
+ * such refs (f->data NULL otherwise).
  */
-struct firsts {
-	struct qr_array	a;
-	int32_t		*at;	/* a.data, NULL where the mesh has no refs */
-};
 
 /* Starts f for nv vertices, all UNNAMED, if refs has any. */
 static int
-firsts_init(struct firsts *f, const struct qr_array *refs, size_t nv)
+firsts_init(struct qr_array *f, const struct qr_array *refs, size_t nv)
 {
 	int failed = 0;
+	int32_t *at;
 	size_t i;
 
 	memset(f, 0, sizeof(*f));
 	if (refs->count == 0)
 		return 1;
-	if ((f->at = qr_array_extend(&f->a, sizeof(int32_t), nv, &failed)) ==
-	    NULL)
+	if ((at = qr_array_extend(f, sizeof(int32_t), nv, &failed)) == NULL)
 		return 0;
 	for (i = 0; i < nv; i++)
-		f->at[i] = UNNAMED;
+		at[i] = UNNAMED;
 	return 1;
 }
 
 /* Adds a vertex whose first is r to f. */
 static int
-firsts_add(struct firsts *f, int32_t r)
+firsts_add(struct qr_array *f, int32_t r)
 {
 	int failed = 0;
 	int32_t *d;
 
-	if (f->at == NULL)
+	if (f->data == NULL)
 		return 1;
-	if ((d = qr_array_grow(&f->a, sizeof(int32_t), &failed)) == NULL)
+	if ((d = qr_array_grow(f, sizeof(int32_t), &failed)) == NULL)
 		return 0;
 	*d = r;
-	f->at = f->a.data;
 	return 1;
 }
 
 /* The vertices no corner named get -1. */
 static void
-firsts_settle(struct firsts *f)
+firsts_settle(struct qr_array *f)
 {
+	int32_t *at = f->data;
 	size_t i;
 
-	for (i = 0; f->at != NULL && i < f->a.count; i++)
-		if (f->at[i] == UNNAMED)
-			f->at[i] = -1;
+	for (i = 0; i < f->count; i++)
+		if (at[i] == UNNAMED)
+			at[i] = -1;
 }
 
 /*
@@ -644,7 +642,7 @@ split_corners(struct qr_mesh *m)
 	const int32_t *rt = m->ref_t.data, *rn = m->ref_n.data;
 	size_t nc = m->corners.count, nv = m->positions.count, i;
 	size_t vsize = item_size(m, &m->positions);
-	struct firsts ft, fn;
+	struct qr_array ft = { NULL, 0, 0 }, fn = { NULL, 0, 0 };
 	struct triple_table t = { NULL, NULL, 0, 0 };
 	qr_status st = QR_ERR_NOMEM;
 
@@ -655,14 +653,15 @@ split_corners(struct qr_mesh *m)
 		struct triple k = { c[i], i < m->ref_t.count ? rt[i] : -1,
 		    i < m->ref_n.count ? rn[i] : -1 };
 		size_t v = c[i], slot;
-		int32_t first_t = ft.at != NULL ? ft.at[v] : -1;
-		int32_t first_n = fn.at != NULL ? fn.at[v] : -1;
+		int32_t *at_t = ft.data, *at_n = fn.data;
+		int32_t first_t = at_t != NULL ? at_t[v] : -1;
+		int32_t first_n = at_n != NULL ? at_n[v] : -1;
 
-		if ((ft.at != NULL ? first_t : first_n) == UNNAMED) {
-			if (ft.at != NULL)
-				ft.at[v] = k.t;
-			if (fn.at != NULL)
-				fn.at[v] = k.n;
+		if ((at_t != NULL ? first_t : first_n) == UNNAMED) {
+			if (at_t != NULL)
+				at_t[v] = k.t;
+			if (at_n != NULL)
+				at_n[v] = k.n;
 			continue;
 		}
 		if (first_t == k.t && first_n == k.n)
@@ -695,13 +694,14 @@ split_corners(struct qr_mesh *m)
 	nv = m->positions.count;
 	firsts_settle(&ft);
 	firsts_settle(&fn);
-	if (!settle_pool(m, &m->texcoords, ft.at, nv, &m->extra.no_texcoord) ||
-	    !settle_pool(m, &m->normals, fn.at, nv, &m->extra.no_normal))
+	if (!settle_pool(m, &m->texcoords, ft.data, nv,
+	    &m->extra.no_texcoord) ||
+	    !settle_pool(m, &m->normals, fn.data, nv, &m->extra.no_normal))
 		goto out;
 	st = QR_OK;
 out:
-	free(ft.a.data);
-	free(fn.a.data);
+	free(ft.data);
+	free(fn.data);
 	free(t.keys);
 	free(t.vertex);
 	return st;

@@ -475,7 +475,7 @@ mesh_statement(const char *p, const char *end, uint64_t line_no,
 		return QR_OK;
 	if (len == 2 && memcmp(word, "vt", 2) == 0) {
 		double uv[2] = { 0, 0 };
-		const char *tok[2] = { NULL, NULL };
+		const char *tok[2] = { NULL, NULL }, *tok_end[2] = { NULL, NULL };
 		struct qr_num num;
 		int i, wide = 0;
 
@@ -492,6 +492,7 @@ mesh_statement(const char *p, const char *end, uint64_t line_no,
 			if (i < 2) {
 				uv[i] = num.value;
 				tok[i] = p;
+				tok_end[i] = stop;
 			}
 			wide |= num.has_double;
 			p = stop;
@@ -502,7 +503,8 @@ mesh_statement(const char *p, const char *end, uint64_t line_no,
 		/* As a v: a long token makes the whole vector double (and a
 		 * value beyond float's range is one). */
 		for (i = 0; i < 2 && wide; i++)
-			if (tok[i] != NULL && qr_num_scan(tok[i], stop, 1, &num))
+			if (tok[i] != NULL &&
+			    qr_num_scan(tok[i], tok_end[i], 1, &num))
 				uv[i] = num.value;
 		if (wide)
 			qr_mesh_widen(m, 1);
