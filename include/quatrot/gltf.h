@@ -9,9 +9,8 @@
  * follows -- buffers, bufferViews, accessors (sparse included), meshes,
  * nodes, scenes, skins, animations -- against the real byte lengths and
  * array sizes, loads buffers (external files only inside base_dir, data:
- * URIs strictly decoded under a size limit), lets tinygltf build its
- * model, and finally reads the data that has to be valid before anything
- * is rotated (index ranges, sparse indices, non-finite floats, joints,
+ * URIs strictly decoded under a size limit), and finally reads the data
+ * that has to be valid before anything is rotated (index ranges, sparse indices, non-finite floats, joints,
  * inverse bind matrices).  What quatrot does not follow (materials,
  * textures, images, samplers, camera parameters, asset) is not checked.
  *
@@ -60,13 +59,30 @@ struct qr_gltf;
  * read from stdin).  On success *out is the asset, to be released with
  * qr_gltf_free(); on failure *out is NULL and diag says why:
  * QR_ERR_PARSE for malformed input, QR_ERR_UNSUPPORTED for input over a
- * limit or that tinygltf cannot represent, QR_ERR_IO for a file that
+ * limit or that quatrot cannot follow, QR_ERR_IO for a file that
  * exists but cannot be read, QR_ERR_NOMEM, QR_ERR_INTERNAL (a caught
  * exception; its what() is in the message).
  */
 qr_status	qr_gltf_load(const void *bytes, size_t len, const char *base_dir,
 		    const struct qr_limits *limits, struct qr_gltf **out,
 		    struct qr_diag *diag);
+
+/* What qr_gltf_load_with() does beyond qr_gltf_load(). */
+enum qr_gltf_load_flag {
+	/*
+	 * Also lets tinygltf, a reader independent of quatrot's, build its
+	 * own model of the asset, and compares the two: QR_ERR_UNSUPPORTED
+	 * where tinygltf refuses the asset or reads what quatrot follows
+	 * differently.  It costs a second parse; --verify reads its output
+	 * so.
+	 */
+	QR_GLTF_CROSS_CHECK = 1u << 0
+};
+
+/* qr_gltf_load() with flags, a set of enum qr_gltf_load_flag. */
+qr_status	qr_gltf_load_with(const void *bytes, size_t len,
+		    const char *base_dir, const struct qr_limits *limits,
+		    unsigned flags, struct qr_gltf **out, struct qr_diag *diag);
 
 /* Releases g; NULL is allowed. */
 void		qr_gltf_free(struct qr_gltf *g);

@@ -60,7 +60,8 @@ verify_stream_output(const struct request *req, enum qr_format f,
 
 /*
  * The glTF at path, loaded afresh (its buffers from out_dir) into *g,
- * which points into in: in is closed after g is freed.
+ * which points into in: in is closed after g is freed.  tinygltf reads it
+ * too, as a second opinion on what was written.
  */
 static qr_status
 load_written(const struct request *req, const char *path, const char *out_dir,
@@ -85,8 +86,8 @@ load_written(const struct request *req, const char *path, const char *out_dir,
 		    strerror(in->error));
 		return s;
 	}
-	return qr_gltf_load(in->buf + in->start, have, out_dir, &req->limits,
-	    g, diag);
+	return qr_gltf_load_with(in->buf + in->start, have, out_dir,
+	    &req->limits, QR_GLTF_CROSS_CHECK, g, diag);
 }
 
 qr_status

@@ -8,14 +8,14 @@
 //			structure of everything quatrot follows -> Layout
 //			(gltf_validate.hpp declares what they share)
 //   gltf_uri.cpp		buffers: data: URIs, files confined to base_dir
-//   gltf_tinygltf.cpp	tinygltf builds its Model; cross-checked with Layout
+//   gltf_tinygltf.cpp	asked for (QR_GLTF_CROSS_CHECK): tinygltf builds
+//			its own Model, compared with the Layout
 //   gltf_validate_data.cpp
 //			data that must be valid before any byte is rotated
 //
-// Layout holds the exact (64-bit) values quatrot checked; tinygltf's
-// Model is kept for later C++ steps, but tinygltf 2.7.0 narrows some
-// fields to int, drops what it cannot parse and infers others, so
-// Layout is the reference (see gltf_tinygltf.cpp).
+// The Layout, holding the exact (64-bit) values quatrot checked, is the
+// one model of the asset that editing reads; why tinygltf's Model is
+// not is said in gltf_tinygltf.cpp.
 #ifndef QUATROT_GLTF_INTERNAL_HPP
 #define QUATROT_GLTF_INTERNAL_HPP
 
@@ -336,13 +336,13 @@ bool		extension_known(const std::string &name);
 
 // ---- gltf_tinygltf.cpp
 
-// Builds tinygltf's model from *root and the loaded buffers (moved in),
-// checks it against lay and points lay's buffers at the model's data.
-// *root is emptied as soon as tinygltf has its own text of it, so that
-// the two parses of a large JSON do not need memory at the same time.
-qr_status	tinygltf_build(json *root, Layout &lay,
-		    std::vector<std::vector<unsigned char>> &buffers,
-		    qr_tinygltf::Model *model, qr_diag *d);
+// Lets tinygltf 2.7.0, a reader independent of quatrot's, build its own
+// model of root and the loaded buffers, and compares it field by field
+// with lay: QR_ERR_UNSUPPORTED where tinygltf refuses the asset or reads
+// anything quatrot follows differently.  Nothing is kept.
+qr_status	tinygltf_cross_check(const json &root, const Layout &lay,
+		    const std::vector<std::vector<unsigned char>> &buffers,
+		    qr_diag *d);
 
 } // namespace qrg
 

@@ -449,7 +449,7 @@ Bake::carriers()
 
 			carrier += ",\"extensions\":{\"KHR_lights_punctual\":" +
 			    std::string(c_->doc.text(*l)) + "}";
-			if (ext->members.size() == 1)
+			if (ext->count == 1)
 				c_->doc.remove_member(*node, "extensions");
 			else
 				c_->doc.remove_member(*ext,
@@ -648,7 +648,7 @@ Bake::want_animations()
 		}
 		const qrj::Value *samplers = c_->doc.at("/animations/" +
 		    std::to_string(ch.anim) + "/samplers");
-		size_t index = samplers->elements.size() +
+		size_t index = samplers->count +
 		    added[ch.anim].size(), use;
 		std::string text(c_->doc.text(*c_->doc.at(sp))), error;
 		qrj::Document copy;

@@ -224,7 +224,7 @@ resolve_images(Layout &lay, const Resolver &res)
 
 qr_status
 load(const unsigned char *p, size_t n, const char *base_dir,
-    const qr_limits *limits, qr_gltf **out, qr_diag *d)
+    const qr_limits *limits, unsigned flags, qr_gltf **out, qr_diag *d)
 {
 	Limits lim = limits_from(limits);
 	if ((uint64_t)n > lim.input)
@@ -297,18 +297,24 @@ load(const unsigned char *p, size_t n, const char *base_dir,
 	}
 	if ((st = load_buffers(g->lay, parts, res, lim, &buffers, d)) != QR_OK)
 		return blame(st);
-	qr_tinygltf::Model model;
-	if ((st = tinygltf_build(&dom, g->lay, buffers, &model, d)) != QR_OK)
+	if ((flags & QR_GLTF_CROSS_CHECK) != 0 &&
+	    (st = tinygltf_cross_check(dom, g->lay, buffers, d)) != QR_OK)
 		return blame(st);
-	// The buffers' bytes stay where they are (lay points into them).
-	for (qr_tinygltf::Buffer &b : model.buffers)
-		g->buffer_bytes.push_back(std::move(b.data));
-	model = qr_tinygltf::Model();
-	for (LBuffer &b : g->lay.buffers)
+	dom = json();
+	// The Layout is the model: its buffers point into these bytes, or
+	// into the GLB's BIN chunk where it is.
+	g->buffer_bytes = std::move(buffers);
+	for (size_t i = 0; i < g->lay.buffers.size(); i++) {
+		LBuffer &b = g->lay.buffers[i];
+		const std::vector<unsigned char> &v = g->buffer_bytes[i];
 		if (b.source == QR_GLTF_SOURCE_GLB) {
 			b.data = parts.bin;
 			b.data_size = parts.bin_len;
+		} else {
+			b.data = v.empty() ? nullptr : v.data();
+			b.data_size = v.size();
 		}
+	}
 	if ((st = validate_data(g->lay, d)) != QR_OK)
 		return blame(st);
 	resolve_images(g->lay, res);
@@ -334,13 +340,21 @@ qr_gltf_load(const void *bytes, size_t len, const char *base_dir,
     const struct qr_limits *limits, struct qr_gltf **out,
     struct qr_diag *diag)
 {
+	return qr_gltf_load_with(bytes, len, base_dir, limits, 0, out, diag);
+}
+
+extern "C" qr_status
+qr_gltf_load_with(const void *bytes, size_t len, const char *base_dir,
+    const struct qr_limits *limits, unsigned flags, struct qr_gltf **out,
+    struct qr_diag *diag)
+{
 	if (out == nullptr || (bytes == nullptr && len != 0))
 		return fail_off(diag, QR_ERR_USAGE, 0, "qr_gltf_load: no %s",
 		    out == nullptr ? "result pointer" : "bytes");
 	*out = nullptr;
 	try {
 		return load(static_cast<const unsigned char *>(bytes), len,
-		    base_dir, limits, out, diag);
+		    base_dir, limits, flags, out, diag);
 	} catch (const std::bad_alloc &) {
 		return fail_off(diag, QR_ERR_NOMEM, 0, "out of memory");
 	} catch (const std::exception &e) {

@@ -3,6 +3,14 @@
 // libdraco.so.7 exports an older tinygltf with the plain name), and
 // the one place that calls it.
 //
+// quatrot's own Layout is the model of an asset that validation and
+// editing use: tinygltf 2.7.0 narrows sparse offsets and indices to int,
+// drops what it cannot parse and infers bufferView targets, and crashes
+// on deeply nested JSON, so its Model cannot be that model.  It is the
+// independent second reader that --verify applies to what quatrot wrote
+// (QR_GLTF_CROSS_CHECK): its Model is built, compared with the Layout
+// and thrown away.
+//
 // tinygltf is used as a parser of already validated JSON, and is never
 // given a path, a GLB container or a buffer URI:
 //  - it parses a JSON text we write (gltf_internal.hpp's Layout was
@@ -44,7 +52,7 @@ namespace tg = qr_tinygltf;
 
 // Buffers served to tinygltf under placeholder names.
 struct Served {
-	std::map<std::string, std::vector<unsigned char> *> files;
+	std::map<std::string, const std::vector<unsigned char> *> files;
 };
 
 std::string
@@ -70,15 +78,14 @@ bool
 fs_read(std::vector<unsigned char> *out, std::string *err,
     const std::string &path, void *user)
 {
-	Served *s = static_cast<Served *>(user);
+	const Served *s = static_cast<const Served *>(user);
 	auto it = s->files.find(path);
-	if (it == s->files.end() || it->second == nullptr) {
+	if (it == s->files.end()) {
 		if (err != nullptr)
 			*err = "refused: not a buffer quatrot loaded";
 		return false;
 	}
-	out->swap(*it->second);	// each buffer once, no copy
-	it->second = nullptr;
+	*out = *it->second;	// tinygltf's model is thrown away after
 	return true;
 }
 
@@ -184,7 +191,8 @@ tinygltf_text(const json &root, const Layout &lay,
 	if (!lay.buffers.empty()) {
 		json b = json::array();
 		for (size_t i = 0; i < lay.buffers.size(); i++)
-			b.push_back(json{{"byteLength", buffers[i].size()},
+			b.push_back(json{{"byteLength",
+			    std::max<size_t>(buffers[i].size(), 1)},
 			    {"uri", placeholder(i)}});
 		t["buffers"] = std::move(b);
 	}
@@ -409,20 +417,19 @@ Check::run()
 } // namespace
 
 qr_status
-tinygltf_build(json *root, Layout &lay,
-    std::vector<std::vector<unsigned char>> &buffers, tg::Model *model,
-    qr_diag *d)
+tinygltf_cross_check(const json &root, const Layout &lay,
+    const std::vector<std::vector<unsigned char>> &buffers, qr_diag *d)
 {
+	static const std::vector<unsigned char> stand_in(1, 0);
 	std::vector<std::pair<size_t, size_t>> hidden;
 	Served served;
 
-	for (size_t i = 0; i < lay.buffers.size(); i++) {
-		if (buffers[i].empty())
-			buffers[i].assign(1, 0);	// no data: a stand-in
-		served.files[placeholder(i)] = &buffers[i];
-	}
-	std::string text = tinygltf_text(*root, lay, buffers, &hidden);
-	*root = json();
+	// A buffer with no data (or the GLB BIN chunk, which tinygltf never
+	// sees) is served as one byte.
+	for (size_t i = 0; i < lay.buffers.size(); i++)
+		served.files[placeholder(i)] = buffers[i].empty() ? &stand_in :
+		    &buffers[i];
+	std::string text = tinygltf_text(root, lay, buffers, &hidden);
 	if (text.size() >= UINT_MAX)
 		return fail_at(d, QR_ERR_UNSUPPORTED, "", "JSON of %zu bytes: "
 		    "too big for tinygltf", text.size());
@@ -433,41 +440,18 @@ tinygltf_build(json *root, Layout &lay,
 	loader.SetFsCallbacks(fs);
 	loader.SetImageLoader(&keep_image, nullptr);
 	std::string err, warn;
-	if (!loader.LoadASCIIFromString(model, &err, &warn, text.data(),
+	tg::Model model;
+	if (!loader.LoadASCIIFromString(&model, &err, &warn, text.data(),
 	    (unsigned int)text.size(), "", tg::NO_REQUIRE)) {
 		while (!err.empty() && (err.back() == '\n' || err.back() == ' '))
 			err.pop_back();
 		return fail_at(d, QR_ERR_UNSUPPORTED, "", "tinygltf 2.7.0 "
 		    "refuses the asset: %s", err.c_str());
 	}
-
 	for (const auto &h : hidden)
-		model->meshes[h.first].primitives[h.second].indices =
+		model.meshes[h.first].primitives[h.second].indices =
 		    (int)lay.meshes[h.first].primitives[h.second].indices;
-	for (size_t i = 0; i < lay.buffers.size() && i < model->buffers.size();
-	    i++) {
-		tg::Buffer &b = model->buffers[i];
-		b.uri = lay.buffers[i].has_uri ? lay.buffers[i].uri :
-		    std::string();
-		// No data, or the GLB BIN chunk, used in place (the model
-		// had a one-byte stand-in).
-		if (lay.buffers[i].source == QR_GLTF_SOURCE_NONE ||
-		    lay.buffers[i].source == QR_GLTF_SOURCE_GLB)
-			std::vector<unsigned char>().swap(b.data);
-	}
-
-	Check check(lay, *model, d);
-	qr_status st = check.run();
-	if (st != QR_OK)
-		return st;
-	for (size_t i = 0; i < lay.buffers.size(); i++) {
-		const tg::Buffer &b = model->buffers[i];
-		if (lay.buffers[i].source == QR_GLTF_SOURCE_GLB)
-			continue;	// set by the caller
-		lay.buffers[i].data = b.data.empty() ? nullptr : b.data.data();
-		lay.buffers[i].data_size = b.data.size();
-	}
-	return QR_OK;
+	return Check(lay, model, d).run();
 }
 
 } // namespace qrg

@@ -254,7 +254,7 @@ extensions_all_known(const Context *c)
 		return true;
 	if (used->kind != qrj::Kind::Array)
 		return false;
-	for (size_t e : used->elements) {
+	for (size_t e : c->doc.elements(*used)) {
 		const qrj::Value &v = c->doc.value(e);
 		std::string_view t = c->doc.text(v);
 
@@ -276,12 +276,12 @@ names_of_views(const qrj::Document &doc, size_t views)
 
 		if (v.kind != qrj::Kind::Object)
 			continue;
-		for (const auto &m : v.members) {
+		for (size_t m = 0; m < v.count; m++) {
 			uint64_t x;
 
-			if (m.first != "bufferView")
+			if (!doc.key_is(v, m, "bufferView"))
 				continue;
-			if (!json_uint(doc, &doc.value(m.second), &x))
+			if (!json_uint(doc, &doc.value(doc.child(v, m)), &x))
 				any++;
 			else if (x < views)
 				n[(size_t)x]++;
@@ -330,7 +330,7 @@ rebase_meshopt(std::string *text, const std::vector<int64_t> &index,
 
 	if (views == nullptr || views->kind != qrj::Kind::Array)
 		return true;
-	for (size_t e : views->elements) {
+	for (size_t e : d.elements(*views)) {
 		const qrj::Value *ex = d.member(d.value(e), "extensions");
 		const qrj::Value *mo = ex != nullptr &&
 		    ex->kind == qrj::Kind::Object ? d.member(*ex,
@@ -373,7 +373,7 @@ referenced_ranges(const qrj::Document &d,
 
 	if (views == nullptr || views->kind != qrj::Kind::Array)
 		return false;
-	for (size_t e : views->elements) {
+	for (size_t e : d.elements(*views)) {
 		const qrj::Value &v = d.value(e);
 		uint64_t buffer, off = 0, len, stride = 0;
 
@@ -477,7 +477,11 @@ qr_status
 compact_buffers(Context *c, const std::vector<size_t> &which,
     std::string *text, Output *out)
 {
-	if (which.empty() || !extensions_all_known(c))
+	bool any = false;
+
+	for (size_t b : which)
+		any |= c->buffers[b].recoded && !c->buffers[b].no_data;
+	if (!any || !extensions_all_known(c))
 		return QR_OK;
 	qrj::Document d;
 	std::string error;

@@ -64,6 +64,91 @@ unescape_token(std::string_view token, std::string *out)
 	return true;
 }
 
+// Reads the JSON string whose opening quote is at text[*pos], leaving
+// *pos one past its closing quote and, where decoded is not NULL,
+// appending its decoded bytes there; on a fault returns what is wrong
+// with *pos where it was met.
+const char *
+read_string(std::string_view text, size_t *pos, std::string *decoded)
+{
+	size_t p = *pos + 1;	// past the opening quote
+	const char *fault = "unterminated string";
+
+	while (p < text.size()) {
+		unsigned char c = (unsigned char)text[p];
+
+		if (c == '"') {
+			*pos = p + 1;
+			return nullptr;
+		}
+		if (c < 0x20) {
+			fault = "control character in a string";
+			break;
+		}
+		if (c != '\\') {
+			if (decoded != nullptr)
+				decoded->push_back((char)c);
+			p++;
+			continue;
+		}
+		if (p + 1 >= text.size())
+			break;
+		char e = text[p + 1];
+		static const char simple[] = "\"\\/bfnrt";
+		static const char meaning[] = "\"\\/\b\f\n\r\t";
+		const char *s = std::char_traits<char>::find(simple, 8, e);
+
+		if (s != nullptr) {
+			if (decoded != nullptr)
+				decoded->push_back(meaning[s - simple]);
+			p += 2;
+			continue;
+		}
+		if (e != 'u') {
+			fault = "bad escape in a string";
+			break;
+		}
+		uint32_t cp = 0;
+		int k;
+
+		for (k = 0; k < 4; k++) {
+			int h = p + 2 + (size_t)k < text.size() ?
+			    hex_value(text[p + 2 + k]) : -1;
+
+			if (h < 0)
+				break;
+			cp = cp * 16 + (uint32_t)h;
+		}
+		if (k < 4) {
+			fault = "bad \\u escape in a string";
+			break;
+		}
+		p += 6;
+		// A high surrogate joins the low one that follows it.
+		if (cp >= 0xd800 && cp < 0xdc00 && p + 6 <= text.size() &&
+		    text[p] == '\\' && text[p + 1] == 'u') {
+			uint32_t lo = 0;
+
+			for (k = 0; k < 4; k++) {
+				int h = hex_value(text[p + 2 + k]);
+
+				if (h < 0)
+					break;
+				lo = lo * 16 + (uint32_t)h;
+			}
+			if (k == 4 && lo >= 0xdc00 && lo < 0xe000) {
+				cp = 0x10000 + ((cp - 0xd800) << 10) +
+				    (lo - 0xdc00);
+				p += 6;
+			}
+		}
+		if (decoded != nullptr)
+			append_utf8(decoded, cp);
+	}
+	*pos = p;
+	return fault;
+}
+
 } // namespace
 
 bool
@@ -85,70 +170,9 @@ Document::skip_space()
 bool
 Document::scan_string(std::string *decoded)
 {
-	pos_++;		// the opening quote
-	while (pos_ < text_.size()) {
-		unsigned char c = (unsigned char)text_[pos_];
+	const char *fault = read_string(text_, &pos_, decoded);
 
-		if (c == '"') {
-			pos_++;
-			return true;
-		}
-		if (c < 0x20)
-			return refuse("control character in a string");
-		if (c != '\\') {
-			if (decoded != nullptr)
-				decoded->push_back((char)c);
-			pos_++;
-			continue;
-		}
-		if (pos_ + 1 >= text_.size())
-			break;
-		char e = text_[pos_ + 1];
-		static const char simple[] = "\"\\/bfnrt";
-		static const char meaning[] = "\"\\/\b\f\n\r\t";
-		const char *s = std::char_traits<char>::find(simple, 8, e);
-
-		if (s != nullptr) {
-			if (decoded != nullptr)
-				decoded->push_back(meaning[s - simple]);
-			pos_ += 2;
-			continue;
-		}
-		if (e != 'u')
-			return refuse("bad escape in a string");
-		uint32_t cp = 0;
-		for (int k = 0; k < 4; k++) {
-			int h = pos_ + 2 + (size_t)k < text_.size() ?
-			    hex_value(text_[pos_ + 2 + k]) : -1;
-
-			if (h < 0)
-				return refuse("bad \\u escape in a string");
-			cp = cp * 16 + (uint32_t)h;
-		}
-		pos_ += 6;
-		// A high surrogate joins the low one that follows it.
-		if (cp >= 0xd800 && cp < 0xdc00 && pos_ + 6 <= text_.size() &&
-		    text_[pos_] == '\\' && text_[pos_ + 1] == 'u') {
-			uint32_t lo = 0;
-			int k;
-
-			for (k = 0; k < 4; k++) {
-				int h = hex_value(text_[pos_ + 2 + k]);
-
-				if (h < 0)
-					break;
-				lo = lo * 16 + (uint32_t)h;
-			}
-			if (k == 4 && lo >= 0xdc00 && lo < 0xe000) {
-				cp = 0x10000 + ((cp - 0xd800) << 10) +
-				    (lo - 0xdc00);
-				pos_ += 6;
-			}
-		}
-		if (decoded != nullptr)
-			append_utf8(decoded, cp);
-	}
-	return refuse("unterminated string");
+	return fault == nullptr || refuse(fault);
 }
 
 bool
@@ -186,41 +210,30 @@ Document::scan_number()
 	return pos_ > start;
 }
 
+// Scans the members or elements of the container values_[index], whose
+// opening bracket is at pos_, and lists them together in children_.
 bool
-Document::scan_value(size_t depth)
+Document::scan_container(size_t index, size_t depth)
 {
-	size_t index = values_.size();
+	bool object = values_[index].kind == Kind::Object;
+	char close = object ? '}' : ']';
+	size_t mark = open_children_.size();
 
+	if (depth >= max_depth_)
+		return refuse("JSON nested too deeply");
+	pos_++;
 	skip_space();
-	if (pos_ >= text_.size())
-		return refuse("unexpected end of JSON");
-	values_.push_back(Value{Kind::Literal, pos_, pos_, {}, {}, {}});
-	char c = text_[pos_];
-
-	if (c == '{' || c == '[') {
-		bool object = c == '{';
-		char close = object ? '}' : ']';
-
-		if (depth >= max_depth_)
-			return refuse("JSON nested too deeply");
-		values_[index].kind = object ? Kind::Object : Kind::Array;
+	if (pos_ < text_.size() && text_[pos_] == close) {
 		pos_++;
-		skip_space();
-		if (pos_ < text_.size() && text_[pos_] == close) {
-			pos_++;
-			values_[index].end = pos_;
-			return true;
-		}
+	} else {
 		for (;;) {
-			std::string key;
-
 			skip_space();
 			size_t key_at = pos_;
 
 			if (object) {
 				if (pos_ >= text_.size() || text_[pos_] != '"')
 					return refuse("expected a member name");
-				if (!scan_string(&key))
+				if (!scan_string(nullptr))
 					return false;
 				skip_space();
 				if (pos_ >= text_.size() || text_[pos_] != ':')
@@ -231,15 +244,12 @@ Document::scan_value(size_t depth)
 
 			if (!scan_value(depth + 1))
 				return false;
-			if (on_number_ != nullptr)
+			if (on_number_ != nullptr) {
 				values_.resize(child);	// checked, not kept
-			else if (object) {
-				values_[index].members.emplace_back(
-				    std::move(key), child);
-				values_[index].key_begin.push_back(key_at);
+			} else {
+				open_children_.push_back(child);
+				open_keys_.push_back(key_at);
 			}
-			else
-				values_[index].elements.push_back(child);
 			skip_space();
 			if (pos_ < text_.size() && text_[pos_] == ',') {
 				pos_++;
@@ -252,6 +262,37 @@ Document::scan_value(size_t depth)
 			return refuse(object ? "expected ',' or '}'" :
 			    "expected ',' or ']'");
 		}
+	}
+	size_t n = open_children_.size() - mark;
+
+	if (n > UINT32_MAX)
+		return refuse("more than 2^32 - 1 members or elements");
+	values_[index].first = children_.size();
+	values_[index].count = (uint32_t)n;
+	children_.insert(children_.end(), open_children_.begin() +
+	    (std::ptrdiff_t)mark, open_children_.end());
+	key_at_.insert(key_at_.end(), open_keys_.begin() +
+	    (std::ptrdiff_t)mark, open_keys_.end());
+	open_children_.resize(mark);
+	open_keys_.resize(mark);
+	return true;
+}
+
+bool
+Document::scan_value(size_t depth)
+{
+	size_t index = values_.size();
+
+	skip_space();
+	if (pos_ >= text_.size())
+		return refuse("unexpected end of JSON");
+	values_.push_back(Value{Kind::Literal, 0, pos_, pos_, 0});
+	char c = text_[pos_];
+
+	if (c == '{' || c == '[') {
+		values_[index].kind = c == '{' ? Kind::Object : Kind::Array;
+		if (!scan_container(index, depth))
+			return false;
 	} else if (c == '"') {
 		values_[index].kind = Kind::String;
 		if (!scan_string(nullptr))
@@ -292,6 +333,10 @@ Document::scan(std::string_view text, size_t max_depth, std::string *error,
 	max_depth_ = max_depth;
 	error_ = error;
 	values_.clear();
+	children_.clear();
+	key_at_.clear();
+	open_children_.clear();
+	open_keys_.clear();
 	edits_.clear();
 	added_.clear();
 	removed_.clear();
@@ -306,6 +351,8 @@ Document::scan(std::string_view text, size_t max_depth, std::string *error,
 		values_.clear();
 		return refuse("text after the JSON value");
 	}
+	open_children_ = std::vector<size_t>();
+	open_keys_ = std::vector<size_t>();
 	return true;
 }
 
@@ -320,14 +367,52 @@ Document::check(std::string_view text, size_t max_depth, std::string *error,
 	return ok;
 }
 
+std::string_view
+Document::raw_key(const Value &v, size_t i) const
+{
+	size_t from = key_begin(v, i) + 1, to = from;
+
+	while (text_[to] != '"')
+		to += text_[to] == '\\' ? 2 : 1;
+	return text_.substr(from, to - from);
+}
+
+std::string
+Document::key(const Value &v, size_t i) const
+{
+	std::string out;
+	size_t at = key_begin(v, i);
+
+	read_string(text_, &at, &out);
+	return out;
+}
+
+bool
+Document::key_is(const Value &v, size_t i, std::string_view key) const
+{
+	size_t at = key_begin(v, i) + 1;
+
+	// The written key, while it holds no escape, is the decoded one.
+	for (size_t k = 0;; k++, at++) {
+		char c = text_[at];
+
+		if (c == '\\')
+			return this->key(v, i) == key;
+		if (c == '"')
+			return k == key.size();
+		if (k == key.size() || c != key[k])
+			return false;
+	}
+}
+
 const Value *
 Document::member(const Value &object, std::string_view key) const
 {
 	if (object.kind != Kind::Object)
 		return nullptr;
-	for (const auto &m : object.members)
-		if (m.first == key)
-			return &values_[m.second];
+	for (size_t m = 0; m < object.count; m++)
+		if (key_is(object, m, key))
+			return &values_[child(object, m)];
 	return nullptr;
 }
 
@@ -360,9 +445,9 @@ Document::at(std::string_view pointer) const
 					return nullptr;
 				i = i * 10 + (size_t)(c - '0');
 			}
-			if (i >= v->elements.size())
+			if (i >= v->count)
 				return nullptr;
-			v = &values_[v->elements[i]];
+			v = &values_[child(*v, i)];
 		} else {
 			return nullptr;
 		}
@@ -384,11 +469,11 @@ Document::replace(const Value &v, std::string text)
 void
 Document::append(const Value &array, std::string text)
 {
-	size_t at = array.elements.empty() ? array.end - 1 :
-	    values_[array.elements.back()].end;
+	size_t at = array.count == 0 ? array.end - 1 :
+	    values_[child(array, array.count - 1)].end;
 	size_t &count = added_[array.begin];
 
-	if (!array.elements.empty() || count > 0)
+	if (array.count > 0 || count > 0)
 		text.insert(0, ",");
 	count++;
 	edits_.push_back(Edit{at, 0, std::move(text), edits_.size()});
@@ -398,12 +483,12 @@ void
 Document::add_member(const Value &object, std::string_view key,
     std::string text)
 {
-	size_t at = object.members.empty() ? object.end - 1 :
-	    values_[object.members.back().second].end;
+	size_t at = object.count == 0 ? object.end - 1 :
+	    values_[child(object, object.count - 1)].end;
 	size_t &count = added_[object.begin];
 	std::string member = quote(key) + ":" + text;
 
-	if (!object.members.empty() || count > 0)
+	if (object.count > 0 || count > 0)
 		member.insert(0, ",");
 	count++;
 	edits_.push_back(Edit{at, 0, std::move(member), edits_.size(),
@@ -415,8 +500,8 @@ Document::remove_member(const Value &object, std::string_view key)
 {
 	size_t index = (size_t)(&object - values_.data());
 
-	for (size_t m = 0; m < object.members.size(); m++)
-		if (object.members[m].first == key)
+	for (size_t m = 0; m < object.count; m++)
+		if (key_is(object, m, key))
 			removed_.emplace(index, m);
 }
 
@@ -440,15 +525,15 @@ Document::apply() const
 	// the next member's key.  The ranges never overlap.
 	for (const auto &r : removed_) {
 		const Value &obj = values_[r.first];
-		size_t m = r.second, n = obj.members.size();
+		size_t m = r.second, n = obj.count;
 		bool kept_before = false;
 
 		for (size_t k = 0; k < m; k++)
 			kept_before |= !removed(r.first, k);
 		size_t start = kept_before ?
-		    values_[obj.members[m - 1].second].end : obj.key_begin[m];
+		    values_[child(obj, m - 1)].end : key_begin(obj, m);
 		size_t to = kept_before || m + 1 == n ?
-		    values_[obj.members[m].second].end : obj.key_begin[m + 1];
+		    values_[child(obj, m)].end : key_begin(obj, m + 1);
 
 		removals.push_back(Edit{start, to - start, "", 0});
 	}
@@ -469,8 +554,8 @@ Document::apply() const
 	// the comma.
 	for (const Edit &e : edits_) {
 		bool emptied = e.object != SIZE_MAX &&
-		    !values_[e.object].members.empty() &&
-		    gone[e.object] == values_[e.object].members.size() &&
+		    values_[e.object].count > 0 &&
+		    gone[e.object] == values_[e.object].count &&
 		    first_addition[e.object] == e.order;
 
 		if (emptied)

@@ -23,16 +23,31 @@ namespace qrj {
 
 enum class Kind { Object, Array, String, Number, Literal };
 
+// One value of an indexed text.  Values are numbered in the order their
+// text begins (the root is 0); a container's children are listed by the
+// Document (child(), elements()), so that a value holds no memory of its
+// own.
 struct Value {
 	Kind		kind;
+	uint32_t	count;		// containers: members or elements
 	size_t		begin;		// first byte of the value's text
 	size_t		end;		// one past its last byte
-	// Objects: members in text order (key as decoded, child index), and
-	// where each member's key starts.
-	std::vector<std::pair<std::string, size_t>> members;
-	std::vector<size_t> key_begin;
-	// Arrays: child indices in order.
-	std::vector<size_t> elements;
+	size_t		first;		// containers: where the children start
+};
+
+// The indices of a container's children, in text order.
+class Children {
+public:
+	Children(const size_t *b, size_t n) : b_(b), n_(n) {}
+	const size_t	*begin() const { return b_; }
+	const size_t	*end() const { return b_ + n_; }
+	size_t		 size() const { return n_; }
+	bool		 empty() const { return n_ == 0; }
+	size_t		 operator[](size_t i) const { return b_[i]; }
+
+private:
+	const size_t	*b_;
+	size_t		 n_;
 };
 
 class Document {
@@ -52,6 +67,22 @@ public:
 		    const std::function<void(std::string_view)> &on_number);
 
 	const Value	&root() const { return values_[0]; }
+	// The children of container v (member values for an object), as
+	// value indices; child(v, i) is the ith, i < v.count.
+	Children	 elements(const Value &v) const
+	{
+		return Children(children_.data() + v.first, v.count);
+	}
+	size_t		 child(const Value &v, size_t i) const
+	{
+		return children_[v.first + i];
+	}
+	// The key of member i of object v: key() decoded, raw_key() as
+	// written between its quotes; key_is() compares the decoded key.
+	std::string	 key(const Value &v, size_t i) const;
+	std::string_view raw_key(const Value &v, size_t i) const;
+	bool		 key_is(const Value &v, size_t i, std::string_view key)
+		    const;
 	const Value	&value(size_t i) const { return values_[i]; }
 	// How many values the text holds (value(0) ... value(size() - 1)).
 	size_t		 size() const { return values_.size(); }
@@ -89,6 +120,12 @@ private:
 	};
 
 	bool	scan_value(size_t depth);
+	bool	scan_container(size_t index, size_t depth);
+	// Where member i of object v has its key: the opening quote.
+	size_t	key_begin(const Value &v, size_t i) const
+	{
+		return key_at_[v.first + i];
+	}
 	bool	removed(size_t object, size_t member) const;
 	bool	scan_string(std::string *decoded);
 	bool	scan_number();
@@ -101,6 +138,12 @@ private:
 	size_t			 max_depth_ = 0;
 	std::string		*error_ = nullptr;
 	std::vector<Value>	 values_;
+	// Every container's children, each container's together; and, at
+	// the same place, where each member's key begins (elements: unused).
+	std::vector<size_t>	 children_;
+	std::vector<size_t>	 key_at_;
+	// Children of the containers being scanned, innermost last.
+	std::vector<size_t>	 open_children_, open_keys_;
 	// Set while check() runs: children are dropped once checked.
 	const std::function<void(std::string_view)> *on_number_ = nullptr;
 	std::vector<Edit>	 edits_;
