@@ -580,6 +580,66 @@ test_json_depth_and_bom(void **)
 	load_text(&r, patch(triangle_gltf(), "\"asset\":{",
 	    "\"extras\":{\"a\":1,\"a\":2},\"asset\":{"));
 	assert_loads(r);
+	// Keys are compared decoded; the root's own keys are all checked,
+	// what lies below members quatrot does not follow is not.
+	load_text(&r, patch(triangle_gltf(), "{\"POSITION\":0}",
+	    "{\"POSITION\":0,\"POSIT\\u0049ON\":0}"));
+	assert_refused_at(r, "/meshes/0/primitives/0/attributes/POSIT"
+	    "ION");
+	load_text(&r, patch(triangle_gltf(), "\"asset\":{",
+	    "\"materials\":[],\"materials\":[],\"asset\":{"));
+	assert_refused_at(r, "/materials");
+	load_text(&r, patch(triangle_gltf(), "\"asset\":{",
+	    "\"materials\":[{\"name\":\"a\",\"name\":\"b\"}],"
+	    "\"asset\":{"));
+	assert_loads(r);
+	// Where a repeated key is allowed, its last value is the one read.
+	load_text(&r, patch(triangle_gltf(), "\"asset\":{",
+	    "\"images\":[{\"uri\":\"a b.png\",\"uri\":\"data:image/png;"
+	    "base64,AA==\"}],\"asset\":{"));
+	assert_loads(r);
+	qr_gltf_image_info image;
+	assert_int_equal(qr_gltf_image(r.g, 0, &image), QR_OK);
+	assert_int_equal(image.source, QR_GLTF_IMAGE_DATA);
+
+	// Strings are UTF-8, their escapes whole characters.
+	load_text(&r, patch(triangle_gltf(), "\"asset\":{",
+	    "\"extras\":\"\xc3\xa9\\ud83d\\ude00\",\"asset\":{"));
+	assert_loads(r);
+	load_text(&r, patch(triangle_gltf(), "\"asset\":{",
+	    "\"extras\":\"\xc3\",\"asset\":{"));
+	assert_refused(r);
+	assert_non_null(std::strstr(r.diag.msg, "UTF-8"));
+	load_text(&r, patch(triangle_gltf(), "\"asset\":{",
+	    "\"extras\":\"\\udc00\",\"asset\":{"));
+	assert_refused(r);
+	assert_non_null(std::strstr(r.diag.msg, "surrogate"));
+	load_text(&r, "{\"asset\":{\"version\":\"2.0\"},\x89}");
+	assert_refused(r);
+	assert_true(r.diag.has_offset && r.diag.offset == 27);
+	assert_non_null(std::strstr(r.diag.msg, "found byte 0x89"));
+
+	// Numbers are read as nlohmann reads them: an index is an integer
+	// written without fraction or exponent, and not negative.
+	static const char *const positions[][2] = {
+		{ "0.0", "must be an integer index" },
+		{ "-0", "must not be negative" },
+		{ "18446744073709551616", "must be an integer index" },
+	};
+	for (const auto &p : positions) {
+		load_text(&r, patch(triangle_gltf(), "{\"POSITION\":0}",
+		    std::string("{\"POSITION\":") + p[0] + "}"));
+		assert_refused_at(r,
+		    "/meshes/0/primitives/0/attributes/POSITION");
+		assert_non_null(std::strstr(r.diag.msg, p[1]));
+	}
+	load_text(&r, patch(triangle_gltf(), "{\"mesh\":0}",
+	    "{\"mesh\":0,\"translation\":[1,-2.5e-3,3E2]}"));
+	assert_loads(r);
+	qr_gltf_node_info node;
+	assert_int_equal(qr_gltf_node(r.g, 0, &node), QR_OK);
+	assert_true(node.translation[0] == 1 &&
+	    node.translation[1] == -2.5e-3 && node.translation[2] == 300);
 
 	load_text(&r, "{\"asset\":{\"version\":\"2.0\"}");
 	assert_refused(r);
@@ -590,7 +650,8 @@ test_json_depth_and_bom(void **)
 	// Non-finite numbers cannot be written in JSON; 1e309 overflows.
 	load_text(&r, patch(triangle_gltf(), "{\"mesh\":0}",
 	    "{\"mesh\":0,\"translation\":[1e309,0,0]}"));
-	assert_refused(r);
+	assert_refused_at(r, "/nodes/0/translation/0");
+	assert_non_null(std::strstr(r.diag.msg, "1e309 is beyond the range"));
 	load_text(&r, patch(triangle_gltf(), "{\"mesh\":0}",
 	    "{\"mesh\":0,\"translation\":[NaN,0,0]}"));
 	assert_refused(r);

@@ -173,9 +173,60 @@ test_refusals(void **)
 	expect_refused("[\"\\x\"]", 64, "bad escape");
 	expect_refused("{} {}", 64, "text after");
 	expect_refused("[[[[1]]]]", 3, "nested too deeply");
-	expect_refused("[nul]", 64, "unexpected character");
+	expect_refused("[nul]", 64, "expected a value, found 'n'");
+	expect_refused("\x89PNG", 64, "expected a value, found byte 0x89");
+	expect_refused("{\"a\" 1}", 64, "expected ':', found '1'");
+	expect_refused("[1", 64, "expected ',' or ']', found the end");
 	expect_refused("\"abc", 64, "unterminated");
 	expect_refused("", 64, "unexpected end");
+	// Strings are UTF-8 (RFC 3629) and \\u escapes name characters.
+	expect_refused("[\"\x80\"]", 64, "UTF-8");		// continuation
+	expect_refused("[\"\xc0\xaf\"]", 64, "UTF-8");	// overlong '/'
+	expect_refused("[\"\xe0\x9f\xbf\"]", 64, "UTF-8");	// overlong
+	expect_refused("[\"\xed\xa0\x80\"]", 64, "UTF-8");	// surrogate
+	expect_refused("[\"\xf4\x90\x80\x80\"]", 64, "UTF-8"); // > U+10FFFF
+	expect_refused("[\"\xe2\x82\"]", 64, "UTF-8");	// cut short
+	expect_refused("[\"\xff\"]", 64, "UTF-8");
+	expect_refused("[\"\\udc00\"]", 64, "low surrogate");
+	expect_refused("[\"\\ud800\"]", 64, "high surrogate");
+	expect_refused("[\"\\ud800\\u0041\"]", 64, "high surrogate");
+	expect_refused("[\"\\ud800\\ud800\"]", 64, "high surrogate");
+	scanned("[\"\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80 \xf4\x8f\xbf\xbf\"]");
+}
+
+// Keys are compared decoded; the index is shared by a copy, which edits
+// apart.
+void
+test_keys_and_copies(void **)
+{
+	static const std::string text = "{\"a\\u0062\":1,\"\xc3\xa9\":2,"
+	    "\"\\ud83d\\ude00\":3,\"plain\":4}";
+	qrj::Document d = scanned(text);
+	const qrj::Value &r = d.root();
+
+	assert_int_equal(r.count, 4);
+	assert_string_equal(d.key(r, 0).c_str(), "ab");
+	assert_string_equal(std::string(d.raw_key(r, 0)).c_str(), "a\\u0062");
+	assert_true(d.key_is(r, 0, "ab"));
+	assert_false(d.key_is(r, 0, "a"));
+	assert_false(d.key_is(r, 3, "plai"));
+	assert_false(d.key_is(r, 3, "plainer"));
+	assert_true(d.key_is(r, 1, "\xc3\xa9"));
+	assert_string_equal(d.key(r, 2).c_str(), "\xf0\x9f\x98\x80");
+	assert_string_equal(std::string(d.text(*d.member(r, "ab"))).c_str(),
+	    "1");
+	assert_string_equal(std::string(d.text(*d.at("/plain"))).c_str(), "4");
+	qrj::Document e = d;
+
+	e.replace(*e.at("/plain"), "5");
+	d.replace(*d.at("/ab"), "0");
+	assert_string_equal(e.apply().c_str(), "{\"a\\u0062\":1,\"\xc3\xa9\":2,"
+	    "\"\\ud83d\\ude00\":3,\"plain\":5}");
+	assert_string_equal(d.apply().c_str(), "{\"a\\u0062\":0,\"\xc3\xa9\":2,"
+	    "\"\\ud83d\\ude00\":3,\"plain\":4}");
+	qrj::Children c = d.elements(r);
+	assert_int_equal(c.size(), 4);
+	assert_string_equal(std::string(d.text(d.value(c[3]))).c_str(), "4");
 }
 
 void
@@ -196,6 +247,7 @@ main()
 		cmocka_unit_test(test_empty_containers),
 		cmocka_unit_test(test_removals),
 		cmocka_unit_test(test_refusals),
+		cmocka_unit_test(test_keys_and_copies),
 		cmocka_unit_test(test_quote),
 	};
 

@@ -3,9 +3,12 @@
 //
 // Loading goes, in this order (gltf_load.cpp):
 //   gltf_container.cpp	GLB container, BOM, JSON nesting depth
-//   gltf_json.cpp	JSON -> nlohmann::ordered_json, duplicate keys refused
+//   gltf_json.cpp	JSON -> the qrj index (json_splice.hpp) that the
+//			editor splices into, kept in qr_gltf; duplicate
+//			keys refused
 //   gltf_validate_{get,mesh,scene}.cpp
-//			structure of everything quatrot follows -> Layout
+//			structure of everything quatrot follows, read
+//			through JValue (gltf_jvalue.hpp) -> Layout
 //			(gltf_validate.hpp declares what they share)
 //   gltf_uri.cpp		buffers: data: URIs, files confined to base_dir
 //   gltf_tinygltf.cpp	asked for (QR_GLTF_CROSS_CHECK): tinygltf builds
@@ -27,7 +30,9 @@
 #include <utility>
 #include <vector>
 
+#include "gltf_jvalue.hpp"
 #include "gltf_tinygltf.hpp"
+#include "json_splice.hpp"
 #include "quatrot/gltf.h"
 #include "quatrot/status.h"
 
@@ -124,9 +129,17 @@ qr_status	json_prescan(const unsigned char *p, size_t n, uint64_t base,
 
 // ---- gltf_json.cpp
 
-// Parses JSON text (already prescanned) into out; duplicate keys are
-// refused outside extras; a number beyond double range becomes a binary
-// value holding its text.  Offsets in messages count from base.
+// Indexes JSON text p[0, n) (already prescanned) into *out, which the
+// validator reads through JValue and the editor splices into: strict
+// RFC 8259, UTF-8 strings, nested at most max_depth deep, duplicate keys
+// refused in the root object and below the top-level members quatrot
+// follows, but not below extras.  Offsets in messages count from base.
+qr_status	json_read(const unsigned char *p, size_t n, uint64_t base,
+		    uint32_t max_depth, qrj::Document *out, qr_diag *d);
+
+// Parses JSON text that json_read() accepted into *out, for tinygltf's
+// cross-check: a repeated key keeps its last value; a number beyond
+// double range becomes a binary value holding its text.
 qr_status	json_parse(const unsigned char *p, size_t n, uint64_t base,
 		    uint32_t max_depth, json *out, qr_diag *d);
 
@@ -323,7 +336,7 @@ struct Layout {
 
 // Checks everything quatrot follows in root, refers to nothing outside
 // it but the GLB BIN chunk length (bin NULL: no chunk), and fills *out.
-qr_status	validate_structure(const json &root, bool glb,
+qr_status	validate_structure(JValue root, bool glb,
 		    const GlbParts *glb_parts, const Limits &lim, Layout *out,
 		    qr_diag *d);
 
@@ -346,17 +359,23 @@ qr_status	tinygltf_cross_check(const json &root, const Layout &lay,
 
 } // namespace qrg
 
-// The loaded asset (opaque to C): what validation found, and the bytes of
-// the buffers that are not the GLB BIN chunk (files and data: URIs, as
-// tinygltf read them through the confined callbacks).  The JSON DOM and
-// tinygltf's model are gone once loading has checked them: a scene of
-// many small parts would otherwise keep three trees of it.
+// The loaded asset (opaque to C): the index of its JSON text, read once
+// and shared with the editor; what validation found in it; and the bytes
+// of the buffers that are not the GLB BIN chunk (files and data: URIs,
+// read through the confined resolver).
 struct qr_gltf {
+	qrj::Document				doc;
 	qrg::Layout				lay;
 	qrg::Limits				lim;
 	std::vector<std::vector<unsigned char>>	buffer_bytes;
 };
 
 const qrg::Layout		&qr_gltf_layout(const struct qr_gltf *g);
+
+// The index of g's JSON where text is the very text g was loaded from
+// (so that an edit can start from it instead of scanning again), else
+// NULL.
+const qrj::Document	*qr_gltf_document(const struct qr_gltf *g,
+			    std::string_view text);
 
 #endif // !QUATROT_GLTF_INTERNAL_HPP

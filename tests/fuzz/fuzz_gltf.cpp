@@ -1,6 +1,7 @@
 /*
  * libFuzzer harness for the glTF and GLB path: qr_gltf_load (the GLB
- * container, the JSON checks, tinygltf, the data checks) and
+ * container, the JSON checks, the data checks; once more with tinygltf's
+ * cross-check) and
  * qr_gltf_rotate in bake, root and local mode (src/gltf/).
  *
  * The input is a .gltf or .glb file, loaded with no base folder, so that
@@ -195,6 +196,25 @@ rotate_once(const uint8_t *data, size_t size, const struct qr_rotation *rot,
 
 } // namespace
 
+/*
+ * The asset loaded once more with tinygltf's reading compared (what
+ * --verify does to an output): it may refuse, but only with a message.
+ */
+static void
+cross_check(const uint8_t *data, size_t size)
+{
+	struct qr_diag diag;
+	struct qr_gltf *g = NULL;
+	unsigned char *buf = copy_of(data, size);
+
+	memset(&diag, 0, sizeof(diag));
+	if (qr_gltf_load_with(buf, size, NULL, NULL, QR_GLTF_CROSS_CHECK, &g,
+	    &diag) != QR_OK)
+		check_diag(&diag, "qr_gltf_load_with");
+	qr_gltf_free(g);
+	free(buf);
+}
+
 extern "C" int	LLVMFuzzerInitialize(int *, char ***);
 extern "C" int	LLVMFuzzerTestOneInput(const uint8_t *, size_t);
 
@@ -234,6 +254,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		free(buf);
 		return 0;
 	}
+	cross_check(data, size);
 	glb = qr_gltf_is_glb(g);
 	touch_buffers(g);
 	if (qr_gltf_scene_pivots(g, &center, &centroid, &diag) != QR_OK)

@@ -200,9 +200,14 @@ Bake::read()
 	for (size_t n = 0; n < nnodes_; n++) {
 		if (qr_gltf_node(g, n, &info_[n]) != QR_OK)
 			return QR_ERR_INTERNAL;
-		std::string p = "/nodes/" + std::to_string(n) + "/extensions/";
+		std::string p = "/nodes/" + std::to_string(n) + "/extensions";
 		static const char *const names[] = { "TRANSLATION",
 		    "ROTATION", "SCALE" };
+
+		// Most nodes have no extensions: nothing more to look up.
+		if (c_->doc.at(p) == nullptr)
+			continue;
+		p += "/";
 
 		for (int k = 0; k < 3; k++) {
 			std::string ap = p + "EXT_mesh_gpu_instancing/attributes/" +

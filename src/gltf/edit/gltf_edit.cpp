@@ -69,8 +69,13 @@ Context::open(const qr_gltf *asset, unsigned char *bytes, size_t len,
 	g = asset;
 	rot = rotation;
 	diag = d;
-	if (!doc.scan(std::string_view((const char *)bytes, len), RESCAN_DEPTH,
-	    &error, &offset))
+	std::string_view text((const char *)bytes, len);
+	const qrj::Document *loaded = qr_gltf_document(asset, text);
+
+	// The loader's index of the same text is shared, not made again.
+	if (loaded != nullptr)
+		doc = *loaded;
+	else if (!doc.scan(text, RESCAN_DEPTH, &error, &offset))
 		return fail_off(d, QR_ERR_PARSE, offset, "%s", error.c_str());
 	nodes = NewItems("nodes", qr_gltf_count(g, QR_GLTF_NODES));
 	views = NewItems("bufferViews", qr_gltf_count(g, QR_GLTF_BUFFER_VIEWS));

@@ -1,20 +1,27 @@
-// JSON text to nlohmann::ordered_json, through nlohmann's SAX parser
-// (which does not recurse) and a DOM builder of our own, so that:
-//  - duplicate keys are refused in everything quatrot follows (nlohmann
-//    and tinygltf silently keep the last one; which accessor a primitive
-//    means would then depend on the parser), and elsewhere keep the
-//    last value as nlohmann does;
-//  - members are appended in O(1) (ordered_map's own insertion searches
-//    the object linearly, quadratic on a hostile object);
-//  - nesting is bounded again, whatever the prescan saw;
-//  - a number beyond the range of a double (1e309), which nlohmann
-//    refuses, is kept as a binary value holding its text: what quatrot
-//    does not read passes through (the output is the original text, see
-//    json_splice.hpp), and what it reads is refused where it is read.
+// Reading the asset's JSON, in two forms:
+//  - json_read(), what loading uses: the text indexed once (qrj, the
+//    index the editor splices into) and read through JValue by the
+//    validator.  The scan is strict RFC 8259 with UTF-8 strings, as
+//    nlohmann's parser is, and duplicate keys are refused in everything
+//    quatrot follows: nlohmann and tinygltf silently keep the last one,
+//    so which accessor a primitive means would depend on the parser.
+//    Elsewhere the last value is the one read.
+//  - json_parse(), only for tinygltf's cross-check: text json_read()
+//    accepted, to nlohmann::ordered_json through nlohmann's SAX parser
+//    (which does not recurse) and a DOM builder of our own, so that
+//    members are appended in O(1) (ordered_map's own insertion searches
+//    the object linearly, quadratic on a hostile object), a repeated key
+//    keeps its last value, and a number beyond the range of a double
+//    (1e309), which nlohmann refuses, becomes a binary value holding its
+//    text.
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <unordered_set>
 #include <vector>
 
@@ -27,7 +34,7 @@ namespace {
 // Top-level members whose duplicate keys are refused (with all below
 // them but extras).  Everything else is not quatrot's business.
 bool
-walked_member(const std::string &key)
+walked_member(std::string_view key)
 {
 	static const char *const names[] = {
 		"accessors", "animations", "buffers", "bufferViews",
@@ -130,12 +137,6 @@ public:
 	{
 		Frame &f = stack_.back();
 		f.dup = !f.keys.insert(k).second;
-		if (f.dup && f.check) {
-			status_ = fail_at(diag_, QR_ERR_PARSE,
-			    pointer(&k), "duplicate key \"%s\" (which one is "
-			    "meant is ambiguous)", k.c_str());
-			return false;
-		}
 		f.key = std::move(k);
 		return true;
 	}
@@ -166,7 +167,6 @@ public:
 private:
 	struct Frame {
 		json		*value;
-		bool		 check;		// refuse duplicate keys here
 		bool		 dup = false;	// pending key is a duplicate
 		std::string	 key;		// pending key (objects)
 		std::unordered_set<std::string> keys;
@@ -222,23 +222,14 @@ private:
 			    "deeply");
 			return false;
 		}
-		bool check = true;
 		std::string segment;
 		if (!stack_.empty()) {
 			Frame &f = stack_.back();
-			check = f.check;
-			if (f.value->is_array()) {
-				segment = std::to_string(f.value->size());
-			} else {
-				segment = f.key;
-				if (f.key == "extras")
-					check = false;
-				if (stack_.size() == 1 && !walked_member(f.key))
-					check = false;
-			}
+			segment = f.value->is_array() ?
+			    std::to_string(f.value->size()) : f.key;
 		}
 		json *p = place(std::move(v));
-		stack_.push_back(Frame{p, check, false, std::string(), {},
+		stack_.push_back(Frame{p, false, std::string(), {},
 		    std::move(segment)});
 		return true;
 	}
@@ -269,6 +260,128 @@ private:
 	std::vector<Frame>	 stack_;
 	qr_status		 status_ = QR_OK;
 };
+
+// A place in the walk for duplicate keys: member or element i of a
+// container, below the place up (NULL at the root).
+struct Place {
+	const Place		*up;
+	const qrj::Value	*container;
+	size_t			 i;
+};
+
+// The JSON pointer of place at (NULL: the root) in doc.
+std::string
+pointer_of(const qrj::Document &doc, const Place *at)
+{
+	if (at == nullptr)
+		return std::string();
+	std::string up = pointer_of(doc, at->up);
+	return at->container->kind == qrj::Kind::Object ?
+	    ptr_key(up, doc.key(*at->container, at->i)) : ptr_idx(up, at->i);
+}
+
+// Refuses the first key of object v that an earlier member of v has
+// (keys compared decoded).
+qr_status
+unique_keys(const qrj::Document &doc, const qrj::Value &v, const Place *at,
+    qr_diag *d)
+{
+	std::vector<std::string> decoded;	// keys written with escapes
+	std::vector<std::string_view> keys(v.count);
+	std::unordered_set<std::string_view> seen;
+
+	decoded.reserve(v.count);
+	for (size_t m = 0; m < v.count; m++) {
+		std::string_view raw = doc.raw_key(v, m);
+
+		if (raw.find('\\') != std::string_view::npos) {
+			decoded.push_back(doc.key(v, m));
+			raw = decoded.back();
+		}
+		keys[m] = raw;
+		bool again = false;
+
+		if (v.count <= 8) {
+			for (size_t k = 0; k < m && !again; k++)
+				again = keys[k] == raw;
+		} else {
+			again = !seen.insert(raw).second;
+		}
+		if (again) {
+			Place here{at, &v, m};
+			std::string key(raw);
+			return fail_at(d, QR_ERR_PARSE, pointer_of(doc, &here),
+			    "duplicate key \"%s\" (which one is meant is "
+			    "ambiguous)", key.c_str());
+		}
+	}
+	return QR_OK;
+}
+
+// Refuses duplicate keys in v (at place at) and below it, but not below
+// a member extras.
+qr_status
+no_duplicate_keys(const qrj::Document &doc, const qrj::Value &v,
+    const Place *at, qr_diag *d)
+{
+	qr_status st;
+
+	if (v.kind == qrj::Kind::Object &&
+	    (st = unique_keys(doc, v, at, d)) != QR_OK)
+		return st;
+	if (v.kind != qrj::Kind::Object && v.kind != qrj::Kind::Array)
+		return QR_OK;
+	for (size_t i = 0; i < v.count; i++) {
+		const qrj::Value &c = doc.value(doc.child(v, i));
+		if (c.kind != qrj::Kind::Object && c.kind != qrj::Kind::Array)
+			continue;
+		if (v.kind == qrj::Kind::Object && (doc.key_is(v, i,
+		    "extras") || (at == nullptr &&
+		    !walked_member(doc.key(v, i)))))
+			continue;
+		Place here{at, &v, i};
+		if ((st = no_duplicate_keys(doc, c, &here, d)) != QR_OK)
+			return st;
+	}
+	return QR_OK;
+}
+
+// Whether token t, digits with an optional minus sign, fits in uint64
+// (*u) or, negative, in int64 (*i).
+bool
+integer_value(std::string_view t, uint64_t *u, int64_t *i)
+{
+	bool minus = t[0] == '-';
+	std::string_view digits = t.substr(minus ? 1 : 0);
+	uint64_t v = 0;
+	auto r = std::from_chars(digits.data(), digits.data() + digits.size(),
+	    v);
+
+	if (r.ec != std::errc() || r.ptr != digits.data() + digits.size())
+		return false;
+	if (!minus) {
+		*u = v;
+		return true;
+	}
+	if (v > (uint64_t)INT64_MAX + 1)
+		return false;
+	*i = v == (uint64_t)INT64_MAX + 1 ? INT64_MIN : -(int64_t)v;
+	return true;
+}
+
+// The double nearest number token t, as strtod gives it (from_chars
+// refuses what overflows or underflows, strtod rounds it).
+double
+float_value(std::string_view t)
+{
+	double v = 0;
+	auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+
+	if (r.ec == std::errc())
+		return v;
+	std::string z(t);
+	return std::strtod(z.c_str(), nullptr);
+}
 
 } // namespace
 
@@ -302,6 +415,140 @@ json_parse(const unsigned char *p, size_t n, uint64_t base,
 	if (!ok)
 		return fail_off(d, QR_ERR_PARSE, base, "invalid JSON");
 	return QR_OK;
+}
+
+qr_status
+json_read(const unsigned char *p, size_t n, uint64_t base,
+    uint32_t max_depth, qrj::Document *out, qr_diag *d)
+{
+	std::string error;
+	size_t offset = 0;
+
+	if (!out->scan(std::string_view((const char *)p, n), max_depth, &error,
+	    &offset))
+		return fail_off(d, QR_ERR_PARSE, base + offset, "invalid JSON: "
+		    "%s", error.c_str());
+	return no_duplicate_keys(*out, out->root(), nullptr, d);
+}
+
+char
+JValue::number_class(uint64_t *u, int64_t *i) const
+{
+	if (!kind_is(qrj::Kind::Number))
+		return 0;
+	std::string_view t = text();
+	if (t.find_first_of(".eE") == std::string_view::npos &&
+	    integer_value(t, u, i))
+		return t[0] == '-' ? 'i' : 'u';
+	return std::isinf(float_value(t)) ? 'h' : 'f';
+}
+
+bool
+JValue::is_number() const
+{
+	uint64_t u;
+	int64_t i;
+	char c = number_class(&u, &i);
+	return c != 0 && c != 'h';
+}
+
+bool
+JValue::is_number_integer() const
+{
+	uint64_t u;
+	int64_t i;
+	char c = number_class(&u, &i);
+	return c == 'u' || c == 'i';
+}
+
+bool
+JValue::is_number_unsigned() const
+{
+	uint64_t u;
+	int64_t i;
+	return number_class(&u, &i) == 'u';
+}
+
+bool
+JValue::is_huge() const
+{
+	uint64_t u;
+	int64_t i;
+	return number_class(&u, &i) == 'h';
+}
+
+size_t
+JValue::size() const
+{
+	if (is_object() || is_array())
+		return v_->count;
+	return is_null() ? 0 : 1;
+}
+
+JValue
+JValue::member(const char *key) const
+{
+	if (!is_object())
+		return nullptr;
+	for (size_t m = v_->count; m-- > 0;)
+		if (doc_->key_is(*v_, m, key))
+			return (*this)[m];
+	return nullptr;
+}
+
+template <>
+bool
+JValue::get<bool>() const
+{
+	return literal('t');
+}
+
+template <typename T>
+T
+JValue::number_as() const
+{
+	uint64_t u = 0;
+	int64_t i = 0;
+	switch (number_class(&u, &i)) {
+	case 'u': return (T)u;
+	case 'i': return (T)i;
+	default: break;
+	}
+	double f = float_value(text());
+	if (std::is_floating_point<T>::value)
+		return (T)f;
+	// An integer type's range, [min, max + 1), is exact in a double.
+	double lo = (double)std::numeric_limits<T>::min();
+	double hi = 2.0 * (double)(std::numeric_limits<T>::max() / 2 + 1);
+	return f >= lo && f < hi ? (T)f : 0;
+}
+
+template <>
+uint64_t
+JValue::get<uint64_t>() const
+{
+	return number_as<uint64_t>();
+}
+
+template <>
+int64_t
+JValue::get<int64_t>() const
+{
+	return number_as<int64_t>();
+}
+
+template <>
+double
+JValue::get<double>() const
+{
+	return number_as<double>();
+}
+
+template <>
+std::string
+JValue::get<std::string>() const
+{
+	return doc_->decoded(*v_);
 }
 
 } // namespace qrg

@@ -254,22 +254,21 @@ load(const unsigned char *p, size_t n, const char *base_dir,
 
 	std::unique_ptr<qr_gltf> g(new qr_gltf);
 	g->lim = lim;
-	json dom;
-	if ((st = json_parse(text, text_len, base, lim.depth, &dom, d)) !=
+	if ((st = json_read(text, text_len, base, RESCAN_DEPTH, &g->doc, d)) !=
 	    QR_OK)
 		return st;
+	JValue root(&g->doc, &g->doc.root());
 	// An extension quatrot does not know but that the asset requires
 	// may be why it looks broken: then it is unsupported rather than
 	// malformed, and the message says both.
 	std::string unknown;
 	size_t unknown_at = 0;
-	auto ext = dom.is_object() ? dom.find("extensionsRequired") :
-	    dom.end();
-	if (dom.is_object() && ext != dom.end() && ext->is_array())
-		for (size_t i = 0; i < ext->size() && unknown.empty(); i++)
-			if ((*ext)[i].is_string() &&
-			    !extension_known((*ext)[i].get<std::string>())) {
-				unknown = (*ext)[i].get<std::string>();
+	JValue ext = root.member("extensionsRequired");
+	if (ext.is_array())
+		for (size_t i = 0; i < ext.size() && unknown.empty(); i++)
+			if (ext[i].is_string() &&
+			    !extension_known(ext[i].get<std::string>())) {
+				unknown = ext[i].get<std::string>();
 				unknown_at = i;
 			}
 	auto blame = [&](qr_status s) {
@@ -281,7 +280,7 @@ load(const unsigned char *p, size_t n, const char *base_dir,
 		    "%s, which quatrot does not know; maybe that is why: %s",
 		    unknown.c_str(), was.c_str());
 	};
-	if ((st = validate_structure(dom, glb, &parts, lim, &g->lay, d)) !=
+	if ((st = validate_structure(root, glb, &parts, lim, &g->lay, d)) !=
 	    QR_OK)
 		return blame(st);
 
@@ -297,10 +296,14 @@ load(const unsigned char *p, size_t n, const char *base_dir,
 	}
 	if ((st = load_buffers(g->lay, parts, res, lim, &buffers, d)) != QR_OK)
 		return blame(st);
-	if ((flags & QR_GLTF_CROSS_CHECK) != 0 &&
-	    (st = tinygltf_cross_check(dom, g->lay, buffers, d)) != QR_OK)
-		return blame(st);
-	dom = json();
+	if ((flags & QR_GLTF_CROSS_CHECK) != 0) {
+		json dom;
+		if ((st = json_parse(text, text_len, base, lim.depth, &dom,
+		    d)) != QR_OK ||
+		    (st = tinygltf_cross_check(dom, g->lay, buffers, d)) !=
+		    QR_OK)
+			return blame(st);
+	}
 	// The Layout is the model: its buffers point into these bytes, or
 	// into the GLB's BIN chunk where it is.
 	g->buffer_bytes = std::move(buffers);
@@ -663,4 +666,12 @@ const qrg::Layout &
 qr_gltf_layout(const struct qr_gltf *g)
 {
 	return g->lay;
+}
+
+const qrj::Document *
+qr_gltf_document(const struct qr_gltf *g, std::string_view text)
+{
+	std::string_view t = g->doc.source();
+	return t.data() == text.data() && t.size() == text.size() ? &g->doc :
+	    nullptr;
 }

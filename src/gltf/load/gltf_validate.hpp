@@ -2,9 +2,9 @@
 // Structure, which runs it, and format_text().  Validation goes in two
 // passes, both declared in gltf_internal.hpp:
 //
-// validate_structure(), on the JSON before tinygltf or anything else
-// uses it: types, required members, ranges, every index against its
-// array, every byte range against its buffer's declared byteLength (with
+// validate_structure(), on the JSON before anything else uses it:
+// types, required members, ranges, every index against its array,
+// every byte range against its buffer's declared byteLength (with
 // overflow-checked 64-bit arithmetic), alignment, byteStride rules,
 // accessor formats per attribute semantic and animation path, bufferView
 // and accessor usage conflicts (bytes serving two purposes), the node
@@ -55,7 +55,7 @@ std::string	format_text(const LAccessor &a);
 // once a fault has set status_ and d.
 class Structure {
 public:
-	Structure(const json &root, bool glb, const GlbParts *parts,
+	Structure(JValue root, bool glb, const GlbParts *parts,
 	    const Limits &lim, Layout *lay, qr_diag *d) :
 	    root_(root), parts_(parts), lim_(lim), lay_(*lay), diag_(d)
 	{
@@ -85,56 +85,57 @@ private:
 	// numbers, len of them (0: any number but none); get_object() an
 	// object, *out being NULL when absent.  index_value() checks v, at
 	// ptr, as get_index() checks a member.
-	static const json *member(const json &o, const char *key);
-	bool top_array(const char *name, const json **out, bool walked);
-	bool common(const json &o, const std::string &ptr);
-	bool get_uint(const json &o, const std::string &ptr, const char *key,
+	static JValue member(JValue o, const char *key);
+	bool top_array(const char *name, JValue *out, bool walked);
+	bool common(JValue o, const std::string &ptr);
+	bool get_uint(JValue o, const std::string &ptr, const char *key,
 	    bool required, uint64_t min, uint64_t max, uint64_t *out,
 	    bool *present);
-	bool get_index(const json &o, const std::string &ptr, const char *key,
+	bool get_index(JValue o, const std::string &ptr, const char *key,
 	    bool required, size_t size, const char *what, int64_t *out);
-	bool index_value(const json &v, const std::string &ptr, size_t size,
+	bool index_value(JValue v, const std::string &ptr, size_t size,
 	    const char *what, uint32_t *out);
-	bool get_index_list(const json &o, const std::string &ptr,
+	static bool index_fits(JValue v, size_t size, uint32_t *out);
+	bool get_index_list(JValue o, const std::string &ptr,
 	    const char *key, bool required, size_t size, const char *what,
 	    std::vector<uint32_t> *out, bool *present);
-	bool get_bool(const json &o, const std::string &ptr, const char *key,
+	bool get_bool(JValue o, const std::string &ptr, const char *key,
 	    bool *out);
-	bool get_string(const json &o, const std::string &ptr, const char *key,
+	bool get_string(JValue o, const std::string &ptr, const char *key,
 	    bool required, std::string *out, bool *present);
-	bool get_numbers(const json &o, const std::string &ptr,
+	bool get_numbers(JValue o, const std::string &ptr,
 	    const char *key, size_t len, std::vector<double> *out,
 	    bool *present);
-	bool get_object(const json &o, const std::string &ptr, const char *key,
-	    bool required, const json **out);
+	bool get_object(JValue o, const std::string &ptr, const char *key,
+	    bool required, JValue *out);
 
 	// ---- sections: each checks its part of the asset, from root_ or
 	// from what lay_ holds already, and records in lay_ what later
 	// steps need.  These are in gltf_validate_mesh.cpp:
 	bool buffers();
 	bool buffer_views();
-	bool meshopt_view(const json &ext, const std::string &ptr, LView &v);
-	bool sparse(const json &o, const std::string &ptr, LAccessor &a);
+	bool meshopt_view(JValue ext, const std::string &ptr, LView &v);
+	bool sparse(JValue o, const std::string &ptr, LAccessor &a);
 	bool accessors();
 	bool accessor_range(const std::string &ptr, uint64_t offset,
 	    uint32_t csize, uint64_t length, int64_t view);
 	bool meshes();
 	bool attribute_sets(const std::string &aptr, LPrimitive &p);
-	bool draco_primitive(const json &o, const std::string &ptr,
+	bool draco_primitive(JValue o, const std::string &ptr,
 	    LPrimitive &p);
-	bool primitive(const json &o, const std::string &ptr, LPrimitive &p);
-	bool attribute_map(const json &o, const std::string &ptr, bool morph,
+	bool primitive(JValue o, const std::string &ptr, LPrimitive &p);
+	bool attribute_map(JValue o, const std::string &ptr, bool morph,
 	    AttrList *out);
 	bool check_attribute(const std::string &ptr, const std::string &sem,
 	    uint32_t acc, bool morph);
 	// These are in gltf_validate_scene.cpp:
-	bool node_extensions(const json &o, const std::string &ptr);
+	bool node_extensions(JValue o, const std::string &ptr);
 	bool nodes();
 	bool scenes();
 	bool skins();
-	bool samplers(const json &js, const std::string &sptr,
+	bool samplers(JValue js, const std::string &sptr,
 	    LAnimation &an);
-	bool channels(const json &jc, const std::string &cptr,
+	bool channels(JValue jc, const std::string &cptr,
 	    LAnimation &an);
 	bool animations();
 	bool images();
@@ -151,7 +152,7 @@ private:
 	bool view_without_stride(int64_t view, const std::string &ptr,
 	    const char *what);
 
-	const json		&root_;
+	JValue			 root_;
 	const GlbParts		*parts_;
 	const Limits		&lim_;
 	Layout			&lay_;
@@ -160,11 +161,11 @@ private:
 
 	// The top-level arrays, as top_array() found them; NULL: absent
 	// (or, for images, which are not walked, not an array).
-	const json		*j_buffers_ = nullptr, *j_views_ = nullptr;
-	const json		*j_accessors_ = nullptr, *j_meshes_ = nullptr;
-	const json		*j_nodes_ = nullptr, *j_scenes_ = nullptr;
-	const json		*j_skins_ = nullptr, *j_anims_ = nullptr;
-	const json		*j_images_ = nullptr;
+	JValue			 j_buffers_ = nullptr, j_views_ = nullptr;
+	JValue			 j_accessors_ = nullptr, j_meshes_ = nullptr;
+	JValue			 j_nodes_ = nullptr, j_scenes_ = nullptr;
+	JValue			 j_skins_ = nullptr, j_anims_ = nullptr;
+	JValue			 j_images_ = nullptr;
 	size_t			 lights_ = 0;	// of KHR_lights_punctual
 	// vertex accessors per bufferView without byteStride
 	std::map<uint32_t, std::set<uint32_t>> packed_users_;

@@ -37,13 +37,11 @@ namespace validation {
 
 namespace {
 
-// The message for a number beyond double range that quatrot must read
-// (json_parse keeps its text as a binary value).
+// The message for a number beyond double range that quatrot must read.
 std::string
-huge_number(const json &v)
+huge_number(JValue v)
 {
-	const auto &b = v.get_binary();
-	std::string t(b.begin(), b.end());
+	std::string t(v.text());
 
 	if (t.size() > 40)
 		t = t.substr(0, 37) + "...";
@@ -126,20 +124,19 @@ Structure::err_limit(qr_limit id, uint64_t max, const std::string &ptr,
 	return false;
 }
 
-const json *
-Structure::member(const json &o, const char *key)
+JValue
+Structure::member(JValue o, const char *key)
 {
-	auto it = o.find(key);
-	return it == o.end() ? nullptr : &*it;
+	return o.member(key);
 }
 
 // A top-level array: absent is fine; present, it must be an array of
 // objects and, for what quatrot walks, not empty.
 bool
-Structure::top_array(const char *name, const json **out, bool walked)
+Structure::top_array(const char *name, JValue *out, bool walked)
 {
 	*out = nullptr;
-	const json *a = member(root_, name);
+	JValue a = member(root_, name);
 	std::string ptr = ptr_key("", name);
 	if (a == nullptr)
 		return true;
@@ -163,9 +160,9 @@ Structure::top_array(const char *name, const json **out, bool walked)
 
 // name must be a string and extensions an object, where present.
 bool
-Structure::common(const json &o, const std::string &ptr)
+Structure::common(JValue o, const std::string &ptr)
 {
-	const json *v = member(o, "name");
+	JValue v = member(o, "name");
 	if (v != nullptr && !v->is_string())
 		return err(ptr_key(ptr, "name"), "must be a string");
 	v = member(o, "extensions");
@@ -175,44 +172,56 @@ Structure::common(const json &o, const std::string &ptr)
 }
 
 bool
-Structure::get_uint(const json &o, const std::string &ptr, const char *key,
+Structure::get_uint(JValue o, const std::string &ptr, const char *key,
     bool required, uint64_t min, uint64_t max, uint64_t *out, bool *present)
 {
-	const json *v = member(o, key);
-	std::string p = ptr_key(ptr, key);
+	JValue v = member(o, key);
+	// The place, spelt out only for a message.
+	auto p = [&] { return ptr_key(ptr, key); };
 	if (present != nullptr)
 		*present = v != nullptr;
 	if (v == nullptr) {
 		if (required)
-			return err(p, "missing (required)");
+			return err(p(), "missing (required)");
 		return true;
 	}
 	uint64_t x;
 	if (v->is_number_unsigned()) {
 		x = v->get<uint64_t>();
 	} else if (v->is_number_integer()) {
-		return err(p, "must not be negative (%lld)",
+		return err(p(), "must not be negative (%lld)",
 		    (long long)v->get<int64_t>());
 	} else {
-		return err(p, "%s", v->is_binary() ? huge_number(*v).c_str() :
+		return err(p(), "%s", v->is_huge() ? huge_number(*v).c_str() :
 		    "must be an integer");
 	}
 	if (x < min || x > max)
-		return err(p, "%llu is out of range (%llu to %llu)",
+		return err(p(), "%llu is out of range (%llu to %llu)",
 		    (unsigned long long)x, (unsigned long long)min,
 		    (unsigned long long)max);
 	*out = x;
 	return true;
 }
 
+// Whether v is an index below size (*out), as index_value() accepts
+// without a message.
 bool
-Structure::index_value(const json &v, const std::string &ptr, size_t size,
+Structure::index_fits(JValue v, size_t size, uint32_t *out)
+{
+	if (!v.is_number_unsigned() || v.get<uint64_t>() >= (uint64_t)size)
+		return false;
+	*out = (uint32_t)v.get<uint64_t>();
+	return true;
+}
+
+bool
+Structure::index_value(JValue v, const std::string &ptr, size_t size,
     const char *what, uint32_t *out)
 {
 	if (v.is_number_integer() && !v.is_number_unsigned())
 		return err(ptr, "must not be negative");
 	if (!v.is_number_unsigned())
-		return err(ptr, "%s", v.is_binary() ? huge_number(v).c_str() :
+		return err(ptr, "%s", v.is_huge() ? huge_number(v).c_str() :
 		    "must be an integer index");
 	uint64_t x = v.get<uint64_t>();
 	if (x >= (uint64_t)size)
@@ -223,60 +232,63 @@ Structure::index_value(const json &v, const std::string &ptr, size_t size,
 }
 
 bool
-Structure::get_index(const json &o, const std::string &ptr, const char *key,
+Structure::get_index(JValue o, const std::string &ptr, const char *key,
     bool required, size_t size, const char *what, int64_t *out)
 {
-	const json *v = member(o, key);
-	std::string p = ptr_key(ptr, key);
+	JValue v = member(o, key);
+	// The place, spelt out only for a message.
+	auto p = [&] { return ptr_key(ptr, key); };
 	*out = -1;
 	if (v == nullptr) {
 		if (required)
-			return err(p, "missing (required)");
+			return err(p(), "missing (required)");
 		return true;
 	}
 	uint32_t x;
-	if (!index_value(*v, p, size, what, &x))
+	if (!index_fits(*v, size, &x) && !index_value(*v, p(), size, what, &x))
 		return false;
 	*out = x;
 	return true;
 }
 
 bool
-Structure::get_index_list(const json &o, const std::string &ptr,
+Structure::get_index_list(JValue o, const std::string &ptr,
     const char *key, bool required, size_t size, const char *what,
     std::vector<uint32_t> *out, bool *present)
 {
-	const json *v = member(o, key);
-	std::string p = ptr_key(ptr, key);
+	JValue v = member(o, key);
+	// The place, spelt out only for a message.
+	auto p = [&] { return ptr_key(ptr, key); };
 	out->clear();
 	if (present != nullptr)
 		*present = v != nullptr;
 	if (v == nullptr) {
 		if (required)
-			return err(p, "missing (required)");
+			return err(p(), "missing (required)");
 		return true;
 	}
 	if (!v->is_array())
-		return err(p, "must be an array");
+		return err(p(), "must be an array");
 	if (v->empty())
-		return err(p, "empty array (omit it instead)");
+		return err(p(), "empty array (omit it instead)");
 	std::set<uint32_t> seen;
 	for (size_t i = 0; i < v->size(); i++) {
 		uint32_t x;
-		if (!index_value((*v)[i], ptr_idx(p, i), size, what, &x))
+		if (!index_fits((*v)[i], size, &x) && !index_value((*v)[i],
+		    ptr_idx(p(), i), size, what, &x))
 			return false;
 		if (!seen.insert(x).second)
-			return err(ptr_idx(p, i), "%s %u listed twice", what, x);
+			return err(ptr_idx(p(), i), "%s %u listed twice", what, x);
 		out->push_back(x);
 	}
 	return true;
 }
 
 bool
-Structure::get_bool(const json &o, const std::string &ptr, const char *key,
+Structure::get_bool(JValue o, const std::string &ptr, const char *key,
     bool *out)
 {
-	const json *v = member(o, key);
+	JValue v = member(o, key);
 	if (v == nullptr)
 		return true;
 	if (!v->is_boolean())
@@ -286,10 +298,10 @@ Structure::get_bool(const json &o, const std::string &ptr, const char *key,
 }
 
 bool
-Structure::get_string(const json &o, const std::string &ptr, const char *key,
+Structure::get_string(JValue o, const std::string &ptr, const char *key,
     bool required, std::string *out, bool *present)
 {
-	const json *v = member(o, key);
+	JValue v = member(o, key);
 	if (present != nullptr)
 		*present = v != nullptr;
 	if (v == nullptr) {
@@ -305,41 +317,42 @@ Structure::get_string(const json &o, const std::string &ptr, const char *key,
 
 // An array of finite numbers, of length len (0: any, but not empty).
 bool
-Structure::get_numbers(const json &o, const std::string &ptr,
+Structure::get_numbers(JValue o, const std::string &ptr,
     const char *key, size_t len, std::vector<double> *out, bool *present)
 {
-	const json *v = member(o, key);
-	std::string p = ptr_key(ptr, key);
+	JValue v = member(o, key);
+	// The place, spelt out only for a message.
+	auto p = [&] { return ptr_key(ptr, key); };
 	out->clear();
 	if (present != nullptr)
 		*present = v != nullptr;
 	if (v == nullptr)
 		return true;
 	if (!v->is_array())
-		return err(p, "must be an array of numbers");
+		return err(p(), "must be an array of numbers");
 	if (len != 0 && v->size() != len)
-		return err(p, "must have %zu elements, not %zu", len,
+		return err(p(), "must have %zu elements, not %zu", len,
 		    v->size());
 	if (len == 0 && v->empty())
-		return err(p, "empty array (omit it instead)");
+		return err(p(), "empty array (omit it instead)");
 	for (size_t i = 0; i < v->size(); i++) {
-		const json &e = (*v)[i];
+		JValue e = (*v)[i];
 		if (!e.is_number())
-			return err(ptr_idx(p, i), "%s", e.is_binary() ?
+			return err(ptr_idx(p(), i), "%s", e.is_huge() ?
 			    huge_number(e).c_str() : "must be a number");
 		double x = e.get<double>();
 		if (!std::isfinite(x))
-			return err(ptr_idx(p, i), "not a finite number");
+			return err(ptr_idx(p(), i), "not a finite number");
 		out->push_back(x);
 	}
 	return true;
 }
 
 bool
-Structure::get_object(const json &o, const std::string &ptr, const char *key,
-    bool required, const json **out)
+Structure::get_object(JValue o, const std::string &ptr, const char *key,
+    bool required, JValue *out)
 {
-	const json *v = member(o, key);
+	JValue v = member(o, key);
 	*out = nullptr;
 	if (v == nullptr) {
 		if (required)

@@ -220,7 +220,7 @@ Structure::buffers()
 		return true;
 	lay_.buffers.resize(j_buffers_->size());
 	for (size_t i = 0; i < j_buffers_->size(); i++) {
-		const json &o = (*j_buffers_)[i];
+		JValue o = (*j_buffers_)[i];
 		std::string ptr = ptr_idx("/buffers", i);
 		LBuffer &b = lay_.buffers[i];
 
@@ -234,11 +234,11 @@ Structure::buffers()
 			return false;
 		b.has_uri = has_uri;
 		bool fallback = false;
-		const json *ext = member(o, "extensions");
+		JValue ext = member(o, "extensions");
 		if (ext != nullptr) {
-			const json *m = member(*ext, "EXT_meshopt_compression");
+			JValue m = member(*ext, "EXT_meshopt_compression");
 			if (m != nullptr && m->is_object()) {
-				const json *f = member(*m, "fallback");
+				JValue f = member(*m, "fallback");
 				fallback = f != nullptr && f->is_boolean() &&
 				    f->get<bool>();
 			}
@@ -312,7 +312,7 @@ Structure::buffers()
 // -------------------------------------------------------------- bufferViews
 
 bool
-Structure::meshopt_view(const json &ext, const std::string &ptr, LView &v)
+Structure::meshopt_view(JValue ext, const std::string &ptr, LView &v)
 {
 	if (!ext.is_object())
 		return err(ptr, "must be an object");
@@ -382,7 +382,7 @@ Structure::buffer_views()
 		return true;
 	lay_.views.resize(j_views_->size());
 	for (size_t i = 0; i < j_views_->size(); i++) {
-		const json &o = (*j_views_)[i];
+		JValue o = (*j_views_)[i];
 		std::string ptr = ptr_idx("/bufferViews", i);
 		LView &v = lay_.views[i];
 		int64_t buffer;
@@ -443,8 +443,8 @@ Structure::buffer_views()
 			    (unsigned long long)v.offset,
 			    (unsigned long long)v.length, v.buffer,
 			    (unsigned long long)b.byte_length);
-		const json *ext = member(o, "extensions");
-		const json *m = ext != nullptr ?
+		JValue ext = member(o, "extensions");
+		JValue m = ext != nullptr ?
 		    member(*ext, "EXT_meshopt_compression") : nullptr;
 		if (m != nullptr && !meshopt_view(*m, ptr_key(ptr_key(ptr,
 		    "extensions"), "EXT_meshopt_compression"), v))
@@ -493,7 +493,7 @@ Structure::accessors()
 		return true;
 	lay_.accessors.resize(j_accessors_->size());
 	for (size_t i = 0; i < j_accessors_->size(); i++) {
-		const json &o = (*j_accessors_)[i];
+		JValue o = (*j_accessors_)[i];
 		std::string ptr = ptr_idx("/accessors", i);
 		LAccessor &a = lay_.accessors[i];
 		uint64_t ctype = 0;
@@ -581,15 +581,15 @@ Structure::accessors()
 // The sparse part of accessor a (at ptr), if any: its counts, types and
 // ranges.
 bool
-Structure::sparse(const json &o, const std::string &ptr, LAccessor &a)
+Structure::sparse(JValue o, const std::string &ptr, LAccessor &a)
 {
-	const json *sp;
+	JValue sp;
 	if (!get_object(o, ptr, "sparse", false, &sp))
 		return false;
 	if (sp == nullptr)
 		return true;
 	std::string sptr = ptr_key(ptr, "sparse");
-	const json *ji, *jv;
+	JValue ji, jv;
 	uint64_t itype = 0;
 	if (!common(*sp, sptr) ||
 	    !get_uint(*sp, sptr, "count", true, 1, UINT64_MAX,
@@ -650,7 +650,7 @@ Structure::sparse(const json &o, const std::string &ptr, LAccessor &a)
 // ------------------------------------------------------------------ meshes
 
 bool
-Structure::attribute_map(const json &o, const std::string &ptr, bool morph,
+Structure::attribute_map(JValue o, const std::string &ptr, bool morph,
     AttrList *out)
 {
 	if (!o.is_object())
@@ -710,10 +710,10 @@ Structure::check_attribute(const std::string &ptr, const std::string &sem,
 }
 
 bool
-Structure::primitive(const json &o, const std::string &ptr, LPrimitive &p)
+Structure::primitive(JValue o, const std::string &ptr, LPrimitive &p)
 {
 	uint64_t mode = 4;
-	const json *jattr;
+	JValue jattr;
 	if (!common(o, ptr) ||
 	    !get_uint(o, ptr, "mode", false, 0, 6, &mode, nullptr) ||
 	    !get_index(o, ptr, "indices", false, lay_.accessors.size(),
@@ -721,7 +721,7 @@ Structure::primitive(const json &o, const std::string &ptr, LPrimitive &p)
 	    !get_object(o, ptr, "attributes", true, &jattr))
 		return false;
 	p.mode = (uint32_t)mode;
-	const json *jm = member(o, "material");
+	JValue jm = member(o, "material");
 	if (jm != nullptr && jm->is_number_unsigned())
 		p.material = (int64_t)std::min<uint64_t>(jm->get<uint64_t>(),
 		    INT64_MAX);
@@ -750,7 +750,7 @@ Structure::primitive(const json &o, const std::string &ptr, LPrimitive &p)
 			return false;
 	}
 
-	const json *jt = member(o, "targets");
+	JValue jt = member(o, "targets");
 	if (jt != nullptr) {
 		std::string tptr = ptr_key(ptr, "targets");
 		if (!jt->is_array())
@@ -834,16 +834,16 @@ Structure::attribute_sets(const std::string &aptr, LPrimitive &p)
 // The KHR_draco_mesh_compression extension of primitive o (at ptr), if
 // any: its bufferView and attribute ids, each naming an attribute of p.
 bool
-Structure::draco_primitive(const json &o, const std::string &ptr,
+Structure::draco_primitive(JValue o, const std::string &ptr,
     LPrimitive &p)
 {
-	const json *ext = member(o, "extensions");
-	const json *dr = ext != nullptr ?
+	JValue ext = member(o, "extensions");
+	JValue dr = ext != nullptr ?
 	    member(*ext, "KHR_draco_mesh_compression") : nullptr;
 	if (dr != nullptr) {
 		std::string dp = ptr_key(ptr_key(ptr, "extensions"),
 		    "KHR_draco_mesh_compression");
-		const json *da;
+		JValue da;
 		if (!dr->is_object())
 			return err(dp, "must be an object");
 		if (!get_index(*dr, dp, "bufferView", true, lay_.views.size(),
@@ -884,7 +884,7 @@ Structure::meshes()
 		return true;
 	lay_.meshes.resize(j_meshes_->size());
 	for (size_t i = 0; i < j_meshes_->size(); i++) {
-		const json &o = (*j_meshes_)[i];
+		JValue o = (*j_meshes_)[i];
 		std::string ptr = ptr_idx("/meshes", i);
 		LMesh &m = lay_.meshes[i];
 		std::vector<double> weights;
@@ -894,7 +894,7 @@ Structure::meshes()
 			return false;
 		m.weights = weights.size();
 		m.weight_values = std::move(weights);
-		const json *jp = member(o, "primitives");
+		JValue jp = member(o, "primitives");
 		std::string pptr = ptr_key(ptr, "primitives");
 		if (jp == nullptr)
 			return err(pptr, "missing (required)");

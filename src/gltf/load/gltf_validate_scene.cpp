@@ -111,7 +111,7 @@ Structure::nodes()
 		return true;
 	lay_.nodes.resize(j_nodes_->size());
 	for (size_t i = 0; i < j_nodes_->size(); i++) {
-		const json &o = (*j_nodes_)[i];
+		JValue o = (*j_nodes_)[i];
 		std::string ptr = ptr_idx("/nodes", i);
 		LNode &n = lay_.nodes[i];
 		std::vector<double> m, t, r, s, w;
@@ -174,12 +174,12 @@ Structure::nodes()
 // The extensions of node o (at ptr) that quatrot reads:
 // KHR_lights_punctual's light, EXT_mesh_gpu_instancing's attributes.
 bool
-Structure::node_extensions(const json &o, const std::string &ptr)
+Structure::node_extensions(JValue o, const std::string &ptr)
 {
-	const json *ext = member(o, "extensions");
+	JValue ext = member(o, "extensions");
 	if (ext == nullptr)
 		return true;
-	const json *lp = member(*ext, "KHR_lights_punctual");
+	JValue lp = member(*ext, "KHR_lights_punctual");
 	if (lp != nullptr) {
 		std::string lptr = ptr_key(ptr_key(ptr, "extensions"),
 		    "KHR_lights_punctual");
@@ -190,11 +190,11 @@ Structure::node_extensions(const json &o, const std::string &ptr)
 		    "light", &light))
 			return false;
 	}
-	const json *gi = member(*ext, "EXT_mesh_gpu_instancing");
+	JValue gi = member(*ext, "EXT_mesh_gpu_instancing");
 	if (gi != nullptr) {
 		std::string gptr = ptr_key(ptr_key(ptr, "extensions"),
 		    "EXT_mesh_gpu_instancing");
-		const json *ga;
+		JValue ga;
 		if (!gi->is_object())
 			return err(gptr, "must be an object");
 		if (!get_object(*gi, gptr, "attributes", true, &ga))
@@ -292,9 +292,9 @@ Structure::scenes()
 	if (j_scenes_ != nullptr) {
 		lay_.scenes.resize(j_scenes_->size());
 		for (size_t i = 0; i < j_scenes_->size(); i++) {
-			const json &o = (*j_scenes_)[i];
+			JValue o = (*j_scenes_)[i];
 			std::string ptr = ptr_idx("/scenes", i);
-			const json *e = member(o, "extensions");
+			JValue e = member(o, "extensions");
 			if (e != nullptr && !e->is_object())
 				return err(ptr_key(ptr, "extensions"),
 				    "must be an object");
@@ -324,7 +324,7 @@ Structure::skins()
 	if (j_skins_ == nullptr)
 		return true;
 	for (size_t i = 0; i < j_skins_->size(); i++) {
-		const json &o = (*j_skins_)[i];
+		JValue o = (*j_skins_)[i];
 		std::string ptr = ptr_idx("/skins", i);
 		LSkin &s = lay_.skins[i];
 		if (!common(o, ptr) ||
@@ -446,13 +446,13 @@ Structure::animations()
 		return true;
 	lay_.animations.resize(j_anims_->size());
 	for (size_t i = 0; i < j_anims_->size(); i++) {
-		const json &o = (*j_anims_)[i];
+		JValue o = (*j_anims_)[i];
 		std::string ptr = ptr_idx("/animations", i);
 		LAnimation &an = lay_.animations[i];
 		if (!common(o, ptr))
 			return false;
-		const json *js = member(o, "samplers");
-		const json *jc = member(o, "channels");
+		JValue js = member(o, "samplers");
+		JValue jc = member(o, "channels");
 		std::string sptr = ptr_key(ptr, "samplers");
 		std::string cptr = ptr_key(ptr, "channels");
 		if (js == nullptr)
@@ -472,11 +472,11 @@ Structure::animations()
 
 // The samplers js (at sptr) of animation an.
 bool
-Structure::samplers(const json &js, const std::string &sptr, LAnimation &an)
+Structure::samplers(JValue js, const std::string &sptr, LAnimation &an)
 {
 	an.samplers.resize(js.size());
 	for (size_t k = 0; k < js.size(); k++) {
-		const json &so = js[k];
+		JValue so = js[k];
 		std::string p = ptr_idx(sptr, k);
 		LSampler &s = an.samplers[k];
 		int64_t in, out;
@@ -526,15 +526,15 @@ Structure::samplers(const json &js, const std::string &sptr, LAnimation &an)
 
 // The channels jc (at cptr) of animation an, its samplers read.
 bool
-Structure::channels(const json &jc, const std::string &cptr, LAnimation &an)
+Structure::channels(JValue jc, const std::string &cptr, LAnimation &an)
 {
 	an.channels.resize(jc.size());
 	for (size_t k = 0; k < jc.size(); k++) {
-		const json &co = jc[k];
+		JValue co = jc[k];
 		std::string p = ptr_idx(cptr, k);
 		LChannel &c = an.channels[k];
 		int64_t sampler;
-		const json *tg;
+		JValue tg;
 		if (!co.is_object())
 			return err(p, "must be an object");
 		if (!common(co, p) ||
@@ -620,15 +620,15 @@ Structure::images()
 		return true;
 	lay_.images.resize(j_images_->size());
 	for (size_t i = 0; i < j_images_->size(); i++) {
-		const json &o = (*j_images_)[i];
+		JValue o = (*j_images_)[i];
 		LImage &im = lay_.images[i];
 		if (!o.is_object()) {
 			im.source = QR_GLTF_IMAGE_REFUSED;
 			im.why = "not an object";
 			continue;
 		}
-		const json *u = member(o, "uri");
-		const json *v = member(o, "bufferView");
+		JValue u = member(o, "uri");
+		JValue v = member(o, "bufferView");
 		if (u != nullptr && u->is_string()) {
 			im.has_uri = true;
 			im.uri = u->get<std::string>();
@@ -663,13 +663,13 @@ Structure::run()
 		    "object: not a glTF asset");
 		return status_;
 	}
-	const json *ju = member(root_, "extensionsUsed");
-	const json *jr = member(root_, "extensionsRequired");
+	JValue ju = member(root_, "extensionsUsed");
+	JValue jr = member(root_, "extensionsRequired");
 	for (int k = 0; k < 2; k++) {
-		const json *a = k == 0 ? ju : jr;
+		JValue a = k == 0 ? ju : jr;
 		if (a == nullptr || !a->is_array())
 			continue;
-		for (const json &e : *a)
+		for (JValue e : *a)
 			if (e.is_string())
 				(k == 0 ? lay_.used : lay_.required)
 				    .push_back(e.get<std::string>());
@@ -677,16 +677,16 @@ Structure::run()
 	for (const std::string &e : lay_.used)
 		lay_.quantized = lay_.quantized || e == "KHR_mesh_quantization";
 
-	const json *cams = member(root_, "cameras");
+	JValue cams = member(root_, "cameras");
 	if (cams != nullptr && cams->is_array())
 		lay_.cameras = cams->size();
-	const json *mats = member(root_, "materials");
+	JValue mats = member(root_, "materials");
 	if (mats != nullptr && mats->is_array())
 		lay_.materials = mats->size();
-	const json *ext = member(root_, "extensions");
+	JValue ext = member(root_, "extensions");
 	if (ext != nullptr && ext->is_object()) {
-		const json *lp = member(*ext, "KHR_lights_punctual");
-		const json *ll = lp != nullptr && lp->is_object() ?
+		JValue lp = member(*ext, "KHR_lights_punctual");
+		JValue ll = lp != nullptr && lp->is_object() ?
 		    member(*lp, "lights") : nullptr;
 		if (ll != nullptr && ll->is_array())
 			lights_ = ll->size();
@@ -709,7 +709,7 @@ Structure::run()
 } // namespace validation
 
 qr_status
-validate_structure(const json &root, bool glb, const GlbParts *parts,
+validate_structure(JValue root, bool glb, const GlbParts *parts,
     const Limits &lim, Layout *out, qr_diag *d)
 {
 	validation::Structure s(root, glb, parts, lim, out, d);

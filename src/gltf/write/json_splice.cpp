@@ -1,6 +1,7 @@
 // Editing a JSON text in place; see json_splice.hpp.
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 
 #include "json_splice.hpp"
 
@@ -64,6 +65,43 @@ unescape_token(std::string_view token, std::string *out)
 	return true;
 }
 
+// The length of the UTF-8 sequence (RFC 3629: no overlong form, no
+// surrogate, nothing above U+10FFFF) that starts at text[p], a byte of
+// 0x80 or more; 0 where there is none.
+size_t
+utf8_length(std::string_view text, size_t p)
+{
+	unsigned char c = (unsigned char)text[p];
+	size_t n;
+	unsigned char lo = 0x80, hi = 0xbf;	// the second byte's range
+
+	if (c >= 0xc2 && c <= 0xdf)
+		n = 2;
+	else if (c >= 0xe0 && c <= 0xef)
+		n = 3;
+	else if (c >= 0xf0 && c <= 0xf4)
+		n = 4;
+	else
+		return 0;
+	if (c == 0xe0)
+		lo = 0xa0;
+	else if (c == 0xed)
+		hi = 0x9f;
+	else if (c == 0xf0)
+		lo = 0x90;
+	else if (c == 0xf4)
+		hi = 0x8f;
+	if (text.size() - p < n)
+		return 0;
+	for (size_t k = 1; k < n; k++) {
+		unsigned char b = (unsigned char)text[p + k];
+
+		if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xbf))
+			return 0;
+	}
+	return n;
+}
+
 // Reads the JSON string whose opening quote is at text[*pos], leaving
 // *pos one past its closing quote and, where decoded is not NULL,
 // appending its decoded bytes there; on a fault returns what is wrong
@@ -84,6 +122,18 @@ read_string(std::string_view text, size_t *pos, std::string *decoded)
 		if (c < 0x20) {
 			fault = "control character in a string";
 			break;
+		}
+		if (c >= 0x80) {
+			size_t n = utf8_length(text, p);
+
+			if (n == 0) {
+				fault = "ill-formed UTF-8 in a string";
+				break;
+			}
+			if (decoded != nullptr)
+				decoded->append(text.substr(p, n));
+			p += n;
+			continue;
 		}
 		if (c != '\\') {
 			if (decoded != nullptr)
@@ -123,25 +173,32 @@ read_string(std::string_view text, size_t *pos, std::string *decoded)
 			fault = "bad \\u escape in a string";
 			break;
 		}
-		p += 6;
-		// A high surrogate joins the low one that follows it.
-		if (cp >= 0xd800 && cp < 0xdc00 && p + 6 <= text.size() &&
-		    text[p] == '\\' && text[p + 1] == 'u') {
+		// A high surrogate joins the low one that must follow it; a
+		// surrogate alone is no character.
+		if (cp >= 0xdc00 && cp < 0xe000) {
+			fault = "\\u escape of a lone low surrogate in a string";
+			break;
+		}
+		if (cp >= 0xd800 && cp < 0xdc00) {
 			uint32_t lo = 0;
 
-			for (k = 0; k < 4; k++) {
-				int h = hex_value(text[p + 2 + k]);
+			for (k = 0; k < 4 && p + 12 <= text.size() &&
+			    text[p + 6] == '\\' && text[p + 7] == 'u'; k++) {
+				int h = hex_value(text[p + 8 + k]);
 
 				if (h < 0)
 					break;
 				lo = lo * 16 + (uint32_t)h;
 			}
-			if (k == 4 && lo >= 0xdc00 && lo < 0xe000) {
-				cp = 0x10000 + ((cp - 0xd800) << 10) +
-				    (lo - 0xdc00);
-				p += 6;
+			if (k < 4 || lo < 0xdc00 || lo >= 0xe000) {
+				fault = "\\u escape of a high surrogate without "
+				    "its low one in a string";
+				break;
 			}
+			cp = 0x10000 + ((cp - 0xd800) << 10) + (lo - 0xdc00);
+			p += 6;
 		}
+		p += 6;
 		if (decoded != nullptr)
 			append_utf8(decoded, cp);
 	}
@@ -157,6 +214,21 @@ Document::refuse(const char *what)
 	if (error_ != nullptr)
 		*error_ = what;
 	return false;
+}
+
+bool
+Document::refuse_here(const char *what)
+{
+	char at[32];
+	unsigned char c = pos_ < text_.size() ? (unsigned char)text_[pos_] : 0;
+
+	if (pos_ >= text_.size())
+		snprintf(at, sizeof(at), "the end of the text");
+	else if (c > 0x20 && c < 0x7f)
+		snprintf(at, sizeof(at), "'%c'", (char)c);
+	else
+		snprintf(at, sizeof(at), "byte 0x%02x", (unsigned)c);
+	return refuse((std::string(what) + ", found " + at).c_str());
 }
 
 void
@@ -210,12 +282,13 @@ Document::scan_number()
 	return pos_ > start;
 }
 
-// Scans the members or elements of the container values_[index], whose
-// opening bracket is at pos_, and lists them together in children_.
+// Scans the members or elements of the container value index, whose
+// opening bracket is at pos_, and lists them together in the index.
 bool
 Document::scan_container(size_t index, size_t depth)
 {
-	bool object = values_[index].kind == Kind::Object;
+	Index &ix = *index_;
+	bool object = ix.values[index].kind == Kind::Object;
 	char close = object ? '}' : ']';
 	size_t mark = open_children_.size();
 
@@ -232,20 +305,21 @@ Document::scan_container(size_t index, size_t depth)
 
 			if (object) {
 				if (pos_ >= text_.size() || text_[pos_] != '"')
-					return refuse("expected a member name");
+					return refuse_here("expected a member "
+					    "name");
 				if (!scan_string(nullptr))
 					return false;
 				skip_space();
 				if (pos_ >= text_.size() || text_[pos_] != ':')
-					return refuse("expected ':'");
+					return refuse_here("expected ':'");
 				pos_++;
 			}
-			size_t child = values_.size();
+			size_t child = ix.values.size();
 
 			if (!scan_value(depth + 1))
 				return false;
 			if (on_number_ != nullptr) {
-				values_.resize(child);	// checked, not kept
+				ix.values.resize(child);	// checked, not kept
 			} else {
 				open_children_.push_back(child);
 				open_keys_.push_back(key_at);
@@ -259,7 +333,7 @@ Document::scan_container(size_t index, size_t depth)
 				pos_++;
 				break;
 			}
-			return refuse(object ? "expected ',' or '}'" :
+			return refuse_here(object ? "expected ',' or '}'" :
 			    "expected ',' or ']'");
 		}
 	}
@@ -267,11 +341,11 @@ Document::scan_container(size_t index, size_t depth)
 
 	if (n > UINT32_MAX)
 		return refuse("more than 2^32 - 1 members or elements");
-	values_[index].first = children_.size();
-	values_[index].count = (uint32_t)n;
-	children_.insert(children_.end(), open_children_.begin() +
+	ix.values[index].first = ix.children.size();
+	ix.values[index].count = (uint32_t)n;
+	ix.children.insert(ix.children.end(), open_children_.begin() +
 	    (std::ptrdiff_t)mark, open_children_.end());
-	key_at_.insert(key_at_.end(), open_keys_.begin() +
+	ix.key_at.insert(ix.key_at.end(), open_keys_.begin() +
 	    (std::ptrdiff_t)mark, open_keys_.end());
 	open_children_.resize(mark);
 	open_keys_.resize(mark);
@@ -281,29 +355,30 @@ Document::scan_container(size_t index, size_t depth)
 bool
 Document::scan_value(size_t depth)
 {
-	size_t index = values_.size();
+	std::vector<Value> &values = index_->values;
+	size_t index = values.size();
 
 	skip_space();
 	if (pos_ >= text_.size())
 		return refuse("unexpected end of JSON");
-	values_.push_back(Value{Kind::Literal, 0, pos_, pos_, 0});
+	values.push_back(Value{Kind::Literal, 0, pos_, pos_, 0});
 	char c = text_[pos_];
 
 	if (c == '{' || c == '[') {
-		values_[index].kind = c == '{' ? Kind::Object : Kind::Array;
+		values[index].kind = c == '{' ? Kind::Object : Kind::Array;
 		if (!scan_container(index, depth))
 			return false;
 	} else if (c == '"') {
-		values_[index].kind = Kind::String;
+		values[index].kind = Kind::String;
 		if (!scan_string(nullptr))
 			return false;
 	} else if (c == '-' || is_digit(c)) {
-		values_[index].kind = Kind::Number;
+		values[index].kind = Kind::Number;
 		if (!scan_number())
 			return false;
 		if (on_number_ != nullptr)
-			(*on_number_)(text_.substr(values_[index].begin,
-			    pos_ - values_[index].begin));
+			(*on_number_)(text_.substr(values[index].begin,
+			    pos_ - values[index].begin));
 	} else {
 		static const char *const words[] = { "true", "false", "null" };
 		bool found = false;
@@ -318,9 +393,9 @@ Document::scan_value(size_t depth)
 			}
 		}
 		if (!found)
-			return refuse("unexpected character");
+			return refuse_here("expected a value");
 	}
-	values_[index].end = pos_;
+	values[index].end = pos_;
 	return true;
 }
 
@@ -332,9 +407,15 @@ Document::scan(std::string_view text, size_t max_depth, std::string *error,
 	pos_ = 0;
 	max_depth_ = max_depth;
 	error_ = error;
-	values_.clear();
-	children_.clear();
-	key_at_.clear();
+	index_ = std::make_shared<Index>();
+	// A value takes some bytes of text: room for a value per 8 is
+	// seldom outgrown, and what is not used is never touched.  check()
+	// keeps nothing.
+	if (on_number_ == nullptr) {
+		index_->values.reserve(text.size() / 8 + 1);
+		index_->children.reserve(text.size() / 8 + 1);
+		index_->key_at.reserve(text.size() / 8 + 1);
+	}
 	open_children_.clear();
 	open_keys_.clear();
 	edits_.clear();
@@ -342,14 +423,14 @@ Document::scan(std::string_view text, size_t max_depth, std::string *error,
 	removed_.clear();
 	if (!scan_value(0)) {
 		*offset = pos_;
-		values_.clear();
+		index_->values.clear();
 		return false;
 	}
 	skip_space();
 	if (pos_ != text_.size()) {
 		*offset = pos_;
-		values_.clear();
-		return refuse("text after the JSON value");
+		index_->values.clear();
+		return refuse_here("text after the JSON value");
 	}
 	open_children_ = std::vector<size_t>();
 	open_keys_ = std::vector<size_t>();
@@ -363,7 +444,7 @@ Document::check(std::string_view text, size_t max_depth, std::string *error,
 	on_number_ = &on_number;
 	bool ok = scan(text, max_depth, error, offset);
 	on_number_ = nullptr;
-	values_.clear();
+	index_->values.clear();
 	return ok;
 }
 
@@ -382,6 +463,16 @@ Document::key(const Value &v, size_t i) const
 {
 	std::string out;
 	size_t at = key_begin(v, i);
+
+	read_string(text_, &at, &out);
+	return out;
+}
+
+std::string
+Document::decoded(const Value &v) const
+{
+	std::string out;
+	size_t at = v.begin;
 
 	read_string(text_, &at, &out);
 	return out;
@@ -412,14 +503,14 @@ Document::member(const Value &object, std::string_view key) const
 		return nullptr;
 	for (size_t m = 0; m < object.count; m++)
 		if (key_is(object, m, key))
-			return &values_[child(object, m)];
+			return &index_->values[child(object, m)];
 	return nullptr;
 }
 
 const Value *
 Document::at(std::string_view pointer) const
 {
-	const Value *v = &values_[0];
+	const Value *v = &index_->values[0];
 	std::string token;
 
 	if (pointer.empty())
@@ -447,7 +538,7 @@ Document::at(std::string_view pointer) const
 			}
 			if (i >= v->count)
 				return nullptr;
-			v = &values_[child(*v, i)];
+			v = &index_->values[child(*v, i)];
 		} else {
 			return nullptr;
 		}
@@ -470,7 +561,7 @@ void
 Document::append(const Value &array, std::string text)
 {
 	size_t at = array.count == 0 ? array.end - 1 :
-	    values_[child(array, array.count - 1)].end;
+	    index_->values[child(array, array.count - 1)].end;
 	size_t &count = added_[array.begin];
 
 	if (array.count > 0 || count > 0)
@@ -484,7 +575,7 @@ Document::add_member(const Value &object, std::string_view key,
     std::string text)
 {
 	size_t at = object.count == 0 ? object.end - 1 :
-	    values_[child(object, object.count - 1)].end;
+	    index_->values[child(object, object.count - 1)].end;
 	size_t &count = added_[object.begin];
 	std::string member = quote(key) + ":" + text;
 
@@ -492,13 +583,13 @@ Document::add_member(const Value &object, std::string_view key,
 		member.insert(0, ",");
 	count++;
 	edits_.push_back(Edit{at, 0, std::move(member), edits_.size(),
-	    (size_t)(&object - values_.data())});
+	    (size_t)(&object - index_->values.data())});
 }
 
 void
 Document::remove_member(const Value &object, std::string_view key)
 {
-	size_t index = (size_t)(&object - values_.data());
+	size_t index = (size_t)(&object - index_->values.data());
 
 	for (size_t m = 0; m < object.count; m++)
 		if (key_is(object, m, key))
@@ -524,16 +615,16 @@ Document::apply() const
 	// precedes it; otherwise (all before it removed too) the text up to
 	// the next member's key.  The ranges never overlap.
 	for (const auto &r : removed_) {
-		const Value &obj = values_[r.first];
+		const Value &obj = index_->values[r.first];
 		size_t m = r.second, n = obj.count;
 		bool kept_before = false;
 
 		for (size_t k = 0; k < m; k++)
 			kept_before |= !removed(r.first, k);
 		size_t start = kept_before ?
-		    values_[child(obj, m - 1)].end : key_begin(obj, m);
+		    index_->values[child(obj, m - 1)].end : key_begin(obj, m);
 		size_t to = kept_before || m + 1 == n ?
-		    values_[child(obj, m)].end : key_begin(obj, m + 1);
+		    index_->values[child(obj, m)].end : key_begin(obj, m + 1);
 
 		removals.push_back(Edit{start, to - start, "", 0});
 	}
@@ -554,8 +645,8 @@ Document::apply() const
 	// the comma.
 	for (const Edit &e : edits_) {
 		bool emptied = e.object != SIZE_MAX &&
-		    values_[e.object].count > 0 &&
-		    gone[e.object] == values_[e.object].count &&
+		    index_->values[e.object].count > 0 &&
+		    gone[e.object] == index_->values[e.object].count &&
 		    first_addition[e.object] == e.order;
 
 		if (emptied)

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <set>
 #include <string>
 #include <string_view>
@@ -66,16 +67,16 @@ public:
 		    std::string *error, size_t *offset,
 		    const std::function<void(std::string_view)> &on_number);
 
-	const Value	&root() const { return values_[0]; }
+	const Value	&root() const { return index_->values[0]; }
 	// The children of container v (member values for an object), as
 	// value indices; child(v, i) is the ith, i < v.count.
 	Children	 elements(const Value &v) const
 	{
-		return Children(children_.data() + v.first, v.count);
+		return Children(index_->children.data() + v.first, v.count);
 	}
 	size_t		 child(const Value &v, size_t i) const
 	{
-		return children_[v.first + i];
+		return index_->children[v.first + i];
 	}
 	// The key of member i of object v: key() decoded, raw_key() as
 	// written between its quotes; key_is() compares the decoded key.
@@ -83,9 +84,13 @@ public:
 	std::string_view raw_key(const Value &v, size_t i) const;
 	bool		 key_is(const Value &v, size_t i, std::string_view key)
 		    const;
-	const Value	&value(size_t i) const { return values_[i]; }
+	// The decoded text of string value v.
+	std::string	 decoded(const Value &v) const;
+	const Value	&value(size_t i) const { return index_->values[i]; }
 	// How many values the text holds (value(0) ... value(size() - 1)).
-	size_t		 size() const { return values_.size(); }
+	size_t		 size() const { return index_->values.size(); }
+	// The whole text indexed, and the text of value v.
+	std::string_view source() const { return text_; }
 	std::string_view text(const Value &v) const
 	{
 		return text_.substr(v.begin, v.end - v.begin);
@@ -124,12 +129,14 @@ private:
 	// Where member i of object v has its key: the opening quote.
 	size_t	key_begin(const Value &v, size_t i) const
 	{
-		return key_at_[v.first + i];
+		return index_->key_at[v.first + i];
 	}
 	bool	removed(size_t object, size_t member) const;
 	bool	scan_string(std::string *decoded);
 	bool	scan_number();
 	bool	refuse(const char *what);
+	// refuse() with what is at pos_ said: "WHAT, found 'x'".
+	bool	refuse_here(const char *what);
 	void	skip_space();
 	size_t	closing(const Value &v) const { return v.end - 1; }
 
@@ -137,11 +144,16 @@ private:
 	size_t			 pos_ = 0;
 	size_t			 max_depth_ = 0;
 	std::string		*error_ = nullptr;
-	std::vector<Value>	 values_;
-	// Every container's children, each container's together; and, at
-	// the same place, where each member's key begins (elements: unused).
-	std::vector<size_t>	 children_;
-	std::vector<size_t>	 key_at_;
+	// The index of the text: the values, every container's children
+	// (each container's together) and, at the same place, where each
+	// member's key begins (elements: unused).  A copy of the Document
+	// shares it, and edits apart.
+	struct Index {
+		std::vector<Value>	values;
+		std::vector<size_t>	children;
+		std::vector<size_t>	key_at;
+	};
+	std::shared_ptr<Index>	 index_ = std::make_shared<Index>();
 	// Children of the containers being scanned, innermost last.
 	std::vector<size_t>	 open_children_, open_keys_;
 	// Set while check() runs: children are dropped once checked.
