@@ -21,8 +21,9 @@
 static const struct qr_limit_info table[QR_LIMIT_COUNT] = {
 	[QR_LIMIT_INPUT]	 = { "input", "QUATROT_MAX_INPUT",
 				     2 * GiB, 1, TiB, "bytes" },
+	/* The JSON index holds 32-bit offsets. */
 	[QR_LIMIT_JSON]		 = { "json", "QUATROT_MAX_JSON",
-				     512 * MiB, 1, 64 * GiB, "bytes" },
+				     512 * MiB, 1, 4 * GiB - 1, "bytes" },
 	[QR_LIMIT_JSON_DEPTH]	 = { "json-depth", "QUATROT_MAX_JSON_DEPTH",
 				     64, 1, 1024, "levels" },
 	[QR_LIMIT_NODE_DEPTH]	 = { "node-depth", "QUATROT_MAX_NODE_DEPTH",

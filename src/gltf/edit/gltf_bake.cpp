@@ -108,12 +108,14 @@ private:
 	qr_status	want_instancing();
 	qr_status	edit_nodes();
 	void		place_pivot(size_t n, size_t depth);
+	bool		identity_at(size_t n) const;
 	std::string	q_text() const;
 
 	Context			*c_;
 	AccessorEdits		 edits_;
 	size_t			 nnodes_ = 0, nmeshes_ = 0;
-	std::vector<qr_gltf_node_info> info_;
+	// The loader's nodes, read where they are.
+	const std::vector<LNode> *nodes_ = nullptr;
 	std::vector<Kind>	 kind_;
 	std::vector<bool>	 fallback_, animated_;
 	std::vector<Channel>	 channels_;
@@ -189,7 +191,7 @@ Bake::read()
 
 	nnodes_ = qr_gltf_count(g, QR_GLTF_NODES);
 	nmeshes_ = qr_gltf_count(g, QR_GLTF_MESHES);
-	info_.resize(nnodes_);
+	nodes_ = &qr_gltf_layout(g).nodes;
 	kind_.assign(nnodes_, Kind::Keep);
 	fallback_.assign(nnodes_, false);
 	animated_.assign(nnodes_, false);
@@ -198,8 +200,6 @@ Bake::read()
 	instancing_.assign(nnodes_, { -1, -1, -1 });
 	oriented_light_.assign(nnodes_, false);
 	for (size_t n = 0; n < nnodes_; n++) {
-		if (qr_gltf_node(g, n, &info_[n]) != QR_OK)
-			return QR_ERR_INTERNAL;
 		std::string p = "/nodes/" + std::to_string(n) + "/extensions";
 		static const char *const names[] = { "TRANSLATION",
 		    "ROTATION", "SCALE" };
@@ -238,12 +238,12 @@ Bake::read()
 	if (c_->rot->is_permutation)
 		return QR_OK;
 	for (size_t n = 0; n < nnodes_; n++) {
-		const qr_gltf_node_info &i = info_[n];
+		const LNode &i = (*nodes_)[n];
 		bool u = true;
 
 		if (i.has_matrix && !conformal(i.matrix))
 			fallback_[n] = true;
-		if (!i.has_matrix && !uniform(i.scale))
+		if (!i.has_matrix && !uniform(i.s))
 			fallback_[n] = true;
 		if (instancing_[n][2] >= 0) {
 			st = scale_is_uniform((uint32_t)instancing_[n][2], &u);
@@ -331,11 +331,11 @@ Bake::classify()
 	std::vector<size_t> stack;
 
 	for (size_t n = 0; n < nnodes_; n++)
-		if (info_[n].parent < 0)
+		if ((*nodes_)[n].parent < 0)
 			stack.push_back(n);
 	while (!stack.empty()) {
 		size_t n = stack.back();
-		int64_t p = info_[n].parent;
+		int64_t p = (*nodes_)[n].parent;
 
 		stack.pop_back();
 		if (p >= 0 && kind_[(size_t)p] != Kind::Conj)
@@ -351,8 +351,8 @@ Bake::classify()
 			    "that is not a quarter turn: this subtree is "
 			    "rotated at this node, its data left as it is");
 		}
-		for (size_t k = 0; k < info_[n].child_count; k++)
-			stack.push_back(info_[n].children[k]);
+		for (size_t k = 0; k < (*nodes_)[n].children.size(); k++)
+			stack.push_back((*nodes_)[n].children[k]);
 	}
 	return QR_OK;
 }
@@ -364,9 +364,9 @@ Bake::settle_meshes()
 {
 	rotate_mesh_.assign(nmeshes_, true);
 	for (size_t n = 0; n < nnodes_; n++)
-		if (info_[n].mesh >= 0 && info_[n].skin < 0 &&
+		if ((*nodes_)[n].mesh >= 0 && (*nodes_)[n].skin < 0 &&
 		    kind_[n] != Kind::Conj)
-			rotate_mesh_[(size_t)info_[n].mesh] = false;
+			rotate_mesh_[(size_t)(*nodes_)[n].mesh] = false;
 }
 
 std::string
@@ -382,16 +382,25 @@ Bake::q_text() const
 // the identity transform and no animation: skinned vertices ignore their
 // node's transform (the joints place them), and the validator warns when
 // it stops being the identity; its children carry P instead.
+// Whether node n's own transform is the identity.
+bool
+Bake::identity_at(size_t n) const
+{
+	qr_gltf_node_info full;
+
+	return qr_gltf_node(c_->g, n, &full) == QR_OK && identity_node(full);
+}
+
 void
 Bake::place_pivot(size_t n, size_t depth)
 {
-	const qr_gltf_node_info &i = info_[n];
+	const LNode &i = (*nodes_)[n];
 
-	if (i.skin >= 0 && i.mesh >= 0 && identity_node(i) && !animated_[n] &&
+	if (i.skin >= 0 && i.mesh >= 0 && identity_at(n) && !animated_[n] &&
 	    i.camera < 0 && !oriented_light_[n] && instancing_[n][0] < 0 &&
 	    instancing_[n][1] < 0 && instancing_[n][2] < 0 &&
 	    depth < c_->g->lim.node_depth) {
-		for (size_t k = 0; k < i.child_count; k++)
+		for (size_t k = 0; k < i.children.size(); k++)
 			place_pivot(i.children[k], depth + 1);
 		return;
 	}
@@ -406,7 +415,7 @@ qr_status
 Bake::carriers()
 {
 	for (size_t n = 0; n < nnodes_; n++) {
-		const qr_gltf_node_info &i = info_[n];
+		const LNode &i = (*nodes_)[n];
 
 		if (kind_[n] != Kind::Conj)
 			continue;
@@ -416,7 +425,7 @@ Bake::carriers()
 
 		if (!plain_mesh && !attached)
 			continue;
-		bool leaf = i.child_count == 0;
+		bool leaf = i.children.size() == 0;
 		bool rotated_mesh = i.mesh >= 0 && !plain_mesh;
 
 		if (leaf && !animated_[n] && !rotated_mesh &&
@@ -467,7 +476,7 @@ Bake::carriers()
 		const qrj::Value *children = c_->doc.member(*node, "children");
 
 		carrier_[n] = (int64_t)index;
-		for (size_t k = 0; k < i.child_count; k++)
+		for (size_t k = 0; k < i.children.size(); k++)
 			list += "," + std::to_string(i.children[k]);
 		if (children != nullptr)
 			c_->doc.replace(*children, list + "]");
@@ -491,9 +500,9 @@ Bake::want_skins()
 		if (qr_gltf_skin(c_->g, s, &sk) != QR_OK)
 			return QR_ERR_INTERNAL;
 		for (size_t n = 0; n < nnodes_; n++) {
-			if (info_[n].skin != (int64_t)s || info_[n].mesh < 0)
+			if ((*nodes_)[n].skin != (int64_t)s || (*nodes_)[n].mesh < 0)
 				continue;
-			int r = rotate_mesh_[(size_t)info_[n].mesh] ? 1 : 0;
+			int r = rotate_mesh_[(size_t)(*nodes_)[n].mesh] ? 1 : 0;
 
 			if (d >= 0 && d != r)
 				return fail_at(c_->diag, QR_ERR_UNSUPPORTED, sp,
@@ -716,7 +725,7 @@ Bake::edit_nodes()
 	const qr_rotation *rot = c_->rot;
 
 	for (size_t n = 0; n < nnodes_; n++) {
-		const qr_gltf_node_info &i = info_[n];
+		const LNode &i = (*nodes_)[n];
 		std::string np = "/nodes/" + std::to_string(n);
 		const qrj::Value *node = c_->doc.at(np);
 		bool root = pivot_[n];
@@ -756,21 +765,21 @@ Bake::edit_nodes()
 			continue;
 		}
 		double t[3], r[4], s[3], v[4];
-		double norm = std::sqrt(i.rotation[0] * i.rotation[0] +
-		    i.rotation[1] * i.rotation[1] + i.rotation[2] * i.rotation[2] +
-		    i.rotation[3] * i.rotation[3]);
+		double norm = std::sqrt(i.r[0] * i.r[0] +
+		    i.r[1] * i.r[1] + i.r[2] * i.r[2] +
+		    i.r[3] * i.r[3]);
 
 		// A rotation that is not unit (a validator error already) is
 		// normalized, as viewers do, so that no rotated component
 		// leaves [-1, 1].
 		for (int a = 0; a < 4; a++)
 			v[a] = std::fabs(norm - 1) > 1e-6 && norm > 0 ?
-			    i.rotation[a] / norm : i.rotation[a];
+			    i.r[a] / norm : i.r[a];
 
 		for (int a = 0; a < 3; a++) {
-			t[a] = rot->r.m[a * 3 + 0] * i.translation[0] +
-			    rot->r.m[a * 3 + 1] * i.translation[1] +
-			    rot->r.m[a * 3 + 2] * i.translation[2];
+			t[a] = rot->r.m[a * 3 + 0] * i.t[0] +
+			    rot->r.m[a * 3 + 1] * i.t[1] +
+			    rot->r.m[a * 3 + 2] * i.t[2];
 			if (root)
 				t[a] += rot->t[a];
 		}
@@ -782,14 +791,14 @@ Bake::edit_nodes()
 			r[3] = v[3];
 			for (int a = 0; a < 3; a++)
 				s[a] = rot->is_permutation ?
-				    i.scale[rot->perm[a]] : i.scale[a];
+				    i.s[rot->perm[a]] : i.s[a];
 		} else {
 			quat_left(rot, v, r);
-			std::memcpy(s, i.scale, sizeof(s));
+			std::memcpy(s, i.s, sizeof(s));
 		}
-		put("translation", t, i.translation, 3, i.has_translation);
-		put("rotation", r, i.rotation, 4, i.has_rotation);
-		put("scale", s, i.scale, 3, i.has_scale);
+		put("translation", t, i.t, 3, i.has_t);
+		put("rotation", r, i.r, 4, i.has_r);
+		put("scale", s, i.s, 3, i.has_s);
 	}
 	return QR_OK;
 }
@@ -804,7 +813,7 @@ Bake::run()
 	settle_meshes();
 	pivot_.assign(nnodes_, false);
 	for (size_t n = 0; n < nnodes_; n++)
-		if (info_[n].parent < 0)
+		if ((*nodes_)[n].parent < 0)
 			place_pivot(n, 0);
 	if ((st = carriers()) != QR_OK)
 		return st;

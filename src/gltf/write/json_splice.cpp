@@ -321,8 +321,8 @@ Document::scan_container(size_t index, size_t depth)
 			if (on_number_ != nullptr) {
 				ix.values.resize(child);	// checked, not kept
 			} else {
-				open_children_.push_back(child);
-				open_keys_.push_back(key_at);
+				open_children_.push_back((uint32_t)child);
+				open_keys_.push_back((uint32_t)key_at);
 			}
 			skip_space();
 			if (pos_ < text_.size() && text_[pos_] == ',') {
@@ -339,9 +339,8 @@ Document::scan_container(size_t index, size_t depth)
 	}
 	size_t n = open_children_.size() - mark;
 
-	if (n > UINT32_MAX)
-		return refuse("more than 2^32 - 1 members or elements");
-	ix.values[index].first = ix.children.size();
+	// Fewer values than bytes: both fit in 32 bits.
+	ix.values[index].first = (uint32_t)ix.children.size();
 	ix.values[index].count = (uint32_t)n;
 	ix.children.insert(ix.children.end(), open_children_.begin() +
 	    (std::ptrdiff_t)mark, open_children_.end());
@@ -361,7 +360,8 @@ Document::scan_value(size_t depth)
 	skip_space();
 	if (pos_ >= text_.size())
 		return refuse("unexpected end of JSON");
-	values.push_back(Value{Kind::Literal, 0, pos_, pos_, 0});
+	values.push_back(Value{(uint32_t)pos_, (uint32_t)pos_, 0, 0,
+	    Kind::Literal});
 	char c = text_[pos_];
 
 	if (c == '{' || c == '[') {
@@ -395,7 +395,7 @@ Document::scan_value(size_t depth)
 		if (!found)
 			return refuse_here("expected a value");
 	}
-	values[index].end = pos_;
+	values[index].end = (uint32_t)pos_;
 	return true;
 }
 
@@ -408,6 +408,10 @@ Document::scan(std::string_view text, size_t max_depth, std::string *error,
 	max_depth_ = max_depth;
 	error_ = error;
 	index_ = std::make_shared<Index>();
+	if (text.size() > UINT32_MAX) {
+		*offset = 0;
+		return refuse("more than 4 GiB - 1 bytes of JSON");
+	}
 	// A value takes some bytes of text: room for a value per 8 is
 	// seldom outgrown, and what is not used is never touched.  check()
 	// keeps nothing.
@@ -432,8 +436,8 @@ Document::scan(std::string_view text, size_t max_depth, std::string *error,
 		index_->values.clear();
 		return refuse_here("text after the JSON value");
 	}
-	open_children_ = std::vector<size_t>();
-	open_keys_ = std::vector<size_t>();
+	open_children_ = std::vector<uint32_t>();
+	open_keys_ = std::vector<uint32_t>();
 	return true;
 }
 

@@ -22,39 +22,40 @@
 
 namespace qrj {
 
-enum class Kind { Object, Array, String, Number, Literal };
+enum class Kind : uint8_t { Object, Array, String, Number, Literal };
 
 // One value of an indexed text.  Values are numbered in the order their
 // text begins (the root is 0); a container's children are listed by the
 // Document (child(), elements()), so that a value holds no memory of its
-// own.
+// own.  Offsets are 32-bit: a text is at most UINT32_MAX bytes.
 struct Value {
-	Kind		kind;
+	uint32_t	begin;		// first byte of the value's text
+	uint32_t	end;		// one past its last byte
+	uint32_t	first;		// containers: where the children start
 	uint32_t	count;		// containers: members or elements
-	size_t		begin;		// first byte of the value's text
-	size_t		end;		// one past its last byte
-	size_t		first;		// containers: where the children start
+	Kind		kind;
 };
 
 // The indices of a container's children, in text order.
 class Children {
 public:
-	Children(const size_t *b, size_t n) : b_(b), n_(n) {}
-	const size_t	*begin() const { return b_; }
-	const size_t	*end() const { return b_ + n_; }
+	Children(const uint32_t *b, size_t n) : b_(b), n_(n) {}
+	const uint32_t	*begin() const { return b_; }
+	const uint32_t	*end() const { return b_ + n_; }
 	size_t		 size() const { return n_; }
 	bool		 empty() const { return n_ == 0; }
 	size_t		 operator[](size_t i) const { return b_[i]; }
 
 private:
-	const size_t	*b_;
+	const uint32_t	*b_;
 	size_t		 n_;
 };
 
 class Document {
 public:
-	// Indexes text, which must outlive the Document: one JSON value with
-	// optional surrounding whitespace (RFC 8259), nested at most
+	// Indexes text, which must outlive the Document and hold at most
+	// UINT32_MAX bytes: one JSON value with optional surrounding
+	// whitespace (RFC 8259, strings in UTF-8), nested at most
 	// max_depth arrays and objects deep.  On failure returns false with
 	// *error saying what is wrong and *offset where.
 	bool	scan(std::string_view text, size_t max_depth, std::string *error,
@@ -150,12 +151,12 @@ private:
 	// shares it, and edits apart.
 	struct Index {
 		std::vector<Value>	values;
-		std::vector<size_t>	children;
-		std::vector<size_t>	key_at;
+		std::vector<uint32_t>	children;
+		std::vector<uint32_t>	key_at;
 	};
 	std::shared_ptr<Index>	 index_ = std::make_shared<Index>();
 	// Children of the containers being scanned, innermost last.
-	std::vector<size_t>	 open_children_, open_keys_;
+	std::vector<uint32_t>	 open_children_, open_keys_;
 	// Set while check() runs: children are dropped once checked.
 	const std::function<void(std::string_view)> *on_number_ = nullptr;
 	std::vector<Edit>	 edits_;
