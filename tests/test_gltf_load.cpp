@@ -47,6 +47,7 @@ extern "C" {
 }
 
 #include "gltf_edit.hpp"
+#include "gltf_internal.hpp"
 #include "quatrot/gltf.h"
 
 namespace fs = std::filesystem;
@@ -435,16 +436,13 @@ test_glb_valid_and_api(void **)
 	assert_int_equal(qr_gltf_find_attribute(r.g, 0, 0, -1, "POSITION"), 0);
 	assert_int_equal(qr_gltf_find_attribute(r.g, 0, 0, -1, "NORMAL"), -1);
 
-	const uint32_t *roots;
-	size_t count;
-	assert_int_equal(qr_gltf_scene(r.g, 0, &roots, &count), QR_OK);
-	assert_int_equal(count, 1);
+	const std::vector<uint32_t> &roots = qr_gltf_layout(r.g).scenes.at(0);
+	assert_int_equal(roots.size(), 1);
 	assert_int_equal(roots[0], 0);
-	qr_gltf_node_info n;
-	assert_int_equal(qr_gltf_node(r.g, 0, &n), QR_OK);
+	const qrg::LNode &n = qr_gltf_layout(r.g).nodes.at(0);
 	assert_int_equal(n.parent, -1);
 	assert_int_equal(n.mesh, 0);
-	assert_true(n.rotation[3] == 1.0 && n.scale[0] == 1.0);
+	assert_true(n.r[3] == 1.0 && n.s[0] == 1.0);
 }
 
 void
@@ -636,10 +634,8 @@ test_json_depth_and_bom(void **)
 	load_text(&r, patch(triangle_gltf(), "{\"mesh\":0}",
 	    "{\"mesh\":0,\"translation\":[1,-2.5e-3,3E2]}"));
 	assert_loads(r);
-	qr_gltf_node_info node;
-	assert_int_equal(qr_gltf_node(r.g, 0, &node), QR_OK);
-	assert_true(node.translation[0] == 1 &&
-	    node.translation[1] == -2.5e-3 && node.translation[2] == 300);
+	const qrg::LNode &node = qr_gltf_layout(r.g).nodes.at(0);
+	assert_true(node.t[0] == 1 && node.t[1] == -2.5e-3 && node.t[2] == 300);
 
 	load_text(&r, "{\"asset\":{\"version\":\"2.0\"}");
 	assert_refused(r);
@@ -1190,9 +1186,7 @@ test_node_graph(void **)
 	load_text(&r, nodes("[{\"mesh\":0,\"children\":[1]},{\"children\":[2]},"
 	    "{}]", "[{\"nodes\":[0]}]"));
 	assert_loads(r);
-	qr_gltf_node_info n;
-	assert_int_equal(qr_gltf_node(r.g, 2, &n), QR_OK);
-	assert_int_equal(n.parent, 1);
+	assert_int_equal(qr_gltf_layout(r.g).nodes.at(2).parent, 1);
 
 	// A cycle without roots, a cycle below a root, a self-child, two
 	// parents, a child as a scene root, a repeated child.
@@ -1330,14 +1324,13 @@ test_skins_and_animations(void **)
 	{
 		Loaded r;
 		load_text(&r, base.json());
-		qr_gltf_skin_info sk;
-		assert_int_equal(qr_gltf_skin(r.g, 0, &sk), QR_OK);
-		assert_int_equal(sk.joint_count, 2);
-		assert_int_equal(qr_gltf_channel_count(r.g, 0), 2);
-		qr_gltf_channel_info ch;
-		assert_int_equal(qr_gltf_channel(r.g, 0, 1, &ch), QR_OK);
-		assert_string_equal(ch.path, "rotation");
-		assert_int_equal(ch.output, 7);
+		assert_int_equal(qr_gltf_layout(r.g).skins.at(0).joints.size(),
+		    2);
+		const qrg::Layout &lay = qr_gltf_layout(r.g);
+		assert_int_equal(lay.animations.at(0).channels.size(), 2);
+		qrg::ChannelRef ch = qrg::channel_ref(lay, 0, 1);
+		assert_string_equal(ch.channel.path.c_str(), "rotation");
+		assert_int_equal(ch.sampler.output, 7);
 	}
 
 	Rig g = base;	// joints without a common root

@@ -21,7 +21,10 @@
  *
  * Indices (buffer, view, accessor, ...) are those of the JSON arrays.
  * Accessor functions return QR_ERR_USAGE for an index out of range.
- * Pointers returned stay valid until qr_gltf_free().
+ * Pointers returned stay valid until qr_gltf_free().  This is what C
+ * reads of an asset; the nodes, scenes, skins and animations are read
+ * only by the C++ editor, from the loader's own model of the asset
+ * (src/gltf/gltf_internal.hpp), and have no C form.
  */
 #ifndef QUATROT_GLTF_H
 #define QUATROT_GLTF_H
@@ -225,52 +228,6 @@ int64_t		qr_gltf_find_attribute(const struct qr_gltf *g, size_t m,
 /* The Draco attribute id of semantic in (m, p), or -1. */
 int64_t		qr_gltf_draco_attribute(const struct qr_gltf *g, size_t m,
 		    size_t p, const char *semantic);
-
-struct qr_gltf_node_info {
-	int64_t		 parent;		/* -1 for a root */
-	int64_t		 mesh, skin, camera;	/* -1 when absent */
-	size_t		 child_count;
-	const uint32_t	*children;
-	int		 has_matrix;		/* matrix given (then no TRS) */
-	double		 matrix[16];		/* column-major; identity if
-						   not given */
-	int		 has_translation, has_rotation, has_scale;
-	double		 translation[3];	/* defaults when not given */
-	double		 rotation[4];		/* x, y, z, w */
-	double		 scale[3];
-};
-
-qr_status	qr_gltf_node(const struct qr_gltf *g, size_t i,
-		    struct qr_gltf_node_info *out);
-
-/* The root nodes of scene i. */
-qr_status	qr_gltf_scene(const struct qr_gltf *g, size_t i,
-		    const uint32_t **nodes, size_t *count);
-
-struct qr_gltf_skin_info {
-	int64_t		 inverse_bind_matrices;	/* accessor, or -1 */
-	int64_t		 skeleton;		/* node, or -1 */
-	size_t		 joint_count;
-	const uint32_t	*joints;
-};
-
-qr_status	qr_gltf_skin(const struct qr_gltf *g, size_t i,
-		    struct qr_gltf_skin_info *out);
-
-struct qr_gltf_channel_info {
-	int64_t		 node;		/* -1: no target node (ignored, or
-					   KHR_animation_pointer) */
-	const char	*path;		/* "translation", "rotation", "scale",
-					   "weights" or "pointer" */
-	uint32_t	 input;		/* accessors of the channel's sampler */
-	uint32_t	 output;
-	const char	*interpolation;	/* "LINEAR", "STEP" or "CUBICSPLINE" */
-};
-
-/* Channels of animation a (0 if a is out of range). */
-size_t		qr_gltf_channel_count(const struct qr_gltf *g, size_t a);
-qr_status	qr_gltf_channel(const struct qr_gltf *g, size_t a, size_t c,
-		    struct qr_gltf_channel_info *out);
 
 /* How an image's uri resolved (images are never decoded or checked). */
 enum qr_gltf_image_source {

@@ -372,6 +372,24 @@ struct qr_gltf {
 
 const qrg::Layout		&qr_gltf_layout(const struct qr_gltf *g);
 
+namespace qrg {
+
+// Channel c of animation a, and the sampler it names.
+struct ChannelRef {
+	const LChannel	&channel;
+	const LSampler	&sampler;
+};
+
+inline ChannelRef
+channel_ref(const Layout &lay, size_t a, size_t c)
+{
+	const LAnimation &an = lay.animations.at(a);
+	const LChannel &ch = an.channels.at(c);
+	return ChannelRef{ch, an.samplers.at(ch.sampler)};
+}
+
+} // namespace qrg
+
 // The index of g's JSON where text is the very text g was loaded from
 // (so that an edit can start from it instead of scanning again), else
 // NULL.

@@ -108,7 +108,6 @@ private:
 	qr_status	want_instancing();
 	qr_status	edit_nodes();
 	void		place_pivot(size_t n, size_t depth);
-	bool		identity_at(size_t n) const;
 	std::string	q_text() const;
 
 	Context			*c_;
@@ -262,19 +261,16 @@ Bake::read()
 qr_status
 Bake::read_channels()
 {
-	const qr_gltf *g = c_->g;
-	size_t nanim = qr_gltf_count(g, QR_GLTF_ANIMATIONS);
+	const Layout &lay = qr_gltf_layout(c_->g);
 
-	for (size_t a = 0; a < nanim; a++) {
-		size_t nch = qr_gltf_channel_count(g, a);
+	for (size_t a = 0; a < lay.animations.size(); a++) {
+		size_t nch = lay.animations[a].channels.size();
 
 		for (size_t k = 0; k < nch; k++) {
-			qr_gltf_channel_info ch;
+			ChannelRef cr = channel_ref(lay, a, k);
+			const LChannel &ch = cr.channel;
 			std::string cp = "/animations/" + std::to_string(a) +
 			    "/channels/" + std::to_string(k);
-
-			if (qr_gltf_channel(g, a, k, &ch) != QR_OK)
-				return QR_ERR_INTERNAL;
 			std::string path = ch.path;
 			int64_t node = ch.node;
 
@@ -305,14 +301,15 @@ Bake::read_channels()
 			if (sampler < 0)
 				return QR_ERR_INTERNAL;
 			channels_.push_back(Channel{a, k, (uint32_t)sampler,
-			    ch.output, path,
-			    std::strcmp(ch.interpolation, "CUBICSPLINE") == 0,
+			    cr.sampler.output, path,
+			    cr.sampler.interpolation == "CUBICSPLINE",
 			    (size_t)node, ch.node < 0});
 			if (path != "weights")
 				animated_[(size_t)node] = true;
 			if (path == "scale" && !c_->rot->is_permutation) {
 				bool u;
-				qr_status st = scale_is_uniform(ch.output, &u);
+				qr_status st = scale_is_uniform(cr.sampler.output,
+				    &u);
 
 				if (st != QR_OK)
 					return st;
@@ -382,21 +379,12 @@ Bake::q_text() const
 // the identity transform and no animation: skinned vertices ignore their
 // node's transform (the joints place them), and the validator warns when
 // it stops being the identity; its children carry P instead.
-// Whether node n's own transform is the identity.
-bool
-Bake::identity_at(size_t n) const
-{
-	qr_gltf_node_info full;
-
-	return qr_gltf_node(c_->g, n, &full) == QR_OK && identity_node(full);
-}
-
 void
 Bake::place_pivot(size_t n, size_t depth)
 {
 	const LNode &i = (*nodes_)[n];
 
-	if (i.skin >= 0 && i.mesh >= 0 && identity_at(n) && !animated_[n] &&
+	if (i.skin >= 0 && i.mesh >= 0 && identity_node(i) && !animated_[n] &&
 	    i.camera < 0 && !oriented_light_[n] && instancing_[n][0] < 0 &&
 	    instancing_[n][1] < 0 && instancing_[n][2] < 0 &&
 	    depth < c_->g->lim.node_depth) {
@@ -493,12 +481,10 @@ Bake::want_skins()
 	size_t nskins = qr_gltf_count(c_->g, QR_GLTF_SKINS);
 
 	for (size_t s = 0; s < nskins; s++) {
-		qr_gltf_skin_info sk;
+		const LSkin &sk = qr_gltf_layout(c_->g).skins.at(s);
 		int d = -1;	// 1: skinned data rotated, 0: not, -1: unused
 		std::string sp = "/skins/" + std::to_string(s);
 
-		if (qr_gltf_skin(c_->g, s, &sk) != QR_OK)
-			return QR_ERR_INTERNAL;
 		for (size_t n = 0; n < nnodes_; n++) {
 			if ((*nodes_)[n].skin != (int64_t)s || (*nodes_)[n].mesh < 0)
 				continue;
@@ -517,16 +503,16 @@ Bake::want_skins()
 		bool needed = false;
 
 		x.op = Op::Matrix;
-		for (size_t k = 0; k < sk.joint_count; k++) {
+		for (size_t k = 0; k < sk.joints.size(); k++) {
 			uint8_t f = (kind_[sk.joints[k]] == Kind::Conj ? 1 : 0) |
 			    (d ? 2 : 0);
 
 			x.flags.push_back(f);
 			needed |= f == 1 || f == 2;
 		}
-		if (sk.inverse_bind_matrices >= 0) {
+		if (sk.ibm >= 0) {
 			qr_status st = edits_.want(
-			    (uint32_t)sk.inverse_bind_matrices, x,
+			    (uint32_t)sk.ibm, x,
 			    sp + "/inverseBindMatrices");
 
 			if (st != QR_OK)
@@ -543,7 +529,7 @@ Bake::want_skins()
 		// No IBMs (identity): C_k D^-1 itself.
 		std::vector<float> m;
 
-		for (size_t k = 0; k < sk.joint_count; k++) {
+		for (size_t k = 0; k < sk.joints.size(); k++) {
 			double id[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0,
 			    0, 0, 0, 1 };
 			double r[16], rt[16], out[16];

@@ -168,14 +168,21 @@ quat_left(const qr_rotation *rot, const double r[4], double out[4])
 }
 
 void
-local_matrix(const qr_gltf_node_info &n, double m[16])
+local_matrix(const LNode &n, double m[16], bool unit)
 {
 	if (n.has_matrix) {
 		std::memcpy(m, n.matrix, sizeof(n.matrix));
 		return;
 	}
-	double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2];
-	double w = n.rotation[3];
+	double x = n.r[0], y = n.r[1], z = n.r[2], w = n.r[3];
+	double norm = std::sqrt(x * x + y * y + z * z + w * w);
+
+	if (unit && n.has_r && norm > 0) {
+		x /= norm;
+		y /= norm;
+		z /= norm;
+		w /= norm;
+	}
 	double r[9] = {
 		1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y),
 		2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x),
@@ -184,17 +191,17 @@ local_matrix(const qr_gltf_node_info &n, double m[16])
 
 	for (int c = 0; c < 3; c++) {
 		for (int row = 0; row < 3; row++)
-			m[c * 4 + row] = r[c * 3 + row] * n.scale[c];
+			m[c * 4 + row] = r[c * 3 + row] * n.s[c];
 		m[c * 4 + 3] = 0;
 	}
-	m[12] = n.translation[0];
-	m[13] = n.translation[1];
-	m[14] = n.translation[2];
+	m[12] = n.t[0];
+	m[13] = n.t[1];
+	m[14] = n.t[2];
 	m[15] = 1;
 }
 
 bool
-identity_node(const qr_gltf_node_info &n)
+identity_node(const LNode &n)
 {
 	static const double id[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0,
 	    0, 0, 1 };

@@ -412,9 +412,13 @@ void		rotation_mat4(const qr_rotation *rot, double r[16],
 // q r for a glTF quaternion r = (x, y, z, w), through qr_quat_mul.
 void		quat_left(const qr_rotation *rot, const double r[4],
 		    double out[4]);
-void		local_matrix(const qr_gltf_node_info &n, double m[16]);
+struct LNode;	// gltf_internal.hpp
+
+// Node n's local transform as a column-major matrix, its rotation read
+// as written or (unit) as the unit quaternion it stands for.
+void		local_matrix(const LNode &n, double m[16], bool unit = false);
 // A node whose local transform is the identity.
-bool		identity_node(const qr_gltf_node_info &n);
+bool		identity_node(const LNode &n);
 // One component as glTF reads it: normalized integers mapped to [0, 1]
 // or [-1, 1].
 double		component(const unsigned char *p, uint32_t type, int normalized);

@@ -196,17 +196,6 @@ struct Visitor {
 	virtual bool wants_topology() const { return true; }
 };
 
-// Reads node n's rotation as the unit quaternion it stands for.
-void
-unit_rotation(qr_gltf_node_info *n)
-{
-	double *q = n->rotation, norm = std::sqrt(q[0] * q[0] + q[1] * q[1] +
-	    q[2] * q[2] + q[3] * q[3]);
-
-	for (int k = 0; k < 4 && n->has_rotation && norm > 0; k++)
-		q[k] /= norm;
-}
-
 double
 code_step(const qr_gltf_accessor_info &acc)
 {
@@ -222,15 +211,16 @@ node_world(const qr_gltf *g, uint32_t n, double world[16])
 	double m[16], w[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
 	int64_t at = n;
 
+	const std::vector<qrg::LNode> &nodes = qr_gltf_layout(g).nodes;
+
 	for (size_t depth = 0; at >= 0; depth++) {
-		qr_gltf_node_info info;
 		double t[16];
 
-		if (depth > g->lim.node_depth ||
-		    qr_gltf_node(g, (size_t)at, &info) != QR_OK)
+		if (depth > g->lim.node_depth || (size_t)at >= nodes.size())
 			return QR_ERR_INTERNAL;
-		unit_rotation(&info);
-		qrg::local_matrix(info, m);
+		const qrg::LNode &info = nodes[(size_t)at];
+
+		qrg::local_matrix(info, m, true);
 		qrg::mat4_mul(m, w, t);
 		std::memcpy(w, t, sizeof(t));
 		at = info.parent;
@@ -243,17 +233,14 @@ node_world(const qr_gltf *g, uint32_t n, double world[16])
 qr_status
 make_skin(const qr_gltf *g, size_t s, Skin *out, qr_diag *diag)
 {
-	qr_gltf_skin_info si;
+	const qrg::LSkin &si = qr_gltf_layout(g).skins.at(s);
 	std::vector<double> ibm;
 	qr_status st;
 
-	if (qr_gltf_skin(g, s, &si) != QR_OK)
-		return QR_ERR_INTERNAL;
-	if (si.inverse_bind_matrices >= 0 && (st = qrg::accessor_values(g,
-	    si.inverse_bind_matrices, 16, "inverse bind matrices", &ibm,
-	    diag, true)) != QR_OK)
+	if (si.ibm >= 0 && (st = qrg::accessor_values(g, si.ibm, 16,
+	    "inverse bind matrices", &ibm, diag, true)) != QR_OK)
 		return st;
-	for (size_t j = 0; j < si.joint_count; j++) {
+	for (size_t j = 0; j < si.joints.size(); j++) {
 		double w[16], jm[16], inv[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0,
 		    1, 0, 0, 0, 0, 1 }, n = 0, wn = 0, big = 0;
 
@@ -405,17 +392,16 @@ qr_status
 visit_node(const qr_gltf *g, uint32_t n, const double parent[16],
     Visitor *visit, qr_diag *diag, size_t depth)
 {
-	qr_gltf_node_info info;
+	const std::vector<qrg::LNode> &nodes = qr_gltf_layout(g).nodes;
 	double local[16], world[16];
 	qr_status st;
 
-	if (depth > g->lim.node_depth || qr_gltf_node(g, n, &info) != QR_OK)
+	if (depth > g->lim.node_depth || n >= nodes.size())
 		return QR_ERR_INTERNAL;
-	if (visit->as_written())
-		unit_rotation(&info);
-	qrg::local_matrix(info, local);
+	const qrg::LNode &info = nodes[n];
+
+	qrg::local_matrix(info, local, visit->as_written());
 	qrg::mat4_mul(parent, local, world);
-	const qrg::LNode &ln = qr_gltf_layout(g).nodes[n];
 	Skin skin;
 	bool skinned = info.mesh >= 0 && info.skin >= 0 && visit->as_written();
 
@@ -423,11 +409,11 @@ visit_node(const qr_gltf *g, uint32_t n, const double parent[16],
 	    QR_OK)
 		return st;
 	if (info.mesh >= 0 && (st = visit_mesh(g, (size_t)info.mesh, world,
-	    ln.has_weights ? ln.weight_values :
+	    info.has_weights ? info.weight_values :
 	    qr_gltf_layout(g).meshes[(size_t)info.mesh].weight_values,
 	    skinned ? &skin : nullptr, visit, diag)) != QR_OK)
 		return st;
-	for (size_t c = 0; c < info.child_count; c++)
+	for (size_t c = 0; c < info.children.size(); c++)
 		if ((st = visit_node(g, info.children[c], world, visit, diag,
 		    depth + 1)) != QR_OK)
 			return st;
@@ -441,16 +427,15 @@ visit_scene(const qr_gltf *g, Visitor *visit, qr_diag *diag)
 {
 	static const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0,
 	    0, 0, 1, 0, 0, 0, 0, 1 };
-	int64_t s = qr_gltf_default_scene(g);
-	const uint32_t *roots = nullptr;
-	size_t count = 0;
+	const qrg::Layout &lay = qr_gltf_layout(g);
 	qr_status st;
 
-	if (qr_gltf_count(g, QR_GLTF_SCENES) == 0)
+	if (lay.scenes.empty())
 		return QR_OK;
-	if (qr_gltf_scene(g, (size_t)(s < 0 ? 0 : s), &roots, &count) != QR_OK)
-		return QR_ERR_INTERNAL;
-	for (size_t i = 0; i < count; i++)
+	const std::vector<uint32_t> &roots =
+	    lay.scenes[lay.scene < 0 ? 0 : (size_t)lay.scene];
+
+	for (size_t i = 0; i < roots.size(); i++)
 		if ((st = visit_node(g, roots[i], identity, visit, diag,
 		    0)) != QR_OK)
 			return st;

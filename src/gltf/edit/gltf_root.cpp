@@ -15,6 +15,7 @@
 
 using qrg::number_list;
 using qrg::identity_node;
+using qrg::LNode;
 
 namespace {
 
@@ -54,10 +55,10 @@ namespace qrg {
 static bool
 keeps_root(const qr_gltf *g, uint32_t n, const std::vector<bool> &animated)
 {
-	qr_gltf_node_info i;
+	const LNode &i = qr_gltf_layout(g).nodes[n];
 
-	return qr_gltf_node(g, n, &i) == QR_OK && i.skin >= 0 && i.mesh >= 0 &&
-	    i.camera < 0 && !animated[n] && identity_node(i);
+	return i.skin >= 0 && i.mesh >= 0 && i.camera < 0 && !animated[n] &&
+	    identity_node(i);
 }
 
 qr_status
@@ -68,22 +69,19 @@ wrap_scenes(Context *c, const Wrapper &wrap, size_t *wrapped)
 	std::vector<bool> animated(nodes, false), inserted(nodes, false);
 	size_t parented = 0;
 
-	for (size_t a = 0; a < qr_gltf_count(c->g, QR_GLTF_ANIMATIONS); a++)
-		for (size_t k = 0; k < qr_gltf_channel_count(c->g, a); k++) {
-			qr_gltf_channel_info ch;
-
-			if (qr_gltf_channel(c->g, a, k, &ch) == QR_OK &&
-			    ch.node >= 0 && std::strcmp(ch.path, "weights") != 0)
+	for (const qrg::LAnimation &an : qr_gltf_layout(c->g).animations)
+		for (const qrg::LChannel &ch : an.channels)
+			if (ch.node >= 0 && ch.path != "weights")
 				animated[(size_t)ch.node] = true;
-		}
 	for (size_t s = 0; s < scenes; s++) {
 		std::string pointer = "/scenes/" + std::to_string(s);
 		const qrj::Value *scene = c->doc.at(pointer);
-		const uint32_t *roots = nullptr;
-		size_t count = 0;
+		const std::vector<uint32_t> &list_of =
+		    qr_gltf_layout(c->g).scenes[s];
+		const uint32_t *roots = list_of.data();
+		size_t count = list_of.size();
 
-		if (qr_gltf_scene(c->g, s, &roots, &count) != QR_OK ||
-		    scene == nullptr)
+		if (scene == nullptr)
 			return fail_at(c->diag, QR_ERR_INTERNAL, pointer,
 			    "scene not found again");
 		std::vector<uint32_t> moved, kept;
@@ -99,17 +97,17 @@ wrap_scenes(Context *c, const Wrapper &wrap, size_t *wrapped)
 		if (!moved.empty() || kept.empty())
 			list += std::to_string(wrap(moved.data(), moved.size()));
 		for (uint32_t n : kept) {
-			qr_gltf_node_info i;
+			const LNode &i = qr_gltf_layout(c->g).nodes[n];
 			std::string np = "/nodes/" + std::to_string(n);
 			const qrj::Value *node = c->doc.at(np);
 
 			list += (list.size() > 1 ? "," : "") + std::to_string(n);
-			if (qr_gltf_node(c->g, n, &i) != QR_OK || node == nullptr)
+			if (node == nullptr)
 				return QR_ERR_INTERNAL;
-			if (i.child_count == 0 || inserted[n])
+			if (i.children.empty() || inserted[n])
 				continue;
 			inserted[n] = true;
-			size_t q = wrap(i.children, i.child_count);
+			size_t q = wrap(i.children.data(), i.children.size());
 
 			c->doc.replace(*c->doc.member(*node, "children"),
 			    "[" + std::to_string(q) + "]");

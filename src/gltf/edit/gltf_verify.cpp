@@ -121,20 +121,20 @@ add_animations(const qr_gltf *g, qr_gltf_digest *d, qr_diag *diag)
 {
 	qr_status st;
 
-	for (size_t a = 0; a < qr_gltf_count(g, QR_GLTF_ANIMATIONS); a++)
-		for (size_t c = 0; c < qr_gltf_channel_count(g, a); c++) {
+	const qrg::Layout &lay = qr_gltf_layout(g);
+
+	for (size_t a = 0; a < lay.animations.size(); a++)
+		for (size_t c = 0; c < lay.animations[a].channels.size(); c++) {
 			std::string at = "/animations/" + std::to_string(a) +
 			    "/channels/" + std::to_string(c);
-			qr_gltf_channel_info ch;
+			qrg::ChannelRef ch = qrg::channel_ref(lay, a, c);
 
-			if (qr_gltf_channel(g, a, c, &ch) != QR_OK)
-				return QR_ERR_INTERNAL;
-			if ((st = add_accessor(g, ch.input, at + " input", d,
-			    diag)) != QR_OK)
+			if ((st = add_accessor(g, ch.sampler.input, at +
+			    " input", d, diag)) != QR_OK)
 				return st;
-			if (std::strcmp(ch.path, "weights") == 0 &&
-			    (st = add_accessor(g, ch.output, at + " output", d,
-			    diag)) != QR_OK)
+			if (ch.channel.path == "weights" &&
+			    (st = add_accessor(g, ch.sampler.output, at +
+			    " output", d, diag)) != QR_OK)
 				return st;
 		}
 	return QR_OK;
