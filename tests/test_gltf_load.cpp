@@ -410,7 +410,7 @@ test_glb_valid_and_api(void **)
 	assert_loads(r);
 	assert_int_equal(qr_gltf_is_glb(r.g), 1);
 	assert_int_equal(qr_gltf_count(r.g, QR_GLTF_ACCESSORS), 2);
-	assert_int_equal(qr_gltf_default_scene(r.g), 0);
+	assert_int_equal(qr_gltf_layout(r.g).scene, 0);
 
 	qr_gltf_buffer_info b;
 	assert_int_equal(qr_gltf_buffer(r.g, 0, &b), QR_OK);
@@ -920,9 +920,10 @@ test_extensions_and_images(void **)
 	size_t at = 9;
 	assert_string_equal(qr_gltf_unknown_required(r.g, &at), "EXT_x");
 	assert_int_equal(at, 0);
-	assert_int_equal(qr_gltf_uses_extension(r.g, "KHR_mesh_quantization"),
-	    1);
-	assert_int_equal(qr_gltf_uses_extension(r.g, "EXT_y"), 0);
+	const std::vector<std::string> &used = qr_gltf_layout(r.g).used;
+	assert_true(std::count(used.begin(), used.end(),
+	    "KHR_mesh_quantization") == 1);
+	assert_true(std::count(used.begin(), used.end(), "EXT_y") == 0);
 
 	// Broken and requiring an unknown extension: unsupported, naming it.
 	load_text(&r, patch(g, "{\"mesh\":0}", "{\"mesh\":3}"));

@@ -112,12 +112,6 @@ size_t		qr_gltf_count(const struct qr_gltf *g, enum qr_gltf_kind kind);
 /* 1 if the asset was a GLB, 0 for .gltf. */
 int		qr_gltf_is_glb(const struct qr_gltf *g);
 
-/* The default scene ("scene"), or -1 when the asset names none. */
-int64_t		qr_gltf_default_scene(const struct qr_gltf *g);
-
-/* 1 if name is listed in extensionsUsed, else 0. */
-int		qr_gltf_uses_extension(const struct qr_gltf *g, const char *name);
-
 /*
  * The first entry of extensionsRequired that quatrot does not know, or
  * NULL; *index (if not NULL) is its position in that array.  The caller

@@ -402,21 +402,6 @@ qr_gltf_is_glb(const struct qr_gltf *g)
 	return g->lay.glb ? 1 : 0;
 }
 
-extern "C" int64_t
-qr_gltf_default_scene(const struct qr_gltf *g)
-{
-	return g->lay.scene;
-}
-
-extern "C" int
-qr_gltf_uses_extension(const struct qr_gltf *g, const char *name)
-{
-	for (const std::string &e : g->lay.used)
-		if (e == name)
-			return 1;
-	return 0;
-}
-
 extern "C" const char *
 qr_gltf_unknown_required(const struct qr_gltf *g, size_t *index)
 {
