@@ -411,6 +411,15 @@ test_glb_valid_and_api(void **)
 	assert_int_equal(qr_gltf_is_glb(r.g), 1);
 	assert_int_equal(qr_gltf_count(r.g, QR_GLTF_ACCESSORS), 2);
 	assert_int_equal(qr_gltf_layout(r.g).scene, 0);
+	// tinygltf's reading agrees, for a GLB and for a data: URI.
+	for (const std::string &text : { std::string(glb.begin(), glb.end()),
+	    triangle_gltf() }) {
+		qr_gltf *x = nullptr;
+		qr_diag d{};
+		assert_int_equal(qr_gltf_load_with(text.data(), text.size(),
+		    nullptr, nullptr, QR_GLTF_CROSS_CHECK, &x, &d), QR_OK);
+		qr_gltf_free(x);
+	}
 
 	qr_gltf_buffer_info b;
 	assert_int_equal(qr_gltf_buffer(r.g, 0, &b), QR_OK);

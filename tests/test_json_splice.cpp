@@ -206,7 +206,12 @@ test_keys_and_copies(void **)
 
 	assert_int_equal(r.count, 4);
 	assert_string_equal(d.key(r, 0).c_str(), "ab");
-	assert_string_equal(std::string(d.raw_key(r, 0)).c_str(), "a\\u0062");
+	bool escaped = false;
+	assert_string_equal(std::string(d.raw_key(r, 0, &escaped)).c_str(),
+	    "a\\u0062");
+	assert_true(escaped);
+	d.raw_key(r, 3, &escaped);
+	assert_false(escaped);
 	assert_true(d.key_is(r, 0, "ab"));
 	assert_false(d.key_is(r, 0, "a"));
 	assert_false(d.key_is(r, 3, "plai"));

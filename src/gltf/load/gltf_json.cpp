@@ -290,11 +290,14 @@ unique_keys(const qrj::Document &doc, const qrj::Value &v, const Place *at,
 	std::vector<std::string_view> keys(v.count);
 	std::unordered_set<std::string_view> seen;
 
-	decoded.reserve(v.count);
 	for (size_t m = 0; m < v.count; m++) {
-		std::string_view raw = doc.raw_key(v, m);
+		bool escaped;
+		std::string_view raw = doc.raw_key(v, m, &escaped);
 
-		if (raw.find('\\') != std::string_view::npos) {
+		if (escaped) {
+			// Room for every key at once: the views must not move.
+			if (decoded.empty())
+				decoded.reserve(v.count);
 			decoded.push_back(doc.key(v, m));
 			raw = decoded.back();
 		}
@@ -392,8 +395,7 @@ number_overflows(const unsigned char *p, size_t n)
 	if (n <= 308 && std::memchr(p, 'e', n) == nullptr &&
 	    std::memchr(p, 'E', n) == nullptr)
 		return false;
-	std::string t((const char *)p, n);
-	return std::isinf(std::strtod(t.c_str(), nullptr));
+	return std::isinf(float_value(std::string_view((const char *)p, n)));
 }
 
 qr_status

@@ -453,12 +453,17 @@ Document::check(std::string_view text, size_t max_depth, std::string *error,
 }
 
 std::string_view
-Document::raw_key(const Value &v, size_t i) const
+Document::raw_key(const Value &v, size_t i, bool *escaped) const
 {
 	size_t from = key_begin(v, i) + 1, to = from;
+	bool any = false;
 
-	while (text_[to] != '"')
+	while (text_[to] != '"') {
+		any |= text_[to] == '\\';
 		to += text_[to] == '\\' ? 2 : 1;
+	}
+	if (escaped != nullptr)
+		*escaped = any;
 	return text_.substr(from, to - from);
 }
 

@@ -80,9 +80,11 @@ public:
 		return index_->children[v.first + i];
 	}
 	// The key of member i of object v: key() decoded, raw_key() as
-	// written between its quotes; key_is() compares the decoded key.
+	// written between its quotes (*escaped, where given, says whether it
+	// holds an escape); key_is() compares the decoded key.
 	std::string	 key(const Value &v, size_t i) const;
-	std::string_view raw_key(const Value &v, size_t i) const;
+	std::string_view raw_key(const Value &v, size_t i,
+			    bool *escaped = nullptr) const;
 	bool		 key_is(const Value &v, size_t i, std::string_view key)
 		    const;
 	// The decoded text of string value v.
